@@ -1,0 +1,55 @@
+#pragma once
+// Sampled data on a lattice: one dense float array per coset (x fastest), padding
+// included, plus the provenance metadata that travels with the file.
+#include <lattice/lattice.h>
+
+#include <algorithm>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace bcc {
+
+// Read-only view of one coset with clamp-to-edge addressing in the coset's own index
+// range [-pad, dims-1+pad] (DESIGN.md §2). Cheap to copy; used in every evaluator.
+struct CosetView {
+    const float* data = nullptr;
+    int lo = 0;                    // -pad
+    std::array<int, 3> hi{0, 0, 0};  // dims-1+pad
+    std::array<int, 3> n{0, 0, 0};   // stored dims
+    double operator()(int i, int j, int k) const {
+        i = std::clamp(i, lo, hi[0]);
+        j = std::clamp(j, lo, hi[1]);
+        k = std::clamp(k, lo, hi[2]);
+        return data[(std::size_t(k - lo) * n[1] + std::size_t(j - lo)) * n[0] + std::size_t(i - lo)];
+    }
+};
+
+struct Volume {
+    LatticeSpec spec;
+    std::vector<float> coset[2];
+    // Provenance and coefficient state: bccvol:coefficients, bccvol:source,
+    // bccvol:command, bccvol:version and anything a later step adds.
+    std::map<std::string, std::string> meta;
+
+    // Allocates zeroed storage for spec (checks the size against available memory).
+    explicit Volume(const LatticeSpec& s);
+    Volume() = default;
+
+    std::size_t index(int i, int j, int k) const;  // unclamped, in [-pad, dims-1+pad]
+    float& at(int c, int i, int j, int k) { return coset[c][index(i, j, k)]; }
+    float at(int c, int i, int j, int k) const { return coset[c][index(i, j, k)]; }
+    CosetView view(int c) const;
+
+    // BCC sample at doubled-grid integer coordinate (all even or all odd), clamped.
+    double bcc(int u, int v, int w) const;
+
+    std::string coefficients() const;  // meta "bccvol:coefficients", default "samples"
+};
+
+inline double bcc_fetch(const CosetView* cs, int u, int v, int w) {
+    const int c = u & 1;  // also right for negative u (two's complement)
+    return cs[c]((u - c) >> 1, (v - c) >> 1, (w - c) >> 1);
+}
+
+}  // namespace bcc
