@@ -1,0 +1,8 @@
+#include <kernels/bcc_bsplines.h>
+#include <kernels/tensor_bspline.h>
+
+namespace bcc {
+double bcc_trilinear_pp(const CosetView* cs, const Vec3& p) { return bcc_tensor<Linear1D, tensor_pp<Linear1D>>(cs, p); }
+double bcc_trilinear_b(const CosetView* cs, const Vec3& p) { return bcc_tensor<Linear1D, tensor_b<Linear1D>>(cs, p); }
+double bcc_trilinear_value(const Vec3& x) { return bcc_tensor_value<Linear1D>(x); }
+}  // namespace bcc

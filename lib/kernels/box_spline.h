@@ -1,0 +1,100 @@
+#pragma once
+// The linear and quintic box splines on the BCC lattice (Finkbeiner et al. 2010, §3.2;
+// DESIGN.md §4), in doubled-grid units (primary spacing 2).
+//
+// In BCC coordinates p' = M^-1 p = ((x+y)/2, (x+z)/2, (y+z)/2), M = [xi1 xi2 xi3], the
+// lattice is Z^3 and the directions become e1, e2, e3, -(1,1,1): the knot planes are
+// p'_i in Z and p'_i - p'_j in Z, so both splines are one polynomial on each Kuhn
+// tetrahedron. One sort of the fractional parts of p' (the "focus") names that
+// tetrahedron and, for all neighbours at once, which piece of the kernel applies.
+#include <lattice/volume.h>
+
+#include <array>
+#include <cstdint>
+
+namespace bcc {
+
+// Algorithm 1, linear, times 4 so that it interpolates (1 at the origin). Support:
+// x+y <= 2 after abs and sort (L-inf half-width 2).
+double bsp_linear(const Vec3& x);
+// Algorithm 1, quintic, mu=1/960, nu=1/480, eta=1/240, with the corrected R2 = B+T2+T3.
+// Support: x+y <= 4 after abs and sort (L-inf half-width 4). Not interpolating.
+double bsp_quintic(const Vec3& x);
+// The same with the paper's printed R2 (= B+T3): discontinuous across x+y=2; kept only
+// so that the continuity test can show it fails.
+double bsp_quintic_printed_r2(const Vec3& x);
+
+// Reconstructions at p (doubled grid) from BCC data in cs[0] (primary), cs[1] (secondary).
+double bcc_linear_b(const CosetView* cs, const Vec3& p);    // sum of D_i bsp_linear(P_i - p), 4 points
+double bcc_linear_pp(const CosetView* cs, const Vec3& p);   // barycentric on the tetrahedron of focus
+double bcc_quintic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_quintic(P_i - p), 32 points
+double bcc_quintic_pp(const CosetView* cs, const Vec3& p);  // the tetrahedron's polynomial, 32 fetches
+
+using Point3 = std::array<int, 3>;
+
+// p' = base + f with f in [0,1)^3; f[order[0]] >= f[order[1]] >= f[order[2]] are a >= b >= c.
+// key = (f0<f1) | (f1<f2)<<1 | (f0<f2)<<2 names the order (3 and 4 cannot occur).
+struct Focus {
+    Point3 base;
+    Point3 order;
+    int key;
+    double a, b, c;
+};
+
+inline constexpr Point3 kFocusOrder[8] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}, {0, 1, 2},
+                                          {0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
+inline int floor_int(double x) {
+    const int i = int(x);
+    return i - (x < double(i));
+}
+
+// Branch-free: random positions make sort branches unpredictable.
+inline Focus focus(const Vec3& p) {
+    const double q[3] = {0.5 * (p[0] + p[1]), 0.5 * (p[0] + p[2]), 0.5 * (p[1] + p[2])};
+    Focus fo;
+    double f[3];
+    for (int i = 0; i < 3; ++i) {
+        fo.base[i] = floor_int(q[i]);
+        f[i] = q[i] - fo.base[i];
+    }
+    fo.key = int(f[0] < f[1]) | int(f[1] < f[2]) << 1 | int(f[0] < f[2]) << 2;
+    fo.order = kFocusOrder[fo.key];
+    fo.a = f[fo.order[0]];
+    fo.b = f[fo.order[1]];
+    fo.c = f[fo.order[2]];
+    return fo;
+}
+
+// BCC coordinates -> doubled grid: M m.
+inline constexpr Point3 bcc_to_grid(const Point3& m) {
+    return {m[0] + m[1] - m[2], m[0] - m[1] + m[2], -m[0] + m[1] + m[2]};
+}
+
+// The 32 lattice points (BCC coordinates relative to the base, in the sorted frame
+// a >= b >= c) where the quintic box spline is nonzero on the canonical tetrahedron:
+// the corners of the 7 unit cubes that the segment p' + s(1,1,1), |s| <= 1, crosses.
+// The 16 with an even coordinate sum come first: they lie on the base point's coset.
+inline constexpr std::array<std::array<std::int8_t, 3>, 32> kQuinticStencil = {{
+    {-1, -1, 0}, {-1, 0, -1}, {0, -1, -1}, {0, 0, 0},  {0, 1, -1}, {0, 1, 1}, {1, -1, 0}, {1, 0, -1},
+    {1, 0, 1},   {1, 1, 0},   {1, 1, 2},   {1, 2, 1},  {2, 0, 0},  {2, 1, 1}, {2, 2, 0},  {2, 2, 2},
+    {-1, -1, -1}, {-1, 0, 0}, {0, -1, 0},  {0, 0, -1}, {0, 0, 1},  {0, 1, 0}, {1, -1, -1}, {1, 0, 0},
+    {1, 1, -1},  {1, 1, 1},   {1, 2, 0},   {1, 2, 2},  {2, 0, 1},  {2, 1, 0}, {2, 1, 2},  {2, 2, 1},
+}};
+
+// Index of m in kQuinticStencil, -1 when absent.
+constexpr int quintic_slot(int i, int j, int k) {
+    for (int s = 0; s < 32; ++s)
+        if (kQuinticStencil[s][0] == i && kQuinticStencil[s][1] == j && kQuinticStencil[s][2] == k) return s;
+    return -1;
+}
+
+// Support points (doubled grid) in evaluation order: linear P1..P4 of Eq. (12); quintic
+// in kQuinticStencil order, mapped out of the sorted frame by the focus order.
+std::array<Point3, 4> linear_support(const Focus& fo);
+std::array<Point3, 32> quintic_support(const Focus& fo);
+// v[j] = bcc_fetch at quintic_support(fo)[j], clamp-to-edge; unclamped direct loads when
+// the whole stencil is inside both cosets.
+void quintic_gather(const CosetView* cs, const Focus& fo, double* v);
+
+}  // namespace bcc

@@ -1,0 +1,14 @@
+#pragma once
+// CC kernels: nearest, trilinear and tricubic (uniform cubic B-spline) on one grid.
+#include <lattice/volume.h>
+
+namespace bcc {
+double cc_nearest(const CosetView* cs, const Vec3& p);
+double cc_nearest_value(const Vec3& x);
+double cc_trilinear_pp(const CosetView* cs, const Vec3& p);
+double cc_trilinear_b(const CosetView* cs, const Vec3& p);
+double cc_trilinear_value(const Vec3& x);
+double cc_tricubic_pp(const CosetView* cs, const Vec3& p);
+double cc_tricubic_b(const CosetView* cs, const Vec3& p);
+double cc_tricubic_value(const Vec3& x);
+}  // namespace bcc

@@ -1,0 +1,8 @@
+#include <kernels/cc_kernels.h>
+#include <kernels/tensor_bspline.h>
+
+namespace bcc {
+double cc_trilinear_pp(const CosetView* cs, const Vec3& p) { return tensor_pp<Linear1D>(cs[0], p); }
+double cc_trilinear_b(const CosetView* cs, const Vec3& p) { return tensor_b<Linear1D>(cs[0], p); }
+double cc_trilinear_value(const Vec3& x) { return tensor_value<Linear1D>(x); }
+}  // namespace bcc

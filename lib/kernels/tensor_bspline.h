@@ -1,0 +1,102 @@
+#pragma once
+// Separable B-splines on a CC grid: the machinery shared by the CC B-splines and the
+// Csébfalvi-Hadwiger BCC B-splines (the same tensor B-spline on each coset, averaged).
+// pp-form: per-axis weights once per evaluation. B-form: the 3D kernel evaluated afresh
+// at each neighbour, as a direct convolution sum would.
+#include <lattice/volume.h>
+
+#include <cmath>
+
+namespace bcc {
+
+// Degree-1 B-spline (hat), support [-1,1].
+struct Linear1D {
+    static constexpr int taps = 2;
+    static constexpr int first_offset = 0;  // first tap = floor(x) + first_offset
+    static void weights(double t, double* w) {
+        w[0] = 1.0 - t;
+        w[1] = t;
+    }
+    static double value(double x) {
+        x = std::fabs(x);
+        return x < 1.0 ? 1.0 - x : 0.0;
+    }
+};
+
+// Uniform cubic B-spline, support [-2,2]; not interpolating (value 2/3 at 0).
+struct Cubic1D {
+    static constexpr int taps = 4;
+    static constexpr int first_offset = -1;
+    static void weights(double t, double* w) {
+        const double s = 1.0 - t, t2 = t * t, t3 = t2 * t;
+        w[0] = s * s * s / 6.0;
+        w[1] = (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0;
+        w[2] = (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0;
+        w[3] = t3 / 6.0;
+    }
+    static double value(double x) {
+        x = std::fabs(x);
+        if (x < 1.0) return (4.0 - 6.0 * x * x + 3.0 * x * x * x) / 6.0;
+        if (x < 2.0) {
+            const double s = 2.0 - x;
+            return s * s * s / 6.0;
+        }
+        return 0.0;
+    }
+};
+
+template <class K>
+double tensor_pp(const CosetView& v, const Vec3& q) {
+    int i0[3];
+    double w[3][K::taps];
+    for (int a = 0; a < 3; ++a) {
+        const double f = std::floor(q[a]);
+        i0[a] = int(f) + K::first_offset;
+        K::weights(q[a] - f, w[a]);
+    }
+    double sum = 0.0;
+    for (int k = 0; k < K::taps; ++k) {
+        double sj = 0.0;
+        for (int j = 0; j < K::taps; ++j) {
+            double si = 0.0;
+            for (int i = 0; i < K::taps; ++i) si += w[0][i] * v(i0[0] + i, i0[1] + j, i0[2] + k);
+            sj += w[1][j] * si;
+        }
+        sum += w[2][k] * sj;
+    }
+    return sum;
+}
+
+template <class K>
+double tensor_b(const CosetView& v, const Vec3& q) {
+    int i0[3];
+    for (int a = 0; a < 3; ++a) i0[a] = int(std::floor(q[a])) + K::first_offset;
+    double sum = 0.0;
+    for (int k = i0[2]; k < i0[2] + K::taps; ++k)
+        for (int j = i0[1]; j < i0[1] + K::taps; ++j)
+            for (int i = i0[0]; i < i0[0] + K::taps; ++i)
+                sum += K::value(q[0] - i) * K::value(q[1] - j) * K::value(q[2] - k) * v(i, j, k);
+    return sum;
+}
+
+template <class K>
+double tensor_value(const Vec3& x) {
+    return K::value(x[0]) * K::value(x[1]) * K::value(x[2]);
+}
+
+// BCC B-splines: coset c holds the points 2i + c of the doubled grid, so its own index
+// coordinate is (p - c) / 2; the reconstruction is the mean of the two cosets'.
+template <class K, double (*Eval)(const CosetView&, const Vec3&)>
+double bcc_tensor(const CosetView* cs, const Vec3& p) {
+    const Vec3 q0{0.5 * p[0], 0.5 * p[1], 0.5 * p[2]};
+    const Vec3 q1{0.5 * (p[0] - 1.0), 0.5 * (p[1] - 1.0), 0.5 * (p[2] - 1.0)};
+    return 0.5 * (Eval(cs[0], q0) + Eval(cs[1], q1));
+}
+
+// Kernel attached to one lattice point, in doubled-grid units (weight 1/2: two cosets).
+template <class K>
+double bcc_tensor_value(const Vec3& x) {
+    return 0.5 * tensor_value<K>({0.5 * x[0], 0.5 * x[1], 0.5 * x[2]});
+}
+
+}  // namespace bcc

@@ -1,0 +1,484 @@
+// The BCC box splines: Algorithm 1 (with the corrected R2) against an independent
+// reference, its symmetry, support and smoothness across every region boundary, and the
+// pp-form against the B-form.
+#include <kernels/box_spline.h>
+#include <kernels/kernel.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <random>
+#include <set>
+#include <vector>
+
+using namespace bcc;
+
+namespace {
+
+const int kPoints = 100000;
+
+// BCC data over a vector, padded by NaN guards so that any read outside the coset shows.
+struct BccData {
+    static constexpr int kGuard = 4096;
+    std::vector<float> store[2];
+    CosetView cs[2];
+
+    // f(u,v,w) at doubled-grid points; coset index range [-pad, dims-1+pad].
+    BccData(const Point3& dims, int pad, const std::function<double(int, int, int)>& f) {
+        const Point3 n{dims[0] + 2 * pad, dims[1] + 2 * pad, dims[2] + 2 * pad};
+        for (int c = 0; c < 2; ++c) {
+            store[c].assign(std::size_t(n[0]) * n[1] * n[2] + 2 * kGuard, std::numeric_limits<float>::quiet_NaN());
+            float* d = store[c].data() + kGuard;
+            for (int k = 0; k < n[2]; ++k)
+                for (int j = 0; j < n[1]; ++j)
+                    for (int i = 0; i < n[0]; ++i)
+                        d[(std::size_t(k) * n[1] + j) * n[0] + i] =
+                            float(f(2 * (i - pad) + c, 2 * (j - pad) + c, 2 * (k - pad) + c));
+            cs[c] = CosetView{d, -pad, {dims[0] - 1 + pad, dims[1] - 1 + pad, dims[2] - 1 + pad}, n};
+        }
+    }
+};
+
+BccData random_bcc(const Point3& dims, int pad, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    return BccData(dims, pad, [&](int, int, int) { return u(rng); });
+}
+
+Vec3 random_point(std::mt19937& rng, double lo, double hi) {
+    std::uniform_real_distribution<double> u(lo, hi);
+    return {u(rng), u(rng), u(rng)};
+}
+
+bool on_bcc(int u, int v, int w) { return (u & 1) == (v & 1) && (v & 1) == (w & 1); }
+
+// Every BCC point within L-inf distance r + 1 of p.
+template <class F>
+void for_bcc_points_near(const Vec3& p, double r, F visit) {
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = int(std::floor(p[a] - r)) - 1;
+        hi[a] = int(std::ceil(p[a] + r)) + 1;
+    }
+    for (int w = lo[2]; w <= hi[2]; ++w)
+        for (int v = lo[1]; v <= hi[1]; ++v)
+            for (int u = lo[0]; u <= hi[0]; ++u)
+                if (on_bcc(u, v, w)) visit(Point3{u, v, w});
+}
+
+// The convolution sum of Eq. (11) over every lattice point near p, clamped fetches.
+double direct_sum(KernelFn k, double radius, const CosetView* cs, const Vec3& p) {
+    double s = 0;
+    for_bcc_points_near(p, radius, [&](const Point3& q) {
+        s += k({q[0] - p[0], q[1] - p[1], q[2] - p[2]}) * bcc_fetch(cs, q[0], q[1], q[2]);
+    });
+    return s;
+}
+
+Vec3 to_bcc(const Vec3& x) { return {0.5 * (x[0] + x[1]), 0.5 * (x[0] + x[2]), 0.5 * (x[1] + x[2])}; }
+Vec3 to_grid(const Vec3& m) { return {m[0] + m[1] - m[2], m[0] - m[1] + m[2], -m[0] + m[1] + m[2]}; }
+
+// --- The independent reference: in BCC coordinates the quintic's directions are
+// e1,e1,e2,e2,e3,e3,d,d, so it is the trilinear B-spline (centred hats) smoothed by a
+// centred hat along (1,1,1): no shift, and unit integrals give the lattice sum 1.
+// Integrated exactly: on each piece between breakpoints the integrand has degree <= 4.
+double hat(double t) { return std::max(0.0, 1.0 - std::fabs(t)); }
+
+template <class F>
+double integrate_diagonal(std::vector<double> breaks, F integrand) {
+    static const double node[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+    static const double weight[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    breaks.push_back(-1.0);
+    breaks.push_back(0.0);
+    breaks.push_back(1.0);
+    std::sort(breaks.begin(), breaks.end());
+    double sum = 0;
+    for (std::size_t i = 0; i + 1 < breaks.size(); ++i) {
+        const double lo = std::max(breaks[i], -1.0), hi = std::min(breaks[i + 1], 1.0);
+        if (hi <= lo) continue;
+        for (int g = 0; g < 3; ++g) {
+            const double s = 0.5 * (lo + hi) + 0.5 * (hi - lo) * node[g];
+            sum += 0.5 * (hi - lo) * weight[g] * hat(s) * integrand(s);
+        }
+    }
+    return sum;
+}
+
+double quintic_reference(const Vec3& x) {
+    const Vec3 q = to_bcc(x);
+    std::vector<double> breaks;
+    for (double qi : q)
+        for (int k = -1; k <= 1; ++k) breaks.push_back(qi + k);
+    return integrate_diagonal(breaks, [&](double s) { return hat(q[0] - s) * hat(q[1] - s) * hat(q[2] - s); });
+}
+
+// integral hat(s) T(p' + s(1,1,1)) ds, T the trilinear interpolant of the data over Z^3.
+double quintic_reconstruction_reference(const CosetView* cs, const Vec3& p) {
+    const Vec3 q = to_bcc(p);
+    std::vector<double> breaks;
+    for (double qi : q)
+        for (int k = -3; k <= 3; ++k) breaks.push_back(std::floor(qi) + k - qi);
+    return integrate_diagonal(breaks, [&](double s) {
+        double t = 0;
+        int m[3];
+        double f[3];
+        for (int i = 0; i < 3; ++i) {
+            m[i] = int(std::floor(q[i] + s));
+            f[i] = q[i] + s - m[i];
+        }
+        for (int v = 0; v < 8; ++v) {
+            const Point3 k{m[0] + (v & 1), m[1] + (v >> 1 & 1), m[2] + (v >> 2 & 1)};
+            const Point3 g{k[0] + k[1] - k[2], k[0] - k[1] + k[2], -k[0] + k[1] + k[2]};
+            t += (v & 1 ? f[0] : 1 - f[0]) * (v >> 1 & 1 ? f[1] : 1 - f[1]) * (v >> 2 & 1 ? f[2] : 1 - f[2]) *
+                 bcc_fetch(cs, g[0], g[1], g[2]);
+        }
+        return t;
+    });
+}
+
+// The 48 signed axis permutations.
+std::vector<Vec3> signed_permutations(const Vec3& x) {
+    std::vector<Vec3> out;
+    int perm[3] = {0, 1, 2};
+    do
+        for (int s = 0; s < 8; ++s)
+            out.push_back({(s & 1 ? -1 : 1) * x[perm[0]], (s & 2 ? -1 : 1) * x[perm[1]], (s & 4 ? -1 : 1) * x[perm[2]]});
+    while (std::next_permutation(perm, perm + 3));
+    return out;
+}
+
+// --- One-sided limits: a degree-5 polynomial through samples at t = h, 2h, .., 6h is the
+// piece itself, so its value and derivatives at 0 are the one-sided limits.
+struct Limits {
+    double value, d1, d2;
+};
+
+Limits one_sided(KernelFn k, const Vec3& x0, const Vec3& dir, double h) {
+    // Lagrange basis on nodes 1..6: value, first and second derivative at 0.
+    static const auto weights = [] {
+        std::array<std::array<double, 6>, 3> w{};
+        for (int i = 0; i < 6; ++i) {
+            double poly[7] = {1, 0, 0, 0, 0, 0, 0};  // coefficients of prod (t - m) / (i - m)
+            for (int m = 0; m < 6; ++m) {
+                if (m == i) continue;
+                for (int d = 6; d >= 0; --d) poly[d] = (d ? poly[d - 1] : 0.0) - (m + 1) * poly[d];
+                for (double& c : poly) c /= double(i - m);
+            }
+            w[0][i] = poly[0];
+            w[1][i] = poly[1];
+            w[2][i] = 2 * poly[2];
+        }
+        return w;
+    }();
+    Limits l{0, 0, 0};
+    for (int i = 0; i < 6; ++i) {
+        const double t = (i + 1) * h;
+        const double g = k({x0[0] + t * dir[0], x0[1] + t * dir[1], x0[2] + t * dir[2]});
+        l.value += weights[0][i] * g;
+        l.d1 += weights[1][i] * g / h;
+        l.d2 += weights[2][i] * g / (h * h);
+    }
+    return l;
+}
+
+// A region boundary of Algorithm 1 on the fundamental domain x >= y >= z >= 0: n.x = d.
+struct Plane {
+    const char* name;
+    Vec3 n;
+    double d;
+    double distance(const Vec3& x) const {
+        return std::fabs(n[0] * x[0] + n[1] * x[1] + n[2] * x[2] - d) / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    }
+};
+
+const std::vector<Plane>& region_boundaries() {
+    static const std::vector<Plane> planes = {
+        {"x+y=2", {1, 1, 0}, 2}, {"x+z=2", {1, 0, 1}, 2}, {"y+z=2", {0, 1, 1}, 2}, {"x-z=2", {1, 0, -1}, 2},
+        {"x+y=4", {1, 1, 0}, 4}, {"x=y", {1, -1, 0}, 0},  {"y=z", {0, 1, -1}, 0},  {"z=0", {0, 0, 1}, 0},
+    };
+    return planes;
+}
+
+// Largest differences between the two one-sided limits at random points of the plane
+// (inside the quintic's support, at least 6h+ from every other boundary).
+Limits worst_jumps(KernelFn k, const Plane& pl, unsigned seed) {
+    const double h = 0.04, margin = 6.5 * h;
+    const double nn = std::sqrt(pl.n[0] * pl.n[0] + pl.n[1] * pl.n[1] + pl.n[2] * pl.n[2]);
+    const Vec3 dir{pl.n[0] / nn, pl.n[1] / nn, pl.n[2] / nn};
+    std::mt19937 rng(seed);
+    Limits worst{0, 0, 0};
+    int found = 0;
+    for (int tries = 0; found < 300 && tries < 200000; ++tries) {
+        Vec3 x = random_point(rng, 0.0, 4.0);
+        const double off = (pl.n[0] * x[0] + pl.n[1] * x[1] + pl.n[2] * x[2] - pl.d) / (nn * nn);
+        for (int a = 0; a < 3; ++a) x[a] -= off * pl.n[a];
+        if (!(x[0] >= x[1] && x[1] >= x[2] && x[2] >= 0 && x[0] + x[1] <= 4 + 1e-12)) continue;
+        bool clear = true;
+        for (const Plane& other : region_boundaries())
+            if (&other != &pl && other.distance(x) < margin) clear = false;
+        if (!clear) continue;
+        ++found;
+        const Limits up = one_sided(k, x, dir, h);
+        const Limits down = one_sided(k, x, {-dir[0], -dir[1], -dir[2]}, h);
+        worst.value = std::max(worst.value, std::fabs(up.value - down.value));
+        worst.d1 = std::max(worst.d1, std::fabs(up.d1 + down.d1));  // down's t runs against dir
+        worst.d2 = std::max(worst.d2, std::fabs(up.d2 - down.d2));
+    }
+    REQUIRE(found == 300);
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("bsp_linear interpolates: 1 at the origin and 0 at every other lattice point", "[kernels][box-spline]") {
+    CHECK(bsp_linear({0, 0, 0}) == 1.0);
+    int others = 0;
+    for_bcc_points_near({0, 0, 0}, 4, [&](const Point3& q) {
+        if (q == Point3{0, 0, 0}) return;
+        ++others;
+        CHECK(bsp_linear({double(q[0]), double(q[1]), double(q[2])}) == 0.0);
+    });
+    CHECK(others > 100);
+    // Reconstruction at a lattice point returns its sample.
+    const BccData data = random_bcc({6, 6, 6}, 0, 3);
+    for_bcc_points_near({5, 5, 5}, 3, [&](const Point3& q) {
+        const Vec3 p{double(q[0]), double(q[1]), double(q[2])};
+        const double d = bcc_fetch(data.cs, q[0], q[1], q[2]);
+        CHECK(bcc_linear_pp(data.cs, p) == Approx(d).margin(1e-15));
+        CHECK(bcc_linear_b(data.cs, p) == Approx(d).margin(1e-15));
+    });
+}
+
+TEST_CASE("bsp_quintic lattice weights sum to 1 and are symmetric; it does not interpolate", "[kernels][box-spline]") {
+    double sum = 0;
+    for_bcc_points_near({0, 0, 0}, 4, [&](const Point3& q) {
+        const Vec3 x{double(q[0]), double(q[1]), double(q[2])};
+        const double w = bsp_quintic(x);
+        sum += w;
+        for (const Vec3& y : signed_permutations(x)) CHECK(bsp_quintic(y) == w);
+    });
+    CHECK(sum == Approx(1.0).margin(1e-14));
+    // 2/5 at the centre, 1/20 at the 8 nearest and 1/30 at the 6 second-nearest points.
+    CHECK(bsp_quintic({0, 0, 0}) == Approx(0.4).margin(1e-15));
+    CHECK(bsp_quintic({1, 1, 1}) == Approx(1.0 / 20).margin(1e-15));
+    CHECK(bsp_quintic({2, 0, 0}) == Approx(1.0 / 30).margin(1e-15));
+    CHECK(bsp_quintic({2, 2, 0}) == 0.0);
+}
+
+TEST_CASE("box splines: partition of unity and exactly 4 resp. 32 support points", "[kernels][box-spline]") {
+    std::mt19937 rng(11);
+    for (int t = 0; t < kPoints; ++t) {
+        const Vec3 p = random_point(rng, -20, 20);
+        const Focus fo = focus(p);
+        std::set<Point3> lin, quin;
+        double sum_lin = 0, sum_quin = 0;
+        for_bcc_points_near(p, 4, [&](const Point3& q) {
+            const Vec3 x{q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+            const double wl = bsp_linear(x), wq = bsp_quintic(x);
+            sum_lin += wl;
+            sum_quin += wq;
+            if (wl != 0) lin.insert(q);
+            if (wq != 0) quin.insert(q);
+        });
+        REQUIRE(sum_lin == Approx(1.0).margin(1e-12));
+        REQUIRE(sum_quin == Approx(1.0).margin(1e-12));
+        const auto ls = linear_support(fo);
+        const auto qs = quintic_support(fo);
+        REQUIRE(lin == std::set<Point3>(ls.begin(), ls.end()));
+        REQUIRE(quin == std::set<Point3>(qs.begin(), qs.end()));
+        REQUIRE(quin.size() == 32);
+    }
+    // Constant data, both kernels, both forms (pad 4: no clamping near the points).
+    const BccData one({8, 8, 8}, 4, [](int, int, int) { return 1.0; });
+    for (int t = 0; t < kPoints; ++t) {
+        const Vec3 p = random_point(rng, 0, 15);
+        REQUIRE(bcc_linear_pp(one.cs, p) == Approx(1.0).margin(1e-12));
+        REQUIRE(bcc_linear_b(one.cs, p) == Approx(1.0).margin(1e-12));
+        REQUIRE(bcc_quintic_pp(one.cs, p) == Approx(1.0).margin(1e-12));
+        REQUIRE(bcc_quintic_b(one.cs, p) == Approx(1.0).margin(1e-12));
+    }
+}
+
+TEST_CASE("box splines: symmetric under the 48 signed axis permutations and zero outside the support", "[kernels][box-spline]") {
+    std::mt19937 rng(13);
+    for (int t = 0; t < 20000; ++t) {
+        const Vec3 x = random_point(rng, -5, 5);
+        const double l = bsp_linear(x), q = bsp_quintic(x);
+        for (const Vec3& y : signed_permutations(x)) {
+            REQUIRE(bsp_linear(y) == l);
+            REQUIRE(bsp_quintic(y) == q);
+        }
+        std::array<double, 3> s{std::fabs(x[0]), std::fabs(x[1]), std::fabs(x[2])};
+        std::sort(s.rbegin(), s.rend());
+        if (s[0] + s[1] > 2) REQUIRE(l == 0.0);
+        if (s[0] + s[1] < 2) REQUIRE(l > 0.0);
+        if (s[0] + s[1] > 4) REQUIRE(q == 0.0);
+        if (s[0] + s[1] < 4) REQUIRE(q > 0.0);
+    }
+}
+
+TEST_CASE("bsp_quintic equals the diagonal-quadrature reference", "[kernels][box-spline]") {
+    std::mt19937 rng(17);
+    double worst = 0;
+    for (int t = 0; t < kPoints; ++t) {
+        const Vec3 x = random_point(rng, -4.5, 4.5);
+        worst = std::max(worst, std::fabs(bsp_quintic(x) - quintic_reference(x)));
+    }
+    CHECK(worst < 1e-12);
+    // Region R3A (x - z > 2 with y + z < 2) is thin; sample it on purpose.
+    worst = 0;
+    for (int t = 0; t < 20000; ++t) {
+        const Vec3 x = random_point(rng, 0, 1);
+        const Vec3 y{2 + x[0] * 2 + x[2], x[1] * (2 - x[0] * 2), x[2]};
+        worst = std::max(worst, std::fabs(bsp_quintic(y) - quintic_reference(y)));
+    }
+    CHECK(worst < 1e-12);
+    // And the reconstruction, both forms, against the smoothed trilinear interpolant.
+    const BccData data = random_bcc({8, 8, 8}, 0, 19);
+    worst = 0;
+    for (int t = 0; t < 10000; ++t) {
+        const Vec3 p = random_point(rng, -3, 18);
+        const double ref = quintic_reconstruction_reference(data.cs, p);
+        worst = std::max({worst, std::fabs(bcc_quintic_b(data.cs, p) - ref), std::fabs(bcc_quintic_pp(data.cs, p) - ref)});
+    }
+    CHECK(worst < 1e-12);
+}
+
+TEST_CASE("box splines: C0 (and C2 for the quintic) across every region boundary", "[kernels][box-spline]") {
+    unsigned seed = 29;
+    for (const Plane& pl : region_boundaries()) {
+        INFO(pl.name);
+        const Limits lin = worst_jumps(bsp_linear, pl, seed++);
+        CHECK(lin.value < 1e-12);
+        const Limits q = worst_jumps(bsp_quintic, pl, seed++);
+        CAPTURE(q.value, q.d1, q.d2);
+        CHECK(q.value < 1e-12);
+        CHECK(q.d1 < 1e-8);
+        CHECK(q.d2 < 1e-5);
+    }
+}
+
+TEST_CASE("the paper's printed R2 makes the quintic jump across x+y=2", "[kernels][box-spline]") {
+    const Limits printed = worst_jumps(bsp_quintic_printed_r2, region_boundaries()[0], 31);
+    CAPTURE(printed.value);
+    CHECK(printed.value > 1e-4);
+}
+
+TEST_CASE("box splines: pp-form equals B-form", "[kernels][box-spline]") {
+    const BccData data = random_bcc({10, 10, 10}, 2, 37);
+    const CosetView* cs = data.cs;
+    const auto check = [&](const Vec3& p) {
+        REQUIRE(bcc_linear_pp(cs, p) == Approx(bcc_linear_b(cs, p)).margin(1e-12));
+        REQUIRE(bcc_quintic_pp(cs, p) == Approx(bcc_quintic_b(cs, p)).margin(1e-12));
+    };
+    std::mt19937 rng(41);
+    // Random points, inside and beyond the data (data magnitude 1).
+    for (int t = 0; t < kPoints; ++t) check(random_point(rng, -8, 26));
+    // Each of the six orders of the fractions (alpha, beta, gamma), and ties.
+    std::uniform_real_distribution<double> u(0, 1);
+    std::uniform_int_distribution<int> cell(0, 8);
+    int perm[3] = {0, 1, 2};
+    do {
+        int seen = 0;
+        for (int t = 0; t < 5000; ++t) {
+            double s[3] = {u(rng), u(rng), u(rng)};
+            std::sort(s, s + 3, std::greater<double>());
+            Vec3 m;
+            for (int i = 0; i < 3; ++i) m[perm[i]] = cell(rng) + s[i];
+            const Vec3 p = to_grid(m);
+            const Focus fo = focus(p);
+            seen += fo.order == Point3{perm[0], perm[1], perm[2]};
+            check(p);
+        }
+        CHECK(seen > 4900);
+    } while (std::next_permutation(perm, perm + 3));
+    const double ties[][3] = {{0.7, 0.7, 0.2}, {0.7, 0.2, 0.2}, {0.5, 0.5, 0.5}, {0.6, 0.3, 0.0},
+                              {0.6, 0.0, 0.0}, {0.0, 0.0, 0.0}, {1 - 1e-15, 0.5, 1e-15}, {0.25, 0.25, 0.0}};
+    for (const auto& s : ties) {
+        int pm[3] = {0, 1, 2};
+        do
+            for (int t = 0; t < 200; ++t) {
+                Vec3 m;
+                for (int i = 0; i < 3; ++i) m[pm[i]] = cell(rng) + s[i];
+                check(to_grid(m));
+            }
+        while (std::next_permutation(pm, pm + 3));
+    }
+    // Lattice points and the knot planes x+y, x+z, y+z even.
+    for_bcc_points_near({8, 8, 8}, 8, [&](const Point3& q) { check({double(q[0]), double(q[1]), double(q[2])}); });
+    for (int t = 0; t < 5000; ++t) {
+        Vec3 p = random_point(rng, 0, 16);
+        p[1] = 2 * std::round(0.5 * (p[0] + p[1])) - p[0];
+        check(p);
+    }
+}
+
+TEST_CASE("box splines reproduce linear functions", "[kernels][box-spline]") {
+    std::mt19937 rng(43);
+    std::uniform_int_distribution<int> k(-40, 40);
+    for (int trial = 0; trial < 5; ++trial) {
+        // Dyadic slopes and offset: the float samples hold the linear function exactly.
+        const Vec3 g{k(rng) / 8.0, k(rng) / 8.0, k(rng) / 8.0};
+        const double b = k(rng);
+        const BccData data({14, 14, 14}, 0, [&](int u, int v, int w) { return g[0] * u + g[1] * v + g[2] * w + b; });
+        const double tol = 1e-12 * (28 * (std::fabs(g[0]) + std::fabs(g[1]) + std::fabs(g[2])) + std::fabs(b));
+        for (int t = 0; t < 20000; ++t) {
+            const Vec3 p = random_point(rng, 6, 20);  // support inside the data
+            const double expect = g[0] * p[0] + g[1] * p[1] + g[2] * p[2] + b;
+            REQUIRE(bcc_linear_pp(data.cs, p) == Approx(expect).margin(tol));
+            REQUIRE(bcc_linear_b(data.cs, p) == Approx(expect).margin(tol));
+            REQUIRE(bcc_quintic_pp(data.cs, p) == Approx(expect).margin(tol));
+            REQUIRE(bcc_quintic_b(data.cs, p) == Approx(expect).margin(tol));
+        }
+    }
+}
+
+TEST_CASE("box splines clamp to each coset's edge and never read outside it", "[kernels][box-spline]") {
+    std::mt19937 rng(47);
+    for (int pad : {0, 1}) {
+        INFO("pad " << pad);
+        const BccData data = random_bcc({6, 6, 6}, pad, 53 + pad);
+        const CosetView* cs = data.cs;
+        for (int t = 0; t < 20000; ++t) {
+            const Vec3 p = random_point(rng, -10, 22);  // the cosets span [-2 pad, 11 + 2 pad]
+            const Focus fo = focus(p);
+            const auto pts = quintic_support(fo);
+            double v[32];
+            quintic_gather(cs, fo, v);
+            for (int j = 0; j < 32; ++j) REQUIRE(v[j] == bcc_fetch(cs, pts[j][0], pts[j][1], pts[j][2]));
+            const double lin = direct_sum(bsp_linear, 2, cs, p), quin = direct_sum(bsp_quintic, 4, cs, p);
+            REQUIRE(std::isfinite(quin));
+            REQUIRE(bcc_linear_pp(cs, p) == Approx(lin).margin(1e-12));
+            REQUIRE(bcc_linear_b(cs, p) == Approx(lin).margin(1e-12));
+            REQUIRE(bcc_quintic_pp(cs, p) == Approx(quin).margin(1e-12));
+            REQUIRE(bcc_quintic_b(cs, p) == Approx(quin).margin(1e-12));
+        }
+    }
+}
+
+TEST_CASE("box spline evaluation speed: pp-form against B-form", "[kernels][box-spline][.bench]") {
+    // 31x31x31 per coset, 1e6 random points inside, one thread; best of 5 runs.
+    const BccData data = random_bcc({31, 31, 31}, 0, 59);
+    std::mt19937 rng(61);
+    std::vector<Vec3> pts(1000000);
+    for (Vec3& p : pts) p = random_point(rng, 0, 61);
+    const auto rate = [&](EvalFn f) {
+        double best = 1e30, sink = 0;
+        for (int run = 0; run < 5; ++run) {
+            const auto t0 = std::chrono::steady_clock::now();
+            for (const Vec3& p : pts) sink += f(data.cs, p);
+            best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        CHECK(std::isfinite(sink));
+        return double(pts.size()) / best;
+    };
+    const double lb = rate(bcc_linear_b), lp = rate(bcc_linear_pp), qb = rate(bcc_quintic_b), qp = rate(bcc_quintic_pp);
+    std::printf("bcc-linear   B %.3g eval/s  pp %.3g eval/s  pp/B %.2f\n", lb, lp, lp / lb);
+    std::printf("bcc-quintic  B %.3g eval/s  pp %.3g eval/s  pp/B %.2f\n", qb, qp, qp / qb);
+}

@@ -1,0 +1,206 @@
+// Properties every registered kernel must have, checked through the registry so that a
+// new kernel is tested by adding its entry. Box-spline specifics (C2 across every region
+// of Algorithm 1, the quadrature reference) are in test_box_splines.cpp.
+#include "test_helpers.h"
+
+#include <kernels/kernel.h>
+#include <util/error.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+
+using namespace bcc;
+using namespace bcc::test;
+
+namespace {
+
+Volume test_volume(const Kernel& k, unsigned seed) {
+    return k.lattice == LatticeKind::CC ? random_volume(LatticeKind::CC, "14", 0, seed)
+                                        : random_volume(LatticeKind::BCC, "7x7x14", 0, seed);
+}
+
+const int kPoints = 100000;
+
+}  // namespace
+
+TEST_CASE("registry lists the eight kernels with the paper's Table 1 fetch counts", "[kernels]") {
+    const std::vector<std::string> names = {"cc-nearest", "cc-trilinear", "cc-tricubic", "bcc-nearest",
+                                            "bcc-linear", "bcc-quintic", "bcc-trilinear", "bcc-tricubic"};
+    REQUIRE(kernels().size() == names.size());
+    for (const auto& n : names) CHECK(find_kernel(n).name == n);
+    // Table 1: box spline 4/32 NN; BCC B-spline 2x8 NN, 2x1 LIN, 2x64 NN, 2x8 LIN; CC 8, 1, 64, 8.
+    CHECK(find_kernel("bcc-linear").fetch_nn == 4);
+    CHECK(find_kernel("bcc-quintic").fetch_nn == 32);
+    CHECK(find_kernel("bcc-trilinear").fetch_nn == 16);
+    CHECK(find_kernel("bcc-trilinear").fetch_lin == 2);
+    CHECK(find_kernel("bcc-tricubic").fetch_nn == 128);
+    CHECK(find_kernel("bcc-tricubic").fetch_lin == 16);
+    CHECK(find_kernel("cc-trilinear").fetch_lin == 1);
+    CHECK(find_kernel("cc-tricubic").fetch_nn == 64);
+    CHECK(find_kernel("cc-tricubic").fetch_lin == 8);
+    CHECK_THROWS_WITH(find_kernel("bcc-cubic"), Catch::Contains("expected one of") && Catch::Contains("bcc-quintic"));
+}
+
+TEST_CASE("support point counts: 1, 8, 64, 1, 4, 32, 16, 128", "[kernels]") {
+    std::mt19937 rng(7);
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        const Volume v = test_volume(k, 1);
+        for (int t = 0; t < 2000; ++t) {
+            const Vec3 p = random_position(rng, v.spec);
+            REQUIRE(points_in_support(k, p) == k.points);
+        }
+    }
+}
+
+TEST_CASE("partition of unity to 1e-12 at 1e5 random points, both forms", "[kernels]") {
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        Volume ones = test_volume(k, 2);
+        for (int c = 0; c < ones.spec.coset_count(); ++c) std::fill(ones.coset[c].begin(), ones.coset[c].end(), 1.0f);
+        const CosetView cs[2] = {ones.view(0), ones.view(ones.spec.coset_count() - 1)};
+        std::mt19937 rng(11);
+        double worst_pp = 0, worst_b = 0, worst_sum = 0;
+        for (int t = 0; t < kPoints; ++t) {
+            const Vec3 p = random_position(rng, ones.spec);
+            worst_pp = std::max(worst_pp, std::fabs(k.pp(cs, p) - 1.0));
+            worst_b = std::max(worst_b, std::fabs(k.bform(cs, p) - 1.0));
+            if (t % 10 == 0) {  // the kernel itself, summed over the lattice
+                double s = 0;
+                for_lattice_points_near(k.lattice, p, k.support_radius,
+                                        [&](int u, int v, int w) { s += k.value({p[0] - u, p[1] - v, p[2] - w}); });
+                worst_sum = std::max(worst_sum, std::fabs(s - 1.0));
+            }
+        }
+        CHECK(worst_pp < 1e-12);
+        CHECK(worst_b < 1e-12);
+        CHECK(worst_sum < 1e-12);
+    }
+}
+
+TEST_CASE("pp-form == B-form == direct convolution sum to 1e-12 (random data, clamped edges)", "[kernels]") {
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        const Volume v = test_volume(k, 3);
+        const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
+        std::mt19937 rng(13);
+        double worst_b = 0, worst_direct = 0;
+        for (int t = 0; t < kPoints; ++t) {
+            // Include points beyond the data so clamp-to-edge is exercised in all three.
+            Vec3 p = random_position(rng, v.spec);
+            if (t % 4 == 0)
+                for (double& x : p) x = x * 1.3 - 2.0;
+            const double pp = k.pp(cs, p);
+            worst_b = std::max(worst_b, std::fabs(pp - k.bform(cs, p)));
+            if (t % 10 == 0) worst_direct = std::max(worst_direct, std::fabs(pp - direct_sum(k, cs, p)));
+        }
+        CHECK(worst_b < 1e-12);
+        CHECK(worst_direct < 1e-12);
+    }
+}
+
+TEST_CASE("interpolating kernels return the samples at lattice points", "[kernels]") {
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        const Volume v = test_volume(k, 4);
+        const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
+        const auto d = v.spec.coset_dims();
+        double worst = 0, worst_kernel = 0;
+        for (int c = 0; c < v.spec.coset_count(); ++c)
+            for (int kk = 0; kk < d[2]; ++kk)
+                for (int j = 0; j < d[1]; ++j)
+                    for (int i = 0; i < d[0]; ++i) {
+                        const int s = v.spec.kind == LatticeKind::CC ? 1 : 2;
+                        const Vec3 p{double(s * i + c), double(s * j + c), double(s * kk + c)};
+                        worst = std::max(worst, std::fabs(k.pp(cs, p) - v.at(c, i, j, kk)));
+                    }
+        // The kernel: 1 at the origin, 0 at every other lattice point.
+        for_lattice_points_near(k.lattice, {0, 0, 0}, 6, [&](int u, int vv, int w) {
+            const double expect = (u == 0 && vv == 0 && w == 0) ? 1.0 : 0.0;
+            worst_kernel = std::max(worst_kernel, std::fabs(k.value({double(u), double(vv), double(w)}) - expect));
+        });
+        if (k.interpolating) {
+            CHECK(worst < 1e-12);
+            CHECK(worst_kernel < 1e-15);
+        } else {
+            // Non-interpolating kernels must really not interpolate (else the flag is wrong).
+            CHECK(worst > 1e-3);
+            CHECK(worst_kernel > 1e-3);
+        }
+    }
+}
+
+TEST_CASE("kernels are symmetric under the 48 signed axis permutations", "[kernels]") {
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    std::mt19937 rng(17);
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
+        double worst = 0;
+        for (int t = 0; t < 2000; ++t) {
+            const Vec3 x{u(rng), u(rng), u(rng)};
+            const double ref = k.value(x);
+            for (const auto& pm : perms)
+                for (int sgn = 0; sgn < 8; ++sgn) {
+                    Vec3 y;
+                    for (int a = 0; a < 3; ++a) y[a] = ((sgn >> a) & 1 ? -1.0 : 1.0) * x[pm[a]];
+                    worst = std::max(worst, std::fabs(k.value(y) - ref));
+                }
+        }
+        CHECK(worst < 1e-14);
+    }
+}
+
+TEST_CASE("linear kernels reproduce a linear function exactly", "[kernels]") {
+    const Vec3 g{0.37, -0.61, 0.23};
+    for (const Kernel& k : kernels()) {
+        if (k.degree < 1) continue;  // nearest neighbour reproduces constants only
+        INFO(k.name);
+        // Data = g . (lattice position); pad so that clamping never touches the support.
+        Volume v(parse_lattice_size(k.lattice, k.lattice == LatticeKind::CC ? "10" : "5x5x10", Box{}, 4));
+        fill(v, [&](const Vec3& p) { return g[0] * p[0] + g[1] * p[1] + g[2] * p[2]; });
+        const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
+        std::mt19937 rng(19);
+        double worst = 0;
+        for (int t = 0; t < 20000; ++t) {
+            const Vec3 p = random_position(rng, v.spec);
+            const double expect = g[0] * p[0] + g[1] * p[1] + g[2] * p[2];
+            worst = std::max({worst, std::fabs(k.pp(cs, p) - expect), std::fabs(k.bform(cs, p) - expect)});
+        }
+        // Float samples: the data itself is exact only to float precision.
+        CHECK(worst < 1e-5);
+    }
+}
+
+TEST_CASE("C0 continuity of tensor kernels across their knot planes", "[kernels]") {
+    // CC kernels have knots at integers; BCC B-splines at 2Z + c on coset c. Probe each
+    // axis from both sides of a knot with random data.
+    std::mt19937 rng(23);
+    for (const Kernel& k : kernels()) {
+        if (k.continuity < 0 || std::string(k.name).rfind("bcc-l", 0) == 0 || std::string(k.name) == "bcc-quintic")
+            continue;  // box splines: oblique knot planes, see test_box_splines.cpp
+        INFO(k.name);
+        const Volume v = test_volume(k, 5);
+        const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
+        double worst = 0;
+        const double eps = 1e-9;
+        for (int t = 0; t < 5000; ++t) {
+            Vec3 p = random_position(rng, v.spec);
+            const int a = t % 3;
+            p[a] = std::floor(p[a]);  // a knot for CC and for one BCC coset
+            Vec3 lo = p, hi = p;
+            lo[a] -= eps;
+            hi[a] += eps;
+            worst = std::max(worst, std::fabs(k.pp(cs, hi) - k.pp(cs, lo)));
+        }
+        CHECK(worst < 1e-7);
+    }
+}
+
+TEST_CASE("kernel on the wrong lattice is refused with both lattices named", "[kernels]") {
+    const LatticeSpec cc = parse_lattice_size(LatticeKind::CC, "8", Box{}, 0);
+    CHECK_THROWS_WITH(check_lattice(find_kernel("bcc-quintic"), cc, "'x.vdb'"),
+                      Catch::Contains("expects a bcc lattice") && Catch::Contains("'x.vdb' is cc"));
+}
