@@ -1,0 +1,508 @@
+#include <io/nrrd.h>
+#include <io/atomic_file.h>
+#include <io/raw.h>
+#include <util/error.h>
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+namespace bcc {
+
+namespace {
+
+using FilePtr = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+
+enum class Encoding { Raw, Gzip, Ascii };
+
+struct Header {
+    std::string path;  // of the header, for messages and relative data files
+    std::map<std::string, std::string> fields;  // canonical field name -> value
+    std::map<std::string, std::string> keyvalues;
+    bool has_inline_data = false;  // a blank line ended the header; data follow it
+};
+
+// Parsed header, ready to read data with.
+struct Layout {
+    SampleType type = SampleType::Float32;
+    std::array<int, 3> sizes{0, 0, 0};
+    std::array<double, 3> spacing{1, 1, 1};  // may be negative: that axis is flipped after reading
+    std::array<double, 3> origin{0, 0, 0};
+    Encoding encoding = Encoding::Raw;
+    bool big_endian = false;
+    std::string data_path;  // empty: inline
+    long long line_skip = 0;
+    long long byte_skip = 0;  // -1: the data are the last bytes of the file
+};
+
+[[noreturn]] void fail(const Header& h, const std::string& what) { throw Error(h.path + ": " + what); }
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r");
+    return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> words(const std::string& s) {
+    std::istringstream in(s);
+    std::vector<std::string> w;
+    for (std::string t; in >> t;) w.push_back(t);
+    return w;
+}
+
+// Field names as the NRRD spec spells them (older spellings without spaces included),
+// mapped to one canonical name.
+const std::map<std::string, std::string>& known_fields() {
+    static const std::map<std::string, std::string> m = {
+        {"type", "type"}, {"dimension", "dimension"}, {"sizes", "sizes"}, {"spacings", "spacings"},
+        {"space directions", "space directions"}, {"space origin", "space origin"}, {"encoding", "encoding"},
+        {"endian", "endian"}, {"data file", "data file"}, {"datafile", "data file"}, {"line skip", "line skip"},
+        {"lineskip", "line skip"}, {"byte skip", "byte skip"}, {"byteskip", "byte skip"}, {"space", "space"},
+        {"space dimension", "space dimension"},
+        // Accepted and ignored: they do not change where samples are or what they hold.
+        {"content", "content"}, {"kinds", "kinds"}, {"centers", "centers"}, {"centerings", "centers"},
+        {"labels", "labels"}, {"units", "units"}, {"min", "min"}, {"max", "max"}, {"old min", "old min"},
+        {"oldmin", "old min"}, {"old max", "old max"}, {"oldmax", "old max"}, {"axis mins", "axis mins"},
+        {"axismins", "axis mins"}, {"axis maxs", "axis maxs"}, {"axismaxs", "axis maxs"},
+        {"thicknesses", "thicknesses"}, {"sample units", "sample units"}, {"sampleunits", "sample units"},
+        {"space units", "space units"}, {"measurement frame", "measurement frame"}, {"number", "number"},
+        {"block size", "block size"}, {"blocksize", "block size"},
+    };
+    return m;
+}
+
+// NRRD key/value escapes are exactly "\n" and "\\".
+std::string unescape(const std::string& s) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '\\' && i + 1 < s.size() && (s[i + 1] == 'n' || s[i + 1] == '\\')) {
+            out += s[i + 1] == 'n' ? '\n' : '\\';
+            ++i;
+        } else {
+            out += s[i];
+        }
+    }
+    return out;
+}
+
+std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '\\') out += "\\\\";
+        else if (c == '\n') out += "\\n";
+        else out += c;
+    }
+    return out;
+}
+
+// Reads one line without its '\n'; false at end of file. A cap keeps a binary file
+// that happens to start with the magic from being swallowed whole as "one line".
+bool read_line(std::FILE* f, std::string& line, const Header& h) {
+    line.clear();
+    int c;
+    while ((c = std::fgetc(f)) != EOF && c != '\n') {
+        line += char(c);
+        if (line.size() > (1u << 16)) fail(h, "expected header lines of at most 64 KiB, found a longer one");
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return c != EOF || !line.empty();
+}
+
+Header read_header(std::FILE* f, const std::string& path) {
+    Header h;
+    h.path = path;
+    std::string line;
+    if (!read_line(f, line, h) || line.size() != 8 || line.compare(0, 7, "NRRD000") != 0 || line[7] < '1' ||
+        line[7] > '9')
+        fail(h, "expected the NRRD magic 'NRRD000N' on the first line, found '" + line.substr(0, 16) + "'");
+    while (read_line(f, line, h)) {
+        if (line.empty()) {
+            h.has_inline_data = true;
+            break;
+        }
+        if (line[0] == '#') continue;
+        const auto kv = line.find(":=");
+        const auto fv = line.find(": ");
+        if (kv != std::string::npos && (fv == std::string::npos || kv < fv)) {
+            h.keyvalues[unescape(line.substr(0, kv))] = unescape(line.substr(kv + 2));
+            continue;
+        }
+        if (fv == std::string::npos)
+            fail(h, "expected header lines 'field: value', '# comment' or 'key:=value', found '" + line + "'");
+        const std::string name = line.substr(0, fv);
+        const auto known = known_fields().find(name);
+        if (known == known_fields().end()) fail(h, "unknown NRRD field '" + name + "'");
+        if (!h.fields.emplace(known->second, trim(line.substr(fv + 2))).second)
+            fail(h, "field '" + name + "' given twice");
+    }
+    return h;
+}
+
+const std::string& required(const Header& h, const std::string& field, const char* example) {
+    auto it = h.fields.find(field);
+    if (it == h.fields.end()) fail(h, "missing field '" + field + "' (expected e.g. '" + field + ": " + example + "')");
+    return it->second;
+}
+
+const std::string* optional_field(const Header& h, const std::string& field) {
+    auto it = h.fields.find(field);
+    return it == h.fields.end() ? nullptr : &it->second;
+}
+
+SampleType parse_type(const Header& h) {
+    static const std::map<std::string, SampleType> spellings = {
+        {"signed char", SampleType::Int8},      {"int8", SampleType::Int8},
+        {"int8_t", SampleType::Int8},           {"uchar", SampleType::UInt8},
+        {"unsigned char", SampleType::UInt8},   {"uint8", SampleType::UInt8},
+        {"uint8_t", SampleType::UInt8},         {"short", SampleType::Int16},
+        {"short int", SampleType::Int16},       {"signed short", SampleType::Int16},
+        {"signed short int", SampleType::Int16}, {"int16", SampleType::Int16},
+        {"int16_t", SampleType::Int16},         {"ushort", SampleType::UInt16},
+        {"unsigned short", SampleType::UInt16}, {"unsigned short int", SampleType::UInt16},
+        {"uint16", SampleType::UInt16},         {"uint16_t", SampleType::UInt16},
+        {"int", SampleType::Int32},             {"signed int", SampleType::Int32},
+        {"int32", SampleType::Int32},           {"int32_t", SampleType::Int32},
+        {"uint", SampleType::UInt32},           {"unsigned int", SampleType::UInt32},
+        {"uint32", SampleType::UInt32},         {"uint32_t", SampleType::UInt32},
+        {"float", SampleType::Float32},         {"double", SampleType::Float64},
+    };
+    const std::string& t = required(h, "type", "float");
+    auto it = spellings.find(t);
+    if (it == spellings.end())
+        fail(h, "type: expected int8, uint8, int16, uint16, int32, uint32, float or double, given '" + t + "'");
+    return it->second;
+}
+
+std::array<double, 3> parse_three_numbers(const Header& h, const std::string& field, const std::string& value) {
+    const auto w = words(value);
+    std::array<double, 3> v{};
+    if (w.size() != 3) fail(h, field + ": expected 3 numbers, given '" + value + "'");
+    for (int a = 0; a < 3; ++a)
+        if (!parse_number(w[a], v[a])) fail(h, field + ": expected 3 finite numbers, given '" + value + "'");
+    return v;
+}
+
+// "(1,0,0) (0,1,0)" -> vectors; "none" is rejected, as every axis of a scalar volume is spatial.
+std::vector<std::array<double, 3>> parse_vectors(const Header& h, const std::string& field, const std::string& value) {
+    std::vector<std::array<double, 3>> out;
+    std::size_t i = 0;
+    const std::string expected = field + ": expected 3D vectors '(x,y,z)', given '" + value + "'";
+    while ((i = value.find_first_not_of(" \t", i)) != std::string::npos) {
+        if (value[i] != '(') fail(h, expected);
+        const auto close = value.find(')', i);
+        if (close == std::string::npos) fail(h, expected);
+        std::string inner = value.substr(i + 1, close - i - 1);
+        std::replace(inner.begin(), inner.end(), ',', ' ');
+        const auto w = words(inner);
+        std::array<double, 3> v{};
+        if (w.size() != 3) fail(h, expected);
+        for (int a = 0; a < 3; ++a)
+            if (!parse_number(w[a], v[a])) fail(h, expected);
+        out.push_back(v);
+        i = close + 1;
+    }
+    return out;
+}
+
+std::string folder_of(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    return slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
+}
+
+std::string parse_data_file(const Header& h, const std::string& value) {
+    const auto w = words(value);
+    // The multi-file forms ("LIST", "fmt min max step") split one volume over many files.
+    if (w.empty() || w[0] == "LIST" || (w.size() >= 3 && value.find('%') != std::string::npos))
+        fail(h, "data file: expected one file name (multi-file data is not supported), given '" + value + "'");
+    if (value[0] == '/') return value;
+    return folder_of(h.path) + "/" + value;
+}
+
+long long parse_skip(const Header& h, const std::string& field, long long min) {
+    const std::string* v = optional_field(h, field);
+    long long n = 0;
+    if (v && (!parse_integer(*v, n) || n < min))
+        fail(h, field + ": expected an integer >= " + std::to_string(min) + ", given '" + *v + "'");
+    return n;
+}
+
+void parse_geometry(const Header& h, Layout& l) {
+    const std::string* spacings = optional_field(h, "spacings");
+    const std::string* directions = optional_field(h, "space directions");
+    if (spacings && directions) fail(h, "expected 'spacings' or 'space directions', given both");
+    if (const std::string* sd = optional_field(h, "space dimension"); sd && *sd != "3")
+        fail(h, "space dimension: expected 3, given '" + *sd + "'");
+    if (spacings) l.spacing = parse_three_numbers(h, "spacings", *spacings);
+    if (directions) {
+        const auto d = parse_vectors(h, "space directions", *directions);
+        if (d.size() != 3) fail(h, "space directions: expected 3 vectors, given '" + *directions + "'");
+        for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b)
+                if (a != b && d[a][b] != 0)
+                    fail(h, "space directions: expected axis-aligned (diagonal) directions, given '" + *directions + "'");
+        for (int a = 0; a < 3; ++a) l.spacing[a] = d[a][a];
+    }
+    for (int a = 0; a < 3; ++a)
+        if (l.spacing[a] == 0) fail(h, "expected a non-zero spacing on every axis, given 0 on axis " + std::to_string(a));
+    if (const std::string* o = optional_field(h, "space origin")) {
+        const auto v = parse_vectors(h, "space origin", *o);
+        if (v.size() != 1) fail(h, "space origin: expected one vector '(x,y,z)', given '" + *o + "'");
+        l.origin = v[0];
+    }
+}
+
+Layout parse_layout(const Header& h) {
+    Layout l;
+    l.type = parse_type(h);
+    const std::string& dim = required(h, "dimension", "3");
+    if (dim != "3") fail(h, "dimension: expected 3 (a scalar 3D volume), given " + dim);
+    const std::string& sizes = required(h, "sizes", "256 256 108");
+    const auto w = words(sizes);
+    long long n[3] = {0, 0, 0};
+    if (w.size() != 3 || !parse_integer(w[0], n[0]) || !parse_integer(w[1], n[1]) || !parse_integer(w[2], n[2]))
+        fail(h, "sizes: expected 3 integers, given '" + sizes + "'");
+    for (int a = 0; a < 3; ++a) {
+        if (n[a] < 2 || n[a] > 1000000) fail(h, "sizes: expected 2..1000000 per axis, given '" + sizes + "'");
+        l.sizes[a] = int(n[a]);
+    }
+    parse_geometry(h, l);
+
+    const std::string& enc = required(h, "encoding", "raw");
+    if (enc == "raw") l.encoding = Encoding::Raw;
+    else if (enc == "gzip" || enc == "gz") l.encoding = Encoding::Gzip;
+    else if (enc == "ascii" || enc == "txt" || enc == "text") l.encoding = Encoding::Ascii;
+    else fail(h, "encoding: expected raw, gzip or ascii, given '" + enc + "'");
+
+    const std::string* endian = optional_field(h, "endian");
+    if (endian && *endian != "little" && *endian != "big")
+        fail(h, "endian: expected little or big, given '" + *endian + "'");
+    if (!endian && l.encoding != Encoding::Ascii && sample_size(l.type) > 1)
+        fail(h, std::string("missing field 'endian' (expected little or big for ") + sample_type_name(l.type) +
+                    " data)");
+    l.big_endian = endian && *endian == "big";
+
+    if (const std::string* df = optional_field(h, "data file")) l.data_path = parse_data_file(h, *df);
+    else if (!h.has_inline_data)
+        fail(h, "expected data after a blank line ending the header, or a 'data file' field; found neither");
+    l.line_skip = parse_skip(h, "line skip", 0);
+    l.byte_skip = parse_skip(h, "byte skip", -1);
+    if (l.byte_skip < 0 && l.encoding != Encoding::Raw)
+        fail(h, "byte skip: expected >= 0 with " + enc + " encoding, given -1 (only raw data can be found from the end)");
+    return l;
+}
+
+std::uint64_t file_size(std::FILE* f) {
+    const long long here = ftello(f);
+    std::fseek(f, 0, SEEK_END);
+    const long long n = ftello(f);
+    fseeko(f, here, SEEK_SET);
+    return n < 0 ? 0 : std::uint64_t(n);
+}
+
+void skip_lines(std::FILE* f, long long n, const std::string& data_name) {
+    for (long long i = 0; i < n; ++i) {
+        int c;
+        while ((c = std::fgetc(f)) != EOF && c != '\n') {
+        }
+        if (c == EOF)
+            throw Error(data_name + ": expected " + std::to_string(n) + " lines to skip ('line skip'), found " +
+                        std::to_string(i));
+    }
+}
+
+void read_raw_data(std::FILE* f, const Layout& l, SampleDecoder& dec, const std::string& data_name) {
+    const std::uint64_t here = std::uint64_t(ftello(f));
+    const std::uint64_t size = file_size(f);
+    const std::uint64_t skip = l.byte_skip < 0 ? 0 : std::uint64_t(l.byte_skip);
+    if (l.byte_skip < 0) {  // the data are the file's last bytes, whatever precedes them
+        // Too short: read what there is, so the message says how much was found.
+        if (size - here >= dec.bytes_needed()) fseeko(f, off_t(size - dec.bytes_needed()), SEEK_SET);
+    } else if (here + skip > size) {
+        throw Error(data_name + ": expected " + std::to_string(skip) + " bytes to skip ('byte skip'), found " +
+                    std::to_string(size - here));
+    } else {
+        fseeko(f, off_t(here + skip), SEEK_SET);
+    }
+    decode_from_file(f, dec);
+    if (!dec.done()) throw Error(dec.truncation_message(data_name));
+}
+
+// Byte skip with gzip applies to the decompressed stream (as in teem).
+void read_gzip_data(std::FILE* f, const Layout& l, SampleDecoder& dec, const std::string& data_name) {
+    z_stream z{};
+    if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error(data_name + ": cannot start gzip decompression");
+    std::unique_ptr<z_stream, int (*)(z_stream*)> guard(&z, &inflateEnd);
+    std::vector<unsigned char> in(1 << 18), out(1 << 20);
+    std::uint64_t to_skip = std::uint64_t(l.byte_skip);
+    bool stream_end = false;
+    while (!dec.done()) {
+        if (z.avail_in == 0) {
+            z.avail_in = uInt(std::fread(in.data(), 1, in.size(), f));
+            z.next_in = in.data();
+            if (z.avail_in == 0) break;  // compressed data ended early
+        }
+        if (stream_end) {  // concatenated gzip members form one stream
+            inflateReset(&z);
+            stream_end = false;
+        }
+        z.next_out = out.data();
+        z.avail_out = uInt(out.size());
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR)
+            throw Error(data_name + ": expected gzip-compressed data, found corrupt data (zlib: " +
+                        (z.msg ? z.msg : zError(rc)) + ")");
+        std::size_t n = out.size() - z.avail_out;
+        const unsigned char* p = out.data();
+        const std::size_t skipped = std::size_t(std::min<std::uint64_t>(to_skip, n));
+        to_skip -= skipped;
+        dec.feed(p + skipped, n - skipped);
+        if (rc == Z_STREAM_END) stream_end = true;
+    }
+    if (!dec.done()) throw Error(dec.truncation_message(data_name));
+}
+
+void read_ascii_data(std::FILE* f, std::uint64_t count, float* out, const std::string& data_name) {
+    std::uint64_t found = 0;
+    std::string token;
+    auto flush = [&] {
+        if (token.empty()) return;
+        double v = 0;
+        char* end = nullptr;
+        v = std::strtod(token.c_str(), &end);  // nan and inf are legal ascii samples
+        if (end != token.c_str() + token.size())
+            throw Error(data_name + ": ascii data: expected a number, found '" + token.substr(0, 32) + "' (sample " +
+                        std::to_string(found) + ")");
+        out[found++] = float(v);
+        token.clear();
+    };
+    int c;
+    while (found < count && (c = std::fgetc(f)) != EOF) {
+        if (std::isspace(c) || c == ',') flush();
+        else token += char(c);
+    }
+    if (found < count) flush();
+    if (found < count)
+        throw Error(data_name + ": expected " + std::to_string(count) + " ascii samples, found " + std::to_string(found));
+}
+
+// Negative directions are legal NRRD but a Box needs lo < hi: such an axis is described
+// from its other end, and its samples are reversed once read (flip_axes).
+std::array<bool, 3> make_directions_positive(Layout& l) {
+    std::array<bool, 3> flip{false, false, false};
+    for (int a = 0; a < 3; ++a) {
+        if (l.spacing[a] > 0) continue;
+        flip[a] = true;
+        l.origin[a] += double(l.sizes[a] - 1) * l.spacing[a];
+        l.spacing[a] = -l.spacing[a];
+    }
+    return flip;
+}
+
+void flip_axes(Volume& v, const std::array<bool, 3>& flip) {
+    const auto n = v.spec.stored_dims();
+    float* d = v.coset[0].data();
+    for (int a = 0; a < 3; ++a) {
+        if (!flip[a]) continue;
+        const std::size_t stride = a == 0 ? 1 : a == 1 ? std::size_t(n[0]) : std::size_t(n[0]) * n[1];
+        for (int k = 0; k < n[2]; ++k)
+            for (int j = 0; j < n[1]; ++j)
+                for (int i = 0; i < n[0]; ++i) {
+                    const int idx[3] = {i, j, k};
+                    if (idx[a] >= n[a] / 2) continue;
+                    const std::size_t p = (std::size_t(k) * n[1] + j) * n[0] + i;
+                    std::swap(d[p], d[p + std::size_t(n[a] - 1 - 2 * idx[a]) * stride]);
+                }
+    }
+}
+
+}  // namespace
+
+Volume read_nrrd(const std::string& path) {
+    check_readable(path);
+    FilePtr hf(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!hf) throw Error("cannot read '" + path + "': " + std::strerror(errno));
+    const Header h = read_header(hf.get(), path);
+    Layout l = parse_layout(h);
+
+    FilePtr df(nullptr, &std::fclose);
+    std::FILE* f = hf.get();
+    std::string data_name = path;
+    if (!l.data_path.empty()) {
+        check_readable(l.data_path);
+        df.reset(std::fopen(l.data_path.c_str(), "rb"));
+        if (!df) throw Error("cannot read '" + l.data_path + "': " + std::strerror(errno));
+        f = df.get();
+        data_name = l.data_path;
+    }
+
+    // Allocate only after the header is known good, and before reading a byte of data.
+    const auto flip = make_directions_positive(l);
+    Volume v = make_cc_volume(l.sizes, l.spacing, l.origin, path);
+    const std::uint64_t count = v.coset[0].size();
+    skip_lines(f, l.line_skip, data_name);
+    if (l.encoding == Encoding::Ascii) {
+        read_ascii_data(f, count, v.coset[0].data(), data_name);
+    } else {
+        SampleDecoder dec(l.type, l.big_endian, v.coset[0].data(), count);
+        if (l.encoding == Encoding::Raw) read_raw_data(f, l, dec, data_name);
+        else read_gzip_data(f, l, dec, data_name);
+    }
+    flip_axes(v, flip);
+    for (const auto& [key, value] : h.keyvalues)
+        if (key.rfind("bccvol:", 0) == 0) v.meta[key] = value;
+    v.meta["bccvol:source"] = "nrrd:" + path;
+    return v;
+}
+
+void write_nrrd(const Volume& v, const std::string& path) {
+    if (v.spec.kind != LatticeKind::CC)
+        throw Error(path + ": NRRD output expected a cc volume, given " + std::string(to_string(v.spec.kind)) +
+                    " (write BCC volumes as .vdb)");
+    AtomicFile out(path);
+    FilePtr f(std::fopen(out.path().c_str(), "wb"), &std::fclose);
+    if (!f) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+
+    const auto d = v.spec.stored_dims();
+    const Vec3 h = v.spec.step();
+    const Vec3 o = v.spec.sample_world(0, -v.spec.pad, -v.spec.pad, -v.spec.pad);
+    char buf[512];
+    std::string head = "NRRD0005\n# written by bccvol\ntype: float\ndimension: 3\nspace dimension: 3\n";
+    std::snprintf(buf, sizeof buf, "sizes: %d %d %d\n", d[0], d[1], d[2]);
+    head += buf;
+    std::snprintf(buf, sizeof buf, "space directions: (%.17g,0,0) (0,%.17g,0) (0,0,%.17g)\n", h[0], h[1], h[2]);
+    head += buf;
+    std::snprintf(buf, sizeof buf, "space origin: (%.17g,%.17g,%.17g)\n", o[0], o[1], o[2]);
+    head += buf;
+    head += "encoding: raw\nendian: little\n";
+    for (const auto& [key, value] : v.meta) head += escape(key) + ":=" + escape(value) + "\n";
+    head += "\n";
+
+    bool ok = std::fwrite(head.data(), 1, head.size(), f.get()) == head.size();
+    const std::vector<float>& data = v.coset[0];
+    if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__) {
+        for (std::size_t i = 0; ok && i < data.size(); ++i) {
+            unsigned char b[4];
+            std::memcpy(b, &data[i], 4);
+            std::swap(b[0], b[3]);
+            std::swap(b[1], b[2]);
+            ok = std::fwrite(b, 1, 4, f.get()) == 4;
+        }
+    } else {
+        ok = ok && std::fwrite(data.data(), sizeof(float), data.size(), f.get()) == data.size();
+    }
+    ok = (std::fclose(f.release()) == 0) && ok;
+    if (!ok) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+    out.commit();
+}
+
+}  // namespace bcc

@@ -1,0 +1,20 @@
+#pragma once
+// NRRD (teem's "nearly raw raster data") for CC scalar 3D volumes: attached .nrrd and
+// detached .nhdr headers, raw/gzip/ascii encodings, axis-aligned geometry only.
+#include <lattice/volume.h>
+
+#include <string>
+
+namespace bcc {
+
+// Samples become floats; box = space origin + [0, size-1] * spacing per axis (an axis with
+// a negative direction is flipped so that lo < hi). meta bccvol:source = "nrrd:PATH", plus
+// any "bccvol:*" key/value pairs of the header (what write_nrrd stores). Throws bcc::Error
+// naming the file, what was expected and what was found.
+Volume read_nrrd(const std::string& path);
+
+// CC only: attached header, raw little-endian float, padding stored as ordinary samples
+// (the origin moves out by pad steps), Volume::meta as "key:=value" lines. Atomic.
+void write_nrrd(const Volume& v, const std::string& path);
+
+}  // namespace bcc
