@@ -1,0 +1,79 @@
+#include <eval/error_stats.h>
+#include <kernels/reconstructor.h>
+#include <util/error.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+namespace bcc {
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ULL;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+}
+
+double unit(std::uint64_t bits) { return double(bits >> 11) * (1.0 / 9007199254740992.0); }  // [0,1)
+
+}  // namespace
+
+Vec3 eval_point(std::uint64_t seed, std::uint64_t j, const Box& box) {
+    const std::uint64_t base = splitmix64(seed ^ 0x5bd1e995ULL) + 3 * j;
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) p[a] = box.lo[a] + (box.hi[a] - box.lo[a]) * unit(splitmix64(base + a));
+    return p;
+}
+
+EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt) {
+    if (opt.samples < 2 || opt.samples > 100000000ULL)
+        throw UsageError("samples: expected 2..100000000, given " + std::to_string(opt.samples));
+    const Reconstructor rec(v, k, opt.form);
+    const std::size_t n = opt.samples;
+    std::vector<Vec3> pts(n);
+    std::vector<double> truth(n), recon(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t j = r.begin(); j != r.end(); ++j) {
+            pts[j] = eval_point(opt.seed, j, f.box);
+            truth[j] = f.value(pts[j]);
+        }
+    });
+
+    const auto t0 = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t j = r.begin(); j != r.end(); ++j) recon[j] = rec(pts[j]);
+    });
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // Sequential sums in a fixed order: the statistics do not depend on thread timing.
+    double s1 = 0, s1sq = 0, s2 = 0, s2sq = 0, mx = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+        const double e = std::fabs(truth[j] - recon[j]);
+        if (!std::isfinite(e)) throw Error("eval: non-finite reconstruction at point " + std::to_string(j));
+        const double e2 = e * e;
+        s1 += e;
+        s1sq += e2;
+        s2 += e2;
+        s2sq += e2 * e2;
+        mx = std::max(mx, e);
+    }
+    EvalResult res;
+    res.samples = n;
+    res.l1_mean = s1 / n;
+    res.l2_mean = s2 / n;
+    // Population standard deviation, as the paper's sqrt(sigma_i) = sqrt(E[e_i^2] - mu_i^2).
+    res.l1_std = std::sqrt(std::max(0.0, s1sq / n - res.l1_mean * res.l1_mean));
+    res.l2_std = std::sqrt(std::max(0.0, s2sq / n - res.l2_mean * res.l2_mean));
+    res.max_error = mx;
+    res.seconds = secs;
+    res.evals_per_second = secs > 0 ? n / secs : 0;
+    return res;
+}
+
+}  // namespace bcc

@@ -1,0 +1,92 @@
+#include <kernels/reconstructor.h>
+#include <resample/resample.h>
+#include <util/error.h>
+#include <util/progress.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace bcc {
+
+namespace {
+
+// Fills every stored sample of `out` (all cosets, padding included) with value(world),
+// slices in parallel.
+template <class F>
+void fill(Volume& out, const char* label, bool quiet, const F& value) {
+    const auto d = out.spec.stored_dims();
+    const int p = out.spec.pad;
+    const int cosets = out.spec.coset_count();
+    Progress progress(label, std::uint64_t(cosets) * d[2], quiet);
+    tbb::parallel_for(tbb::blocked_range<int>(0, cosets * d[2]), [&](const tbb::blocked_range<int>& r) {
+        for (int s = r.begin(); s != r.end(); ++s) {
+            const int c = s / d[2];
+            const int k = s % d[2] - p;
+            for (int j = -p; j < d[1] - p; ++j)
+                for (int i = -p; i < d[0] - p; ++i)
+                    out.at(c, i, j, k) = float(value(out.spec.sample_world(c, i, j, k)));
+            progress.add(1);
+        }
+    });
+}
+
+}  // namespace
+
+Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet) {
+    Volume out(target);
+    fill(out, "resample", quiet, f.value);
+    out.meta["bccvol:source"] = std::string("function:") + f.name;
+    return out;
+}
+
+Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
+    const Reconstructor rec(src, k, Form::PP);
+    Volume out(target);
+    fill(out, "resample", quiet, rec);
+    auto it = src.meta.find("bccvol:source");
+    out.meta["bccvol:source"] = (it != src.meta.end() ? it->second : std::string("volume")) +
+                                " reconstructed with " + k.name + " on " + to_string(src.spec.kind) + " " +
+                                src.spec.size_string();
+    return out;
+}
+
+LatticeSpec size_for_ratio(LatticeKind kind, const Box& box, double target_samples, int pad) {
+    if (!(target_samples >= 8)) throw UsageError("samples ratio: expected at least 8 target samples");
+    const Vec3 L{box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]};
+    // Count as a function of the common step h (doubled-grid step for BCC), then bisect.
+    auto size_for = [&](double h) {
+        std::array<int, 3> n;
+        for (int a = 0; a < 3; ++a) {
+            const double intervals = std::max(1.0, std::round(L[a] / h));
+            if (kind == LatticeKind::CC)
+                n[a] = int(intervals) + 1;
+            else if (a < 2)
+                n[a] = std::max(2, int(std::round((intervals + 1) / 2)));
+            else
+                n[a] = std::max(2, 2 * int(std::round((intervals + 1) / 2)));
+        }
+        return n;
+    };
+    auto count = [](const std::array<int, 3>& n) { return double(n[0]) * n[1] * n[2]; };
+    double lo = 1e-9 * std::max({L[0], L[1], L[2]}), hi = std::max({L[0], L[1], L[2]});
+    for (int it = 0; it < 200; ++it) {
+        const double mid = std::sqrt(lo * hi);
+        if (count(size_for(mid)) > target_samples)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    // Pick whichever neighbour is closer to the target count.
+    auto a = size_for(lo), b = size_for(hi);
+    LatticeSpec s;
+    s.kind = kind;
+    s.box = box;
+    s.pad = pad;
+    s.size = std::fabs(count(a) - target_samples) < std::fabs(count(b) - target_samples) ? a : b;
+    validate_spec(s);
+    return s;
+}
+
+}  // namespace bcc

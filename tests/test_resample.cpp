@@ -1,0 +1,50 @@
+#include <functions/function.h>
+#include <kernels/reconstructor.h>
+#include <resample/resample.h>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using namespace bcc;
+
+TEST_CASE("resampling a function stores f at every sample's world position, padding included", "[resample]") {
+    const Function& f = find_function("ml");
+    const Volume v = resample_function(f, parse_lattice_size(LatticeKind::BCC, "5x5x10", Box{}, 2), true);
+    for (int c = 0; c < 2; ++c)
+        for (int k = -2; k < 7; ++k)
+            for (int j = -2; j < 7; ++j)
+                for (int i = -2; i < 7; ++i)
+                    REQUIRE(v.at(c, i, j, k) == float(f.value(v.spec.sample_world(c, i, j, k))));
+    CHECK(v.meta.at("bccvol:source") == "function:ml");
+}
+
+TEST_CASE("CC -> BCC -> CC through linear kernels keeps a linear function", "[resample]") {
+    const Function& ramp = find_function("ramp");
+    const Volume cc = resample_function(ramp, parse_lattice_size(LatticeKind::CC, "9", Box{}, 0), true);
+    const Volume bcc = resample_volume(cc, find_kernel("cc-trilinear"),
+                                       parse_lattice_size(LatticeKind::BCC, "6x6x12", Box{}, 1), true);
+    // Trilinear reproduces the ramp inside the box; padding samples lie outside the source
+    // and see its clamped edge, so only the box interior is exact.
+    for (int c = 0; c < 2; ++c)
+        for (int k = 0; k < 6; ++k)
+            for (int j = 0; j < 6; ++j)
+                for (int i = 0; i < 6; ++i)
+                    REQUIRE(bcc.at(c, i, j, k) == Approx(ramp.value(bcc.spec.sample_world(c, i, j, k))).margin(1e-6));
+    const Reconstructor rec(bcc, find_kernel("bcc-linear"), Form::PP);
+    for (double x : {-0.9, -0.31, 0.0, 0.47, 0.88})
+        CHECK(rec({x, 0.5 * x, -x}) == Approx(ramp.value({x, 0.5 * x, -x})).margin(1e-6));
+}
+
+TEST_CASE("--samples-ratio picks a lattice with about that many samples", "[resample]") {
+    // The paper: CC 40^3 = 64000 vs BCC 28x28x56 = 43904 (ratio 0.686).
+    const LatticeSpec s = size_for_ratio(LatticeKind::BCC, Box{}, 0.686 * 64000, 0);
+    CHECK(s.size == std::array<int, 3>{28, 28, 56});
+    const LatticeSpec c = size_for_ratio(LatticeKind::CC, Box{}, 64000, 0);
+    CHECK(c.size == std::array<int, 3>{40, 40, 40});
+    // Anisotropic box: spacing stays (nearly) isotropic.
+    const LatticeSpec a = size_for_ratio(LatticeKind::BCC, Box{{0, 0, 0}, {2, 2, 1}}, 20000, 0);
+    const Vec3 h = a.step();
+    CHECK(h[2] == Approx(h[0]).epsilon(0.1));
+    CHECK(double(a.sample_count()) == Approx(20000).epsilon(0.1));
+}
