@@ -1,0 +1,43 @@
+// bccvol kernels [--json]: the registry, with the columns of the paper's Table 1.
+#include "commands.h"
+#include "json.h"
+
+#include <kernels/kernel.h>
+
+#include <cstdio>
+#include <memory>
+
+namespace bcc::cli {
+
+void add_kernels(CLI::App& app) {
+    auto json = std::make_shared<bool>(false);
+    auto* s = app.add_subcommand("kernels", "list the reconstruction kernels (the registry)");
+    s->add_flag("--json", *json, "one JSON object per line");
+    s->callback([json] {
+        if (*json) {
+            for (const Kernel& k : kernels()) {
+                JsonObject o;
+                o.add("name", k.name).add("lattice", to_string(k.lattice)).add("description", k.description);
+                o.add("support", k.support_radius).add("degree", k.degree).add("continuity", k.continuity);
+                o.add("interpolating", k.interpolating).add("prefilter", k.prefilter).add("points", k.points);
+                o.add("fetch_nn", k.fetch_nn).add("fetch_lin", k.fetch_lin).add("glsl", k.glsl);
+                std::printf("%s\n", o.str().c_str());
+            }
+            return;
+        }
+        std::printf("%-14s %-4s %-7s %-6s %-5s %-13s %-6s %-6s %-6s %s\n", "kernel", "lat", "support", "degree",
+                    "C^k", "interpolates", "points", "NN", "LIN", "description");
+        for (const Kernel& k : kernels()) {
+            const std::string interp = k.interpolating ? "yes" : std::string("prefilter");
+            const std::string cont = k.continuity < 0 ? "-" : "C" + std::to_string(k.continuity);
+            const std::string lin = k.fetch_lin ? std::to_string(k.fetch_lin) : "n.a.";
+            std::printf("%-14s %-4s %-7g %-6d %-5s %-13s %-6d %-6d %-6s %s\n", k.name, to_string(k.lattice),
+                        k.support_radius, k.degree, cont.c_str(), interp.c_str(), k.points, k.fetch_nn, lin.c_str(),
+                        k.description);
+        }
+        std::printf("support: L-inf half-width in lattice units (CC index, BCC doubled grid); NN/LIN: texture\n"
+                    "fetches per sample (paper Table 1; LIN = hardware trilinear, n.a. where none applies)\n");
+    });
+}
+
+}  // namespace bcc::cli

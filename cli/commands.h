@@ -1,0 +1,25 @@
+#pragma once
+// Each subcommand registers itself on the app; its callback throws bcc::Error (exit 1) or
+// bcc::UsageError (exit 2), and main turns either into one line on stderr.
+#include <CLI/CLI.hpp>
+
+#include <lattice/volume.h>
+
+#include <string>
+
+namespace bcc::cli {
+
+void add_resample(CLI::App& app);
+void add_prefilter(CLI::App& app);
+void add_render(CLI::App& app);
+void add_eval(CLI::App& app);
+void add_info(CLI::App& app);
+void add_kernels(CLI::App& app);
+
+// The whole command line, recorded in every file written (bccvol:command).
+const std::string& command_line();
+// Stamps provenance (command, version) and writes the volume atomically by extension.
+void write_output(Volume& v, const std::string& path);
+std::string version_string();
+
+}  // namespace bcc::cli

@@ -1,0 +1,99 @@
+// bccvol: thin over libbccvol — parse, call the library, report.
+#include "commands.h"
+
+#include <bccvol_version.h>
+#include <io/volume_file.h>
+#include <io/vdb_file.h>
+#include <io/nrrd.h>
+#include <util/error.h>
+
+#include <CLI/Version.hpp>
+#include <OpenEXR/OpenEXRConfig.h>
+#include <fftw3.h>
+#include <openvdb/version.h>
+#include <png.h>
+#include <tbb/version.h>
+
+#include <cstdio>
+#include <iostream>
+
+namespace bcc::cli {
+
+static std::string g_command_line;
+
+const std::string& command_line() { return g_command_line; }
+
+std::string version_string() {
+    std::string s = "bccvol " BCCVOL_VERSION "\n";
+    s += "  OpenVDB " + std::string(OPENVDB_LIBRARY_VERSION_STRING) + "\n";
+    s += "  OpenEXR " OPENEXR_VERSION_STRING "\n";
+    s += "  FFTW " + std::string(fftw_version) + "\n";
+    s += "  CLI11 " CLI11_VERSION "\n";
+    s += "  TBB " + std::to_string(TBB_VERSION_MAJOR) + "." + std::to_string(TBB_VERSION_MINOR) + "\n";
+    s += "  libpng " PNG_LIBPNG_VER_STRING;
+    return s;
+}
+
+void write_output(Volume& v, const std::string& path) {
+    v.meta["bccvol:command"] = g_command_line;
+    v.meta["bccvol:version"] = BCCVOL_VERSION;
+    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".vdb") == 0) {
+        write_vdb(v, path);
+    } else if (path.size() >= 5 && path.compare(path.size() - 5, 5, ".nrrd") == 0) {
+        if (v.spec.kind != LatticeKind::CC)
+            throw UsageError("output '" + path + "': NRRD holds CC volumes only; expected a .vdb name for bcc data");
+        write_nrrd(v, path);
+    } else {
+        throw UsageError("output '" + path + "': expected a .vdb (or, for cc, .nrrd) file name");
+    }
+}
+
+}  // namespace bcc::cli
+
+int main(int argc, char** argv) {
+    using namespace bcc;
+    for (int i = 0; i < argc; ++i) cli::g_command_line += (i ? " " : "") + std::string(argv[i]);
+
+    CLI::App app{"bccvol: volume data on the body-centered cubic lattice (resample, prefilter, render, eval)"};
+    app.set_version_flag("--version", cli::version_string());
+    app.require_subcommand(1);
+    cli::add_resample(app);
+    cli::add_prefilter(app);
+    cli::add_render(app);
+    cli::add_eval(app);
+    cli::add_info(app);
+    cli::add_kernels(app);
+    if (argc > 1 && argv[1][0] != '-') {
+        std::string names;
+        bool known = false;
+        for (const CLI::App* sub : app.get_subcommands({})) {
+            names += (names.empty() ? "" : ", ") + sub->get_name();
+            known = known || sub->get_name() == argv[1];
+        }
+        if (!known) {
+            std::fprintf(stderr, "bccvol: usage error: unknown command '%s' (expected one of: %s)\n", argv[1], names.c_str());
+            return 2;
+        }
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::Success& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "bccvol: usage error: %s (see --help)\n", e.what());
+        return 2;
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "bccvol: usage error: %s\n", e.what());
+        return 2;
+    } catch (const Error& e) {
+        std::fprintf(stderr, "bccvol: error: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "bccvol: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bccvol: error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

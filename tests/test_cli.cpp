@@ -1,0 +1,164 @@
+// The bccvol binary as a user meets it: exit codes, one-line errors naming the expected
+// and the given, and no partial output file left behind.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <algorithm>
+#include <dirent.h>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+struct Run {
+    int code;
+    std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+struct TempDir {
+    std::string path;
+    TempDir() {
+        char t[] = "/tmp/bccvol-cli-XXXXXX";
+        path = mkdtemp(t);
+    }
+    ~TempDir() { std::system(("rm -rf '" + path + "'").c_str()); }
+    std::string operator/(const std::string& f) const { return path + "/" + f; }
+    std::vector<std::string> files() const {
+        std::vector<std::string> v;
+        if (DIR* d = opendir(path.c_str())) {
+            while (dirent* e = readdir(d))
+                if (e->d_name[0] != '.' || std::string(e->d_name).size() > 2) {
+                    std::string n = e->d_name;
+                    if (n != "." && n != "..") v.push_back(n);
+                }
+            closedir(d);
+        }
+        return v;
+    }
+};
+
+Run bccvol(const TempDir& t, const std::string& args) {
+    const std::string out = t / ".stdout", err = t / ".stderr";
+    const std::string cmd = std::string(BCCVOL_BINARY) + " " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
+    const int st = std::system(cmd.c_str());
+    Run r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
+    std::remove(out.c_str());
+    std::remove(err.c_str());
+    return r;
+}
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+}  // namespace
+
+TEST_CASE("cli: resample, info and eval work together", "[cli]") {
+    TempDir t;
+    Run r = bccvol(t, "resample --function ml --lattice bcc --size 8x8x16 --pad 1 -o " + t / "b.vdb -q");
+    REQUIRE(r.code == 0);
+    r = bccvol(t, "info " + t / "b.vdb");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("bcc 8x8x16") && Catch::Contains("coefficients  samples") &&
+                          Catch::Contains("function:ml") && Catch::Contains("resample --function ml"));
+    r = bccvol(t, "eval " + t / "b.vdb --kernel bcc-quintic --function ml --samples 2000 --json");
+    CHECK(r.code == 0);
+    for (const char* key : {"\"kernel\"", "\"lattice\"", "\"form\"", "\"backend\"", "\"samples\"", "\"seed\"",
+                            "\"l1_mean\"", "\"l1_std\"", "\"l2_mean\"", "\"l2_std\"", "\"max_error\"", "\"seconds\"",
+                            "\"evals_per_second\""})
+        CHECK_THAT(r.out, Catch::Contains(key));
+    r = bccvol(t, "kernels");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("bcc-quintic") && Catch::Contains("cc-tricubic"));
+    r = bccvol(t, "--version");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("OpenVDB") && Catch::Contains("FFTW") && Catch::Contains("CLI11"));
+}
+
+TEST_CASE("cli: usage errors exit 2 with the valid choices named", "[cli]") {
+    TempDir t;
+    struct Case {
+        std::string args, expect;
+    } cases[] = {
+        {"eval x.vdb --kernel bcc-cubic", "expected one of: cc-nearest"},
+        {"resample --function carp --lattice cc --size 8 -o " + t / "a.vdb", "expected one of: ml"},
+        {"resample --function ml --lattice bcc --size 31x31x61 -o " + t / "a.vdb", "even nz"},
+        {"resample --function ml --lattice cc --size 0 -o " + t / "a.vdb", "expected 2.."},
+        {"resample --function ml --lattice cc --size 100000x100000x100000 -o " + t / "a.vdb", "available memory"},
+        {"resample --function ml --lattice fcc --size 8 -o " + t / "a.vdb", "expected cc or bcc"},
+        {"resample --function ml --lattice cc --size 8", "--output is required"},
+        {"resample --function ml --lattice cc --size 8 -o " + t / "a.png", "expected a .vdb"},
+        {"prefilter " + t / "a.vdb", "not yet implemented"},
+        {"frobnicate", "frobnicate"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args);
+        const Run r = bccvol(t, c.args);
+        CHECK(r.code == 2);
+        CHECK_THAT(r.err, Catch::Contains(c.expect));
+        CHECK(lines(r.err) == 1);
+    }
+    CHECK(t.files().empty());
+}
+
+TEST_CASE("cli: bad files and outputs exit 1, one line, no partial output", "[cli]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 6 -o " + t / "cc.vdb -q").code == 0);
+    // A NRRD whose data stops short.
+    write_bytes(t / "short.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nendian: little\n\n" +
+                                      std::string(100, '\0'));
+    // A NRRD with a NaN sample.
+    std::string nan_data(4 * 4 * 4 * 4, '\0');
+    const float nanv = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(&nan_data[20], &nanv, 4);
+    write_bytes(t / "nan.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nencoding: raw\nendian: little\n\n" + nan_data);
+    // A VDB cut in half.
+    const std::string whole = slurp(t / "cc.vdb");
+    write_bytes(t / "cut.vdb", whole.substr(0, whole.size() / 2));
+    write_bytes(t / "junk.vdb", "this is not a vdb file at all");
+
+    struct Case {
+        std::string args, expect;
+    } cases[] = {
+        {"eval " + t / "cc.vdb --kernel bcc-quintic", "expects a bcc lattice"},
+        {"resample " + t / "short.nrrd --lattice bcc --size 4x4x8 -o " + t / "out.vdb", "expected"},
+        {"resample " + t / "nan.nrrd --lattice bcc --size 4x4x8 -o " + t / "out.vdb", "non-finite"},
+        {"eval " + t / "cut.vdb --kernel cc-trilinear", "cut.vdb"},
+        {"info " + t / "junk.vdb", "junk.vdb"},
+        {"eval " + t / "missing.vdb --kernel cc-trilinear", "cannot read"},
+        {"resample --function ml --lattice cc --size 6 -o " + t / "no/such/dir/x.vdb", "cannot write"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args);
+        const Run r = bccvol(t, c.args);
+        CHECK(r.code == 1);
+        CHECK_THAT(r.err, Catch::Contains(c.expect));
+        CHECK(lines(r.err) == 1);
+    }
+    // Nothing but the inputs: no out.vdb, no temporary files.
+    auto files = t.files();
+    std::sort(files.begin(), files.end());
+    CHECK(files == std::vector<std::string>{"cc.vdb", "cut.vdb", "junk.vdb", "nan.nrrd", "short.nrrd"});
+    // The same NaN input is accepted when asked for.
+    CHECK(bccvol(t, "resample " + t / "nan.nrrd --lattice bcc --size 4x4x8 --allow-nonfinite -q -o " + t / "out.vdb").code == 0);
+}
