@@ -1,0 +1,93 @@
+// bccvol-bench: evaluations per second of every kernel and form, in one run, so that the
+// ratios (pp-form vs B-form, box spline vs CC B-spline) compare like with like on a
+// shared, noisy machine. Forms of a kernel are timed alternately, best of several rounds.
+#include <eval/error_stats.h>
+#include <functions/function.h>
+#include <kernels/reconstructor.h>
+#include <resample/resample.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+using namespace bcc;
+
+namespace {
+
+double time_evals(const Reconstructor& rec, const std::vector<Vec3>& pts, double* sink) {
+    const auto t0 = std::chrono::steady_clock::now();
+    double s = 0;
+    for (const Vec3& p : pts) s += rec(p);
+    *sink += s;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::size_t n = 200000;
+    int rounds = 5;
+    bool json = false;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--points") && i + 1 < argc)
+            n = std::strtoull(argv[++i], nullptr, 10);
+        else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
+            rounds = std::atoi(argv[++i]);
+        else if (!std::strcmp(argv[i], "--json"))
+            json = true;
+        else {
+            std::fprintf(stderr, "usage: bccvol-bench [--points N] [--rounds R] [--json]\n");
+            return 2;
+        }
+    }
+    const Function& ml = find_function("ml");
+    const Volume cc = resample_function(ml, parse_lattice_size(LatticeKind::CC, "40", Box{}, 4), true);
+    const Volume bcc = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "31x31x62", Box{}, 4), true);
+    std::vector<Vec3> pts(n);
+    for (std::size_t j = 0; j < n; ++j) pts[j] = eval_point(7, j, ml.box);
+
+    std::map<std::string, double> eps;  // "kernel/form" -> evaluations per second (1 thread)
+    double sink = 0;
+    if (!json) std::printf("single thread, %zu points, best of %d rounds, ML on CC 40^3 / BCC 31x31x62\n", n, rounds);
+    for (const Kernel& k : kernels()) {
+        const Volume& v = k.lattice == LatticeKind::CC ? cc : bcc;
+        const Reconstructor pp(v, k, Form::PP), b(v, k, Form::B);
+        double best_pp = 1e300, best_b = 1e300;
+        for (int r = 0; r < rounds; ++r) {
+            best_pp = std::min(best_pp, time_evals(pp, pts, &sink));
+            best_b = std::min(best_b, time_evals(b, pts, &sink));
+        }
+        eps[std::string(k.name) + "/pp"] = n / best_pp;
+        eps[std::string(k.name) + "/b"] = n / best_b;
+        if (!json)
+            std::printf("  %-14s pp %10.3g evals/s (%6.1f ns)   b %10.3g evals/s (%7.1f ns)   pp/b %5.2fx\n", k.name,
+                        n / best_pp, 1e9 * best_pp / n, n / best_b, 1e9 * best_b / n, best_b / best_pp);
+    }
+
+    // The eval command itself: 1e5 points, quintic pp-form, all threads.
+    EvalOptions o;
+    o.samples = 100000;
+    double eval_secs = 1e300;
+    for (int r = 0; r < rounds; ++r) eval_secs = std::min(eval_secs, eval_cpu(bcc, find_kernel("bcc-quintic"), ml, o).seconds);
+
+    const double q = eps["bcc-quintic/pp"] / eps["bcc-quintic/b"];
+    const double l = eps["bcc-linear/pp"] / eps["bcc-linear/b"];
+    if (json) {
+        std::printf("{");
+        for (const auto& [key, v] : eps) std::printf("\"%s\": %.6g, ", key.c_str(), v);
+        std::printf("\"quintic_pp_over_b\": %.4g, \"linear_pp_over_b\": %.4g, \"eval_quintic_pp_1e5_seconds\": %.4g}\n", q, l,
+                    eval_secs);
+    } else {
+        std::printf("ratios (same run):\n");
+        std::printf("  quintic box spline pp/B  %.2fx  (target >= 8x)\n", q);
+        std::printf("  linear box spline pp/B   %.2fx  (target >= 2x)\n", l);
+        std::printf("  quintic pp / tricubic CC pp  %.2fx speed\n", eps["bcc-quintic/pp"] / eps["cc-tricubic/pp"]);
+        std::printf("  linear pp / trilinear CC pp  %.2fx speed\n", eps["bcc-linear/pp"] / eps["cc-trilinear/pp"]);
+        std::printf("eval 1e5 points, bcc-quintic pp, all threads: %.3f s\n", eval_secs);
+    }
+    return sink == 12345.678 ? 1 : 0;  // keep the sums alive
+}

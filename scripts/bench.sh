@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# make bench: kernel evaluation speed (ratios in one run) and the peak memory of a
+# 256^3 CC -> BCC resample, written to results/bench.txt.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    *) echo "bench.sh: unknown argument '$1' (expected --build DIR, --out DIR)" >&2; exit 2 ;;
+  esac
+done
+mkdir -p "$out"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+{
+  echo "# bccvol bench, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
+  "$build/bccvol-bench"
+  echo
+  echo "resample peak memory (max RSS of the process):"
+  python3 "$here/peak_rss.py" "$build/bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
+  python3 "$here/peak_rss.py" "$build/bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
+  "$build/bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
+} | tee "$out/bench.txt"

@@ -1,0 +1,152 @@
+#!/usr/bin/env python3
+"""Format Table 4 from bccvol eval --json runs: ours | paper | relative difference.
+
+Every number in the 'ours' column is read from the runs file; the paper column comes
+from paper/table4.csv only. Rows whose method is not available yet say so.
+"""
+import argparse
+import csv
+import json
+import os
+import sys
+
+METRICS = [("l1_mean", "mu_1"), ("l1_std", "sqrt(sigma_1)"), ("l2_mean", "mu_2"), ("l2_std", "sqrt(sigma_2)")]
+
+
+def read_paper(path):
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def read_runs(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f if line.strip()]
+
+
+def find_run(runs, kernel, prefiltered, pad):
+    for r in runs:
+        pre = r.get("coefficients", "samples") != "samples"
+        if r["kernel"] == kernel and pre == prefiltered and int(r["pad"]) == pad:
+            return r
+    return None
+
+
+def rel(ours, paper):
+    return (ours - paper) / paper
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--paper", required=True)
+    ap.add_argument("--runs", required=True)
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    paper = read_paper(a.paper)
+    runs = read_runs(a.runs)
+    if not runs:
+        sys.exit("format_table4.py: expected eval runs in %s, found none" % a.runs)
+    pads = sorted({int(r["pad"]) for r in runs})
+    samples = runs[0]["samples"]
+    seed = runs[0]["seed"]
+
+    rows = []  # (paper row, pad, run or None)
+    for p in paper:
+        for pad in pads:
+            rows.append((p, pad, find_run(runs, p["kernel"], p["prefiltered"] == "yes", pad)))
+    # Runs that have no paper row (e.g. BCC B-splines without prefilter): shown as extras.
+    extras = [r for r in runs
+              if not any(p["kernel"] == r["kernel"] and (p["prefiltered"] == "yes") == (r.get("coefficients", "samples") != "samples")
+                         for p in paper)]
+
+    title = ("Table 4 - Marschner-Lobb, CC 40^3 and BCC 31x31x62, N = %d random points (seed %d).\n"
+             "Each cell: ours | paper | (ours - paper) / paper." % (samples, seed))
+    lines = [title, ""]
+    head = "%-34s %-5s" % ("filter", "pad") + "".join("  %-27s" % m[1] for m in METRICS)
+    lines += [head, "-" * len(head)]
+    group = None
+    csv_rows = []
+    for p, pad, r in rows:
+        if p["group"] != group:
+            group = p["group"]
+            lines.append(group)
+        label = "  " + p["label"]
+        if r is None:
+            need = "bccvol prefilter (not yet available)" if p["prefiltered"] == "yes" else "no run"
+            lines.append("%-34s %-5d  %s" % (label, pad, "pending: needs " + need))
+            for key, name in METRICS:
+                csv_rows.append([p["row"], p["group"], p["label"], p["kernel"], p["prefiltered"], pad, name, "", p[key], ""])
+            continue
+        cells = []
+        for key, name in METRICS:
+            ours, pv = float(r[key]), float(p[key])
+            cells.append("  %.6f|%.6f|%+6.1f%%" % (ours, pv, 100 * rel(ours, pv)))
+            csv_rows.append([p["row"], p["group"], p["label"], p["kernel"], p["prefiltered"], pad, name,
+                             "%.9g" % ours, p[key], "%.6f" % rel(ours, pv)])
+        lines.append("%-34s %-5d" % (label, pad) + "".join("%-29s" % c for c in cells))
+    if extras:
+        lines.append("Not in the paper's table (the paper lists these prefiltered only)")
+        for r in extras:
+            cells = "".join("  %.6f%-20s" % (float(r[k]), "") for k, _ in METRICS)
+            lines.append("%-34s %-5d" % ("  %s, no prefilter" % r["kernel"], int(r["pad"])) + cells)
+
+    # What padding changes: the boundary effect of clamp-to-edge.
+    if len(pads) > 1 and 0 in pads:
+        lines += ["", "Boundary effect: change of mu_1 from pad 0 to pad %d (clamp-to-edge vs true samples outside the box)" % pads[-1]]
+        closer = {0: 0, pads[-1]: 0}
+        for p in paper:
+            r0 = find_run(runs, p["kernel"], p["prefiltered"] == "yes", 0)
+            r4 = find_run(runs, p["kernel"], p["prefiltered"] == "yes", pads[-1])
+            if not (r0 and r4):
+                continue
+            d = rel(float(r4["l1_mean"]), float(r0["l1_mean"]))
+            pv = float(p["l1_mean"])
+            e0, e4 = abs(float(r0["l1_mean"]) - pv), abs(float(r4["l1_mean"]) - pv)
+            if e0 == e4:
+                verdict = "no boundary effect: the support never leaves the stored samples"
+            else:
+                near = 0 if e0 < e4 else pads[-1]
+                closer[near] += 1
+                verdict = "nearer the paper: pad %d" % near
+            lines.append("  %-28s mu_1 %.6f -> %.6f (%+.2f%%); %s"
+                         % (p["kernel"], float(r0["l1_mean"]), float(r4["l1_mean"]), 100 * d, verdict))
+        lines.append("  Without padding, a point within the kernel's support of a box face reconstructs from\n"
+                     "  repeated edge samples instead of the function outside the box; with --pad the samples\n"
+                     "  there are the function itself, so pad %d measures the kernel alone (the quantity the\n"
+                     "  paper's Table 4 describes). Rows nearer the paper: pad 0: %d, pad %d: %d."
+                     % (pads[-1], closer[0], pads[-1], closer[pads[-1]]))
+    text = "\n".join(lines)
+    try:
+        print(text)
+    except BrokenPipeError:  # e.g. piped into head: the files below still get written
+        sys.stdout = None
+
+    os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "table4.csv.tmp"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["row", "group", "filter", "kernel", "prefiltered", "pad", "metric", "ours", "paper", "rel_diff"])
+        w.writerows(csv_rows)
+    os.replace(os.path.join(a.out, "table4.csv.tmp"), os.path.join(a.out, "table4.csv"))
+    md = ["# Table 4: numerical error on Marschner-Lobb", "", title.replace("\n", " "), ""]
+    for pad in pads:
+        md += ["## pad %d" % pad, "", "| filter | " + " | ".join(m[1] + " ours / paper / diff" for m in METRICS) + " |",
+               "|---|" + "---|" * len(METRICS)]
+        for p, pp, r in rows:
+            if pp != pad:
+                continue
+            name = "%s: %s" % (p["group"], p["label"])
+            if r is None:
+                md.append("| %s | pending (needs prefilter) |%s" % (name, " |" * (len(METRICS) - 1)))
+                continue
+            md.append("| %s | " % name + " | ".join(
+                "%.6f / %s / %+.1f%%" % (float(r[k]), p[k], 100 * rel(float(r[k]), float(p[k]))) for k, _ in METRICS) + " |")
+        md.append("")
+    if len(pads) > 1:
+        md += ["## Boundary effect", "", "```", "\n".join(lines[lines.index("") + 1:]).split("Boundary effect", 1)[-1], "```", ""]
+    with open(os.path.join(a.out, "table4.md.tmp"), "w") as f:
+        f.write("\n".join(md))
+    os.replace(os.path.join(a.out, "table4.md.tmp"), os.path.join(a.out, "table4.md"))
+    print("\nwrote %s/table4.md, table4.csv, table4.jsonl" % a.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Table 4 of the paper (Marschner-Lobb, CC 40^3 and BCC 31x31x62, N = 100000 points):
+# every row that needs no prefilter, with and without --pad 4, printed as
+# ours | paper | relative difference, and written to results/table4.{md,csv,jsonl}.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+samples=100000
+seed=1
+quiet=0
+usage() { echo "usage: $0 [--build DIR] [--out DIR] [--samples N] [--seed S] [--quiet]"; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --samples) samples=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --quiet|-q) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "table4.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+bccvol="$build/bccvol"
+[ -x "$bccvol" ] || { echo "table4.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
+mkdir -p "$out/volumes"
+step() { [ "$quiet" = 1 ] || echo "table4: $*" >&2; }
+
+jsonl="$out/table4.jsonl.tmp"
+: > "$jsonl"
+for pad in 0 4; do
+  step "resample ML onto CC 40^3 and BCC 31x31x62 (pad $pad)"
+  "$bccvol" resample --function ml --lattice cc --size 40 --pad $pad -o "$out/volumes/ml-cc40-pad$pad.vdb" -q
+  "$bccvol" resample --function ml --lattice bcc --size 31x31x62 --pad $pad -o "$out/volumes/ml-bcc31-pad$pad.vdb" -q
+  for k in bcc-nearest bcc-linear bcc-quintic bcc-trilinear bcc-tricubic cc-nearest cc-trilinear cc-tricubic; do
+    case $k in bcc-*) vol="$out/volumes/ml-bcc31-pad$pad.vdb" ;; *) vol="$out/volumes/ml-cc40-pad$pad.vdb" ;; esac
+    step "eval $k (pad $pad, $samples points)"
+    "$bccvol" eval "$vol" --kernel $k --function ml --samples "$samples" --seed "$seed" --json >> "$jsonl"
+  done
+done
+mv "$jsonl" "$out/table4.jsonl"
+python3 "$here/format_table4.py" --paper "$here/paper/table4.csv" --runs "$out/table4.jsonl" --out "$out"
