@@ -1,5 +1,5 @@
-// bccvol resample [INPUT] (--function F | INPUT --kernel K) --lattice cc|bcc
-//                 (--size S | --samples-ratio R) [--pad P] -o OUT.vdb
+// bccvol resample (INPUT [--kernel K] | --function F | --pattern P) --lattice cc|bcc
+//                 (--size S | --samples-ratio R) [--pad P] [--noise SIGMA --seed S] -o OUT.vdb
 #include "commands.h"
 
 #include <functions/function.h>
@@ -18,8 +18,9 @@ namespace bcc::cli {
 namespace {
 
 struct ResampleArgs {
-    std::string input, function, lattice = "cc", size, kernel = "cc-tricubic", box, output;
-    double ratio = 0;
+    std::string input, function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output;
+    double ratio = 0, noise = 0;
+    unsigned long long seed = 1;
     int pad = 0;
     bool quiet = false, allow_nonfinite = false;
     std::string dims, type, spacing, endian = "little";
@@ -27,8 +28,8 @@ struct ResampleArgs {
 
 void run(const ResampleArgs& a) {
     const LatticeKind kind = parse_lattice(a.lattice);
-    if (a.input.empty() == a.function.empty())
-        throw UsageError("resample: expected exactly one source, an INPUT file or --function NAME");
+    if (int(!a.input.empty()) + int(!a.function.empty()) + int(!a.pattern.empty()) != 1)
+        throw UsageError("resample: expected exactly one source: an INPUT file, --function NAME or --pattern NAME");
     if (a.size.empty() == (a.ratio == 0))
         throw UsageError("resample: expected exactly one of --size or --samples-ratio");
     if (a.ratio < 0 || a.ratio > 64) throw UsageError("--samples-ratio: expected 0 < R <= 64, given " + std::to_string(a.ratio));
@@ -36,7 +37,12 @@ void run(const ResampleArgs& a) {
     check_writable(a.output);  // fail before the work, not after
 
     Volume out;
-    if (!a.function.empty()) {
+    if (!a.pattern.empty()) {
+        if (a.pattern != "coset-alternating")
+            throw UsageError("unknown pattern '" + a.pattern + "' (expected coset-alternating)");
+        if (a.size.empty()) throw UsageError("--pattern: expected --size");
+        out = coset_alternating(parse_lattice_size(kind, a.size, a.box.empty() ? Box{} : Box::parse(a.box), a.pad));
+    } else if (!a.function.empty()) {
         const Function& f = find_function(a.function);
         const Box box = a.box.empty() ? f.box : Box::parse(a.box);
         if (a.size.empty())
@@ -58,6 +64,7 @@ void run(const ResampleArgs& a) {
                                                 : parse_lattice_size(kind, a.size, box, a.pad);
         out = resample_volume(src, k, spec, a.quiet);
     }
+    if (a.noise != 0) add_white_noise(out, a.noise, a.seed);
     out.meta["bccvol:coefficients"] = "samples";
     write_output(out, a.output);
     if (!a.quiet)
@@ -75,6 +82,7 @@ void add_resample(CLI::App& app) {
     s->add_option("input", a->input, "source CC volume (.vdb, .nrrd, .nhdr, or raw with --dims/--type)");
     s->add_option("-f,--function", a->function, "analytic source: " + function_names());
     s->add_option("-l,--lattice", a->lattice, "target lattice: cc or bcc")->capture_default_str();
+    s->add_option("--pattern", a->pattern, "lattice pattern source: coset-alternating (bcc: primary 1, secondary 0)");
     s->add_option("-s,--size", a->size, "target size: cc n or nx x ny x nz; bcc paper notation nx x ny x nz (nz even)");
     s->add_option("--samples-ratio", a->ratio, "instead of --size: target samples / source samples (e.g. 0.7)");
     s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")->capture_default_str();
@@ -84,6 +92,8 @@ void add_resample(CLI::App& app) {
     s->add_option("--type", a->type, "raw input: int8 uint8 int16 uint16 int32 uint32 float32 float64");
     s->add_option("--spacing", a->spacing, "raw input: spacing 'sx,sy,sz' or one number");
     s->add_option("--endian", a->endian, "raw input: little or big")->capture_default_str();
+    s->add_option("--noise", a->noise, "add Gaussian white noise of this standard deviation to every sample");
+    s->add_option("--seed", a->seed, "seed of the noise")->capture_default_str();
     s->add_flag("--allow-nonfinite", a->allow_nonfinite, "accept NaN/Inf samples in the source");
     s->add_option("-o,--output", a->output, "output volume (.vdb; .nrrd for cc)")->required();
     s->add_flag("-q,--quiet", a->quiet, "no progress or summary on stderr");

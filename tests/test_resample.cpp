@@ -1,6 +1,7 @@
 #include <functions/function.h>
 #include <kernels/reconstructor.h>
 #include <resample/resample.h>
+#include <util/error.h>
 
 #include <catch2/catch.hpp>
 
@@ -47,4 +48,32 @@ TEST_CASE("--samples-ratio picks a lattice with about that many samples", "[resa
     const Vec3 h = a.step();
     CHECK(h[2] == Approx(h[0]).epsilon(0.1));
     CHECK(double(a.sample_count()) == Approx(20000).epsilon(0.1));
+}
+
+TEST_CASE("white noise: requested sigma, zero mean, reproducible by seed", "[resample]") {
+    Volume v(parse_lattice_size(LatticeKind::BCC, "20x20x40", Box{}, 0));
+    add_white_noise(v, 0.1, 9);
+    double s = 0, s2 = 0;
+    std::size_t n = 0;
+    for (int c = 0; c < 2; ++c)
+        for (float x : v.coset[c]) {
+            s += x;
+            s2 += double(x) * x;
+            ++n;
+        }
+    CHECK(std::fabs(s / n) < 0.003);
+    CHECK(std::sqrt(s2 / n) == Approx(0.1).epsilon(0.02));
+    Volume w(v.spec);
+    add_white_noise(w, 0.1, 9);
+    CHECK(w.coset[1] == v.coset[1]);
+    CHECK(v.coset[0] != v.coset[1]);  // cosets draw different numbers
+    CHECK_THROWS_AS(add_white_noise(w, -1, 1), UsageError);
+}
+
+TEST_CASE("the coset-alternating pattern: primary 1, secondary 0, bcc only", "[resample]") {
+    const Volume v = coset_alternating(parse_lattice_size(LatticeKind::BCC, "4x4x8", Box{}, 1));
+    CHECK(v.bcc(0, 0, 0) == 1.0);
+    CHECK(v.bcc(1, 1, 1) == 0.0);
+    CHECK(v.bcc(-2, 4, 6) == 1.0);
+    CHECK_THROWS_WITH(coset_alternating(parse_lattice_size(LatticeKind::CC, "4", Box{}, 0)), Catch::Contains("expected --lattice bcc"));
 }

@@ -1,6 +1,7 @@
 #include <eval/error_stats.h>
 #include <kernels/reconstructor.h>
 #include <util/error.h>
+#include <util/random.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -11,23 +12,10 @@
 
 namespace bcc {
 
-namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-    x += 0x9e3779b97f4a7c15ULL;
-    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-}
-
-double unit(std::uint64_t bits) { return double(bits >> 11) * (1.0 / 9007199254740992.0); }  // [0,1)
-
-}  // namespace
-
 Vec3 eval_point(std::uint64_t seed, std::uint64_t j, const Box& box) {
     const std::uint64_t base = splitmix64(seed ^ 0x5bd1e995ULL) + 3 * j;
     Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = box.lo[a] + (box.hi[a] - box.lo[a]) * unit(splitmix64(base + a));
+    for (int a = 0; a < 3; ++a) p[a] = box.lo[a] + (box.hi[a] - box.lo[a]) * unit_double(splitmix64(base + a));
     return p;
 }
 

@@ -2,10 +2,12 @@
 #include <resample/resample.h>
 #include <util/error.h>
 #include <util/progress.h>
+#include <util/random.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace bcc {
@@ -49,6 +51,27 @@ Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& ta
     out.meta["bccvol:source"] = (it != src.meta.end() ? it->second : std::string("volume")) +
                                 " reconstructed with " + k.name + " on " + to_string(src.spec.kind) + " " +
                                 src.spec.size_string();
+    return out;
+}
+
+void add_white_noise(Volume& v, double sigma, std::uint64_t seed) {
+    if (!(sigma >= 0) || !std::isfinite(sigma))
+        throw UsageError("noise sigma: expected a finite number >= 0, given " + std::to_string(sigma));
+    const std::size_t n = v.coset[0].size();
+    for (int c = 0; c < v.spec.coset_count(); ++c)
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t j = r.begin(); j != r.end(); ++j)
+                v.coset[c][j] = float(v.coset[c][j] + sigma * normal_at(seed, c * n + j));
+        });
+    v.meta["bccvol:noise"] = "gaussian sigma=" + std::to_string(sigma) + " seed=" + std::to_string(seed);
+}
+
+Volume coset_alternating(const LatticeSpec& bcc) {
+    if (bcc.kind != LatticeKind::BCC)
+        throw UsageError("pattern coset-alternating: expected --lattice bcc, given " + std::string(to_string(bcc.kind)));
+    Volume out(bcc);
+    std::fill(out.coset[0].begin(), out.coset[0].end(), 1.0f);
+    out.meta["bccvol:source"] = "pattern:coset-alternating";
     return out;
 }
 

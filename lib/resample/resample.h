@@ -11,6 +11,14 @@ Volume resample_function(const Function& f, const LatticeSpec& target, bool quie
 // Reconstructs src with kernel k (pp-form) at every target sample.
 Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
 
+// Adds Gaussian white noise of standard deviation sigma to every stored sample; sample
+// (c,i,j,k) gets normal number (its storage position) of stream `seed`.
+void add_white_noise(Volume& v, double sigma, std::uint64_t seed);
+
+// The paper's alternating BCC example (§2): primary coset 1, secondary 0. Box splines
+// reconstruct the oscillation; BCC B-splines, a constant.
+Volume coset_alternating(const LatticeSpec& bcc);
+
 // The lattice of `kind` over `box` whose sample count is closest to ratio × source_samples,
 // with (nearly) the same spacing on every axis.
 LatticeSpec size_for_ratio(LatticeKind kind, const Box& box, double target_samples, int pad);
