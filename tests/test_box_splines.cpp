@@ -255,7 +255,7 @@ TEST_CASE("bsp_linear interpolates: 1 at the origin and 0 at every other lattice
     });
 }
 
-TEST_CASE("bsp_quintic lattice weights sum to 1 and are symmetric; it does not interpolate", "[kernels][box-spline]") {
+TEST_CASE("bsp_quintic lattice weights sum to 1 and are symmetric and it does not interpolate", "[kernels][box-spline]") {
     double sum = 0;
     for_bcc_points_near({0, 0, 0}, 4, [&](const Point3& q) {
         const Vec3 x{double(q[0]), double(q[1]), double(q[2])};
@@ -448,10 +448,14 @@ TEST_CASE("box splines clamp to each coset's edge and never read outside it", "[
         for (int t = 0; t < 20000; ++t) {
             const Vec3 p = random_point(rng, -10, 22);  // the cosets span [-2 pad, 11 + 2 pad]
             const Focus fo = focus(p);
-            const auto pts = quintic_support(fo);
-            double v[32];
-            quintic_gather(cs, fo, v);
-            for (int j = 0; j < 32; ++j) REQUIRE(v[j] == bcc_fetch(cs, pts[j][0], pts[j][1], pts[j][2]));
+            const auto lpts = linear_support(fo);
+            float lv[4];
+            linear_gather(cs, fo, lv);
+            for (int j = 0; j < 4; ++j) REQUIRE(lv[j] == bcc_fetch(cs, lpts[j][0], lpts[j][1], lpts[j][2]));
+            const auto qpts = quintic_support(fo);
+            float qv[32];
+            quintic_gather(cs, fo, qv);
+            for (int j = 0; j < 32; ++j) REQUIRE(qv[j] == bcc_fetch(cs, qpts[j][0], qpts[j][1], qpts[j][2]));
             const double lin = direct_sum(bsp_linear, 2, cs, p), quin = direct_sum(bsp_quintic, 4, cs, p);
             REQUIRE(std::isfinite(quin));
             REQUIRE(bcc_linear_pp(cs, p) == Approx(lin).margin(1e-12));
@@ -462,7 +466,7 @@ TEST_CASE("box splines clamp to each coset's edge and never read outside it", "[
     }
 }
 
-TEST_CASE("box spline evaluation speed: pp-form against B-form", "[kernels][box-spline][.bench]") {
+TEST_CASE("box spline evaluation speed: pp-form against B-form", "[.bench]") {
     // 31x31x31 per coset, 1e6 random points inside, one thread; best of 5 runs.
     const BccData data = random_bcc({31, 31, 31}, 0, 59);
     std::mt19937 rng(61);

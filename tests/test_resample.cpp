@@ -37,7 +37,7 @@ TEST_CASE("CC -> BCC -> CC through linear kernels keeps a linear function", "[re
         CHECK(rec({x, 0.5 * x, -x}) == Approx(ramp.value({x, 0.5 * x, -x})).margin(1e-6));
 }
 
-TEST_CASE("--samples-ratio picks a lattice with about that many samples", "[resample]") {
+TEST_CASE("samples-ratio picks a lattice with about that many samples", "[resample]") {
     // The paper: CC 40^3 = 64000 vs BCC 28x28x56 = 43904 (ratio 0.686).
     const LatticeSpec s = size_for_ratio(LatticeKind::BCC, Box{}, 0.686 * 64000, 0);
     CHECK(s.size == std::array<int, 3>{28, 28, 56});

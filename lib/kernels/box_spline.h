@@ -71,16 +71,25 @@ inline constexpr Point3 bcc_to_grid(const Point3& m) {
     return {m[0] + m[1] - m[2], m[0] - m[1] + m[2], -m[0] + m[1] + m[2]};
 }
 
-// The 32 lattice points (BCC coordinates relative to the base, in the sorted frame
-// a >= b >= c) where the quintic box spline is nonzero on the canonical tetrahedron:
-// the corners of the 7 unit cubes that the segment p' + s(1,1,1), |s| <= 1, crosses.
-// The 16 with an even coordinate sum come first: they lie on the base point's coset.
-inline constexpr std::array<std::array<std::int8_t, 3>, 32> kQuinticStencil = {{
-    {-1, -1, 0}, {-1, 0, -1}, {0, -1, -1}, {0, 0, 0},  {0, 1, -1}, {0, 1, 1}, {1, -1, 0}, {1, 0, -1},
-    {1, 0, 1},   {1, 1, 0},   {1, 1, 2},   {1, 2, 1},  {2, 0, 0},  {2, 1, 1}, {2, 2, 0},  {2, 2, 2},
-    {-1, -1, -1}, {-1, 0, 0}, {0, -1, 0},  {0, 0, -1}, {0, 0, 1},  {0, 1, 0}, {1, -1, -1}, {1, 0, 0},
-    {1, 1, -1},  {1, 1, 1},   {1, 2, 0},   {1, 2, 2},  {2, 0, 1},  {2, 1, 0}, {2, 1, 2},  {2, 2, 1},
+// The quintic's support on the canonical tetrahedron (a >= b >= c) is the 32 corners of
+// the 7 unit cubes that the segment p' + s(1,1,1), |s| <= 1, crosses (BCC coordinates
+// relative to the base). The map m -> (1,1,1) - (m2, m1, m0) is a symmetry of that
+// tetrahedron (it sends (a,b,c) to (1-c, 1-b, 1-a)) and flips the coordinate-sum parity:
+// slot 2k holds one of these even points, slot 2k+1 its image, on the other coset.
+inline constexpr std::array<std::array<std::int8_t, 3>, 16> kQuinticEven = {{
+    {-1, -1, 0}, {-1, 0, -1}, {0, -1, -1}, {0, 0, 0}, {0, 1, -1}, {0, 1, 1}, {1, -1, 0}, {1, 0, -1},
+    {1, 0, 1},   {1, 1, 0},   {1, 1, 2},   {1, 2, 1}, {2, 0, 0},  {2, 1, 1}, {2, 2, 0},  {2, 2, 2},
 }};
+
+inline constexpr std::array<std::array<std::int8_t, 3>, 32> kQuinticStencil = [] {
+    std::array<std::array<std::int8_t, 3>, 32> s{};
+    for (int k = 0; k < 16; ++k) {
+        const auto& m = kQuinticEven[k];
+        s[2 * k] = m;
+        s[2 * k + 1] = {std::int8_t(1 - m[2]), std::int8_t(1 - m[1]), std::int8_t(1 - m[0])};
+    }
+    return s;
+}();
 
 // Index of m in kQuinticStencil, -1 when absent.
 constexpr int quintic_slot(int i, int j, int k) {
@@ -89,12 +98,14 @@ constexpr int quintic_slot(int i, int j, int k) {
     return -1;
 }
 
-// Support points (doubled grid) in evaluation order: linear P1..P4 of Eq. (12); quintic
-// in kQuinticStencil order, mapped out of the sorted frame by the focus order.
+// Support points (doubled grid) in evaluation order: linear P1..P4 of Eq. (12) (BCC
+// offsets 0, e_max, e_max+e_mid, (1,1,1)); quintic in kQuinticStencil order, mapped out
+// of the sorted frame by the focus order.
 std::array<Point3, 4> linear_support(const Focus& fo);
 std::array<Point3, 32> quintic_support(const Focus& fo);
-// v[j] = bcc_fetch at quintic_support(fo)[j], clamp-to-edge; unclamped direct loads when
-// the whole stencil is inside both cosets.
-void quintic_gather(const CosetView* cs, const Focus& fo, double* v);
+// v[j] = the sample at support point j (bcc_fetch, clamp-to-edge); direct loads when the whole
+// stencil is inside both cosets.
+void linear_gather(const CosetView* cs, const Focus& fo, float* v);
+void quintic_gather(const CosetView* cs, const Focus& fo, float* v);
 
 }  // namespace bcc

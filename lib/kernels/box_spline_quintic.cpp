@@ -56,7 +56,7 @@ double bsp_quintic_printed_r2(const Vec3& x) { return algorithm1<true>(x); }
 double bcc_quintic_b(const CosetView* cs, const Vec3& p) {
     const Focus fo = focus(p);
     const std::array<Point3, 32> pts = quintic_support(fo);
-    double v[32];
+    float v[32];
     quintic_gather(cs, fo, v);
     double sum = 0.0;
     for (int j = 0; j < 32; ++j) sum += v[j] * bsp_quintic({pts[j][0] - p[0], pts[j][1] - p[1], pts[j][2] - p[2]});

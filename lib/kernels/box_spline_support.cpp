@@ -1,96 +1,143 @@
-// The quintic box spline's 32 support points for a focus, and their gather.
+// Support points of the box splines for a focus, and the gathers of their samples.
 #include <kernels/box_spline.h>
 
+#include <algorithm>
 #include <cstddef>
 
 namespace bcc {
 
 namespace {
 
-// Stencil offset j out of the sorted frame (m[order[i]] = stencil[i]), in the doubled grid.
-Point3 quintic_delta(const Point3& order, int j) {
-    Point3 m{};
-    for (int i = 0; i < 3; ++i) m[order[i]] = kQuinticStencil[j][i];
-    return bcc_to_grid(m);
-}
+using Offset = std::array<std::int8_t, 3>;
 
-struct Deltas {
-    Point3 d[8][32];
-    Deltas() {
+// A stencil's points for each focus order (key) and base parity pi. Point j (BCC
+// coordinates m[order[i]] = stencil[j][i]) is P0 + delta, P0 = M base. Slot j lies on
+// coset pi ^ (j & 1) (odd slots have odd coordinate sums) at index floor(P0/2) + d,
+// d = floor((delta + pi)/2), stored as d - lo, lo the smallest d of any slot.
+template <std::size_t N>
+struct Stencil {
+    Point3 delta[8][N] = {};
+    Point3 d[8][2][N] = {};
+    int lo = 0, hi = 0;
+
+    constexpr explicit Stencil(const std::array<Offset, N>& s) {
         for (int key = 0; key < 8; ++key)
-            for (int j = 0; j < 32; ++j) d[key][j] = quintic_delta(kFocusOrder[key], j);
+            for (std::size_t j = 0; j < N; ++j) {
+                Point3 m{};
+                for (int i = 0; i < 3; ++i) m[kFocusOrder[key][i]] = s[j][i];
+                delta[key][j] = bcc_to_grid(m);
+                for (int pi = 0; pi < 2; ++pi)
+                    for (int i = 0; i < 3; ++i) {
+                        d[key][pi][j][i] = (delta[key][j][i] + pi) >> 1;
+                        lo = std::min(lo, d[key][pi][j][i]);
+                        hi = std::max(hi, d[key][pi][j][i]);
+                    }
+            }
+        for (auto& per_key : d)
+            for (auto& per_parity : per_key)
+                for (Point3& q : per_parity)
+                    for (int& x : q) x -= lo;
     }
 };
-const Deltas kDeltas;
 
-// Linear element offsets of the stencil for one pair of coset strides. The base point
-// P0 = M base has parity pi; point P0 + delta lies in coset (pi + parity(delta)) & 1 at
-// index floor(P0/2) + floor((delta + pi)/2). Rebuilt only when the strides change, so
-// a volume's evaluations pay one comparison.
+constexpr std::array<Offset, 4> kLinearStencil = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}}};
+constexpr Stencil<4> kLinear(kLinearStencil);
+constexpr Stencil<32> kQuintic(kQuinticStencil);
+
+// Element offsets of a stencil for one pair of coset strides, rebuilt only when the
+// strides change, so that a volume's evaluations pay one comparison.
+template <std::size_t N>
 struct Offsets {
     int nx[2] = {-1, -1}, ny[2] = {-1, -1};
-    std::ptrdiff_t off[8][2][32];
+    std::ptrdiff_t off[8][2][N] = {};  // constant-initialised: no TLS guard
 
-    void build(const CosetView* cs) {
-        for (int c = 0; c < 2; ++c) {
-            nx[c] = cs[c].n[0];
-            ny[c] = cs[c].n[1];
+    const std::ptrdiff_t* get(const Stencil<N>& st, const CosetView* cs, int key, int pi) {
+        if (nx[0] != cs[0].n[0] || ny[0] != cs[0].n[1] || nx[1] != cs[1].n[0] || ny[1] != cs[1].n[1]) {
+            for (int c = 0; c < 2; ++c) {
+                nx[c] = cs[c].n[0];
+                ny[c] = cs[c].n[1];
+            }
+            for (int k = 0; k < 8; ++k)
+                for (int p = 0; p < 2; ++p)
+                    for (std::size_t j = 0; j < N; ++j) {
+                        const Point3& d = st.d[k][p][j];
+                        const int c = p ^ (j & 1);
+                        off[k][p][j] = (std::ptrdiff_t(d[2] + st.lo) * ny[c] + (d[1] + st.lo)) * nx[c] + (d[0] + st.lo);
+                    }
         }
-        for (int key = 0; key < 8; ++key)
-            for (int pi = 0; pi < 2; ++pi)
-                for (int j = 0; j < 32; ++j) {
-                    const Point3& d = kDeltas.d[key][j];
-                    const int c = (pi + d[0]) & 1;
-                    const int i = (d[0] + pi) >> 1, k = (d[1] + pi) >> 1, l = (d[2] + pi) >> 1;
-                    off[key][pi][j] = (std::ptrdiff_t(l) * ny[c] + k) * nx[c] + i;
-                }
-    }
-    bool matches(const CosetView* cs) const {
-        return nx[0] == cs[0].n[0] && ny[0] == cs[0].n[1] && nx[1] == cs[1].n[0] && ny[1] == cs[1].n[1];
+        return off[key][pi];
     }
 };
 
-// floor((delta + pi)/2) spans [-2, 3] on every axis.
-bool inside(const CosetView& v, const Point3& b) {
+bool inside(const CosetView& v, const Point3& b, int lo, int hi) {
     for (int i = 0; i < 3; ++i)
-        if (b[i] - 2 < v.lo || b[i] + 3 > v.hi[i]) return false;
+        if (b[i] + lo < v.lo || b[i] + hi > v.hi[i]) return false;
     return true;
 }
 
-}  // namespace
+// Near the edge: per coset and axis, the clamped element offsets of b + d, then three
+// lookups a point. Kept out of line so that the common path stays small.
+template <std::size_t N>
+[[gnu::noinline]] void gather_clamped(const Stencil<N>& st, const CosetView& even, const CosetView& odd,
+                                      const Point3& b, const Point3* d, float* v) {
+    constexpr int kSpan = 6;  // hi - lo + 1 at most, over both stencils
+    std::ptrdiff_t off[2][3][kSpan];
+    for (int c = 0; c < 2; ++c) {
+        const CosetView& cv = c ? odd : even;
+        const std::ptrdiff_t stride[3] = {1, cv.n[0], std::ptrdiff_t(cv.n[0]) * cv.n[1]};
+        for (int i = 0; i < 3; ++i)
+            for (int k = 0; k <= st.hi - st.lo; ++k)
+                off[c][i][k] = (std::clamp(b[i] + st.lo + k, cv.lo, cv.hi[i]) - cv.lo) * stride[i];
+    }
+    for (std::size_t j = 0; j < N; j += 2) {
+        v[j] = even.data[off[0][0][d[j][0]] + off[0][1][d[j][1]] + off[0][2][d[j][2]]];
+        const Point3& q = d[j + 1];
+        v[j + 1] = odd.data[off[1][0][q[0]] + off[1][1][q[1]] + off[1][2][q[2]]];
+    }
+}
 
-std::array<Point3, 32> quintic_support(const Focus& fo) {
+// v[j] = the sample at stencil point j, clamp-to-edge; inside both cosets, direct loads
+// at precomputed offsets.
+template <std::size_t N>
+void gather(const Stencil<N>& st, Offsets<N>& table, const CosetView* cs, const Focus& fo, float* v) {
     const Point3 p0 = bcc_to_grid(fo.base);
-    std::array<Point3, 32> pts;
-    for (int j = 0; j < 32; ++j) {
-        const Point3& d = kDeltas.d[fo.key][j];
+    const int pi = p0[0] & 1;
+    const Point3 b{(p0[0] - pi) >> 1, (p0[1] - pi) >> 1, (p0[2] - pi) >> 1};
+    const CosetView& even = cs[pi];
+    const CosetView& odd = cs[pi ^ 1];
+    if (!inside(even, b, st.lo, st.hi) || !inside(odd, b, st.lo, st.hi))
+        return gather_clamped(st, even, odd, b, st.d[fo.key][pi], v);
+    const std::ptrdiff_t* off = table.get(st, cs, fo.key, pi);
+    const auto origin = [&](const CosetView& cv) {
+        return cv.data + ((std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo));
+    };
+    const float* e = origin(even);
+    const float* o = origin(odd);
+    for (std::size_t j = 0; j < N; j += 2) {
+        v[j] = e[off[j]];
+        v[j + 1] = o[off[j + 1]];
+    }
+}
+
+template <std::size_t N>
+std::array<Point3, N> support(const Stencil<N>& st, const Focus& fo) {
+    const Point3 p0 = bcc_to_grid(fo.base);
+    std::array<Point3, N> pts;
+    for (std::size_t j = 0; j < N; ++j) {
+        const Point3& d = st.delta[fo.key][j];
         pts[j] = {p0[0] + d[0], p0[1] + d[1], p0[2] + d[2]};
     }
     return pts;
 }
 
-void quintic_gather(const CosetView* cs, const Focus& fo, double* v) {
-    const Point3 p0 = bcc_to_grid(fo.base);
-    const int pi = p0[0] & 1;
-    const Point3 b{(p0[0] - pi) >> 1, (p0[1] - pi) >> 1, (p0[2] - pi) >> 1};
-    if (!inside(cs[0], b) || !inside(cs[1], b)) {
-        const Point3* d = kDeltas.d[fo.key];
-        for (int j = 0; j < 32; ++j) v[j] = bcc_fetch(cs, p0[0] + d[j][0], p0[1] + d[j][1], p0[2] + d[j][2]);
-        return;
-    }
-    thread_local Offsets table;
-    if (!table.matches(cs)) table.build(cs);
-    const std::ptrdiff_t* off = table.off[fo.key][pi];
-    const float* base[2];
-    for (int c = 0; c < 2; ++c) {
-        const CosetView& cv = cs[c];
-        base[c] = cv.data + ((std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo));
-    }
-    // The first 16 stencil points share the base point's coset.
-    const float* even = base[pi];
-    const float* odd = base[pi ^ 1];
-    for (int j = 0; j < 16; ++j) v[j] = even[off[j]];
-    for (int j = 16; j < 32; ++j) v[j] = odd[off[j]];
-}
+thread_local Offsets<4> linear_offsets;
+thread_local Offsets<32> quintic_offsets;
+
+}  // namespace
+
+std::array<Point3, 4> linear_support(const Focus& fo) { return support(kLinear, fo); }
+std::array<Point3, 32> quintic_support(const Focus& fo) { return support(kQuintic, fo); }
+void linear_gather(const CosetView* cs, const Focus& fo, float* v) { gather(kLinear, linear_offsets, cs, fo, v); }
+void quintic_gather(const CosetView* cs, const Focus& fo, float* v) { gather(kQuintic, quintic_offsets, cs, fo, v); }
 
 }  // namespace bcc
