@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     std::size_t n = 200000;
     int rounds = 5;
     bool json = false;
+    const char* json_out = nullptr;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--points") && i + 1 < argc)
             n = std::strtoull(argv[++i], nullptr, 10);
@@ -39,8 +40,10 @@ int main(int argc, char** argv) {
             rounds = std::atoi(argv[++i]);
         else if (!std::strcmp(argv[i], "--json"))
             json = true;
+        else if (!std::strcmp(argv[i], "--json-out") && i + 1 < argc)
+            json_out = argv[++i];
         else {
-            std::fprintf(stderr, "usage: bccvol-bench [--points N] [--rounds R] [--json]\n");
+            std::fprintf(stderr, "usage: bccvol-bench [--points N] [--rounds R] [--json] [--json-out FILE]\n");
             return 2;
         }
     }
@@ -76,11 +79,23 @@ int main(int argc, char** argv) {
 
     const double q = eps["bcc-quintic/pp"] / eps["bcc-quintic/b"];
     const double l = eps["bcc-linear/pp"] / eps["bcc-linear/b"];
+    auto write_json = [&](std::FILE* f) {
+        std::fprintf(f, "{");
+        for (const auto& [key, v] : eps) std::fprintf(f, "\"%s\": %.6g, ", key.c_str(), v);
+        std::fprintf(f, "\"quintic_pp_over_b\": %.4g, \"linear_pp_over_b\": %.4g, \"eval_quintic_pp_1e5_seconds\": %.4g}\n",
+                     q, l, eval_secs);
+    };
+    if (json_out) {
+        std::FILE* f = std::fopen(json_out, "w");
+        if (!f) {
+            std::fprintf(stderr, "bccvol-bench: cannot write '%s'\n", json_out);
+            return 1;
+        }
+        write_json(f);
+        std::fclose(f);
+    }
     if (json) {
-        std::printf("{");
-        for (const auto& [key, v] : eps) std::printf("\"%s\": %.6g, ", key.c_str(), v);
-        std::printf("\"quintic_pp_over_b\": %.4g, \"linear_pp_over_b\": %.4g, \"eval_quintic_pp_1e5_seconds\": %.4g}\n", q, l,
-                    eval_secs);
+        write_json(stdout);
     } else {
         std::printf("ratios (same run):\n");
         std::printf("  quintic box spline pp/B  %.2fx  (target >= 8x)\n", q);

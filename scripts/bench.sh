@@ -18,7 +18,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 {
   echo "# bccvol bench, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
-  "$build/bccvol-bench"
+  "$build/bccvol-bench" --json-out "$out/bench.json"
   echo
   echo "resample peak memory (max RSS of the process):"
   python3 "$here/peak_rss.py" "$build/bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q

@@ -1,0 +1,110 @@
+#!/usr/bin/env python3
+"""Charts from the result files (PNG and SVG, matplotlib from Debian's python3-matplotlib).
+
+- accuracy.png: L1 and L2 error against sample count, one line per lattice/kernel (sweep.jsonl)
+- speed_accuracy_cpu.png: L2 error against CPU ns per evaluation, one point per kernel and
+  form, Pareto front drawn (table4.jsonl for the error, bench.json for the speed)
+A chart whose input file is missing is skipped with a message, never drawn from guesses.
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def load_jsonl(path):
+    with open(path) as f:
+        return [json.loads(l) for l in f if l.strip()]
+
+
+def save(fig, out, name):
+    for ext in ("png", "svg"):
+        fig.savefig(os.path.join(out, "%s.%s" % (name, ext)), dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    print("charts: wrote %s/%s.png and .svg" % (out, name))
+
+
+def label_of(r):
+    return "%s%s" % (r["kernel"], " (prefiltered)" if r.get("prefiltered") or r.get("coefficients", "samples") != "samples" else "")
+
+
+def accuracy_chart(rows, out):
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    for ax, metric, name in ((axes[0], "l1_mean", "L1 error $\\mu_1$"), (axes[1], "l2_mean", "L2 error $\\mu_2$")):
+        series = {}
+        for r in rows:
+            series.setdefault(label_of(r), []).append((r["lattice_samples"], r[metric]))
+        for lab, pts in sorted(series.items()):
+            pts.sort()
+            style = "-" if lab.startswith("bcc") else "--"
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3, label=lab)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("samples (CC n$^3$; BCC nx$\\cdot$ny$\\cdot$nz)")
+        ax.set_ylabel(name + " on Marschner-Lobb")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[1].legend(fontsize=8, loc="lower left")
+    fig.suptitle("Accuracy against sample count (solid: BCC, dashed: CC)")
+    save(fig, out, "accuracy")
+
+
+def pareto(points):
+    """Points (cost, error, label): those no other point beats in both."""
+    front = [p for p in points if not any(q[0] <= p[0] and q[1] <= p[1] and q != p for q in points)]
+    return sorted(front)
+
+
+def speed_accuracy_cpu(t4, bench, out):
+    err = {(r["kernel"], r["form"]): r["l2_mean"] for r in t4 if int(r["pad"]) == 4 and r.get("coefficients", "samples") == "samples"}
+    pts = []
+    for key, eps in bench.items():
+        if "/" not in key:
+            continue
+        kernel, form = key.split("/")
+        # The error does not depend on the form (pp == B to 1e-12); the speed does.
+        e = err.get((kernel, "pp"))
+        if e is not None:
+            pts.append((1e9 / eps, e, "%s %s" % (kernel, form)))
+    if not pts:
+        print("charts: no kernel has both an error and a speed; speed-accuracy chart skipped", file=sys.stderr)
+        return
+    fig, ax = plt.subplots(figsize=(9, 6))
+    colors = plt.get_cmap("tab20")
+    for i, (c, e, lab) in enumerate(sorted(pts, key=lambda p: p[2])):
+        ax.scatter(c, e, color=colors(i % 20), marker="o" if lab.startswith("bcc") else "s", label=lab)
+        ax.annotate(lab, (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    front = pareto(pts)
+    ax.plot([p[0] for p in front], [p[1] for p in front], "k:", label="Pareto front")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("CPU time per evaluation [ns] (one thread, bccvol-bench)")
+    ax.set_ylabel("L2 error $\\mu_2$ (Marschner-Lobb, pad 4, no prefilter)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title("Speed against accuracy, CPU")
+    save(fig, out, "speed_accuracy_cpu")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--results", default=os.path.join(os.path.dirname(__file__), "..", "results"))
+    a = ap.parse_args()
+    r = a.results
+    if os.path.exists(os.path.join(r, "sweep.jsonl")):
+        accuracy_chart(load_jsonl(os.path.join(r, "sweep.jsonl")), r)
+    else:
+        print("charts: %s/sweep.jsonl missing; accuracy chart skipped (run scripts/sweep_accuracy.py)" % r, file=sys.stderr)
+    if os.path.exists(os.path.join(r, "table4.jsonl")) and os.path.exists(os.path.join(r, "bench.json")):
+        with open(os.path.join(r, "bench.json")) as f:
+            speed_accuracy_cpu(load_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
+    else:
+        print("charts: table4.jsonl or bench.json missing; CPU speed-accuracy chart skipped", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
