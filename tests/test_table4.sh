@@ -14,15 +14,19 @@ import csv, json, sys
 out, paper_path = sys.argv[1], sys.argv[2]
 paper = {r["row"]: r for r in csv.DictReader(l for l in open(paper_path) if not l.startswith("#"))}
 runs = [json.loads(l) for l in open(out + "/table4.jsonl")]
-assert len(runs) == 16, "expected 8 kernels x 2 pads, got %d runs" % len(runs)
+prefiltered = [x for x in runs if x["coefficients"] != "samples"]
+assert len(runs) - len(prefiltered) == 16, "expected 8 kernels x 2 pads on samples, got %d runs" % len(runs)
+assert len(prefiltered) in (0, 8), "expected no prefiltered run or 4 kernels x 2 pads, got %d" % len(prefiltered)
 rows = list(csv.DictReader(open(out + "/table4.csv")))
 key = {"mu_1": "l1_mean", "sqrt(sigma_1)": "l1_std", "mu_2": "l2_mean", "sqrt(sigma_2)": "l2_std"}
 checked = 0
 for r in rows:
     p = paper[r["row"]]
     assert r["paper"] == p[key[r["metric"]]], r
-    if p["prefiltered"] == "no":
-        run = [x for x in runs if x["kernel"] == r["kernel"] and x["pad"] == int(r["pad"])]
+    pre = p["prefiltered"] == "yes"
+    if not pre or prefiltered:
+        run = [x for x in runs if x["kernel"] == r["kernel"] and x["pad"] == int(r["pad"])
+               and (x["coefficients"] != "samples") == pre]
         assert len(run) == 1, r
         ours = float(r["ours"])
         assert abs(ours - run[0][key[r["metric"]]]) <= 1e-8 * max(1.0, abs(ours)), (r, run[0])
@@ -30,7 +34,7 @@ for r in rows:
         checked += 1
     else:
         assert r["ours"] == "", "prefiltered rows have no run yet: %r" % r
-assert checked == 6 * 4 * 2, checked
+assert checked == (10 if prefiltered else 6) * 4 * 2, checked
 print("table4: %d cells checked against their runs" % checked)
 PY
 grep -q "Boundary effect" "$out/table4.md"
