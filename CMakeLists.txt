@@ -28,12 +28,15 @@ configure_file(lib/version.h.in ${CMAKE_BINARY_DIR}/generated/bccvol_version.h @
 # compiled in as few translation units as possible.
 file(GLOB BCCVOL_LIB_SOURCES CONFIGURE_DEPENDS
   lib/lattice/*.cpp lib/kernels/*.cpp lib/functions/*.cpp lib/resample/*.cpp
-  lib/prefilter/*.cpp lib/io/*.cpp lib/eval/*.cpp lib/util/*.cpp)
+  lib/prefilter/*.cpp lib/io/*.cpp lib/eval/*.cpp lib/render/*.cpp lib/util/*.cpp)
 add_library(bccvol_lib STATIC ${BCCVOL_LIB_SOURCES})
 set_target_properties(bccvol_lib PROPERTIES OUTPUT_NAME bccvol)
 target_include_directories(bccvol_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(bccvol_lib PUBLIC OpenVDB::openvdb TBB::tbb ZLIB::ZLIB PNG::PNG
   PkgConfig::FFTW3 PkgConfig::OPENEXR Threads::Threads)
+# Threaded FFTW plans for the prefilter (Debian's libfftw3-dev ships libfftw3_threads).
+find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
+target_link_libraries(bccvol_lib PUBLIC ${FFTW3_THREADS_LIBRARY})
 
 file(GLOB BCCVOL_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(bccvol ${BCCVOL_CLI_SOURCES})
@@ -44,6 +47,10 @@ endif()
 
 add_executable(bccvol-bench bench/bench_main.cpp)
 target_link_libraries(bccvol-bench PRIVATE bccvol_lib)
+
+# Run by hand (not by ctest): prefilter time and memory, results in bench/bench_prefilter.md.
+add_executable(bccvol-bench-prefilter bench/bench_prefilter.cpp)
+target_link_libraries(bccvol-bench-prefilter PRIVATE bccvol_lib)
 
 # Tests: Debian's Catch2WithMain lacks benchmarking, so the suite has its own main.
 enable_testing()

@@ -1,4 +1,4 @@
-// prefilter and render land with their own issues; until then they say so and exit 2.
+// render lands with its own issue; until then it says so and exits 2.
 #include "commands.h"
 
 #include <util/error.h>
@@ -11,10 +11,6 @@ static void pending(CLI::App& app, const char* name, const char* what) {
     sub->callback([name] {
         throw UsageError(std::string("'") + name + "' is not yet implemented in this version of bccvol");
     });
-}
-
-void add_prefilter(CLI::App& app) {
-    pending(app, "prefilter", "generalized interpolation with FFTW (CC, BCC) - not yet implemented");
 }
 
 void add_render(CLI::App& app) {

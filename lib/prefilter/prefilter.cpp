@@ -1,0 +1,252 @@
+#include <prefilter/bcc_dft.h>
+#include <prefilter/kernel_spectrum.h>
+#include <prefilter/prefilter.h>
+#include <prefilter/recursive_bspline.h>
+#include <util/error.h>
+#include <util/progress.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace bcc {
+
+const char* to_string(Boundary b) { return b == Boundary::Mirror ? "mirror" : "periodic"; }
+
+Boundary parse_boundary(const std::string& s) {
+    if (s == "periodic") return Boundary::Periodic;
+    if (s == "mirror") return Boundary::Mirror;
+    throw UsageError("unknown boundary '" + s + "' (expected periodic or mirror)");
+}
+
+namespace {
+
+const double kZeroThreshold = 1e-8;  // relative to |G_e(0)|
+
+bool is_cubic_bspline(const Kernel& k) { return std::string(k.name) == "cc-tricubic"; }
+
+// The stabilized inverse filter at one frequency: G_e / (G_e^2 + lambda), G real.
+struct Inverse {
+    double eps_g0, lambda;
+    double g_e(double g) const { return g + eps_g0; }
+    double operator()(double g) const {
+        const double ge = g_e(g);
+        return ge / (ge * ge + lambda);
+    }
+};
+
+Inverse inverse_for(const KernelSpectrum& s, const PrefilterOptions& o) { return {o.epsilon * s.dc(), o.lambda}; }
+
+// Weight of frequency index f in [0, n/2], standing for itself and its reflection n - f.
+double orbit_weight(int f, int n) { return (f == 0 || 2 * f == n) ? 1.0 : 2.0; }
+
+// Visits one frequency of every orbit of the axis reflections (G is even in each xi_a) as
+// fn(fx, fy, fz, G, weight), the weight counting the orbit. BCC: each coset frequency k
+// stands for xi = k and xi = k + Mx e_x; a reflection maps that pair onto the pair of the
+// reflected k (the two swapped), so the weights hold for both.
+template <class Fn>
+void for_each_frequency(const KernelSpectrum& s, LatticeKind kind, const std::array<int, 3>& n, Fn&& fn) {
+    const std::array<int, 3> half{n[0] / 2 + 1, n[1] / 2 + 1, n[2] / 2 + 1};
+    for_each_spectrum_row(half, [&](int ky, int kz) {
+        const KernelSpectrum::Row row = s.row(ky, kz);
+        const double wyz = orbit_weight(ky, n[1]) * orbit_weight(kz, n[2]);
+        for (int kx = 0; kx < half[0]; ++kx) {
+            const double w = wyz * orbit_weight(kx, n[0]);
+            fn(kx, ky, kz, row(kx), w);
+            if (kind == LatticeKind::BCC) fn(kx + n[0], ky, kz, row(kx + n[0]), w);
+        }
+    });
+}
+
+// Ties go to the lowest frequency, so that where a minimum is reported does not depend
+// on the order the threads ran in.
+void take_min(double x, const std::array<int, 3>& at, double& m, std::array<int, 3>& m_at) {
+    if (x < m || (x == m && at < m_at)) m = x, m_at = at;
+}
+
+struct Accumulator {
+    double min_g = std::numeric_limits<double>::infinity(), max_g = 0;
+    double min_eff = std::numeric_limits<double>::infinity(), max_eff = 0;
+    double max_gain = 0, sum_gain2 = 0, weight = 0;
+    std::array<int, 3> min_g_at{0, 0, 0}, min_eff_at{0, 0, 0};
+    void merge(const Accumulator& o) {
+        take_min(o.min_g, o.min_g_at, min_g, min_g_at);
+        take_min(o.min_eff, o.min_eff_at, min_eff, min_eff_at);
+        max_g = std::max(max_g, o.max_g);
+        max_eff = std::max(max_eff, o.max_eff);
+        max_gain = std::max(max_gain, o.max_gain);
+        sum_gain2 += o.sum_gain2;
+        weight += o.weight;
+    }
+};
+
+std::string num(double x, const char* fmt = "%.6g") {
+    char b[40];
+    std::snprintf(b, sizeof b, fmt, x);
+    return b;
+}
+
+void load(const Volume& v, std::vector<RealGrid>& g) {
+    const auto d = v.spec.stored_dims();
+    for (int c = 0; c < v.spec.coset_count(); ++c) {
+        g.emplace_back(d);
+        tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int s = r.begin(); s != r.end(); ++s) {
+                const float* src = v.coset[c].data() + std::size_t(s) * d[0];
+                double* dst = g[c].row(s % d[1], s / d[1]);
+                for (int i = 0; i < d[0]; ++i) dst[i] = src[i];
+            }
+        });
+    }
+}
+
+void store(const std::vector<RealGrid>& g, Volume& v) {
+    const auto d = v.spec.stored_dims();
+    for (int c = 0; c < v.spec.coset_count(); ++c)
+        tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int s = r.begin(); s != r.end(); ++s) {
+                const double* src = g[c].row(s % d[1], s / d[1]);
+                float* dst = v.coset[c].data() + std::size_t(s) * d[0];
+                for (int i = 0; i < d[0]; ++i) dst[i] = float(src[i]);
+            }
+        });
+}
+
+// The filter itself, once the options and the spectrum have been checked.
+void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, std::vector<RealGrid>& cosets) {
+    if (o.boundary == Boundary::Mirror) {
+        Progress progress("prefilter", 1, o.quiet);
+        cubic_bspline_prefilter_mirror(cosets[0]);
+        progress.add(1);
+        return;
+    }
+    const KernelSpectrum spec(k, st.period);
+    const Inverse inv = inverse_for(spec, o);
+    if (k.lattice == LatticeKind::CC) {
+        Progress progress("prefilter", 3, o.quiet);
+        cc_filter(cosets[0], [&](int ky, int kz, Complex* a, int n) {
+            const KernelSpectrum::Row row = spec.row(ky, kz);
+            for (int kx = 0; kx < n; ++kx) a[kx] *= inv(row(kx));
+        }, progress);
+        return;
+    }
+    Progress progress("prefilter", 5, o.quiet);
+    const int mx = cosets[0].dims()[0];
+    bcc_filter(cosets[0], cosets[1], [&](int ky, int kz, Complex* a, Complex* b, int n) {
+        const KernelSpectrum::Row row = spec.row(ky, kz);
+        for (int kx = 0; kx < n; ++kx) {
+            a[kx] *= inv(row(kx));
+            b[kx] *= inv(row(kx + mx));
+        }
+    }, progress);
+}
+
+}  // namespace
+
+double default_epsilon(const Kernel& k) {
+    // Period 2 in every axis: xi = (1,0,0) is the character (-1)^{q_x}, on BCC +1 on the
+    // primary and -1 on the secondary coset, the BCC B-splines' null space.
+    const KernelSpectrum s(k, {2, 2, 2});
+    return std::fabs(s.at(1, 0, 0)) < kZeroThreshold * std::fabs(s.dc()) ? 0.01 : 0.0;
+}
+
+void validate(const Kernel& k, const PrefilterOptions& o) {
+    if (!(o.epsilon >= 0) || !std::isfinite(o.epsilon))
+        throw UsageError("--epsilon: expected a finite number >= 0, given " + num(o.epsilon));
+    if (!(o.lambda >= 0) || !std::isfinite(o.lambda))
+        throw UsageError("--lambda: expected a finite number >= 0, given " + num(o.lambda));
+    if (o.boundary == Boundary::Mirror && !is_cubic_bspline(k))
+        throw UsageError("--boundary mirror: the recursive filter is the cubic B-spline's; expected --kernel cc-tricubic, given " +
+                         std::string(k.name));
+    if (o.boundary == Boundary::Mirror && (o.epsilon > 0 || o.lambda > 0))
+        throw UsageError("--boundary mirror is the exact recursive inverse; expected --epsilon 0 and --lambda 0");
+}
+
+std::string frequency_string(const std::array<int, 3>& f) {
+    return "(" + std::to_string(f[0]) + "," + std::to_string(f[1]) + "," + std::to_string(f[2]) + ")";
+}
+
+SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, const PrefilterOptions& o) {
+    validate(k, o);
+    SpectrumStats st;
+    std::array<int, 3> freqs = dims;  // coset frequencies per axis
+    for (int a = 0; a < 3; ++a) {
+        if (o.boundary == Boundary::Mirror) freqs[a] = std::max(1, 2 * (dims[a] - 1));
+        st.period[a] = k.lattice == LatticeKind::BCC ? 2 * freqs[a] : freqs[a];
+    }
+    const KernelSpectrum spec(k, st.period);
+    const Inverse inv = inverse_for(spec, o);
+    tbb::combinable<Accumulator> acc;
+    for_each_frequency(spec, k.lattice, freqs, [&](int fx, int fy, int fz, double g, double w) {
+        Accumulator& a = acc.local();
+        const double ag = std::fabs(g), ae = std::fabs(inv.g_e(g));
+        const double gain = ae / (ae * ae + o.lambda);
+        take_min(ag, {fx, fy, fz}, a.min_g, a.min_g_at);
+        take_min(ae, {fx, fy, fz}, a.min_eff, a.min_eff_at);
+        a.max_g = std::max(a.max_g, ag);
+        a.max_eff = std::max(a.max_eff, ae);
+        a.max_gain = std::max(a.max_gain, gain);
+        a.sum_gain2 += w * gain * gain;
+        a.weight += w;
+    });
+    Accumulator all;
+    acc.combine_each([&](const Accumulator& a) { all.merge(a); });
+    st.g0 = spec.dc();
+    st.min_g = all.min_g;
+    st.max_g = all.max_g;
+    st.min_g_at = all.min_g_at;
+    st.min_eff = all.min_eff;
+    st.min_eff_at = all.min_eff_at;
+    st.condition = all.max_eff * all.max_gain;
+    st.noise_gain = std::sqrt(all.sum_gain2 / all.weight);
+    st.admissible = o.lambda > 0 || all.min_eff >= kZeroThreshold * std::fabs(inv.g_e(st.g0));
+    return st;
+}
+
+void require_admissible(const Kernel& k, const SpectrumStats& s, const PrefilterOptions& o) {
+    if (s.admissible) return;
+    const std::string period = std::to_string(s.period[0]) + "x" + std::to_string(s.period[1]) + "x" +
+                               std::to_string(s.period[2]);
+    const std::string g = o.epsilon > 0 ? "G + epsilon G(0)" : "G";
+    throw Error(std::string(k.name) + ": " + g + " has a zero at frequency " + frequency_string(s.min_eff_at) + " of the " +
+                period + "-periodic " + (k.lattice == LatticeKind::BCC ? "doubled grid" : "lattice") + " (min |" + g +
+                "| = " + num(s.min_eff, "%.2g") +
+                "); expected a kernel with nonzero spectrum, or --epsilon > 0 / --lambda > 0");
+}
+
+SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o) {
+    const int expected = k.lattice == LatticeKind::BCC ? 2 : 1;
+    if (int(cosets.size()) != expected)
+        throw Error(std::string("prefilter: kernel '") + k.name + "' expects " + std::to_string(expected) +
+                    " coset(s), given " + std::to_string(cosets.size()));
+    const SpectrumStats st = spectrum_stats(k, cosets[0].dims(), o);
+    require_admissible(k, st, o);
+    apply(k, st, o, cosets);
+    return st;
+}
+
+SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
+    check_lattice(k, v.spec, "the volume");
+    // Fail on the options and the spectrum before the doubles are allocated.
+    const SpectrumStats st = spectrum_stats(k, v.spec.stored_dims(), o);
+    require_admissible(k, st, o);
+    std::vector<RealGrid> g;
+    load(v, g);
+    apply(k, st, o, g);
+    store(g, v);
+    v.meta["bccvol:coefficients"] = k.name;
+    v.meta["bccvol:epsilon"] = num(o.epsilon, "%.17g");
+    v.meta["bccvol:lambda"] = num(o.lambda, "%.17g");
+    v.meta["bccvol:boundary"] = to_string(o.boundary);
+    v.meta["bccvol:min_G"] = num(st.min_g);
+    v.meta["bccvol:max_G"] = num(st.max_g);
+    v.meta["bccvol:condition"] = num(st.condition);
+    v.meta["bccvol:noise_gain"] = num(st.noise_gain);
+    return st;
+}
+
+}  // namespace bcc

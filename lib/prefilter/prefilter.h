@@ -1,0 +1,74 @@
+#pragma once
+// Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; DESIGN.md §5): the
+// coefficients c with sum_k c_k K(x_j - k) = f_j at every stored sample, padding included,
+// so that reconstructing c with K interpolates f. Periodic boundaries over the stored array
+// (C = F / G with the lattice's DFT; with --pad the wrap-around error lands in the pad), or,
+// for the cubic B-spline, mirror boundaries by the recursive filter. Double precision.
+#include <kernels/kernel.h>
+#include <lattice/volume.h>
+#include <prefilter/real_grid.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace bcc {
+
+enum class Boundary { Periodic, Mirror };
+const char* to_string(Boundary b);
+Boundary parse_boundary(const std::string& s);  // "periodic" | "mirror", else UsageError
+
+// Stabilizers are explicit: with G_e = G + epsilon G(0) the coefficients are
+// C = F G_e / (G_e^2 + lambda) (G is real: every kernel is symmetric); both 0 is the
+// exact inverse C = F / G.
+struct PrefilterOptions {
+    double epsilon = 0;
+    double lambda = 0;
+    Boundary boundary = Boundary::Periodic;
+    bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
+};
+
+// 0.01 (Csébfalvi et al.'s and the paper's 1%) for kernels whose spectrum vanishes at the
+// coset-alternating frequency, which are the BCC B-splines; 0 for every admissible kernel.
+double default_epsilon(const Kernel& k);
+
+// UsageError for negative or non-finite stabilizers, and for mirror boundaries with
+// anything but cc-tricubic without stabilizers (the recursive filter is the exact inverse).
+void validate(const Kernel& k, const PrefilterOptions& o);
+
+// The spectrum of the problem the prefilter solves, over all its frequencies: periodic,
+// the stored dims (BCC: doubled grid, twice the coset dims); mirror, the period 2(n-1) of
+// the whole-sample symmetric extension. Frequencies are integers modulo `period`.
+struct SpectrumStats {
+    std::array<int, 3> period{0, 0, 0};
+    double g0 = 0;                  // G(0)
+    double min_g = 0, max_g = 0;    // |G|
+    std::array<int, 3> min_g_at{0, 0, 0};
+    double min_eff = 0;             // |G + epsilon G(0)|
+    std::array<int, 3> min_eff_at{0, 0, 0};
+    // max |G_e| times the largest gain |G_e / (G_e^2 + lambda)|: max|G|/min|G|
+    // without stabilizers, bounded by max|G_e| / (2 sqrt(lambda)) with Tikhonov.
+    double condition = 0;
+    double noise_gain = 0;  // ||c|| / ||f|| for white noise f: RMS of that gain
+    bool admissible = false;  // lambda > 0, or min_eff >= 1e-8 |G_e(0)|
+};
+
+// "(fx,fy,fz)", as the error and the report print a frequency.
+std::string frequency_string(const std::array<int, 3>& f);
+
+// `dims`: the stored dims of one coset.
+SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, const PrefilterOptions& o);
+// Throws the one-line bcc::Error naming min |G| and the frequency where it occurs.
+void require_admissible(const Kernel& k, const SpectrumStats& s, const PrefilterOptions& o);
+
+// The double-precision core: cosets[c] holds coset c's stored samples (x fastest, padding
+// included) and is overwritten by its coefficients. Throws before any work when the
+// options are invalid or the spectrum has a zero that nothing stabilizes.
+SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o);
+
+// The float volume in place, through the double core; records bccvol:coefficients (the
+// kernel's name), bccvol:epsilon, bccvol:lambda, bccvol:boundary, bccvol:min_G,
+// bccvol:max_G, bccvol:condition and bccvol:noise_gain, and keeps every other entry.
+SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o);
+
+}  // namespace bcc

@@ -1,0 +1,53 @@
+#pragma once
+// A real 3D array in FFTW's in-place r2c layout, with its forward and inverse transforms:
+// the one buffer the prefilter works in, so the spectrum overwrites the samples and no
+// second copy is ever held (DESIGN.md §5).
+#include <array>
+#include <complex>
+#include <cstddef>
+#include <functional>
+#include <memory>
+
+namespace bcc {
+
+using Complex = std::complex<double>;
+
+class RealGrid {
+public:
+    // Zeroed; throws std::bad_alloc when it does not fit.
+    explicit RealGrid(const std::array<int, 3>& dims);
+
+    const std::array<int, 3>& dims() const { return dims_; }
+    std::size_t size() const { return std::size_t(dims_[0]) * dims_[1] * dims_[2]; }
+    // Complex values per spectrum row (FFTW's half spectrum keeps kx = 0..nx/2).
+    int half_x() const { return dims_[0] / 2 + 1; }
+
+    double& operator()(int i, int j, int k) { return data_.get()[offset(j, k) + i]; }
+    double operator()(int i, int j, int k) const { return data_.get()[offset(j, k) + i]; }
+    double* row(int j, int k) { return data_.get() + offset(j, k); }
+    const double* row(int j, int k) const { return data_.get() + offset(j, k); }
+    // Spectrum row (ky, kz), half_x() values; meaningful between forward() and inverse().
+    Complex* spectrum_row(int ky, int kz) { return reinterpret_cast<Complex*>(row(ky, kz)); }
+
+    void forward();  // r2c in place: F(k) = sum_n f(n) exp(-2 pi i k.n / dims)
+    void inverse();  // c2r in place, unnormalized: leaves size() times the samples
+
+private:
+    std::size_t offset(int j, int k) const { return (std::size_t(k) * dims_[1] + j) * std::size_t(2 * half_x()); }
+
+    std::array<int, 3> dims_;
+    std::unique_ptr<double, void (*)(void*)> data_;
+};
+
+class Progress;
+
+// fn(ky, kz) for every spectrum row of a dims-sized grid, rows in parallel.
+void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<void(int ky, int kz)>& fn);
+
+// Filters a CC signal in the frequency domain: transform, fn(ky, kz, a, n) on each row with
+// a[kx] = F(k), kx < n, transform back (normalized). Progress advances once per
+// transform and once for the spectrum pass (3 in all).
+using CcRowFilter = std::function<void(int ky, int kz, Complex* a, int n)>;
+void cc_filter(RealGrid& g, const CcRowFilter& fn, Progress& progress);
+
+}  // namespace bcc
