@@ -4,6 +4,7 @@
 
 #include <eval/error_stats.h>
 #include <io/volume_file.h>
+#include <kernels/coefficients.h>
 #include <util/error.h>
 
 #include <cstdio>
@@ -18,15 +19,6 @@ struct EvalArgs {
     unsigned long long samples = 100000, seed = 1;
     bool json = false, force = false;
 };
-
-// Coefficients made for one kernel mean nothing to another (issue 3 adds the prefilter).
-void check_coefficients(const Volume& v, const Kernel& k, const std::string& file, bool force) {
-    const std::string c = v.coefficients();
-    if (c == "samples" || force) return;
-    if (c.rfind(k.name, 0) == 0) return;
-    throw Error("'" + file + "' holds coefficients for '" + c + "', expected samples or coefficients for " + k.name +
-                " (use --force to evaluate anyway)");
-}
 
 void run(const EvalArgs& a) {
     const Kernel& k = find_kernel(a.kernel);
@@ -76,7 +68,7 @@ void add_eval(CLI::App& app) {
     s->add_option("--backend", a->backend, "cpu (gl: with the render issue)")->capture_default_str();
     s->add_option("--form", a->form, "pp or b")->capture_default_str();
     s->add_flag("--json", a->json, "one JSON object on stdout");
-    s->add_flag("--force", a->force, "evaluate coefficients made for another kernel");
+    s->add_flag("--force", a->force, "reconstruct from whatever the file holds (samples for a non-interpolating kernel, or another kernel's coefficients)");
     s->callback([a] { run(*a); });
 }
 

@@ -81,7 +81,7 @@ TEST_CASE("cli: resample, info and eval work together", "[cli]") {
     CHECK(r.code == 0);
     CHECK_THAT(r.out, Catch::Contains("bcc 8x8x16") && Catch::Contains("coefficients  samples") &&
                           Catch::Contains("function:ml") && Catch::Contains("resample --function ml"));
-    r = bccvol(t, "eval " + t / "b.vdb --kernel bcc-quintic --function ml --samples 2000 --json");
+    r = bccvol(t, "eval " + t / "b.vdb --kernel bcc-quintic --function ml --samples 2000 --json --force");
     CHECK(r.code == 0);
     for (const char* key : {"\"kernel\"", "\"lattice\"", "\"form\"", "\"backend\"", "\"samples\"", "\"seed\"",
                             "\"l1_mean\"", "\"l1_std\"", "\"l2_mean\"", "\"l2_std\"", "\"max_error\"", "\"seconds\"",
@@ -162,4 +162,26 @@ TEST_CASE("cli: bad files and outputs exit 1, one line, no partial output", "[cl
     CHECK(files == std::vector<std::string>{"cc.vdb", "cut.vdb", "junk.vdb", "nan.nrrd", "short.nrrd"});
     // The same NaN input is accepted when asked for.
     CHECK(bccvol(t, "resample " + t / "nan.nrrd --lattice bcc --size 4x4x8 --allow-nonfinite -q -o " + t / "out.vdb").code == 0);
+}
+
+TEST_CASE("cli: eval refuses coefficients that do not belong to the kernel, and says what to run", "[cli]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "s.vdb").code == 0);
+    REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic -q -o " + t / "q.vdb").code == 0);
+    Run r = bccvol(t, "eval " + t / "s.vdb --kernel bcc-quintic --samples 100");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("does not interpolate") && Catch::Contains("bccvol prefilter") &&
+                          Catch::Contains("--kernel bcc-quintic"));
+    CHECK(lines(r.err) == 1);
+    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-tricubic --samples 100");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("holds coefficients for bcc-quintic"));
+    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-linear --samples 100");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("expected samples"));
+    // What is allowed: the kernel's own coefficients, samples for an interpolating
+    // kernel, and anything with --force.
+    CHECK(bccvol(t, "eval " + t / "q.vdb --kernel bcc-quintic --samples 100").code == 0);
+    CHECK(bccvol(t, "eval " + t / "s.vdb --kernel bcc-linear --samples 100").code == 0);
+    CHECK(bccvol(t, "eval " + t / "s.vdb --kernel bcc-quintic --samples 100 --force").code == 0);
 }
