@@ -64,3 +64,38 @@ target_compile_definitions(bccvol-tests PRIVATE
 add_dependencies(bccvol-tests bccvol)
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
+
+# ---- GL: lib/gl, shaders/ (DESIGN.md §7) -------------------------------------------------
+# Every GL call goes through a glad loader generated at build time by Debian's python3-glad
+# (--reproducible: from the Khronos XML it ships, no network); libEGL and libOSMesa are
+# dlopen'ed, so no GL library is linked. shaders/*.glsl are embedded as string literals.
+enable_language(C)
+find_program(BCCVOL_GLAD_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(BCCVOL_GLAD_PYTHON python3)
+execute_process(COMMAND ${BCCVOL_GLAD_PYTHON} -c "import glad" RESULT_VARIABLE BCCVOL_GLAD_MISSING
+  OUTPUT_QUIET ERROR_QUIET)
+if(BCCVOL_GLAD_MISSING)
+  message(FATAL_ERROR "${BCCVOL_GLAD_PYTHON} cannot import glad: install python3-glad (make deps)")
+endif()
+set(BCCVOL_GLAD_DIR ${CMAKE_BINARY_DIR}/glad)
+add_custom_command(
+  OUTPUT ${BCCVOL_GLAD_DIR}/src/gl.c ${BCCVOL_GLAD_DIR}/include/glad/gl.h
+  COMMAND ${BCCVOL_GLAD_PYTHON} -m glad --quiet --reproducible --api gl:core=4.5 --extensions=
+          --out-path ${BCCVOL_GLAD_DIR} c
+  COMMENT "Generating the glad loader (GL 4.5 core)" VERBATIM)
+file(GLOB BCCVOL_SHADERS CONFIGURE_DEPENDS shaders/*.glsl)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp
+  COMMAND ${CMAKE_COMMAND} -DSHADER_DIR=${CMAKE_SOURCE_DIR}/shaders
+          -DOUT=${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp -P ${CMAKE_SOURCE_DIR}/lib/gl/embed_shaders.cmake
+  DEPENDS ${BCCVOL_SHADERS} ${CMAKE_SOURCE_DIR}/lib/gl/embed_shaders.cmake
+  COMMENT "Embedding shaders/*.glsl" VERBATIM)
+file(GLOB BCCVOL_GL_SOURCES CONFIGURE_DEPENDS lib/gl/*.cpp)
+add_library(bccvol_gl STATIC ${BCCVOL_GL_SOURCES} ${BCCVOL_GLAD_DIR}/src/gl.c
+  ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
+set_source_files_properties(${BCCVOL_GLAD_DIR}/src/gl.c PROPERTIES COMPILE_OPTIONS -w)
+target_include_directories(bccvol_gl PUBLIC ${BCCVOL_GLAD_DIR}/include)
+target_link_libraries(bccvol_gl PUBLIC bccvol_lib PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(bccvol PRIVATE bccvol_gl)
+target_link_libraries(bccvol-tests PRIVATE bccvol_gl)
+# ---- end GL ------------------------------------------------------------------------------

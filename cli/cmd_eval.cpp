@@ -1,8 +1,11 @@
-// bccvol eval VOL --kernel K --function F [--samples N] [--seed S] [--form pp|b] [--json]
+// bccvol eval VOL --kernel K --function F [--samples N] [--seed S] [--form pp|b]
+//   [--backend cpu|gl [--fetch nn|lin] [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D]] [--json]
 #include "commands.h"
 #include "json.h"
 
 #include <eval/error_stats.h>
+#include <gl/context.h>
+#include <gl/eval_gl.h>
 #include <io/volume_file.h>
 #include <kernels/coefficients.h>
 #include <util/error.h>
@@ -16,6 +19,8 @@ namespace {
 
 struct EvalArgs {
     std::string input, kernel, function = "ml", backend = "cpu", form = "pp";
+    std::string fetch = "nn", gl = "auto", shader_dir;
+    int gl_device = -1;
     unsigned long long samples = 100000, seed = 1;
     bool json = false, force = false;
 };
@@ -27,13 +32,26 @@ void run(const EvalArgs& a) {
     opt.form = parse_form(a.form);
     opt.samples = a.samples;
     opt.seed = a.seed;
-    if (a.backend == "gl") throw UsageError("--backend gl is not yet implemented (expected cpu)");
-    if (a.backend != "cpu") throw UsageError("unknown backend '" + a.backend + "' (expected cpu or gl)");
+    if (a.backend != "cpu" && a.backend != "gl")
+        throw UsageError("unknown backend '" + a.backend + "' (expected cpu or gl)");
+    const bool gl = a.backend == "gl";
+    const Fetch fetch = parse_fetch(a.fetch);
+    if (!gl && fetch != Fetch::NN) throw UsageError("--fetch lin is a texture fetch: expected --backend gl with it");
+    if (gl) check_variant({k, opt.form, fetch});
+    const GlBackend gl_backend = parse_gl_backend(a.gl);
     const Volume v = read_volume(a.input);
     check_lattice(k, v.spec, "'" + a.input + "'");
     check_finite(v, a.input);
     check_coefficients(v, k, a.input, a.force);
-    const EvalResult r = eval_cpu(v, k, f, opt);
+    EvalResult r;
+    GlInfo gl_info;
+    if (gl) {
+        const GlContext context = create_context(gl_backend, a.gl_device);
+        gl_info = context.info();
+        r = eval_gl(v, k, f, opt, fetch, ShaderLibrary(a.shader_dir));
+    } else {
+        r = eval_cpu(v, k, f, opt);
+    }
     if (a.json) {
         JsonObject o;
         o.add("kernel", k.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
@@ -42,12 +60,15 @@ void run(const EvalArgs& a) {
         o.add("samples", (unsigned long long)r.samples).add("seed", (unsigned long long)opt.seed);
         o.add("l1_mean", r.l1_mean).add("l1_std", r.l1_std).add("l2_mean", r.l2_mean).add("l2_std", r.l2_std);
         o.add("max_error", r.max_error).add("seconds", r.seconds).add("evals_per_second", r.evals_per_second);
+        if (gl) o.add("fetch", to_string(fetch)).add("gl_renderer", gl_info.renderer).add("gl_path", gl_info.path);
         std::printf("%s\n", o.str().c_str());
         return;
     }
     std::printf("%s on %s %s (pad %d, %s), %s-form, %s backend, function %s\n", k.name, to_string(v.spec.kind),
                 v.spec.size_string().c_str(), v.spec.pad, v.coefficients().c_str(), to_string(opt.form),
                 a.backend.c_str(), f.name);
+    if (gl)
+        std::printf("  %s fetches, %s via %s\n", to_string(fetch), gl_info.renderer.c_str(), gl_info.path.c_str());
     std::printf("  samples %llu (seed %llu)\n", (unsigned long long)r.samples, (unsigned long long)opt.seed);
     std::printf("  L1: mu_1 = %.6f   sqrt(sigma_1) = %.6f\n", r.l1_mean, r.l1_std);
     std::printf("  L2: mu_2 = %.6f   sqrt(sigma_2) = %.6f\n", r.l2_mean, r.l2_std);
@@ -65,8 +86,13 @@ void add_eval(CLI::App& app) {
     s->add_option("-f,--function", a->function, "analytic truth: " + function_names())->capture_default_str();
     s->add_option("-n,--samples", a->samples, "random points")->capture_default_str();
     s->add_option("--seed", a->seed, "seed of the point generator")->capture_default_str();
-    s->add_option("--backend", a->backend, "cpu (gl: with the render issue)")->capture_default_str();
+    s->add_option("--backend", a->backend, "cpu (double, TBB) or gl (the GLSL, float)")->capture_default_str();
     s->add_option("--form", a->form, "pp or b")->capture_default_str();
+    s->add_option("--fetch", a->fetch, "gl: nn or lin texture fetches (Table 1)")->capture_default_str();
+    s->add_option("--gl", a->gl, "gl: auto (EGL device, EGL surfaceless, OSMesa), egl or osmesa")
+        ->capture_default_str();
+    s->add_option("--gl-device", a->gl_device, "gl: EGL device index (-1: hardware first)")->capture_default_str();
+    s->add_option("--shader-dir", a->shader_dir, "gl: read shaders from this folder instead of the embedded ones");
     s->add_flag("--json", a->json, "one JSON object on stdout");
     s->add_flag("--force", a->force, "reconstruct from whatever the file holds (samples for a non-interpolating kernel, or another kernel's coefficients)");
     s->callback([a] { run(*a); });

@@ -1,7 +1,9 @@
 // bccvol info FILE [--json]: lattice, sizes, world box, value range, coefficients, provenance.
+// bccvol info --gl[=auto|egl|osmesa]: the OpenGL context bccvol gets and how it got it.
 #include "commands.h"
 #include "json.h"
 
+#include <gl/context.h>
 #include <io/volume_file.h>
 #include <util/error.h>
 
@@ -9,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <sstream>
 
 namespace bcc::cli {
 
@@ -28,11 +31,35 @@ struct Range {
 };
 
 struct InfoArgs {
-    std::string input;
+    std::string input, gl;
+    int gl_device = -1;
     bool json = false;
 };
 
+void print_gl(const InfoArgs& a) {
+    std::string log;
+    const GlContext c = create_context(parse_gl_backend(a.gl), a.gl_device, &log);
+    const GlInfo& g = c.info();
+    if (a.json) {
+        JsonObject o;
+        o.add("gl_vendor", g.vendor).add("gl_renderer", g.renderer).add("gl_version", g.version);
+        o.add("glsl_version", g.glsl).add("gl_path", g.path).add("gl_tried", log);
+        std::printf("%s\n", o.str().c_str());
+        return;
+    }
+    std::printf("OpenGL (--gl %s)\n", a.gl.c_str());
+    std::printf("  vendor        %s\n", g.vendor.c_str());
+    std::printf("  renderer      %s\n", g.renderer.c_str());
+    std::printf("  version       %s (GLSL %s)\n", g.version.c_str(), g.glsl.c_str());
+    std::printf("  path          %s\n", g.path.c_str());
+    std::printf("  tried\n");
+    std::istringstream lines(log);
+    for (std::string line; std::getline(lines, line);) std::printf("    %s\n", line.c_str());
+}
+
 void run(const InfoArgs& a) {
+    if (a.gl.empty() == a.input.empty()) throw UsageError("info: expected either a volume file or --gl");
+    if (!a.gl.empty()) return print_gl(a);
     const Volume v = read_volume(a.input);
     const LatticeSpec& s = v.spec;
     Range inside, all;
@@ -87,7 +114,9 @@ void run(const InfoArgs& a) {
 void add_info(CLI::App& app) {
     auto a = std::make_shared<InfoArgs>();
     auto* s = app.add_subcommand("info", "describe a volume file: lattice, sizes, box, value range, provenance");
-    s->add_option("input", a->input, "volume (.vdb, .nrrd, .nhdr)")->required();
+    s->add_option("input", a->input, "volume (.vdb, .nrrd, .nhdr)");
+    s->add_flag("--gl{auto}", a->gl, "the OpenGL context: vendor, renderer, version, path (--gl=egl, --gl=osmesa)");
+    s->add_option("--gl-device", a->gl_device, "with --gl: EGL device index (-1: hardware first)");
     s->add_flag("--json", a->json, "one JSON object on stdout");
     s->callback([a] { run(*a); });
 }

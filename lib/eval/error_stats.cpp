@@ -19,27 +19,22 @@ Vec3 eval_point(std::uint64_t seed, std::uint64_t j, const Box& box) {
     return p;
 }
 
-EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt) {
+EvalPoints eval_points(const Function& f, const EvalOptions& opt) {
     if (opt.samples < 2 || opt.samples > 100000000ULL)
         throw UsageError("samples: expected 2..100000000, given " + std::to_string(opt.samples));
-    const Reconstructor rec(v, k, opt.form);
     const std::size_t n = opt.samples;
-    std::vector<Vec3> pts(n);
-    std::vector<double> truth(n), recon(n);
+    EvalPoints pts{std::vector<Vec3>(n), std::vector<double>(n)};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t j = r.begin(); j != r.end(); ++j) {
-            pts[j] = eval_point(opt.seed, j, f.box);
-            truth[j] = f.value(pts[j]);
+            pts.x[j] = eval_point(opt.seed, j, f.box);
+            pts.truth[j] = f.value(pts.x[j]);
         }
     });
+    return pts;
+}
 
-    const auto t0 = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t j = r.begin(); j != r.end(); ++j) recon[j] = rec(pts[j]);
-    });
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    // Sequential sums in a fixed order: the statistics do not depend on thread timing.
+EvalResult error_statistics(const std::vector<double>& truth, const std::vector<double>& recon, double seconds) {
+    const std::size_t n = truth.size();
     double s1 = 0, s1sq = 0, s2 = 0, s2sq = 0, mx = 0;
     for (std::size_t j = 0; j < n; ++j) {
         const double e = std::fabs(truth[j] - recon[j]);
@@ -59,9 +54,22 @@ EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const E
     res.l1_std = std::sqrt(std::max(0.0, s1sq / n - res.l1_mean * res.l1_mean));
     res.l2_std = std::sqrt(std::max(0.0, s2sq / n - res.l2_mean * res.l2_mean));
     res.max_error = mx;
-    res.seconds = secs;
-    res.evals_per_second = secs > 0 ? n / secs : 0;
+    res.seconds = seconds;
+    res.evals_per_second = seconds > 0 ? n / seconds : 0;
     return res;
+}
+
+EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt) {
+    const EvalPoints pts = eval_points(f, opt);
+    const Reconstructor rec(v, k, opt.form);
+    const std::size_t n = pts.x.size();
+    std::vector<double> recon(n);
+    const auto t0 = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t j = r.begin(); j != r.end(); ++j) recon[j] = rec(pts.x[j]);
+    });
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return error_statistics(pts.truth, recon, secs);
 }
 
 }  // namespace bcc

@@ -5,6 +5,7 @@
 #include <kernels/kernel.h>
 
 #include <cstdint>
+#include <vector>
 
 namespace bcc {
 
@@ -26,6 +27,18 @@ struct EvalResult {
 // Point j of a run: a pure function of (seed, j), so any thread order and any kernel
 // sees the same points (the paper evaluates every filter on identical samples).
 Vec3 eval_point(std::uint64_t seed, std::uint64_t j, const Box& box);
+
+// The points of a run and the truth there, made before any timing; shared by the backends.
+// Throws UsageError for a sample count outside 2..1e8.
+struct EvalPoints {
+    std::vector<Vec3> x;
+    std::vector<double> truth;
+};
+EvalPoints eval_points(const Function& f, const EvalOptions& opt);
+
+// The statistics of e = |truth - recon|, summed sequentially in a fixed order so that they
+// do not depend on thread timing; seconds is the reconstruction's time.
+EvalResult error_statistics(const std::vector<double>& truth, const std::vector<double>& recon, double seconds);
 
 EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt);
 

@@ -1,0 +1,33 @@
+#pragma once
+// The ways of making a headless context, behind one interface so that create_context can
+// try them in order. Each opener appends one line per attempt to `log` ("path: ok" or
+// "path: why it failed") and returns null when none of its attempts worked.
+#include <gl/context.h>
+
+#include <glad/gl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace bcc {
+
+struct GlContext::Platform {
+    virtual ~Platform() = default;
+    // The context's own GetProcAddress, for glad (the context is current).
+    virtual GLADapiproc proc(const char* name) const = 0;
+    std::string path;
+};
+
+// device < 0: every device, hardware before software; else that index only.
+std::unique_ptr<GlContext::Platform> open_egl_device(int device, std::vector<std::string>& log);
+std::unique_ptr<GlContext::Platform> open_egl_surfaceless(std::vector<std::string>& log);
+std::unique_ptr<GlContext::Platform> open_osmesa(std::vector<std::string>& log);
+
+// The context versions asked for, best first (DESIGN.md §7: 4.5 core, 3.3 at least).
+struct GlVersion {
+    int major, minor;
+};
+inline constexpr GlVersion kGlVersions[] = {{4, 5}, {3, 3}};
+
+}  // namespace bcc

@@ -1,0 +1,36 @@
+#include <gl/kernel_variant.h>
+#include <util/error.h>
+
+namespace bcc {
+
+const char* to_string(Fetch f) { return f == Fetch::LIN ? "lin" : "nn"; }
+
+Fetch parse_fetch(const std::string& s) {
+    if (s == "nn") return Fetch::NN;
+    if (s == "lin") return Fetch::LIN;
+    throw UsageError("unknown fetch '" + s + "' (expected nn or lin)");
+}
+
+void check_variant(const KernelVariant& v) {
+    if (v.fetch != Fetch::LIN) return;
+    if (v.kernel.fetch_lin == 0)
+        throw UsageError("kernel '" + std::string(v.kernel.name) +
+                         "' has no LIN-fetch form (Table 1: n.a.); expected --fetch nn");
+    if (v.form == Form::B)
+        throw UsageError("--fetch lin computes the separable weights (pp-form); expected --form pp with --fetch lin");
+}
+
+std::string variant_defines(const KernelVariant& v) {
+    std::string s = "#define RECONSTRUCT " + std::string(v.kernel.glsl) + "\n";
+    if (v.form == Form::B) s += "#define FORM_B\n";
+    if (v.fetch == Fetch::LIN) s += "#define FETCH_LIN\n";
+    return s;
+}
+
+std::string kernel_shader_file(const Kernel& k) { return std::string(k.glsl) + ".glsl"; }
+
+std::string to_string(const KernelVariant& v) {
+    return std::string(v.kernel.name) + " " + to_string(v.form) + " " + to_string(v.fetch);
+}
+
+}  // namespace bcc

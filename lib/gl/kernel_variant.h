@@ -1,0 +1,28 @@
+#pragma once
+// Which GLSL a kernel runs as: its function in shaders/<glsl>.glsl (the registry's `glsl`
+// field), in pp-form or B-form, with NN or LIN texture fetches (Table 1), chosen by
+// preamble #defines (FORM_B, FETCH_LIN) and named RECONSTRUCT for the program around it.
+#include <kernels/kernel.h>
+
+#include <string>
+
+namespace bcc {
+
+enum class Fetch { NN, LIN };
+const char* to_string(Fetch f);
+Fetch parse_fetch(const std::string& s);  // "nn" | "lin"; UsageError
+
+struct KernelVariant {
+    const Kernel& kernel;
+    Form form;
+    Fetch fetch;
+};
+
+// UsageError where the variant does not exist: LIN where Table 1 has n.a., or LIN with the
+// B-form (a LIN fetch computes the separable weights: it is pp-form).
+void check_variant(const KernelVariant& v);
+std::string variant_defines(const KernelVariant& v);
+std::string kernel_shader_file(const Kernel& k);  // "<glsl>.glsl"
+std::string to_string(const KernelVariant& v);    // "bcc-quintic pp nn"
+
+}  // namespace bcc

@@ -1,0 +1,31 @@
+#pragma once
+// A volume in R32F 3D textures, laid out as the paper stores each kernel's data (§4.1):
+// CC in one texture; BCC for the box splines (and nearest) in one interleaved texture
+// (Fig. 6); BCC for the B-splines in two CC textures, one per coset, so that they can use
+// LIN fetches. NEAREST filtering for NN fetches, LINEAR for LIN, CLAMP_TO_EDGE.
+#include <gl/kernel_variant.h>
+#include <gl/objects.h>
+#include <lattice/volume.h>
+
+#include <vector>
+
+namespace bcc {
+
+enum class TextureLayout { Cc, BccCosets, BccInterleaved };
+// The BCC kernels with LIN fetches are exactly those that are a CC B-spline per coset.
+TextureLayout texture_layout(const Kernel& k);
+
+class VolumeTextures {
+public:
+    VolumeTextures(const Volume& v, TextureLayout layout, Fetch fetch);
+    // Binds the textures to units first_unit, first_unit+1 and sets the program's sampler
+    // uniforms (shaders/storage_*.glsl) and u_pad.
+    void bind(const GlProgram& p, int first_unit) const;
+
+private:
+    TextureLayout layout_;
+    int pad_;
+    std::vector<GlTexture> textures_;
+};
+
+}  // namespace bcc

@@ -1,0 +1,122 @@
+// Quintic box spline (§3.2.2; CPU: box_spline_quintic.cpp for Algorithm 1 and the B-form,
+// box_spline_quintic_pp.cpp for the pp-form): 32 NN fetches.
+#include "box_spline.glsl"
+
+// The 32 support points for a focus: BCC coordinates relative to its base in the sorted
+// frame (a >= b >= c), the corners of the 7 unit cubes that p' + s(1,1,1), |s| <= 1,
+// crosses. The CPU's kQuinticStencil.
+const ivec3 QUINTIC_STENCIL[32] = ivec3[32](
+    ivec3(-1, -1, 0), ivec3(-1, 0, -1), ivec3(0, -1, -1), ivec3(0, 0, 0), ivec3(0, 1, -1), ivec3(0, 1, 1),
+    ivec3(1, -1, 0), ivec3(1, 0, -1), ivec3(1, 0, 1), ivec3(1, 1, 0), ivec3(1, 1, 2), ivec3(1, 2, 1),
+    ivec3(2, 0, 0), ivec3(2, 1, 1), ivec3(2, 2, 0), ivec3(2, 2, 2), ivec3(-1, -1, -1), ivec3(-1, 0, 0),
+    ivec3(0, -1, 0), ivec3(0, 0, -1), ivec3(0, 0, 1), ivec3(0, 1, 0), ivec3(1, -1, -1), ivec3(1, 0, 0),
+    ivec3(1, 1, -1), ivec3(1, 1, 1), ivec3(1, 2, 0), ivec3(1, 2, 2), ivec3(2, 0, 1), ivec3(2, 1, 0),
+    ivec3(2, 1, 2), ivec3(2, 2, 1));
+
+// Stencil point s of focus f in the doubled grid: m[order[i]] = stencil[i], then M m.
+ivec3 quintic_point(Focus f, int s) {
+    ivec3 m = QUINTIC_STENCIL[s];
+    return f.base + m.x * f.xa + m.y * f.xb + m.z * f.xc;
+}
+
+#ifdef FORM_B
+// The pieces of Eqs. (7)-(10) times 960 (mu = 1/960, nu = 2/960, eta = 4/960), on the
+// fundamental domain x >= y >= z >= 0.
+float cube(float t) { return t * t * t; }
+float piece_b(float x, float y, float z) {
+    return cube(x + y - 4.0) * (-3.0 * x * y - 5.0 * z * z + 2.0 * x + 2.0 * y + 20.0 * z + x * x + y * y - 24.0);
+}
+float piece_t2(float x, float y, float z) {
+    return 2.0 * cube(x + z - 2.0) * (x * x - 9.0 * x - 3.0 * x * z + 10.0 * y - 5.0 * y * y + 14.0 + 11.0 * z + z * z);
+}
+float piece_t3(float x, float y, float z) {
+    return 2.0 * cube(y + z - 2.0) * (46.0 - 30.0 * x - z - y + 3.0 * z * y + 5.0 * x * x - y * y - z * z);
+}
+float piece_t4(float x, float y, float z) {
+    return 4.0 * cube(x + y - 2.0) * (x * x + x - 3.0 * x * y - 5.0 * z * z + y * y + y - 6.0);
+}
+float piece_r3a(float x, float y, float z) {
+    return cube(x + y - 4.0) * (-x * x + 8.0 * x + 3.0 * x * y - y * y + 5.0 * z * z - 16.0 - 12.0 * y);
+}
+
+// Algorithm 1, quintic, with R2 = B + T2 + T3 (DESIGN.md §4: the printed R2 lacks T2).
+float bsp_quintic(vec3 p) {
+    vec3 s = box_fold(p);
+    float x = s.x, y = s.y, z = s.z;
+    float r;
+    if (x + y > 4.0)
+        return 0.0;
+    else if (x + y < 2.0)
+        r = piece_b(x, y, z) + piece_t2(x, y, z) + piece_t3(x, y, z) - piece_t4(x, y, z);
+    else if (x + z < 2.0)
+        r = piece_b(x, y, z) + piece_t2(x, y, z) + piece_t3(x, y, z);
+    else if (y + z < 2.0)
+        r = x - z > 2.0 ? piece_r3a(x, y, z) : piece_b(x, y, z) + piece_t3(x, y, z);
+    else
+        r = piece_b(x, y, z);
+    return r * (1.0 / 960.0);
+}
+
+float bcc_quintic(vec3 p) {
+    Focus f = box_focus(p);
+    float sum = 0.0;
+    for (int s = 0; s < 32; ++s) {
+        ivec3 g = quintic_point(f, s);
+        sum += bcc_fetch(g) * bsp_quintic(vec3(g) - p);
+    }
+    return sum;
+}
+
+#else
+// pp-form: one polynomial on the tetrahedron of focus. In BCC coordinates the quintic is
+// the trilinear B-spline smoothed by a hat along the diagonal,
+//     f(p') = integral_{-1}^{1} (1-|s|) T(p' + s(1,1,1)) ds,
+// T the trilinear interpolant. Integrate the central cube's trilinear polynomial over the
+// whole segment, then add per face the segment crosses the change of polynomial beyond it.
+
+// integral_0^L (L-t) t G(u + dir t, w + dir t) dt, G bilinear with corner values g00,
+// g10 (u=1), g01 (w=1), g11.
+float quintic_beyond(float g00, float g10, float g01, float g11, float u, float w, float len, float dir) {
+    float gu = g10 - g00, gw = g01 - g00, guw = g11 - g10 - g01 + g00;
+    float g = g00 + gu * u + (gw + guw * u) * w;
+    float slope = gu + gw + guw * (u + w);
+    return len * len * len * (g * (1.0 / 6.0) + len * (dir * slope * (1.0 / 12.0) + len * guw * (1.0 / 20.0)));
+}
+
+// The gathered values by sorted-frame coordinate, each in [-1, 2].
+#define AT(i, j, k) v[(i) + 1 + 4 * ((j) + 1) + 16 * ((k) + 1)]
+// Second differences along sorted axis 0, 1, 2 at (i, j, k).
+#define DD0(i, j, k) (AT((i) - 1, j, k) - 2.0 * AT(i, j, k) + AT((i) + 1, j, k))
+#define DD1(i, j, k) (AT(i, (j) - 1, k) - 2.0 * AT(i, j, k) + AT(i, (j) + 1, k))
+#define DD2(i, j, k) (AT(i, j, (k) - 1) - 2.0 * AT(i, j, k) + AT(i, j, (k) + 1))
+
+float bcc_quintic(vec3 p) {
+    Focus f = box_focus(p);
+    float v[64];
+    for (int s = 0; s < 32; ++s) {
+        ivec3 m = QUINTIC_STENCIL[s];
+        AT(m.x, m.y, m.z) = bcc_fetch(quintic_point(f, s));
+    }
+    float a = f.a, b = f.b, c = f.c;
+    // Central cube in monomial form; the hat's moments are 1, 0, 1/6, 0, so its integral
+    // along the diagonal is T0(p') + (1/12) d^2/ds^2 T0.
+    float t000 = AT(0, 0, 0);
+    float t100 = AT(1, 0, 0) - t000, t010 = AT(0, 1, 0) - t000, t001 = AT(0, 0, 1) - t000;
+    float t110 = AT(1, 1, 0) - AT(1, 0, 0) - AT(0, 1, 0) + t000;
+    float t101 = AT(1, 0, 1) - AT(1, 0, 0) - AT(0, 0, 1) + t000;
+    float t011 = AT(0, 1, 1) - AT(0, 1, 0) - AT(0, 0, 1) + t000;
+    float t111 = AT(1, 1, 1) - AT(1, 1, 0) - AT(1, 0, 1) - AT(0, 1, 1) + AT(1, 0, 0) + AT(0, 1, 0) + AT(0, 0, 1) - t000;
+    float r = t000 + a * (t100 + b * (t110 + c * t111) + c * t101) + b * (t010 + c * t011) + c * t001 +
+              (1.0 / 6.0) * (t110 + t101 + t011 + t111 * (a + b + c));
+    // Backwards (s < 0) across z=0, y=0, x=0; forwards across x=1, y=1, z=1, in face-local
+    // coordinates where the segment meets the face.
+    float ac = a - c, bc = b - c, ab = a - b, cb = c - b + 1.0, ba = b - a + 1.0, ca = c - a + 1.0;
+    r += quintic_beyond(DD2(0, 0, 0), DD2(1, 0, 0), DD2(0, 1, 0), DD2(1, 1, 0), ac, bc, 1.0 - c, -1.0);
+    r += quintic_beyond(DD1(0, 0, -1), DD1(1, 0, -1), DD1(0, 0, 0), DD1(1, 0, 0), ab, cb, 1.0 - b, -1.0);
+    r += quintic_beyond(DD0(0, -1, -1), DD0(0, 0, -1), DD0(0, -1, 0), DD0(0, 0, 0), ba, ca, 1.0 - a, -1.0);
+    r += quintic_beyond(DD0(1, 0, 0), DD0(1, 1, 0), DD0(1, 0, 1), DD0(1, 1, 1), ba, ca, a, 1.0);
+    r += quintic_beyond(DD1(1, 1, 0), DD1(2, 1, 0), DD1(1, 1, 1), DD1(2, 1, 1), ab, cb, b, 1.0);
+    r += quintic_beyond(DD2(1, 1, 1), DD2(2, 1, 1), DD2(1, 2, 1), DD2(2, 2, 1), ac, bc, c, 1.0);
+    return r;
+}
+#endif

@@ -1,0 +1,4 @@
+// A CC volume: one texture.
+#include "cc_texture.glsl"
+
+uniform sampler3D u_volume;
