@@ -15,6 +15,7 @@ void add_render(CLI::App& app);
 void add_eval(CLI::App& app);
 void add_info(CLI::App& app);
 void add_kernels(CLI::App& app);
+void add_plan(CLI::App& app);
 
 // The whole command line, recorded in every file written (bccvol:command).
 const std::string& command_line();

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
     cli::add_eval(app);
     cli::add_info(app);
     cli::add_kernels(app);
+    cli::add_plan(app);
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
         bool known = false;

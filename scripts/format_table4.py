@@ -40,6 +40,8 @@ def main():
     ap.add_argument("--paper", required=True)
     ap.add_argument("--runs", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--name", default="table4", help="base name of the written files")
+    ap.add_argument("--box-scale", default="1", help="the lattices' box was [-S,S]^3")
     a = ap.parse_args()
     paper = read_paper(a.paper)
     runs = read_runs(a.runs)
@@ -60,6 +62,9 @@ def main():
 
     title = ("Table 4 - Marschner-Lobb, CC 40^3 and BCC 31x31x62, N = %d random points (seed %d).\n"
              "Each cell: ours | paper | (ours - paper) / paper." % (samples, seed))
+    if a.box_scale != "1":
+        title += ("\nHypothesis run: lattices over [-%s,%s]^3 (spacing x %s), errors still over [-1,1]^3."
+                  % (a.box_scale, a.box_scale, a.box_scale))
     lines = [title, ""]
     head = "%-34s %-5s" % ("filter", "pad") + "".join("  %-27s" % m[1] for m in METRICS)
     lines += [head, "-" * len(head)]
@@ -121,11 +126,12 @@ def main():
         sys.stdout = None
 
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "table4.csv.tmp"), "w", newline="") as f:
+    base = os.path.join(a.out, a.name)
+    with open(base + ".csv.tmp", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["row", "group", "filter", "kernel", "prefiltered", "pad", "metric", "ours", "paper", "rel_diff"])
         w.writerows(csv_rows)
-    os.replace(os.path.join(a.out, "table4.csv.tmp"), os.path.join(a.out, "table4.csv"))
+    os.replace(base + ".csv.tmp", base + ".csv")
     md = ["# Table 4: numerical error on Marschner-Lobb", "", title.replace("\n", " "), ""]
     for pad in pads:
         md += ["## pad %d" % pad, "", "| filter | " + " | ".join(m[1] + " ours / paper / diff" for m in METRICS) + " |",
@@ -142,10 +148,10 @@ def main():
         md.append("")
     if len(pads) > 1:
         md += ["## Boundary effect", "", "```", "\n".join(lines[lines.index("") + 1:]).split("Boundary effect", 1)[-1], "```", ""]
-    with open(os.path.join(a.out, "table4.md.tmp"), "w") as f:
+    with open(base + ".md.tmp", "w") as f:
         f.write("\n".join(md))
-    os.replace(os.path.join(a.out, "table4.md.tmp"), os.path.join(a.out, "table4.md"))
-    print("\nwrote %s/table4.md, table4.csv, table4.jsonl" % a.out)
+    os.replace(base + ".md.tmp", base + ".md")
+    print("\nwrote %s.md, %s.csv, %s.jsonl" % (base, base, base))
 
 
 if __name__ == "__main__":

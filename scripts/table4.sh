@@ -11,13 +11,17 @@ out="$root/results"
 samples=100000
 seed=1
 quiet=0
-usage() { echo "usage: $0 [--build DIR] [--out DIR] [--samples N] [--seed S] [--quiet]"; }
+scale=1
+usage() { echo "usage: $0 [--build DIR] [--out DIR] [--samples N] [--seed S] [--box-scale S] [--quiet]"; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --samples) samples=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
+    # Samples the lattices over [-S,S]^3 instead of [-1,1]^3 (spacing times S), padded so
+    # the evaluation box stays covered: tests how the paper's sampling may have differed.
+    --box-scale) scale=$2; shift 2 ;;
     --quiet|-q) quiet=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "table4.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
@@ -32,12 +36,20 @@ step() { [ "$quiet" = 1 ] || echo "table4: $*" >&2; }
 has_prefilter=1
 "$bccvol" prefilter --help 2>&1 | grep -q "not yet implemented" && has_prefilter=0
 
-jsonl="$out/table4.jsonl.tmp"
+name=table4
+pads="0 4"
+box="-1 -1 -1 1 1 1"
+if [ "$scale" != 1 ]; then
+  name="table4-box$scale"
+  pads=6
+  box="-$scale -$scale -$scale $scale $scale $scale"
+fi
+jsonl="$out/$name.jsonl.tmp"
 : > "$jsonl"
-for pad in 0 4; do
-  step "resample ML onto CC 40^3 and BCC 31x31x62 (pad $pad)"
-  "$bccvol" resample --function ml --lattice cc --size 40 --pad $pad -o "$out/volumes/ml-cc40-pad$pad.vdb" -q
-  "$bccvol" resample --function ml --lattice bcc --size 31x31x62 --pad $pad -o "$out/volumes/ml-bcc31-pad$pad.vdb" -q
+for pad in $pads; do
+  step "resample ML onto CC 40^3 and BCC 31x31x62 over [-$scale,$scale]^3 (pad $pad)"
+  "$bccvol" resample --function ml --lattice cc --size 40 --pad $pad --box "$box" -o "$out/volumes/ml-cc40-pad$pad.vdb" -q
+  "$bccvol" resample --function ml --lattice bcc --size 31x31x62 --pad $pad --box "$box" -o "$out/volumes/ml-bcc31-pad$pad.vdb" -q
   for k in bcc-nearest bcc-linear bcc-quintic bcc-trilinear bcc-tricubic cc-nearest cc-trilinear cc-tricubic; do
     case $k in bcc-*) vol="$out/volumes/ml-bcc31-pad$pad.vdb" ;; *) vol="$out/volumes/ml-cc40-pad$pad.vdb" ;; esac
     step "eval $k (pad $pad, $samples points)"
@@ -54,5 +66,6 @@ for pad in 0 4; do
     done
   fi
 done
-mv "$jsonl" "$out/table4.jsonl"
-python3 "$here/format_table4.py" --paper "$here/paper/table4.csv" --runs "$out/table4.jsonl" --out "$out"
+mv "$jsonl" "$out/$name.jsonl"
+python3 "$here/format_table4.py" --paper "$here/paper/table4.csv" --runs "$out/$name.jsonl" --out "$out" \
+  --name "$name" --box-scale "$scale"
