@@ -51,6 +51,8 @@ target_link_libraries(bccvol-bench PRIVATE bccvol_lib)
 # Run by hand (not by ctest): prefilter time and memory, results in bench/bench_prefilter.md.
 add_executable(bccvol-bench-prefilter bench/bench_prefilter.cpp)
 target_link_libraries(bccvol-bench-prefilter PRIVATE bccvol_lib)
+add_executable(bccvol-float32-loss bench/float32_loss.cpp)  # float32 coefficient loss (scripts/stability.sh)
+target_link_libraries(bccvol-float32-loss PRIVATE bccvol_lib)
 
 # Tests: Debian's Catch2WithMain lacks benchmarking, so the suite has its own main.
 enable_testing()
@@ -61,9 +63,10 @@ target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2)
 target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(bccvol-tests bccvol)
+add_dependencies(bccvol-tests bccvol bccvol-float32-loss)  # the CLI and script tests run them
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
+add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 
 # ---- GL: lib/gl, shaders/ (DESIGN.md §7) -------------------------------------------------
 # Every GL call goes through a glad loader generated at build time by Debian's python3-glad

@@ -4,6 +4,8 @@
 - accuracy.png: L1 and L2 error against sample count, one line per lattice/kernel (sweep.jsonl)
 - speed_accuracy_cpu.png: L2 error against CPU ns per evaluation, one point per kernel and
   form, Pareto front drawn (table4.jsonl for the error, bench.json for the speed)
+- stability.png: L2 error and prefilter noise gain against epsilon and lambda, one line per
+  kernel and noise level (stability.jsonl from scripts/stability.sh)
 A chart whose input file is missing is skipped with a message, never drawn from guesses.
 """
 import argparse
@@ -90,21 +92,74 @@ def speed_accuracy_cpu(t4, bench, out):
     save(fig, out, "speed_accuracy_cpu")
 
 
+def stability_chart(rows, out):
+    sw = [r for r in rows if r.get("section") == "sweep" and r["sweep"] in ("epsilon", "lambda")]
+    if not sw:
+        print("charts: stability.jsonl has no epsilon/lambda sweep; stability chart skipped", file=sys.stderr)
+        return
+    fig, axes = plt.subplots(2, 2, figsize=(12, 9), sharex="col")
+    kernels = list(dict.fromkeys(r["eval"]["kernel"] for r in sw))
+    sigmas = sorted({r["sigma"] for r in sw})
+    colors = {k: plt.get_cmap("tab10")(i) for i, k in enumerate(kernels)}
+    styles = ["-", "--", "-.", ":"]
+    for col, name in enumerate(("epsilon", "lambda")):
+        top, bottom = axes[0][col], axes[1][col]
+        for k in kernels:
+            rs = [r for r in sw if r["sweep"] == name and r["eval"]["kernel"] == k]
+            # lambda 0 has no place on a log axis: drawn as a dotted level in the error panel.
+            xs = sorted({r["report"][name] for r in rs if r["report"][name] > 0})
+            if not xs:
+                continue
+            for i, s in enumerate(sigmas):
+                at = {r["report"][name]: r["eval"]["l2_mean"] for r in rs if r["sigma"] == s}
+                top.plot(xs, [at[x] for x in xs], styles[i % len(styles)], color=colors[k], marker="o", ms=3)
+                if 0 in at:
+                    top.axhline(at[0], color=colors[k], lw=0.6, ls=":", alpha=0.7)
+            gain = {r["report"][name]: r["report"]["noise_gain"] for r in rs}
+            bottom.plot(xs, [gain[x] for x in xs], "-", color=colors[k], marker="o", ms=3, label=k)
+        for ax in (top, bottom):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.grid(True, which="both", alpha=0.3)
+        top.set_title("%s sweep%s" % (name, " (dotted: lambda 0)" if name == "lambda" else " (lambda 0)"))
+        top.set_ylabel("L2 error $\\mu_2$ against the clean ML")
+        bottom.set_ylabel("prefilter noise gain ||c|| / ||f||")
+        bottom.set_xlabel(name)
+        # Colour is the kernel (legend below), line style the noise level (legend above).
+        top.legend([plt.Line2D([], [], color="k", ls=styles[i % len(styles)]) for i in range(len(sigmas))],
+                   ["noise sigma %g" % s for s in sigmas], fontsize=7, loc="upper left")
+        bottom.legend(fontsize=7)
+    fig.suptitle("Where prefiltering stops paying: L2 error and prefilter noise gain (ML, pad 4)")
+    save(fig, out, "stability")
+
+
+CHARTS = ("accuracy", "speed_accuracy_cpu", "stability")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--results", default=os.path.join(os.path.dirname(__file__), "..", "results"))
+    ap.add_argument("--only", choices=CHARTS, help="draw this chart alone")
     a = ap.parse_args()
     r = a.results
-    if os.path.exists(os.path.join(r, "sweep.jsonl")):
-        accuracy_chart(load_jsonl(os.path.join(r, "sweep.jsonl")), r)
-    else:
-        print("charts: %s/sweep.jsonl missing; accuracy chart skipped (run scripts/sweep_accuracy.py)" % r, file=sys.stderr)
-    if os.path.exists(os.path.join(r, "table4.jsonl")) and os.path.exists(os.path.join(r, "bench.json")):
-        with open(os.path.join(r, "bench.json")) as f:
-            speed_accuracy_cpu(load_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
-    else:
-        print("charts: table4.jsonl or bench.json missing; CPU speed-accuracy chart skipped", file=sys.stderr)
-
+    want = lambda name: a.only in (None, name)  # noqa: E731
+    if want("accuracy"):
+        if os.path.exists(os.path.join(r, "sweep.jsonl")):
+            accuracy_chart(load_jsonl(os.path.join(r, "sweep.jsonl")), r)
+        else:
+            print("charts: %s/sweep.jsonl missing; accuracy chart skipped (run scripts/sweep_accuracy.py)" % r, file=sys.stderr)
+    if want("speed_accuracy_cpu"):
+        if os.path.exists(os.path.join(r, "table4.jsonl")) and os.path.exists(os.path.join(r, "bench.json")):
+            with open(os.path.join(r, "bench.json")) as f:
+                speed_accuracy_cpu(load_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
+        else:
+            print("charts: table4.jsonl or bench.json missing; CPU speed-accuracy chart skipped", file=sys.stderr)
+    if want("stability"):
+        if os.path.exists(os.path.join(r, "stability.jsonl")):
+            stability_chart(load_jsonl(os.path.join(r, "stability.jsonl")), r)
+        else:
+            print("charts: %s/stability.jsonl missing; stability chart skipped (run scripts/stability.sh)" % r,
+                  file=sys.stderr)
 
 if __name__ == "__main__":
     main()

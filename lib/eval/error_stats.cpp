@@ -6,11 +6,20 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <vector>
 
 namespace bcc {
+
+namespace {
+
+void check_bins(int bins) {
+    if (bins < 1 || bins > 10000) throw UsageError("profile: expected 1..10000 bins, given " + std::to_string(bins));
+}
+
+}  // namespace
 
 Vec3 eval_point(std::uint64_t seed, std::uint64_t j, const Box& box) {
     const std::uint64_t base = splitmix64(seed ^ 0x5bd1e995ULL) + 3 * j;
@@ -59,17 +68,54 @@ EvalResult error_statistics(const std::vector<double>& truth, const std::vector<
     return res;
 }
 
-EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt) {
-    const EvalPoints pts = eval_points(f, opt);
-    const Reconstructor rec(v, k, opt.form);
-    const std::size_t n = pts.x.size();
-    std::vector<double> recon(n);
+std::vector<double> reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const std::vector<Vec3>& x,
+                                    double* seconds) {
+    const Reconstructor rec(v, k, form);
+    std::vector<double> recon(x.size());
     const auto t0 = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t j = r.begin(); j != r.end(); ++j) recon[j] = rec(pts.x[j]);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t j = r.begin(); j != r.end(); ++j) recon[j] = rec(x[j]);
     });
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return error_statistics(pts.truth, recon, secs);
+    if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return recon;
+}
+
+EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt) {
+    if (opt.profile_bins != 0) check_bins(opt.profile_bins);  // before any work
+    const EvalPoints pts = eval_points(f, opt);
+    double secs = 0;
+    const std::vector<double> recon = reconstruct_cpu(v, k, opt.form, pts.x, &secs);
+    EvalResult res = error_statistics(pts.truth, recon, secs);
+    if (opt.profile_bins > 0) res.profile = error_profile(pts, recon, f.box, opt.profile_bins);
+    return res;
+}
+
+std::vector<ProfileBin> error_profile(const EvalPoints& pts, const std::vector<double>& recon, const Box& box,
+                                      int bins) {
+    check_bins(bins);
+    double half = 0.5 * (box.hi[0] - box.lo[0]);
+    for (int a = 1; a < 3; ++a) half = std::min(half, 0.5 * (box.hi[a] - box.lo[a]));
+    std::vector<ProfileBin> out(bins);
+    std::vector<double> s1(bins, 0.0), s2(bins, 0.0);
+    for (std::size_t j = 0; j < pts.x.size(); ++j) {
+        double d = half;
+        for (int a = 0; a < 3; ++a) d = std::min({d, pts.x[j][a] - box.lo[a], box.hi[a] - pts.x[j][a]});
+        // Points outside the box (d < 0) count in the first bin, the centre in the last.
+        const int b = std::clamp(int(std::floor(d / half * bins)), 0, bins - 1);
+        const double e = std::fabs(pts.truth[j] - recon[j]);
+        s1[b] += e;
+        s2[b] += e * e;
+        ++out[b].points;
+    }
+    for (int b = 0; b < bins; ++b) {
+        out[b].distance_lo = half * b / bins;
+        out[b].distance_hi = half * (b + 1) / bins;
+        if (out[b].points) {
+            out[b].l1_mean = s1[b] / out[b].points;
+            out[b].l2_mean = s2[b] / out[b].points;
+        }
+    }
+    return out;
 }
 
 }  // namespace bcc

@@ -13,6 +13,14 @@ struct EvalOptions {
     std::uint64_t samples = 100000;
     std::uint64_t seed = 1;
     Form form = Form::PP;
+    int profile_bins = 0;  // > 0: eval_cpu also fills EvalResult::profile (eval_gl does not)
+};
+
+// One bin of error_profile (below).
+struct ProfileBin {
+    double distance_lo = 0, distance_hi = 0;
+    std::uint64_t points = 0;
+    double l1_mean = 0, l2_mean = 0;  // 0 for an empty bin
 };
 
 struct EvalResult {
@@ -22,6 +30,7 @@ struct EvalResult {
     double max_error = 0;
     double seconds = 0;  // reconstruction only (points and truth are made before timing)
     double evals_per_second = 0;
+    std::vector<ProfileBin> profile;  // eval_cpu with profile_bins > 0; empty otherwise
 };
 
 // Point j of a run: a pure function of (seed, j), so any thread order and any kernel
@@ -40,6 +49,18 @@ EvalPoints eval_points(const Function& f, const EvalOptions& opt);
 // do not depend on thread timing; seconds is the reconstruction's time.
 EvalResult error_statistics(const std::vector<double>& truth, const std::vector<double>& recon, double seconds);
 
+// The reconstruction at each point, in parallel (TBB), double precision; `seconds`, when
+// given, receives the wall time of the loop alone.
+std::vector<double> reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const std::vector<Vec3>& x,
+                                    double* seconds = nullptr);
+
 EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt);
+
+// Error against the distance of a point from the nearest face of `box`, in `bins` equal
+// bins from 0 to the half-width (the smallest half extent): where a periodic prefilter's
+// wrap-around error (or clamp-to-edge) lives and how far inward it spreads. Bins sum the
+// points in index order, like error_statistics. UsageError for bins outside 1..10000.
+std::vector<ProfileBin> error_profile(const EvalPoints& pts, const std::vector<double>& recon, const Box& box,
+                                      int bins);
 
 }  // namespace bcc

@@ -90,32 +90,6 @@ std::string num(double x, const char* fmt = "%.6g") {
     return b;
 }
 
-void load(const Volume& v, std::vector<RealGrid>& g) {
-    const auto d = v.spec.stored_dims();
-    for (int c = 0; c < v.spec.coset_count(); ++c) {
-        g.emplace_back(d);
-        tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
-            for (int s = r.begin(); s != r.end(); ++s) {
-                const float* src = v.coset[c].data() + std::size_t(s) * d[0];
-                double* dst = g[c].row(s % d[1], s / d[1]);
-                for (int i = 0; i < d[0]; ++i) dst[i] = src[i];
-            }
-        });
-    }
-}
-
-void store(const std::vector<RealGrid>& g, Volume& v) {
-    const auto d = v.spec.stored_dims();
-    for (int c = 0; c < v.spec.coset_count(); ++c)
-        tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
-            for (int s = r.begin(); s != r.end(); ++s) {
-                const double* src = g[c].row(s % d[1], s / d[1]);
-                float* dst = v.coset[c].data() + std::size_t(s) * d[0];
-                for (int i = 0; i < d[0]; ++i) dst[i] = float(src[i]);
-            }
-        });
-}
-
 // The filter itself, once the options and the spectrum have been checked.
 void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, std::vector<RealGrid>& cosets) {
     if (o.boundary == Boundary::Mirror) {
@@ -234,10 +208,9 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     // Fail on the options and the spectrum before the doubles are allocated.
     const SpectrumStats st = spectrum_stats(k, v.spec.stored_dims(), o);
     require_admissible(k, st, o);
-    std::vector<RealGrid> g;
-    load(v, g);
+    std::vector<RealGrid> g = load_cosets(v);
     apply(k, st, o, g);
-    store(g, v);
+    store_cosets(g, v);
     v.meta["bccvol:coefficients"] = k.name;
     v.meta["bccvol:epsilon"] = num(o.epsilon, "%.17g");
     v.meta["bccvol:lambda"] = num(o.lambda, "%.17g");
@@ -247,6 +220,34 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     v.meta["bccvol:condition"] = num(st.condition);
     v.meta["bccvol:noise_gain"] = num(st.noise_gain);
     return st;
+}
+
+std::vector<RealGrid> load_cosets(const Volume& v) {
+    const auto d = v.spec.stored_dims();
+    std::vector<RealGrid> g;
+    for (int c = 0; c < v.spec.coset_count(); ++c) {
+        g.emplace_back(d);
+        tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int s = r.begin(); s != r.end(); ++s) {
+                const float* src = v.coset[c].data() + std::size_t(s) * d[0];
+                double* dst = g[c].row(s % d[1], s / d[1]);
+                for (int i = 0; i < d[0]; ++i) dst[i] = src[i];
+            }
+        });
+    }
+    return g;
+}
+
+void store_cosets(const std::vector<RealGrid>& g, Volume& v) {
+    const auto d = v.spec.stored_dims();
+    for (int c = 0; c < v.spec.coset_count(); ++c)
+        tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int s = r.begin(); s != r.end(); ++s) {
+                const double* src = g[c].row(s % d[1], s / d[1]);
+                float* dst = v.coset[c].data() + std::size_t(s) * d[0];
+                for (int i = 0; i < d[0]; ++i) dst[i] = float(src[i]);
+            }
+        });
 }
 
 }  // namespace bcc

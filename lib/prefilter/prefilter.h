@@ -71,4 +71,9 @@ SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const Pr
 // bccvol:max_G, bccvol:condition and bccvol:noise_gain, and keeps every other entry.
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o);
 
+// A volume's cosets (x fastest, padding included) as the double grids the core works on,
+// and back (rounded to float).
+std::vector<RealGrid> load_cosets(const Volume& v);
+void store_cosets(const std::vector<RealGrid>& g, Volume& v);
+
 }  // namespace bcc

@@ -1,0 +1,159 @@
+#!/usr/bin/env bash
+# Stability where methods fail (Finkbeiner et al. 2010, §2, §4.2 and §6's regularizer):
+#  1. the coset-alternating BCC example: box splines reproduce the oscillation, BCC
+#     B-splines (samples or prefiltered) a constant;
+#  2. epsilon (BCC B-splines) and lambda (every prefiltered kernel) against white noise on
+#     Marschner-Lobb: L2 error against the clean function, and the prefilter's noise gain;
+#  3. the periodic prefilter's boundary error: eval --profile at pad 0 and 4 against a
+#     pad-16 reference (same points), related to min|G|;
+#  4. the loss of storing the coefficients as float32 (bccvol-float32-loss).
+# Every number in results/stability.{md,csv} comes from the runs in stability.jsonl.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+quick=0
+quiet=0
+usage() { echo "usage: $0 [--build DIR] [--out DIR] [--quick] [--quiet]"; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --quick) quick=1; shift ;;
+    --quiet|-q) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "stability.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+bccvol="$build/bccvol"
+loss="$build/bccvol-float32-loss"
+for b in "$bccvol" "$loss"; do
+  [ -x "$b" ] || { echo "stability.sh: expected $b (build the bccvol and bccvol-float32-loss targets)" >&2; exit 1; }
+done
+step() { [ "$quiet" = 1 ] || echo "stability: $*" >&2; }
+
+# Full: the paper's Table 4 sizes and point count. Quick (the test): the same sections with
+# fewer settings on small lattices, in seconds.
+if [ "$quick" = 1 ]; then
+  cc=16 bcc=12x12x24 samples=3000 bins=8
+  sigmas="0 0.05" epsilons="0.001 0.01 0.1" lambdas="0 1e-6 1e-4 1e-3 1e-2 1e-1"
+else
+  cc=40 bcc=31x31x62 samples=100000 bins=40
+  sigmas="0 0.01 0.05 0.1" epsilons="0.0001 0.0003 0.001 0.003 0.01 0.03 0.1 0.3"
+  lambdas="0 1e-6 1e-5 1e-4 1e-3 3e-3 1e-2 3e-2 1e-1"
+fi
+seed=1        # eval points
+noise_seed=7  # the noise
+prefiltered="cc-tricubic bcc-quintic bcc-trilinear bcc-tricubic"
+bsplines="bcc-trilinear bcc-tricubic"
+
+mkdir -p "$out"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+jsonl="$out/stability.jsonl.tmp"
+: > "$jsonl"
+# emit SECTION FIELDS...: one JSON line; FIELDS are '"key": value' (values already JSON).
+emit() {
+  local s=$1; shift
+  local IFS=,
+  echo "{\"section\": \"$s\", $*}" >> "$jsonl"
+}
+vol_for() { case $1 in bcc-*) echo "$2/bcc.vdb" ;; *) echo "$2/cc.vdb" ;; esac; }
+report() { "$bccvol" prefilter "$1" --kernel "$2" "${@:3}" --report --json; }
+eval_json() { "$bccvol" eval "$1" --kernel "$2" --function ml --samples "$samples" --seed "$seed" "${@:3}" --json; }
+
+# ---- 1. the alternating example ---------------------------------------------------------
+# BCC 8x8x16 over [-1,1]^3: doubled step 2/15 on every axis. Interior points, so that no
+# kernel reaches the clamped edge (the pattern is the same there anyway).
+step "alternating example: BCC 8x8x16, primary 1, secondary 0"
+alt="$tmp/alt.vdb"
+"$bccvol" resample --pattern coset-alternating --lattice bcc --size 8x8x16 -q -o "$alt"
+python3 - "$tmp/alt_points.txt" >> "$jsonl" <<'PY'
+import json, sys
+h = 2.0 / 15  # doubled-grid step of 8x8x16 over [-1, 1]
+groups = [("primary", [(6, 6, 6), (8, 6, 8), (6, 8, 10), (8, 8, 8)]),
+          ("secondary", [(7, 7, 7), (9, 7, 9), (7, 9, 9), (7, 7, 9)]),
+          # the centre of a doubled-grid cell: midway between its one primary and one secondary corner
+          ("cell centre", [(6.5, 6.5, 6.5), (7.5, 7.5, 7.5), (8.5, 6.5, 7.5), (6.5, 8.5, 9.5)])]
+classes, pts = [], []
+with open(sys.argv[1], "w") as f:
+    for name, uvw in groups:
+        for p in uvw:
+            x = [-1 + c * h for c in p]
+            f.write("%.17g %.17g %.17g\n" % tuple(x))
+            classes.append(name)
+            pts.append(x)
+print(json.dumps({"section": "alternating-points", "size": "8x8x16", "classes": classes, "points": pts}))
+PY
+alt_run() {  # kernel file extra-fields [--force]
+  local v
+  v=$("$bccvol" eval "$2" --kernel "$1" --at "$tmp/alt_points.txt" ${4:-} | awk '{printf "%s%s", (NR > 1 ? ", " : ""), $4}')
+  emit alternating "\"kernel\": \"$1\"" "$3" "\"values\": [$v]"
+}
+for k in bcc-nearest bcc-linear bcc-quintic bcc-trilinear bcc-tricubic; do
+  # --force: the samples as they are, whether k interpolates or not (the paper's point)
+  alt_run $k "$alt" '"coefficients": "samples"' --force
+done
+for k in bcc-quintic bcc-trilinear bcc-tricubic; do
+  "$bccvol" prefilter "$alt" --kernel $k -q -o "$tmp/alt-$k.vdb"  # the default epsilon
+  alt_run $k "$tmp/alt-$k.vdb" "\"coefficients\": \"prefiltered\", \"report\": $(report "$alt" $k)"
+done
+
+# ---- 2. epsilon and lambda against noise --------------------------------------------------
+sweep_run() {  # kernel sweep-name prefilter-options...; in folder $d at noise $s
+  local k=$1 name=$2; shift 2
+  "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k "$@" -q -o "$d/p.vdb"
+  emit sweep "\"sweep\": \"$name\"" "\"sigma\": $s" "\"report\": $(report "$(vol_for $k "$d")" $k "$@")" \
+    "\"eval\": $(eval_json "$d/p.vdb" $k)"
+}
+step "noise sweep: ML CC $cc / BCC $bcc, pad 4, sigma $sigmas, $samples points"
+for s in $sigmas; do
+  d="$tmp/noise-$s"
+  mkdir -p "$d"
+  "$bccvol" resample --function ml --lattice cc --size $cc --pad 4 --noise $s --seed $noise_seed -q -o "$d/cc.vdb"
+  "$bccvol" resample --function ml --lattice bcc --size $bcc --pad 4 --noise $s --seed $noise_seed -q -o "$d/bcc.vdb"
+  for k in $prefiltered; do
+    step "  sigma $s: $k on the samples, then lambda $lambdas"
+    emit sweep "\"sweep\": \"samples\"" "\"sigma\": $s" "\"eval\": $(eval_json "$(vol_for $k "$d")" $k --force)"
+    for l in $lambdas; do sweep_run $k lambda --lambda $l; done
+  done
+  for k in $bsplines; do
+    step "  sigma $s: $k, epsilon $epsilons"
+    for e in $epsilons; do sweep_run $k epsilon --epsilon $e; done
+  done
+done
+
+# ---- 3. the boundary ----------------------------------------------------------------------
+# The function's own error depends on where a point is (ML's local frequency grows with the
+# distance from the z axis, so points near the centre reconstruct better whatever the
+# boundary), so the spread is read against a reference at the same points: pad 16, where
+# every kernel's wrap-around error has died out inside the pad (pad 16 and 32 agree to 1e-5).
+for pad in 0 4 16; do
+  step "boundary: pad $pad, eval --profile $bins"
+  d="$tmp/pad-$pad"
+  mkdir -p "$d"
+  "$bccvol" resample --function ml --lattice cc --size $cc --pad $pad -q -o "$d/cc.vdb"
+  "$bccvol" resample --function ml --lattice bcc --size $bcc --pad $pad -q -o "$d/bcc.vdb"
+  for k in $prefiltered; do
+    "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k -q -o "$d/p.vdb"
+    emit boundary "\"pad\": $pad" "\"report\": $(report "$(vol_for $k "$d")" $k)" \
+      "\"eval\": $(eval_json "$d/p.vdb" $k --profile $bins)"
+  done
+done
+
+# ---- 4. float32 ---------------------------------------------------------------------------
+step "float32 loss: bccvol-float32-loss --cc $cc --bcc $bcc --pad 4"
+"$loss" --cc $cc --bcc $bcc --pad 4 --samples $samples --seed $seed --json | sed 's/^{/{"section": "float32", /' >> "$jsonl"
+
+mv "$jsonl" "$out/stability.jsonl"
+python3 "$here/format_stability.py" --runs "$out/stability.jsonl" --out "$out"
+# Debian's python3-matplotlib lives under /usr/bin/python3, which a user's PATH may shadow.
+for py in python3 /usr/bin/python3 ""; do
+  [ -n "$py" ] && "$py" -c "import matplotlib" 2>/dev/null && break
+done
+if [ -n "$py" ]; then
+  "$py" "$here/charts.py" --results "$out" --only stability
+else
+  echo "stability: python3-matplotlib missing; chart skipped (make deps installs it)" >&2
+fi
