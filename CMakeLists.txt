@@ -29,6 +29,8 @@ configure_file(lib/version.h.in ${CMAKE_BINARY_DIR}/generated/bccvol_version.h @
 file(GLOB BCCVOL_LIB_SOURCES CONFIGURE_DEPENDS
   lib/lattice/*.cpp lib/kernels/*.cpp lib/functions/*.cpp lib/resample/*.cpp
   lib/prefilter/*.cpp lib/io/*.cpp lib/eval/*.cpp lib/render/*.cpp lib/util/*.cpp)
+# lib/render/*_gl.cpp call GL: they belong to bccvol_gl (the GL section), never to bccvol_lib.
+list(FILTER BCCVOL_LIB_SOURCES EXCLUDE REGEX "lib/render/[^/]*_gl\\.cpp$")
 add_library(bccvol_lib STATIC ${BCCVOL_LIB_SOURCES})
 set_target_properties(bccvol_lib PROPERTIES OUTPUT_NAME bccvol)
 target_include_directories(bccvol_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
@@ -93,7 +95,7 @@ add_custom_command(
           -DOUT=${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp -P ${CMAKE_SOURCE_DIR}/lib/gl/embed_shaders.cmake
   DEPENDS ${BCCVOL_SHADERS} ${CMAKE_SOURCE_DIR}/lib/gl/embed_shaders.cmake
   COMMENT "Embedding shaders/*.glsl" VERBATIM)
-file(GLOB BCCVOL_GL_SOURCES CONFIGURE_DEPENDS lib/gl/*.cpp)
+file(GLOB BCCVOL_GL_SOURCES CONFIGURE_DEPENDS lib/gl/*.cpp lib/render/*_gl.cpp)
 add_library(bccvol_gl STATIC ${BCCVOL_GL_SOURCES} ${BCCVOL_GLAD_DIR}/src/gl.c
   ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
 set_source_files_properties(${BCCVOL_GLAD_DIR}/src/gl.c PROPERTIES COMPILE_OPTIONS -w)
@@ -101,4 +103,11 @@ target_include_directories(bccvol_gl PUBLIC ${BCCVOL_GLAD_DIR}/include)
 target_link_libraries(bccvol_gl PUBLIC bccvol_lib PRIVATE ${CMAKE_DL_LIBS})
 target_link_libraries(bccvol PRIVATE bccvol_gl)
 target_link_libraries(bccvol-tests PRIVATE bccvol_gl)
+# The render tables end to end on a small image (table1.sh fails where a shader's fetch count
+# differs from the registry's); without a GL context they exit 77, which ctest shows skipped.
+foreach(table table1 table2)
+  add_test(NAME scripts.${table} COMMAND ${CMAKE_SOURCE_DIR}/scripts/${table}.sh --quick --quiet
+           --build $<TARGET_FILE_DIR:bccvol> --out ${CMAKE_BINARY_DIR}/scripts-${table})
+  set_tests_properties(scripts.${table} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
 # ---- end GL ------------------------------------------------------------------------------

@@ -6,12 +6,18 @@
 
 // texelFetch ignores wrap modes, so the clamp-to-edge is done here.
 float cc_texel(sampler3D t, ivec3 i) {
+#ifdef COUNT_FETCHES
+    ++g_fetches;
+#endif
     return texelFetch(t, clamp(i + u_pad, ivec3(0), textureSize(t, 0) - 1), 0).r;
 }
 
 // The sampler's CLAMP_TO_EDGE clamps each of the eight texels it blends, the same
 // clamp-to-edge as cc_texel's.
 float cc_lin(sampler3D t, vec3 q) {
+#ifdef COUNT_FETCHES
+    ++g_fetches;
+#endif
     return texture(t, (q + float(u_pad) + 0.5) / vec3(textureSize(t, 0))).r;
 }
 

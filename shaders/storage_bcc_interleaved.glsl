@@ -10,6 +10,9 @@ uniform sampler3D u_bcc;
 // g: all even (primary coset) or all odd (secondary); then g >> 1 (an arithmetic shift)
 // is the coset index (g - c) / 2, negative g included.
 float bcc_fetch(ivec3 g) {
+#ifdef COUNT_FETCHES
+    ++g_fetches;
+#endif
     int c = g.x & 1;
     ivec3 n = textureSize(u_bcc, 0);
     ivec3 i = clamp((g >> 1) + u_pad, ivec3(0), ivec3(n.x - 1, n.y - 1, n.z / 2 - 1));

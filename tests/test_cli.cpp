@@ -108,7 +108,7 @@ TEST_CASE("cli: usage errors exit 2 with the valid choices named", "[cli]") {
         {"resample --function ml --lattice fcc --size 8 -o " + t / "a.vdb", "expected cc or bcc"},
         {"resample --function ml --lattice cc --size 8", "--output is required"},
         {"resample --function ml --lattice cc --size 8 -o " + t / "a.png", "expected a .vdb"},
-        {"render " + t / "a.vdb", "not yet implemented"},
+        {"render " + t / "a.vdb", "--kernel is required"},
         {"prefilter " + t / "a.vdb", "--kernel is required"},
         {"frobnicate", "frobnicate"},
     };

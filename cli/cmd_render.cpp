@@ -1,0 +1,268 @@
+// bccvol render VOL --kernel K [--form pp|b] [--fetch nn|lin] [--iso V | --tf FILE]
+//   [--azimuth A --elevation E --distance D | --lookat E,T[,U]] [--fov F] [--step S]
+//   [--gradient-step G] [--size WxH] [--background r,g,b] [--color r,g,b]
+//   [--function F [--angle-error OUT.png|exr]] [--bench N] [--count-fetches] [--json]
+//   [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D] [--force] [--quiet] -o OUT.png|exr
+#include "commands.h"
+#include "json.h"
+
+#include <gl/context.h>
+#include <io/atomic_file.h>
+#include <io/image_file.h>
+#include <io/volume_file.h>
+#include <kernels/coefficients.h>
+#include <render/angle_error.h>
+#include <render/ray_caster_gl.h>
+#include <util/error.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <tuple>
+
+namespace bcc::cli {
+
+namespace {
+
+struct RenderArgs {
+    std::string input, kernel, form = "pp", fetch = "nn", tf, lookat, size = "512x512";
+    std::string background = "0,0,0", color = "0.9,0.8,0.6", function, angle_error, output;
+    std::string gl = "auto", shader_dir;
+    double iso = 0, azimuth = 30, elevation = 25, distance = 0, fov = 30, step = 0.5, gradient_step = 0.1;
+    int bench = 0, gl_device = -1;
+    bool count_fetches = false, json = false, force = false, quiet = false;
+    // Which of the options with a default were given.
+    const CLI::Option *iso_opt = nullptr, *orbit_opts[3] = {nullptr, nullptr, nullptr};
+};
+
+enum class ImageFormat { Png, Exr };
+
+ImageFormat image_format(const std::string& path, const char* option) {
+    auto ends = [&](const char* ext) {
+        const std::string e(ext);
+        return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+    };
+    if (ends(".png")) return ImageFormat::Png;
+    if (ends(".exr")) return ImageFormat::Exr;
+    throw UsageError(std::string(option) + " '" + path + "': expected a .png or .exr file name");
+}
+
+void write_image(const Image& img, ImageFormat f, const std::string& path) {
+    if (f == ImageFormat::Exr) return write_exr(img, path);
+    Image rgb(img.width, img.height);  // the PNG is the image over the background: no alpha
+    for (const char* c : {"R", "G", "B"}) rgb.channel(c) = img.channel(c);
+    write_png_rgb(rgb, path);
+}
+
+std::pair<int, int> parse_size(const std::string& s) {
+    int w = 0, h = 0;
+    char x = 0, rest = 0;
+    const int n = std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &rest);
+    if (n == 1) h = w;
+    if (!((n == 1) || (n == 3 && (x == 'x' || x == 'X'))) || w < 1 || h < 1)
+        throw UsageError("--size: expected WxH (or N) with W, H >= 1, given '" + s + "'");
+    return {w, h};
+}
+
+Vec3 parse_rgb(const std::string& s, const char* option) {
+    std::string t = s;
+    for (char& c : t)
+        if (c == ',') c = ' ';
+    std::istringstream in(t);
+    Vec3 v;
+    std::string rest;
+    if (!(in >> v[0] >> v[1] >> v[2]) || (in >> rest) || !(v[0] >= 0 && v[1] >= 0 && v[2] >= 0) ||
+        !std::isfinite(v[0] + v[1] + v[2]))
+        throw UsageError(std::string(option) + ": expected 'r,g,b' (linear, >= 0), given '" + s + "'");
+    return v;
+}
+
+// Everything but the camera, which needs the volume's box.
+Scene parse_scene(const RenderArgs& a) {
+    Scene s;
+    std::tie(s.width, s.height) = parse_size(a.size);
+    if (!(a.step > 0 && a.step <= 100)) throw UsageError("--step: expected 0 < S <= 100 voxels, given " + std::to_string(a.step));
+    if (!(a.gradient_step > 0 && a.gradient_step <= 2))
+        throw UsageError("--gradient-step: expected 0 < G <= 2 lattice units, given " + std::to_string(a.gradient_step));
+    s.step = a.step;
+    s.gradient_step = a.gradient_step;
+    s.background = parse_rgb(a.background, "--background");
+    s.color = parse_rgb(a.color, "--color");
+    return s;
+}
+
+// The orbit circles the box's centre, by default at the distance where the box fills the view.
+Camera place_camera(const RenderArgs& a, const Box& box) {
+    if (!a.lookat.empty()) return parse_lookat(a.lookat, a.fov);
+    const double d = a.orbit_opts[2]->count() ? a.distance : framing_distance(box, a.fov);
+    return orbit_camera(a.azimuth, a.elevation, d, a.fov, box_center(box));
+}
+
+void check_options(const RenderArgs& a) {
+    if (a.output.empty() && a.bench == 0 && !a.count_fetches)
+        throw UsageError("render: expected -o OUT.png|exr (it may be left out with --bench or --count-fetches)");
+    if (a.bench < 0) throw UsageError("--bench: expected N >= 1 frames, given " + std::to_string(a.bench));
+    if (!a.tf.empty() && a.iso_opt->count()) throw UsageError("expected either --iso or --tf, given both");
+    if (!a.tf.empty() && !a.function.empty())
+        throw UsageError("--function compares iso-surface normals: expected --iso (or none) with it, not --tf");
+    if (!a.angle_error.empty() && a.function.empty())
+        throw UsageError("--angle-error: expected --function F, the analytic truth");
+    bool orbit_given = false;
+    for (const CLI::Option* o : a.orbit_opts) orbit_given = orbit_given || o->count() > 0;
+    if (!a.lookat.empty() && orbit_given)
+        throw UsageError("--lookat places the camera itself: expected no --azimuth, --elevation or --distance with it");
+}
+
+void print_summary(const RenderArgs& a, const Volume& v, const KernelVariant& kv, const Scene& s, const GlInfo& gl) {
+    std::printf("%s on %s %s (pad %d, %s), %dx%d, ", to_string(kv).c_str(), to_string(v.spec.kind),
+                v.spec.size_string().c_str(), v.spec.pad, v.coefficients().c_str(), s.width, s.height);
+    std::printf("step %g voxels (%.5g world), ", s.step, world_step(v.spec, s.step));
+    if (s.transfer)
+        std::printf("transfer function %s\n", a.tf.c_str());
+    else
+        std::printf("iso %g, gradient step %g\n", s.iso, s.gradient_step);
+    std::printf("  %s via %s\n", gl.renderer.c_str(), gl.path.c_str());
+}
+
+void run(const RenderArgs& a) {
+    check_options(a);
+    const Kernel& k = find_kernel(a.kernel);
+    const KernelVariant kv{k, parse_form(a.form), parse_fetch(a.fetch)};
+    check_variant(kv);
+    const GlBackend backend = parse_gl_backend(a.gl);
+    Scene s = parse_scene(a);
+    const Function* f = a.function.empty() ? nullptr : &find_function(a.function);
+    std::optional<ImageFormat> format, angle_format;
+    if (!a.output.empty()) format = image_format(a.output, "-o");
+    if (!a.angle_error.empty()) angle_format = image_format(a.angle_error, "--angle-error");
+    // Fail before the work, not after.
+    if (format) check_writable(a.output);
+    if (angle_format) check_writable(a.angle_error);
+
+    const Volume v = read_volume(a.input);
+    check_lattice(k, v.spec, "'" + a.input + "'");
+    check_finite(v, a.input);
+    check_coefficients(v, k, a.input, a.force);
+    s.camera = place_camera(a, v.spec.box);
+    const std::array<double, 2> range = value_range(v);
+    if (!a.tf.empty()) {
+        s.transfer = read_transfer_function(a.tf);
+    } else {
+        s.iso = a.iso_opt->count() ? a.iso : 0.5 * (range[0] + range[1]);
+        if (!(s.iso > range[0] && s.iso < range[1]))
+            std::fprintf(stderr, "bccvol: warning: iso %g is outside the data range (%g, %g) of '%s': no surface, the image is background\n",
+                         s.iso, range[0], range[1], a.input.c_str());
+    }
+
+    const GlContext context = create_context(backend, a.gl_device);
+    GlRayCaster caster(v, kv, s, ShaderLibrary(a.shader_dir));
+    const auto t0 = std::chrono::steady_clock::now();
+    Image img = caster.colour();
+    const double first_frame = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::optional<AngleStats> angles;
+    std::size_t hits = 0;
+    for (float alpha : img.channel("A")) hits += alpha > 0;
+    if (!s.transfer && (format == ImageFormat::Exr || f)) {
+        Image g = caster.geometry();
+        if (f) angles = add_angle_error(g, s.camera, *f);
+        for (auto& [name, c] : g.channels) img.channels[name] = std::move(c);
+    }
+    const double frame = a.bench ? caster.median_frame_seconds(a.bench) : 0;
+    std::optional<FetchCount> count;
+    if (a.count_fetches) count = caster.count_fetches();
+    const int registry_fetches = kv.fetch == Fetch::LIN ? k.fetch_lin : k.fetch_nn;
+
+    if (format) write_image(img, *format, a.output);
+    if (angle_format == ImageFormat::Exr) {
+        Image e(img.width, img.height);
+        e.channel("angle") = img.channel("angle");
+        write_exr(e, a.angle_error);
+    } else if (angle_format) {
+        write_png_gray(img, "angle", 0.0f, 30.0f, a.angle_error);  // the paper's scale: 0 black, >= 30 white
+    }
+
+    const GlInfo& gl = context.info();
+    if (a.json) {
+        JsonObject o;
+        o.add("kernel", k.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
+        o.add("pad", v.spec.pad).add("coefficients", v.coefficients()).add("form", to_string(kv.form));
+        o.add("fetch", to_string(kv.fetch)).add("variant", to_string(kv)).add("width", s.width).add("height", s.height);
+        if (s.transfer)
+            o.add("tf", a.tf);
+        else
+            o.add("iso", s.iso);
+        o.add("step", s.step).add("step_world", world_step(v.spec, s.step)).add("gradient_step", s.gradient_step);
+        o.add("hits", (unsigned long long)hits).add("first_frame_seconds", first_frame);
+        o.add("fetches_per_sample", registry_fetches);
+        o.add("gl_renderer", gl.renderer).add("gl_path", gl.path);
+        if (!a.output.empty()) o.add("output", a.output);
+        if (a.bench) o.add("frames", a.bench).add("ms_per_frame", 1e3 * frame).add("fps", 1 / frame);
+        if (angles) {
+            o.add("function", f->name).add("angle_hits", (unsigned long long)angles->hits);
+            o.add("angle_mean", angles->mean).add("angle_median", angles->median).add("angle_p95", angles->p95);
+            o.add("angle_max", angles->max);
+        }
+        if (count) {
+            o.add("fetches_measured_min", count->min).add("fetches_measured_max", count->max);
+            o.add("reconstructions", count->reconstructions).add("count_pixels", (unsigned long long)count->pixels);
+        }
+        std::printf("%s\n", o.str().c_str());
+        return;
+    }
+    if (a.quiet) return;
+    print_summary(a, v, kv, s, gl);
+    std::printf("  %zu of %d pixels hit, first frame %.3f s (shader compile included)\n", hits, s.width * s.height,
+                first_frame);
+    if (angles)
+        std::printf("  angle error vs %s over %zu hit pixels: mean %.3f, median %.3f, 95th percentile %.3f, max %.3f degrees\n",
+                    f->name, angles->hits, angles->mean, angles->median, angles->p95, angles->max);
+    if (a.bench)
+        std::printf("  bench: %d frames, median %.2f ms/frame, %.3g fps; %d fetches per sample (Table 1)\n", a.bench,
+                    1e3 * frame, 1 / frame, registry_fetches);
+    if (count)
+        std::printf("  fetches per reconstruction, measured in the shader: %g to %g over %zu pixels (registry %d)\n",
+                    count->min, count->max, count->pixels, registry_fetches);
+    if (!a.output.empty()) std::printf("  wrote %s\n", a.output.c_str());
+    if (!a.angle_error.empty()) std::printf("  wrote %s\n", a.angle_error.c_str());
+}
+
+}  // namespace
+
+void add_render(CLI::App& app) {
+    auto a = std::make_shared<RenderArgs>();
+    auto* s = app.add_subcommand("render", "headless GLSL ray casting of an iso-surface or a transfer function");
+    s->add_option("input", a->input, "volume (.vdb, .nrrd)")->required();
+    s->add_option("-k,--kernel", a->kernel, "kernel: " + kernel_names())->required();
+    s->add_option("--form", a->form, "pp or b")->capture_default_str();
+    s->add_option("--fetch", a->fetch, "nn or lin texture fetches (Table 1)")->capture_default_str();
+    a->iso_opt = s->add_option("--iso", a->iso, "iso-value: the first crossing along each ray (default: mid-range of the data)");
+    s->add_option("--tf", a->tf, "transfer function file, lines 'value r g b a' (a: opacity per voxel) instead of --iso");
+    a->orbit_opts[0] = s->add_option("--azimuth", a->azimuth, "orbit camera: degrees around +z from +x")->capture_default_str();
+    a->orbit_opts[1] = s->add_option("--elevation", a->elevation, "orbit camera: degrees above the xy-plane")->capture_default_str();
+    a->orbit_opts[2] = s->add_option("--distance", a->distance, "orbit camera: from the box centre (default: the box fills the view)");
+    s->add_option("--lookat", a->lookat, "camera 'ex,ey,ez,tx,ty,tz[,ux,uy,uz]' instead of the orbit");
+    s->add_option("--fov", a->fov, "vertical field of view, degrees")->capture_default_str();
+    s->add_option("--step", a->step, "ray step in voxels (CC spacing; BCC coset spacing)")->capture_default_str();
+    s->add_option("--gradient-step", a->gradient_step, "central differences, lattice units (CC index; BCC doubled grid)")
+        ->capture_default_str();
+    s->add_option("--size", a->size, "image WxH")->capture_default_str();
+    s->add_option("--background", a->background, "linear RGB")->capture_default_str();
+    s->add_option("--color", a->color, "iso-surface colour, linear RGB")->capture_default_str();
+    s->add_option("-f,--function", a->function, "analytic truth for normals: " + function_names());
+    s->add_option("--angle-error", a->angle_error, "with --function: angle error image (.png: 0 black, >= 30 degrees white; .exr: degrees)");
+    s->add_option("--bench", a->bench, "time N frames after a warm-up: median ms/frame and fps");
+    s->add_flag("--count-fetches", a->count_fetches, "count texture fetches per reconstruction in the shader (Table 1)");
+    s->add_flag("--json", a->json, "one JSON object on stdout");
+    s->add_option("--gl", a->gl, "auto (EGL device, EGL surfaceless, OSMesa), egl or osmesa")->capture_default_str();
+    s->add_option("--gl-device", a->gl_device, "EGL device index (-1: hardware first)")->capture_default_str();
+    s->add_option("--shader-dir", a->shader_dir, "read shaders from this folder instead of the embedded ones");
+    s->add_flag("--force", a->force, "reconstruct from whatever the file holds (samples for a non-interpolating kernel, or another kernel's coefficients)");
+    s->add_flag("-q,--quiet", a->quiet, "print nothing but warnings, errors and --json");
+    s->add_option("-o,--output", a->output, "image: .png (8-bit sRGB) or .exr (float RGBA; iso-surface: depth, normal.x/y/z; --function: angle)");
+    s->callback([a] { run(*a); });
+}
+
+}  // namespace bcc::cli

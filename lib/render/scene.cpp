@@ -1,0 +1,35 @@
+#include <render/scene.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace bcc {
+
+double world_step(const LatticeSpec& spec, double step) {
+    const Vec3 h = spec.step();
+    const double voxel = *std::min_element(h.begin(), h.end()) * (spec.kind == LatticeKind::BCC ? 2.0 : 1.0);
+    return step * voxel;
+}
+
+std::array<double, 2> value_range(const Volume& v) {
+    std::array<double, 2> r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    for (int c = 0; c < v.spec.coset_count(); ++c)
+        for (float x : v.coset[c]) {
+            r[0] = std::min(r[0], double(x));
+            r[1] = std::max(r[1], double(x));
+        }
+    return r;
+}
+
+double framing_distance(const Box& box, double fov_deg) {
+    double r2 = 0;
+    for (int a = 0; a < 3; ++a) r2 += 0.25 * (box.hi[a] - box.lo[a]) * (box.hi[a] - box.lo[a]);
+    return std::sqrt(r2) / std::sin(0.5 * fov_deg * 3.14159265358979323846 / 180.0);
+}
+
+Vec3 box_center(const Box& box) {
+    return {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1]), 0.5 * (box.lo[2] + box.hi[2])};
+}
+
+}  // namespace bcc

@@ -1,0 +1,45 @@
+#pragma once
+// A scene (DESIGN.md §7), and nothing else: camera, image size, one headlight, an
+// iso-value or a transfer function, the ray step and the gradient step.
+//
+// Units. The ray step is in voxels: the sample spacing of the lattice, i.e. the CC
+// spacing, and for BCC the spacing of one coset (the primary's, 2 doubled-grid units;
+// 2/55 x 2 for 28x28x56 over [-1,1]^3); the smallest over the axes when they differ. So
+// one --step takes the same number of samples per voxel on either lattice, and a BCC
+// volume with 70% of a CC volume's samples (the paper's pairs: 28x28x56 and 40^3) takes
+// about 70% of its steps along the same ray: its coset spacing is (2/0.7)^(1/3) = 1.42
+// CC spacings. The gradient step is in lattice units, the coordinates the kernels take
+// (CC index; BCC doubled grid).
+#include <lattice/volume.h>
+#include <render/camera.h>
+#include <render/transfer_function.h>
+
+#include <array>
+#include <optional>
+
+namespace bcc {
+
+struct Scene {
+    Camera camera;
+    int width = 512, height = 512;
+    double step = 0.5;            // voxels (above)
+    double gradient_step = 0.1;   // lattice units: central differences at +-gradient_step
+    double iso = 0.5;             // without a transfer function: the first crossing along the ray
+    std::optional<TransferFunction> transfer;  // emission-absorption instead of the iso-surface
+    Vec3 background{0, 0, 0};     // linear RGB where the rays miss (or see through)
+    Vec3 color{0.9, 0.8, 0.6};    // the iso-surface's diffuse colour, linear RGB
+};
+
+// World distance of `step` voxels on this lattice.
+double world_step(const LatticeSpec& spec, double step);
+
+// Smallest and largest stored value (coefficients, padding included). Every kernel here has
+// non-negative weights that sum to one, so a reconstruction never leaves this range and an
+// iso-value outside it has no surface.
+std::array<double, 2> value_range(const Volume& v);
+
+// The orbit distance at which the sphere around the box fills the field of view.
+double framing_distance(const Box& box, double fov_deg);
+Vec3 box_center(const Box& box);
+
+}  // namespace bcc

@@ -1,0 +1,29 @@
+#pragma once
+// A 1D transfer function for emission-absorption rendering (DESIGN.md §7): control points
+// "value r g b a", piecewise linear between them and clamped beyond the first and last.
+// r, g, b is the emitted colour (linear, 0..1); a is the opacity of one voxel of depth
+// (the ray caster corrects it for its step).
+#include <array>
+#include <string>
+#include <vector>
+
+namespace bcc {
+
+struct TransferFunction {
+    struct Point {
+        double value;
+        std::array<double, 4> rgba;
+    };
+    std::vector<Point> points;  // at least two, values strictly increasing
+
+    std::array<double, 4> operator()(double value) const;
+    // n RGBA entries at n equally spaced values from the first point's to the last's.
+    std::vector<float> table(int n) const;
+};
+
+// One point a line, '#' starts a comment, blank lines are skipped; the points may come in
+// any order. Throws bcc::Error naming FILE:LINE for a malformed line, a component outside
+// 0..1, two points at one value, or fewer than two points.
+TransferFunction read_transfer_function(const std::string& path);
+
+}  // namespace bcc

@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# Figures 7 and 8 of the paper: Marschner-Lobb at iso 0.5, rendered, and its angular-error
+# image (the angle between the reconstructed and the analytic normal, 0 degrees black,
+# >= 30 white), for every panel:
+#   7a trilinear CC B-spline, CC 40^3      7b linear box spline, BCC 28x28x56
+#   7c trilinear BCC B-spline, prefiltered (BCC 28x28x56)
+#   8a/8b tricubic CC B-spline, CC 40^3, without / with prefiltering
+#   8c/8d quintic box spline, BCC 28x28x56, without / with prefiltering
+#   8e tricubic BCC B-spline, prefiltered (BCC 28x28x56)
+# The BCC B-splines are prefiltered with bccvol prefilter's default epsilon (1% of G(0), as
+# the paper). Writes results/figures/fig<N><panel>.png, fig<N><panel>-error.png and
+# figures.{md,csv} with the angle statistics over the hit pixels of every panel.
+# Exits 77 when no GL context can be made.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+size=512x512
+gl=auto
+quiet=0
+usage() { echo "usage: $0 [--build DIR] [--out DIR] [--quick] [--size WxH] [--gl auto|egl|osmesa] [--quiet]"; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --quick) size=128x128; shift ;;
+    --size) size=$2; shift 2 ;;
+    --gl) gl=$2; shift 2 ;;
+    --quiet|-q) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "figures.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+bccvol="$build/bccvol"
+[ -x "$bccvol" ] || { echo "figures.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
+"$bccvol" info --gl="$gl" >/dev/null 2>&1 || {
+  echo "figures.sh: skipped: no OpenGL context ($("$bccvol" info --gl="$gl" 2>&1 | head -1))" >&2; exit 77; }
+progress() { [ "$quiet" = 1 ] || echo "figures: $*" >&2; }
+vols="$out/volumes"
+figs="$out/figures"
+mkdir -p "$vols" "$figs"
+
+# Pad 4: the prefilter's periodic wrap-around lands in the padding, not in the box.
+cc="$vols/ml-cc40-pad4.vdb"
+bcc="$vols/ml-bcc28-pad4.vdb"
+progress "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56, prefilter"
+"$bccvol" resample --function ml --lattice cc --size 40 --pad 4 -q -o "$cc"
+"$bccvol" resample --function ml --lattice bcc --size 28x28x56 --pad 4 -q -o "$bcc"
+for k in cc-tricubic bcc-quintic bcc-trilinear bcc-tricubic; do
+  case $k in bcc-*) src=$bcc ;; *) src=$cc ;; esac
+  "$bccvol" prefilter "$src" --kernel $k -q -o "${src%.vdb}-$k.vdb"
+done
+
+# panel, kernel, volume, label; the panels without prefiltering reconstruct the samples.
+panels="7a cc-trilinear $cc Trilinear_B-spline,_CC_40^3
+7b bcc-linear $bcc Linear_box_spline,_BCC_28x28x56
+7c bcc-trilinear ${bcc%.vdb}-bcc-trilinear.vdb Trilinear_BCC_B-spline_(prefiltered),_BCC_28x28x56
+8a cc-tricubic $cc Tricubic_B-spline,_CC_40^3
+8b cc-tricubic ${cc%.vdb}-cc-tricubic.vdb Tricubic_B-spline_(prefiltered),_CC_40^3
+8c bcc-quintic $bcc Quintic_box_spline,_BCC_28x28x56
+8d bcc-quintic ${bcc%.vdb}-bcc-quintic.vdb Quintic_box_spline_(prefiltered),_BCC_28x28x56
+8e bcc-tricubic ${bcc%.vdb}-bcc-tricubic.vdb Tricubic_BCC_B-spline_(prefiltered),_BCC_28x28x56"
+runs="$figs/figures.jsonl.tmp"
+: > "$runs"
+while read -r panel kernel vol label; do
+  progress "figure $panel: $kernel on $(basename "$vol")"
+  # --force: 8a and 8c reconstruct the samples of a non-interpolating kernel, as the paper.
+  json=$("$bccvol" render "$vol" --kernel "$kernel" --iso 0.5 --function ml --size "$size" --gl "$gl" \
+    --azimuth 20 --elevation 55 --distance 5.5 --force --json \
+    -o "$figs/fig$panel.png" --angle-error "$figs/fig$panel-error.png")
+  echo "{\"panel\": \"$panel\", \"label\": \"${label//_/ }\", \"run\": $json}" >> "$runs"
+done <<< "$panels"
+mv "$runs" "$figs/figures.jsonl"
+
+python3 - "$figs" <<'PY'
+import csv, json, sys
+figs = sys.argv[1]
+runs = [json.loads(l) for l in open(figs + "/figures.jsonl")]
+r0 = runs[0]["run"]
+title = ("Figures 7 and 8 - Marschner-Lobb, iso 0.5, %dx%d: angle between the reconstructed and the analytic "
+         "normal over the hit pixels, degrees.\nGL renderer: %s" % (r0["width"], r0["height"], r0["gl_renderer"]))
+head = ["panel", "reconstruction", "coefficients", "hit pixels", "mean", "median", "95th percentile", "image", "error image"]
+rows = [[r["panel"], r["label"], r["run"]["coefficients"], str(r["run"]["angle_hits"]), "%.2f" % r["run"]["angle_mean"],
+         "%.2f" % r["run"]["angle_median"], "%.2f" % r["run"]["angle_p95"], "fig%s.png" % r["panel"],
+         "fig%s-error.png" % r["panel"]] for r in runs]
+widths = [max(len(x) for x in col) for col in zip(head, *rows)]
+fmt = lambda cells: "  ".join(c.ljust(w) for c, w in zip(cells, widths))
+print("\n".join([title, "", fmt(head), "-" * len(fmt(head))] + [fmt(r) for r in rows]))
+md = ["# " + title.replace("\n", "\n\n"), "", "| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+md += ["| " + " | ".join(r[:7] + ["![](%s)" % r[7], "![](%s)" % r[8]]) + " |" for r in rows]
+open(figs + "/figures.md", "w").write("\n".join(md) + "\n")
+with open(figs + "/figures.csv", "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(head + ["gl_renderer"])
+    w.writerows(r + [r0["gl_renderer"]] for r in rows)
+PY

@@ -1,0 +1,144 @@
+#!/usr/bin/env bash
+# Table 3 of the paper: frames per second of every kernel variant the table has (box
+# splines in pp-form; BCC and CC B-splines with NN and LIN fetches) at 512x512, and each
+# one's ratio to the trilinear CC B-spline with LIN fetches. Ours from bccvol render --bench
+# (median ms/frame of N frames after a warm-up, glFinish timing), the paper's from
+# scripts/paper/table3.csv only; written to results/table3.{md,csv,jsonl} and the terminal.
+#
+# Table 2 is the same measurement on other rows (scripts/table2.sh runs this script with
+# --table 2): each table's rows, their variants and which row a ratio divides by are in its
+# paper CSV.
+#
+# Datasets: Marschner-Lobb on CC 40^3 / BCC 28x28x56 (the paper's ML), always. Behind flags,
+# as they take long on a software renderer: --ct, the head CT of datasets/fetch-ct-head.sh
+# (CC as scanned, 256x256x108; BCC resampled to 70% of its samples) standing in for the
+# carp; --large, datasets/large-synthetic.sh's volumes of the mouse embryo's size (ML, not the
+# scan). Exits 77 when no GL context can be made (ctest reports it skipped).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+data="$root/datasets/data"
+table=3
+size=512x512
+frames=5
+step=0.5
+gl=auto
+ct=0
+large=0
+quiet=0
+usage() {
+  echo "usage: $0 [--build DIR] [--out DIR] [--quick] [--size WxH] [--frames N] [--step S]"
+  echo "       [--gl auto|egl|osmesa] [--ct] [--large] [--data DIR] [--quiet]"
+}
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --table) table=$2; shift 2 ;;
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --quick) size=128x128; frames=3; shift ;;
+    --size) size=$2; shift 2 ;;
+    --frames) frames=$2; shift 2 ;;
+    --step) step=$2; shift 2 ;;
+    --gl) gl=$2; shift 2 ;;
+    --ct) ct=1; shift ;;
+    --large) large=1; shift ;;
+    --data) data=$2; shift 2 ;;
+    --quiet|-q) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "table$table.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+name="table$table"
+paper="$here/paper/$name.csv"
+[ -f "$paper" ] || { echo "$name.sh: expected the paper's values in $paper" >&2; exit 2; }
+bccvol="$build/bccvol"
+[ -x "$bccvol" ] || { echo "$name.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
+"$bccvol" info --gl="$gl" >/dev/null 2>&1 || {
+  echo "$name.sh: skipped: no OpenGL context ($("$bccvol" info --gl="$gl" 2>&1 | head -1))" >&2; exit 77; }
+progress() { [ "$quiet" = 1 ] || echo "$name: $*" >&2; }
+vols="$out/volumes"
+mkdir -p "$vols"
+
+# One line per dataset: name, paper column, CC volume, BCC volume, iso-value.
+datasets="$out/$name.datasets.tmp"
+progress "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56"
+"$bccvol" resample --function ml --lattice cc --size 40 --pad 2 -q -o "$vols/ml-cc40-pad2.vdb"
+"$bccvol" resample --function ml --lattice bcc --size 28x28x56 --pad 2 -q -o "$vols/ml-bcc28-pad2.vdb"
+echo "ml ml $vols/ml-cc40-pad2.vdb $vols/ml-bcc28-pad2.vdb 0.5" > "$datasets"
+if [ "$ct" = 1 ]; then
+  "$root/datasets/fetch-ct-head.sh" "$data" >&2
+  progress "resample the head CT onto BCC with 70% of its samples"
+  "$bccvol" resample "$data/ct-head.nhdr" --lattice bcc --samples-ratio 0.7 --kernel cc-trilinear -q -o "$vols/ct-head-bcc.vdb"
+  # 500 HU: bone, the same surface on both lattices (their data ranges, and so the default
+  # iso-values, differ after resampling).
+  echo "ct-head carp $data/ct-head.nhdr $vols/ct-head-bcc.vdb 500" >> "$datasets"
+fi
+if [ "$large" = 1 ]; then
+  [ -f "$data/large-cc.vdb" ] && [ -f "$data/large-bcc.vdb" ] || "$root/datasets/large-synthetic.sh" "$data" --build "$build" >&2
+  echo "large-synthetic mouse $data/large-cc.vdb $data/large-bcc.vdb 0.5" >> "$datasets"
+fi
+
+runs="$out/$name.jsonl.tmp"
+: > "$runs"
+rows=$(grep -v '^#' "$paper" | tail -n +2 | cut -d, -f1-4 | tr , ' ')
+while read -r ds column cc bcc iso; do
+  while read -r row kernel form fetch; do
+    vol=$cc; case $kernel in bcc-*) vol=$bcc ;; esac
+    progress "$ds: row $row, $kernel $form-form $fetch ($size, $frames frames)"
+    # --force: frame rates do not depend on which coefficients the file holds.
+    json=$("$bccvol" render "$vol" --kernel "$kernel" --form "$form" --fetch "$fetch" --iso "$iso" \
+      --size "$size" --step "$step" --bench "$frames" --gl "$gl" --force --json)
+    echo "{\"dataset\": \"$ds\", \"column\": \"$column\", \"row\": \"$row\", \"run\": $json}" >> "$runs"
+  done <<< "$rows"
+done < "$datasets"
+rm -f "$datasets"
+mv "$runs" "$out/$name.jsonl"
+
+python3 - "$paper" "$out" "$name" <<'PY'
+import csv, json, sys
+paper_path, out, name = sys.argv[1:4]
+paper = list(csv.DictReader(l for l in open(paper_path) if not l.startswith("#")))
+runs = [json.loads(l) for l in open("%s/%s.jsonl" % (out, name))]
+first = runs[0]["run"]
+datasets = list(dict.fromkeys((r["dataset"], r["column"]) for r in runs))
+fps = {(r["dataset"], r["row"]): r["run"]["fps"] for r in runs}
+title = ("%s - frames per second at %dx%d, step %g voxels, median of %d frames (bccvol render --bench); "
+         "ours | paper (NVIDIA GeForce 8800 GTX).\nGL renderer: %s"
+         % ("Table " + name[5:], first["width"], first["height"], first["step"], first["frames"], first["gl_renderer"]))
+head = ["row", "method"]
+for ds, col in datasets:
+    head += ["%s fps (paper %s)" % (ds, col), "%s ratio" % ds]
+ratio_name = {p["ratio_to"] for p in paper if p["ratio_to"]}
+body, csv_rows = [], []
+for p in paper:
+    cells = [p["row"], p["label"]]
+    for ds, col in datasets:
+        ours = fps[(ds, p["row"])]
+        cells.append("%.3g | %s" % (ours, p[col]))
+        ratio = ours_ratio = paper_ratio = ""
+        if p["ratio_to"]:
+            ours_ratio = ours / fps[(ds, p["ratio_to"])]
+            paper_ratio = float(p[col]) / float(paper[int(p["ratio_to"]) - 1][col])
+            ratio = "%.2f | %.2f" % (ours_ratio, paper_ratio)
+        cells.append(ratio)
+        csv_rows.append([p["row"], p["label"], p["kernel"], p["form"], p["fetch"], ds, "%.6g" % ours, p[col],
+                         "%.6g" % ours_ratio if ratio else "", "%.6g" % paper_ratio if ratio else "", p["ratio_to"],
+                         first["gl_renderer"], "%dx%d" % (first["width"], first["height"]), first["frames"]])
+    body.append(cells)
+pairs = ["row %s / row %s" % (p["row"], p["ratio_to"]) for p in paper if p["ratio_to"] and p["row"] != p["ratio_to"]]
+note = "ratio (ours | paper): fps of " + ("; ".join(pairs) if len(ratio_name) > 1 else "every row / row %s" % min(ratio_name))
+widths = [max(len(x) for x in col) for col in zip(head, *body)]
+fmt = lambda cells: "  ".join(c.ljust(w) for c, w in zip(cells, widths))
+text = [title, "", fmt(head), "-" * len(fmt(head))] + [fmt(b) for b in body] + ["", note]
+print("\n".join(text))
+md = ["# " + title.replace("\n", "\n\n"), "", "| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+md += ["| " + " | ".join(c.replace("|", "/") for c in b) + " |" for b in body] + ["", note.replace("|", "/")]
+open("%s/%s.md" % (out, name), "w").write("\n".join(md) + "\n")
+with open("%s/%s.csv" % (out, name), "w", newline="") as f:
+    w = csv.writer(f)
+    w.writerow(["row", "label", "kernel", "form", "fetch", "dataset", "ours_fps", "paper_fps", "ours_ratio",
+                "paper_ratio", "ratio_to", "gl_renderer", "size", "frames"])
+    w.writerows(csv_rows)
+PY
