@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# make tables: every table and figure of the paper, the stability study and the charts,
+# into results/, ending with results/REPORT.md. --quick finishes in a few minutes (small
+# images, fewer points and sizes; the report says which numbers are quick-mode).
+#
+# usage: scripts/reproduce.sh [--quick] [--build DIR] [--out DIR] [--ct FILE.nrrd] [--quiet]
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+quick=0
+quiet=0
+ct=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --quick) quick=1; shift ;;
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --ct) ct=$2; shift 2 ;;
+    --quiet|-q) quiet=1; shift ;;
+    -h|--help) sed -n 2,6p "$0"; exit 0 ;;
+    *) echo "reproduce.sh: unknown argument '$1' (expected --quick, --build DIR, --out DIR, --ct FILE, --quiet)" >&2; exit 2 ;;
+  esac
+done
+[ -x "$build/bccvol" ] || { echo "reproduce.sh: expected the bccvol binary at $build/bccvol (run make first)" >&2; exit 1; }
+# Debian's python3 has matplotlib; a python3 earlier on PATH may not.
+py=python3
+[ -x /usr/bin/python3 ] && py=/usr/bin/python3
+mkdir -p "$out/logs"
+timings="$out/timings.csv"
+echo "step,seconds,status" > "$timings"
+mode=full; [ "$quick" = 1 ] && mode=quick
+echo "$mode" > "$out/mode.txt"
+q=(); [ "$quick" = 1 ] && q=(--quick)
+failed=0
+steps_total=12
+n=0
+step() {
+  local name=$1; shift
+  n=$((n + 1))
+  [ "$quiet" = 1 ] || printf '[%2d/%d] %-28s' "$n" "$steps_total" "$name" >&2
+  local t0=$(date +%s.%N)
+  "$@" > "$out/logs/$name.log" 2>&1
+  local rc=$?
+  local dt=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+  local status=ok; [ $rc = 0 ] || { status="failed($rc)"; failed=$((failed + 1)); }
+  printf '%s,%.1f,%s\n' "$name" "$dt" "$status" >> "$timings"
+  [ "$quiet" = 1 ] || printf ' %6.1f s  %s\n' "$dt" "$status" >&2
+  [ $rc = 0 ] || [ "$quiet" = 1 ] || echo "         see $out/logs/$name.log: $(tail -1 "$out/logs/$name.log")" >&2
+}
+
+samples=100000; [ "$quick" = 1 ] && samples=20000
+sizes="20,25,30,35,40,50,60,70,80"; [ "$quick" = 1 ] && sizes="20,30,40,60"
+
+step datasets-ml      "$root/datasets/ml.sh" "$out/data" --build "$build"
+if [ -z "$ct" ]; then
+  step datasets-ct    "$root/datasets/fetch-ct-head.sh" "$root/datasets/data"
+  ct="$root/datasets/data/ct-head.nhdr"
+else
+  step datasets-ct    "$build/bccvol" info "$ct"
+fi
+step table1           "$here/table1.sh" --build "$build" --out "$out" "${q[@]}"
+step table2           "$here/table2.sh" --build "$build" --out "$out" "${q[@]}"
+step table3           "$here/table3.sh" --build "$build" --out "$out" "${q[@]}"
+step table4           "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --quiet
+step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
+step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
+step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
+step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet
+step sweep            "$py" "$here/sweep_accuracy.py" --build "$build" --out "$out" --sizes "$sizes" --samples "$samples" --quiet
+step bench-cpu        "$build/bccvol-bench" --points $([ "$quick" = 1 ] && echo 50000 || echo 200000) --json-out "$out/bench.json"
+"$py" "$here/charts.py" --results "$out" > "$out/logs/charts.log" 2>&1 || failed=$((failed + 1))
+"$py" "$here/report.py" --results "$out" --build "$build" || failed=$((failed + 1))
+[ "$quiet" = 1 ] || echo "reproduce: $mode mode, $failed failed step(s); report: $out/REPORT.md" >&2
+[ $failed = 0 ]
