@@ -1,5 +1,7 @@
 // The bccvol binary as a user meets it: exit codes, one-line errors naming the expected
 // and the given, and no partial output file left behind.
+#include "cli_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <cstdio>
@@ -15,57 +17,9 @@
 #include <unistd.h>
 #include <vector>
 
+using namespace bcc::test;
+
 namespace {
-
-struct Run {
-    int code;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-struct TempDir {
-    std::string path;
-    TempDir() {
-        char t[] = "/tmp/bccvol-cli-XXXXXX";
-        path = mkdtemp(t);
-    }
-    ~TempDir() { std::system(("rm -rf '" + path + "'").c_str()); }
-    std::string operator/(const std::string& f) const { return path + "/" + f; }
-    std::vector<std::string> files() const {
-        std::vector<std::string> v;
-        if (DIR* d = opendir(path.c_str())) {
-            while (dirent* e = readdir(d))
-                if (e->d_name[0] != '.' || std::string(e->d_name).size() > 2) {
-                    std::string n = e->d_name;
-                    if (n != "." && n != "..") v.push_back(n);
-                }
-            closedir(d);
-        }
-        return v;
-    }
-};
-
-Run bccvol(const TempDir& t, const std::string& args) {
-    const std::string out = t / ".stdout", err = t / ".stderr";
-    const std::string cmd = std::string(BCCVOL_BINARY) + " " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
-    const int st = std::system(cmd.c_str());
-    Run r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return r;
-}
-
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
 
 void write_bytes(const std::string& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;

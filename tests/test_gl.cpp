@@ -15,6 +15,9 @@
 #include <resample/resample.h>
 #include <util/error.h>
 
+#include "cli_helpers.h"
+#include "gl_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -32,20 +35,6 @@ using namespace bcc::test;
 namespace {
 
 const GlBackend kBackends[] = {GlBackend::Egl, GlBackend::OSMesa};
-
-// Runs body with a fresh context from `backend`; without one, WARNs why and returns false.
-bool with_context(GlBackend backend, const std::function<void(const GlInfo&)>& body) {
-    std::unique_ptr<GlContext> c;
-    try {
-        c = std::make_unique<GlContext>(create_context(backend));
-    } catch (const Error& e) {
-        WARN("skipped on --gl " << to_string(backend) << ": " << e.what());
-        return false;
-    }
-    INFO("--gl " << to_string(backend) << ": " << c->info().renderer << " via " << c->info().path);
-    body(c->info());
-    return true;
-}
 
 // Every variant a kernel has: both forms with NN fetches, and LIN (pp-form) where Table 1
 // has it.
@@ -87,15 +76,6 @@ Volume test_volume(const Kernel& k, int pad, unsigned seed) {
     return k.lattice == LatticeKind::CC ? random_volume(LatticeKind::CC, "14", pad, seed)
                                         : random_volume(LatticeKind::BCC, "7x7x14", pad, seed);
 }
-
-struct TempDir {
-    std::string path;
-    TempDir() {
-        char t[] = "/tmp/bccvol-gl-XXXXXX";
-        path = mkdtemp(t);
-    }
-    ~TempDir() { std::system(("rm -rf '" + path + "'").c_str()); }
-};
 
 // The embedded shaders written to a folder, with line `line` (1-based) of `file` replaced.
 void write_library(const std::string& dir, const std::string& file, int line, const std::string& text) {

@@ -12,6 +12,8 @@
 #include <resample/resample.h>
 #include <util/error.h>
 
+#include "cli_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -26,6 +28,7 @@
 #include <sys/wait.h>
 
 using namespace bcc;
+using namespace bcc::test;
 
 namespace {
 
@@ -427,50 +430,6 @@ TEST_CASE("CC mirror boundaries: the recursive prefilter interpolates and differ
 // ---- The CLI ------------------------------------------------------------------------
 
 namespace {
-
-struct Run {
-    int code;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-struct TempDir {
-    std::string path;
-    TempDir() {
-        char t[] = "/tmp/bccvol-prefilter-XXXXXX";
-        path = mkdtemp(t);
-    }
-    ~TempDir() { std::system(("rm -rf '" + path + "'").c_str()); }
-    std::string operator/(const std::string& f) const { return path + "/" + f; }
-    std::vector<std::string> files() const {
-        std::vector<std::string> v;
-        if (DIR* d = opendir(path.c_str())) {
-            while (dirent* e = readdir(d))
-                if (e->d_name[0] != '.') v.push_back(e->d_name);
-            closedir(d);
-        }
-        std::sort(v.begin(), v.end());
-        return v;
-    }
-};
-
-Run bccvol(const TempDir& t, const std::string& args) {
-    const std::string out = t / ".stdout", err = t / ".stderr";
-    const std::string cmd = std::string(BCCVOL_BINARY) + " " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
-    const int st = std::system(cmd.c_str());
-    Run r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return r;
-}
-
-int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
 
 }  // namespace
 

@@ -15,6 +15,9 @@
 #include <resample/resample.h>
 #include <util/error.h>
 
+#include "cli_helpers.h"
+#include "gl_helpers.h"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -28,62 +31,11 @@
 #include <unistd.h>
 
 using namespace bcc;
+using namespace bcc::test;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Runs body with a fresh context; without one, WARNs why and returns false.
-bool with_context(const std::function<void(const GlInfo&)>& body) {
-    std::unique_ptr<GlContext> c;
-    try {
-        c = std::make_unique<GlContext>(create_context(GlBackend::Auto));
-    } catch (const Error& e) {
-        WARN("skipped: " << e.what());
-        return false;
-    }
-    INFO(c->info().renderer << " via " << c->info().path);
-    body(c->info());
-    return true;
-}
-
-struct TempDir {
-    std::string path;
-    TempDir() {
-        char t[] = "/tmp/bccvol-render-XXXXXX";
-        path = mkdtemp(t);
-    }
-    ~TempDir() { std::system(("rm -rf '" + path + "'").c_str()); }
-    std::string operator/(const std::string& f) const { return path + "/" + f; }
-    bool has(const std::string& f) const { return std::ifstream(*this / f).good(); }
-};
-
-struct Run {
-    int code;
-    std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// The bccvol binary; env: "NAME=value " prefixes for the command.
-Run bccvol(const TempDir& t, const std::string& args, const std::string& env = "") {
-    const std::string out = t / ".stdout", err = t / ".stderr";
-    const std::string cmd = env + std::string(BCCVOL_BINARY) + " " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
-    const int st = std::system(cmd.c_str());
-    Run r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(out), slurp(err)};
-    std::remove(out.c_str());
-    std::remove(err.c_str());
-    return r;
-}
-
-int lines(const std::string& s) {
-    int n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
 
 // The number after "key": in a one-line JSON object; NaN when absent.
 double json_number(const std::string& json, const std::string& key) {
@@ -188,7 +140,7 @@ TEST_CASE("render: step units and the iso range", "[render]") {
 TEST_CASE("render gl: the sphere's depth and normals are the analytic ones, top rows up", "[gl][render]") {
     const Scene scene = sphere_scene(64);
     const int n = scene.width;
-    with_context([&](const GlInfo&) {
+    with_context(GlBackend::Auto, [&](const GlInfo&) {
         for (const Kernel& k : kernels()) {
             if (k.degree == 0) continue;  // nearest: no normals to speak of
             const Volume v = sphere_volume(k);
@@ -256,7 +208,7 @@ TEST_CASE("render gl: fetches per reconstruction, counted in the shader, are Tab
     scene.camera = parse_lookat("0.3,0.2,0.1,1,1,1", 40);  // inside the box: every ray reconstructs
     scene.width = scene.height = 12;
     scene.iso = 1e9;  // no hit: every ray runs through the whole box
-    with_context([&](const GlInfo&) {
+    with_context(GlBackend::Auto, [&](const GlInfo&) {
         for (const Kernel& k : kernels()) {
             const Volume v = k.lattice == LatticeKind::CC ? test::random_volume(LatticeKind::CC, "8", 1, 2)
                                                           : test::random_volume(LatticeKind::BCC, "5x5x10", 1, 2);
@@ -281,7 +233,7 @@ TEST_CASE("render gl: an emission-absorption transfer function", "[gl][render]")
     scene.transfer = read_transfer_function(t / "red.tf");
     scene.background = {0, 0, 1};
     const Volume v = sphere_volume(find_kernel("cc-trilinear"));
-    with_context([&](const GlInfo&) {
+    with_context(GlBackend::Auto, [&](const GlInfo&) {
         GlRayCaster rc(v, {find_kernel("cc-trilinear"), Form::PP, Fetch::NN}, scene, ShaderLibrary());
         const Image img = rc.colour();
         for (int py = 0; py < 32; ++py)
@@ -304,7 +256,7 @@ TEST_CASE("render gl: an emission-absorption transfer function", "[gl][render]")
 TEST_CASE("render gl: bccvol render writes EXR channels as documented, and benchmarks", "[gl][render][cli]") {
     TempDir t;
     REQUIRE(bccvol(t, "resample --function sphere --lattice bcc --size 12x12x24 --pad 2 -q -o " + t / "s.vdb").code == 0);
-    with_context([&](const GlInfo& info) {
+    with_context(GlBackend::Auto, [&](const GlInfo& info) {
         const Run r = bccvol(t, "render " + t / "s.vdb --kernel bcc-linear --iso 0.5 --size 24x20 --function sphere "
                                             "--lookat 0,-3,2,0,0,0.3 --bench 2 --json -o " + t / "s.exr");
         REQUIRE(r.code == 0);
@@ -342,7 +294,7 @@ TEST_CASE("render gl: the angle-error image of Marschner-Lobb, in degrees, and i
     TempDir t;
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 40 --pad 2 -q -o " + t / "ml.vdb").code == 0);
     REQUIRE(bccvol(t, "prefilter " + t / "ml.vdb --kernel cc-tricubic -q -o " + t / "mlp.vdb").code == 0);
-    with_context([&](const GlInfo&) {
+    with_context(GlBackend::Auto, [&](const GlInfo&) {
         const std::string common = "render " + t / "mlp.vdb --kernel cc-tricubic --iso 0.5 --size 48 --function ml ";
         const Run r = bccvol(t, common + "--json --angle-error " + t / "err.exr -o " + t / "ml.exr");
         REQUIRE(r.code == 0);
@@ -420,7 +372,7 @@ TEST_CASE("render gl: bad input, one line each, exit codes, no output left", "[g
         CHECK_THAT(none.err, Catch::Contains("no OpenGL context (--gl egl)"));
     }
     CHECK(!t.has("out.png"));
-    with_context([&](const GlInfo&) {
+    with_context(GlBackend::Auto, [&](const GlInfo&) {
         // Beyond GL_MAX_TEXTURE_SIZE: a usage error, found once there is a context.
         Run r = bccvol(t, "render " + s + " --kernel cc-trilinear --size 1000000x16 -o " + out);
         CHECK(r.code == 2);
