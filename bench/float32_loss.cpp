@@ -7,7 +7,7 @@
 // reconstructed by the ordinary float CosetView evaluators, so no double path is needed.
 // Used by scripts/stability.sh; by hand:
 //   build/bccvol-float32-loss [--cc N] [--bcc NXxNYxNZ] [--pad P] [--samples N] [--seed S] [--json]
-#include "../cli/json.h"
+#include <util/json.h>
 
 #include <eval/error_stats.h>
 #include <functions/function.h>
@@ -75,7 +75,7 @@ Loss measure(const Kernel& k, const LatticeSpec& spec, const Function& f, const 
 }
 
 void print_json(const Loss& r, const EvalOptions& opt) {
-    cli::JsonObject j;
+    JsonObject j;
     j.add("kernel", r.kernel->name).add("lattice", to_string(r.spec.kind)).add("size", r.spec.size_string());
     j.add("pad", r.spec.pad).add("epsilon", r.epsilon).add("samples", (unsigned long long)opt.samples);
     j.add("seed", (unsigned long long)opt.seed);

@@ -2,7 +2,7 @@
 //   [--backend cpu|gl [--fetch nn|lin] [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D]] [--profile N] [--json]
 // bccvol eval VOL --kernel K --at FILE|- [--form pp|b]: the reconstruction at given points
 #include "commands.h"
-#include "json.h"
+#include <util/json.h>
 
 #include <eval/error_stats.h>
 #include <gl/context.h>

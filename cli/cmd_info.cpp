@@ -1,7 +1,7 @@
 // bccvol info FILE [--json]: lattice, sizes, world box, value range, coefficients, provenance.
 // bccvol info --gl[=auto|egl|osmesa]: the OpenGL context bccvol gets and how it got it.
 #include "commands.h"
-#include "json.h"
+#include <util/json.h>
 
 #include <gl/context.h>
 #include <io/volume_file.h>

@@ -1,6 +1,6 @@
 // bccvol kernels [--json]: the registry, with the columns of the paper's Table 1.
 #include "commands.h"
-#include "json.h"
+#include <util/json.h>
 
 #include <kernels/kernel.h>
 

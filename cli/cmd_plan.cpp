@@ -1,7 +1,7 @@
 // bccvol plan --target-error E [--metric l1|l2|max] [--function F]: which lattice, kernel
 // and resolution reach an error with the fewest samples, and which reconstructs fastest.
 #include "commands.h"
-#include "json.h"
+#include <util/json.h>
 
 #include <eval/plan.h>
 #include <util/error.h>

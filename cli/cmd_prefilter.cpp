@@ -1,7 +1,7 @@
 // bccvol prefilter IN --kernel K [--epsilon E] [--lambda L] [--boundary periodic|mirror]
 //                  [--force] [--report [--json]] [--quiet] -o OUT.vdb
 #include "commands.h"
-#include "json.h"
+#include <util/json.h>
 
 #include <io/atomic_file.h>
 #include <io/volume_file.h>

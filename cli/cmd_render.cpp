@@ -4,7 +4,7 @@
 //   [--function F [--angle-error OUT.png|exr]] [--bench N] [--count-fetches] [--json]
 //   [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D] [--force] [--quiet] -o OUT.png|exr
 #include "commands.h"
-#include "json.h"
+#include <util/json.h>
 
 #include <gl/context.h>
 #include <io/atomic_file.h>

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace bcc::cli {
+namespace bcc {
 
 class JsonObject {
 public:
@@ -53,4 +53,4 @@ private:
     std::vector<std::pair<std::string, std::string>> items_;
 };
 
-}  // namespace bcc::cli
+}  // namespace bcc
