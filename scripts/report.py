@@ -45,7 +45,7 @@ def gl_renderer(build):
     try:
         r = subprocess.run([os.path.join(build, "bccvol"), "info", "--gl", "--json"], capture_output=True, text=True, timeout=60)
         j = json.loads(r.stdout)
-        return "%s (%s, %s)" % (j.get("renderer", "?"), j.get("version", "?"), j.get("path", "?"))
+        return "%s (%s, %s)" % (j.get("gl_renderer", "?"), j.get("gl_version", "?"), j.get("gl_path", "?"))
     except Exception as e:  # noqa: BLE001 - the report says what happened instead
         return "no GL context (%s)" % e
 
