@@ -110,4 +110,7 @@ foreach(table table1 table2)
            --build $<TARGET_FILE_DIR:bccvol> --out ${CMAKE_BINARY_DIR}/scripts-${table})
   set_tests_properties(scripts.${table} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+# make tables --quick end to end (issue 5): report links, quick-mode flag, numbers from runs.
+add_test(NAME scripts.reproduce COMMAND ${CMAKE_SOURCE_DIR}/tests/test_reproduce.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
+set_tests_properties(scripts.reproduce PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # ---- end GL ------------------------------------------------------------------------------

@@ -39,8 +39,10 @@ demo: build
 bench: build
 	scripts/bench.sh --build $(BUILD)
 
+# Every table and figure of the paper, the stability study and the charts, then
+# results/REPORT.md; QUICK=1 for the few-minute version.
 tables: build
-	scripts/table4.sh --build $(BUILD)
+	scripts/reproduce.sh --build $(BUILD) $(if $(QUICK),--quick)
 
 clean:
 	rm -rf $(BUILD)

@@ -12,6 +12,7 @@ import glob
 import json
 import os
 import platform
+import re
 import subprocess
 
 BIG = 0.25  # a relative difference above this counts as large
@@ -50,18 +51,23 @@ def gl_renderer(build):
         return "no GL context (%s)" % e
 
 
+def rel_diff(r):
+    """The relative difference a table row carries: rel_diff (Table 4), or that of its
+    ratio to the reference row (Tables 2-3, which compare only ratios); None if neither."""
+    try:
+        if r.get("rel_diff"):
+            return float(r["rel_diff"])
+        if r.get("ours_ratio") and r.get("paper_ratio"):
+            return float(r["ours_ratio"]) / float(r["paper_ratio"]) - 1
+    except ValueError:
+        pass
+    return None
+
+
 def large_cells(path):
-    """Rows of a table CSV (ours, paper, rel_diff columns) whose |rel_diff| > BIG."""
-    out = []
+    """Rows of a table CSV whose |relative difference| > BIG."""
     with open(path) as f:
-        for r in csv.DictReader(f):
-            try:
-                d = float(r.get("rel_diff") or "nan")
-            except ValueError:
-                continue
-            if abs(d) > BIG:
-                out.append(r)
-    return out
+        return [r for r in csv.DictReader(f) if rel_diff(r) is not None and abs(rel_diff(r)) > BIG]
 
 
 def table4_causes(res):
@@ -126,9 +132,11 @@ def main():
         md.append("")
         if os.path.exists(path):
             text = read(path)
+            folder = os.path.dirname(rel)
+            if folder:  # the script's links are relative to its own folder
+                text = re.sub(r"\]\((?![a-z]+:|/)([^)]+)\)", lambda m: "](%s/%s)" % (folder, m.group(1)), text)
             # Demote the script's own headings under this section's.
             md.append("\n".join(("##" + l) if l.startswith("#") else l for l in text.splitlines()))
-            folder = os.path.dirname(rel)
             if folder:
                 for img in sorted(glob.glob(os.path.join(res, folder, "*.png"))):
                     link = os.path.relpath(img, res)
