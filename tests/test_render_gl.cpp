@@ -369,7 +369,8 @@ TEST_CASE("render gl: bad input, one line each, exit codes, no output left", "[g
         WARN("this EGL is not glvnd's: could not take its driver away to test the no-context error");
     else {
         CHECK(none.code == 1);
-        CHECK_THAT(none.err, Catch::Contains("no OpenGL context (--gl egl)"));
+        CHECK_THAT(none.err, Catch::Contains("no OpenGL context (--gl egl)") && Catch::Contains("egl-surfaceless"));
+        CHECK(lines(none.err) == 1);
     }
     CHECK(!t.has("out.png"));
     with_context(GlBackend::Auto, [&](const GlInfo&) {

@@ -51,9 +51,10 @@ GlContext create_context(GlBackend backend, int device, std::string* log) {
         openers.push_back([](int, std::vector<std::string>& t) { return open_egl_surfaceless(t); });
     }
     if (backend != GlBackend::Egl) openers.push_back([](int, std::vector<std::string>& t) { return open_osmesa(t); });
+    // One line: every user-facing error is one line on stderr.
     auto lines = [&] {
         std::string s;
-        for (const std::string& t : tried) s += (s.empty() ? "" : "\n") + t;
+        for (const std::string& t : tried) s += (s.empty() ? "" : "; ") + t;
         return s;
     };
     for (auto open : openers) {
@@ -68,7 +69,7 @@ GlContext create_context(GlBackend backend, int device, std::string* log) {
         }
     }
     if (log) *log = lines();
-    throw Error(std::string("no OpenGL context (--gl ") + to_string(backend) + "); tried:\n" + lines());
+    throw Error(std::string("no OpenGL context (--gl ") + to_string(backend) + "); expected a GL 3.3+ core context, tried: " + lines());
 }
 
 }  // namespace bcc
