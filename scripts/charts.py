@@ -4,6 +4,10 @@
 - accuracy.png: L1 and L2 error against sample count, one line per lattice/kernel (sweep.jsonl)
 - speed_accuracy_cpu.png: L2 error against CPU ns per evaluation, one point per kernel and
   form, Pareto front drawn (table4.jsonl for the error, bench.json for the speed)
+- speed_accuracy_render.png: L2 error against render ms/frame per Table 3 row (table3.csv,
+  render_accuracy.jsonl)
+- scaling.png: resample, prefilter, eval and render time against sample count, log-log, with
+  the fitted exponent (scaling.jsonl from scripts/scaling.py)
 - stability.png: L2 error and prefilter noise gain against epsilon and lambda, one line per
   kernel and noise level (stability.jsonl from scripts/stability.sh)
 A chart whose input file is missing is skipped with a message, never drawn from guesses.
@@ -61,20 +65,21 @@ def pareto(points):
     return sorted(front)
 
 
-def speed_accuracy_cpu(t4, bench, out):
-    err = {(r["kernel"], r["form"]): r["l2_mean"] for r in t4 if int(r["pad"]) == 4 and r.get("coefficients", "samples") == "samples"}
-    pts = []
-    for key, eps in bench.items():
-        if "/" not in key:
+def best_errors(runs, pad=None):
+    """L2 per kernel from eval runs: the kernel's own prefiltered coefficients where a run
+    has them (the best reconstruction it offers), else the samples."""
+    err = {}
+    for r in runs:
+        if pad is not None and int(r["pad"]) != pad:
             continue
-        kernel, form = key.split("/")
-        # The error does not depend on the form (pp == B to 1e-12); the speed does.
-        e = err.get((kernel, "pp"))
-        if e is not None:
-            pts.append((1e9 / eps, e, "%s %s" % (kernel, form)))
-    if not pts:
-        print("charts: no kernel has both an error and a speed; speed-accuracy chart skipped", file=sys.stderr)
-        return
+        own = r.get("coefficients") == r["kernel"]
+        if own or r["kernel"] not in err:
+            err[r["kernel"]] = r["l2_mean"]
+    return err
+
+
+def speed_accuracy_plot(pts, xlabel, title, out, name):
+    """pts: (cost, error, label); one marker per point, labelled, and the Pareto front."""
     fig, ax = plt.subplots(figsize=(9, 6))
     colors = plt.get_cmap("tab20")
     for i, (c, e, lab) in enumerate(sorted(pts, key=lambda p: p[2])):
@@ -84,12 +89,59 @@ def speed_accuracy_cpu(t4, bench, out):
     ax.plot([p[0] for p in front], [p[1] for p in front], "k:", label="Pareto front")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("CPU time per evaluation [ns] (one thread, bccvol-bench)")
-    ax.set_ylabel("L2 error $\\mu_2$ (Marschner-Lobb, pad 4, no prefilter)")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("L2 error $\\mu_2$ (Marschner-Lobb; prefiltered where the kernel needs it)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7, ncol=2)
-    ax.set_title("Speed against accuracy, CPU")
-    save(fig, out, "speed_accuracy_cpu")
+    ax.set_title(title)
+    save(fig, out, name)
+
+
+def speed_accuracy_cpu(t4, bench, out):
+    err = best_errors(t4, pad=4)
+    # The error does not depend on the form (pp == B to 1e-12); the speed does.
+    pts = [(1e9 / eps, err[key.split("/")[0]], key.replace("/", " ")) for key, eps in bench.items()
+           if "/" in key and key.split("/")[0] in err]
+    if not pts:
+        print("charts: no kernel has both an error and a speed; speed-accuracy chart skipped", file=sys.stderr)
+        return
+    speed_accuracy_plot(pts, "CPU time per evaluation [ns] (one thread, bccvol-bench)",
+                        "Speed against accuracy, CPU (CC 40^3 / BCC 31x31x62)", out, "speed_accuracy_cpu")
+
+
+def speed_accuracy_render(table3_rows, acc, out):
+    err = best_errors(acc)
+    pts = [(1000.0 / float(r["ours_fps"]), err[r["kernel"]], "%s %s %s" % (r["kernel"], r["form"], r["fetch"]))
+           for r in table3_rows if r.get("dataset", "ml") == "ml" and r["kernel"] in err and float(r["ours_fps"]) > 0]
+    if not pts:
+        print("charts: no Table 3 row has an error; render speed-accuracy chart skipped", file=sys.stderr)
+        return
+    renderer = table3_rows[0].get("gl_renderer", "?")
+    speed_accuracy_plot(pts, "render time per frame [ms] (%s, %s, scripts/table3.sh)" % (table3_rows[0].get("size", "?"), renderer),
+                        "Speed against accuracy, ray casting (CC 40^3 / BCC 28x28x56)", out, "speed_accuracy_render")
+
+
+def scaling_chart(rows, out):
+    import math
+    fig, ax = plt.subplots(figsize=(8, 6))
+    for step in ("resample", "prefilter", "eval", "render"):
+        for lat, style in (("cc", "--"), ("bcc", "-")):
+            pts = sorted((r["samples"], r["seconds"]) for r in rows if r["step"] == step and r["lattice"] == lat and r["seconds"] > 0)
+            if len(pts) < 2:
+                continue
+            xs, ys = [math.log(n) for n, _ in pts], [math.log(t) for _, t in pts]
+            mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3,
+                    label="%s %s (a = %.2f)" % (step, lat, slope))
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("samples")
+    ax.set_ylabel("time [s]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    ax.set_title("Cost scaling, t = c n^a (solid: BCC, dashed: CC)")
+    save(fig, out, "scaling")
 
 
 def stability_chart(rows, out):
@@ -133,7 +185,7 @@ def stability_chart(rows, out):
     save(fig, out, "stability")
 
 
-CHARTS = ("accuracy", "speed_accuracy_cpu", "stability")
+CHARTS = ("accuracy", "speed_accuracy_cpu", "speed_accuracy_render", "scaling", "stability")
 
 
 def main():
@@ -154,6 +206,19 @@ def main():
                 speed_accuracy_cpu(load_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
         else:
             print("charts: table4.jsonl or bench.json missing; CPU speed-accuracy chart skipped", file=sys.stderr)
+    if want("speed_accuracy_render"):
+        t3, acc = os.path.join(r, "table3.csv"), os.path.join(r, "render_accuracy.jsonl")
+        if os.path.exists(t3) and os.path.exists(acc):
+            import csv
+            with open(t3) as f:
+                speed_accuracy_render(list(csv.DictReader(f)), load_jsonl(acc), r)
+        else:
+            print("charts: table3.csv or render_accuracy.jsonl missing; render speed-accuracy chart skipped", file=sys.stderr)
+    if want("scaling"):
+        if os.path.exists(os.path.join(r, "scaling.jsonl")):
+            scaling_chart(load_jsonl(os.path.join(r, "scaling.jsonl")), r)
+        else:
+            print("charts: %s/scaling.jsonl missing; scaling chart skipped (run scripts/scaling.py)" % r, file=sys.stderr)
     if want("stability"):
         if os.path.exists(os.path.join(r, "stability.jsonl")):
             stability_chart(load_jsonl(os.path.join(r, "stability.jsonl")), r)

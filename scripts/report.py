@@ -124,6 +124,7 @@ def main():
         ("Figure 10: the CT experiment", "figure10/figure10.md"),
         ("Stability where methods fail", "stability.md"),
         ("BCC/CC samples at equal error", "sample_ratio.md"),
+        ("Cost against sample count", "scaling.md"),
     ]
     missing = []
     for title, rel in sections:

@@ -33,8 +33,11 @@ echo "step,seconds,status" > "$timings"
 mode=full; [ "$quick" = 1 ] && mode=quick
 echo "$mode" > "$out/mode.txt"
 q=(); [ "$quick" = 1 ] && q=(--quick)
+# The speed tables' real and large volumes (the CT head, the mouse-embryo size class) take
+# minutes on a software renderer: full mode only.
+big=(--ct --large); [ "$quick" = 1 ] && big=()
 failed=0
-steps_total=12
+steps_total=14
 n=0
 step() {
   local name=$1; shift
@@ -61,14 +64,16 @@ else
   step datasets-ct    "$build/bccvol" info "$ct"
 fi
 step table1           "$here/table1.sh" --build "$build" --out "$out" "${q[@]}"
-step table2           "$here/table2.sh" --build "$build" --out "$out" "${q[@]}"
-step table3           "$here/table3.sh" --build "$build" --out "$out" "${q[@]}"
+step table2           "$here/table2.sh" --build "$build" --out "$out" "${q[@]}" "${big[@]}"
+step table3           "$here/table3.sh" --build "$build" --out "$out" "${q[@]}" "${big[@]}"
+step render-accuracy  "$py" "$here/render_accuracy.py" --build "$build" --out "$out" --samples "$samples"
 step table4           "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --quiet
 step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
 step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
 step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
 step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet
 step sweep            "$py" "$here/sweep_accuracy.py" --build "$build" --out "$out" --sizes "$sizes" --samples "$samples" --quiet
+step scaling          "$py" "$here/scaling.py" --build "$build" --out "$out" "${q[@]}"
 step bench-cpu        "$build/bccvol-bench" --points $([ "$quick" = 1 ] && echo 50000 || echo 200000) --json-out "$out/bench.json"
 "$py" "$here/charts.py" --results "$out" > "$out/logs/charts.log" 2>&1 || failed=$((failed + 1))
 "$py" "$here/report.py" --results "$out" --build "$build" || failed=$((failed + 1))
