@@ -139,3 +139,22 @@ TEST_CASE("cli: eval refuses coefficients that do not belong to the kernel, and 
     CHECK(bccvol(t, "eval " + t / "s.vdb --kernel bcc-linear --samples 100").code == 0);
     CHECK(bccvol(t, "eval " + t / "s.vdb --kernel bcc-quintic --samples 100 --force").code == 0);
 }
+
+TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[cli][plan]") {
+    TempDir t;
+    Run r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame -q");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("fewest samples:") && Catch::Contains("fastest reconstruction:") &&
+                          Catch::Contains("how:"));
+    CHECK_THAT(r.out, !Catch::Contains("fastest frame:"));
+    r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame --json -q");
+    CHECK(r.code == 0);
+    CHECK(lines(r.out) == 12);
+    CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
+    r = bccvol(t, "plan --target-error -1");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected a positive number"));
+    r = bccvol(t, "plan --target-error 1e-3 --metric l3");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected l1, l2 or max"));
+}

@@ -105,6 +105,10 @@ PlanRow search(const Function& f, const Kernel& k, bool prefiltered, const PlanO
 
 }  // namespace
 
+Volume candidate_volume(const Function& f, const PlanRow& row) {
+    return make_volume(f, *row.kernel, row.prefiltered, row.spec);
+}
+
 PlanResult plan(const Function& f, const PlanOptions& opt) {
     if (!(opt.target > 0) || !std::isfinite(opt.target))
         throw UsageError("--target-error: expected a positive number, given " + std::to_string(opt.target));

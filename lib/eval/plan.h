@@ -42,4 +42,8 @@ struct PlanResult {
 
 PlanResult plan(const Function& f, const PlanOptions& opt);
 
+// The volume a row stands for: f sampled on its lattice, prefiltered (default epsilon)
+// when the row says so. For timing a candidate further (e.g. a rendered frame).
+Volume candidate_volume(const Function& f, const PlanRow& row);
+
 }  // namespace bcc
