@@ -1,6 +1,8 @@
 // The BCC box splines: Algorithm 1 (with the corrected R2) against an independent
 // reference, its symmetry, support and smoothness across every region boundary, and the
 // pp-form against the B-form.
+#include "test_helpers.h"
+
 #include <kernels/box_spline.h>
 #include <kernels/kernel.h>
 
@@ -56,20 +58,10 @@ Vec3 random_point(std::mt19937& rng, double lo, double hi) {
     return {u(rng), u(rng), u(rng)};
 }
 
-bool on_bcc(int u, int v, int w) { return (u & 1) == (v & 1) && (v & 1) == (w & 1); }
-
 // Every BCC point within L-inf distance r + 1 of p.
 template <class F>
 void for_bcc_points_near(const Vec3& p, double r, F visit) {
-    int lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = int(std::floor(p[a] - r)) - 1;
-        hi[a] = int(std::ceil(p[a] + r)) + 1;
-    }
-    for (int w = lo[2]; w <= hi[2]; ++w)
-        for (int v = lo[1]; v <= hi[1]; ++v)
-            for (int u = lo[0]; u <= hi[0]; ++u)
-                if (on_bcc(u, v, w)) visit(Point3{u, v, w});
+    test::for_lattice_points_near(LatticeKind::BCC, p, r, [&](int u, int v, int w) { visit(Point3{u, v, w}); });
 }
 
 // The convolution sum of Eq. (11) over every lattice point near p, clamped fetches.
