@@ -101,6 +101,19 @@ def table4_causes(res):
     return s
 
 
+def cause(table, r):
+    """The cause of one large difference, by what the runs above show."""
+    if table.startswith("table2") or table.startswith("table3"):
+        return "renderer (%s vs GeForce 8800 GTX)" % r.get("gl_renderer", "?")
+    if r.get("prefiltered") == "yes":
+        if r.get("pad") == "0":
+            return "periodic wrap-around inside the box (pad 0)"
+        return "prefilter details not in the paper (boundary, epsilon definition)"
+    if table == "table4.csv":
+        return "sampling density (see table4-box0.925)"
+    return "residual after the spacing correction"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--results", required=True)
@@ -164,17 +177,22 @@ def main():
         md += ["", "Paper (GPU, Table 2): linear 4.1x, quintic about 50x. On a CPU the B-form's branches are "
                "predictable (the support is visited in the sorted stencil's order), so the gap is smaller.", ""]
 
-    md += ["## Large differences from the paper (|relative difference| > %d%%)" % int(100 * BIG), ""]
-    for csvfile in sorted(glob.glob(os.path.join(res, "table*.csv"))):
-        cells = large_cells(csvfile)
-        md.append("- %s: %d large cell(s)" % (os.path.basename(csvfile), len(cells)))
-    md.append("")
-    md.append("Causes:")
+    md += ["## Large differences from the paper (|relative difference| > %d%%)" % int(100 * BIG), "",
+           "Causes, from the runs where the runs can show them:"]
     for sentence in table4_causes(res):
         md.append("- " + sentence)
     md.append("- Tables 2 and 3: the paper measured a GeForce 8800 GTX; ours ran on the renderer named above. "
               "Only ratios within one run compare, and a software rasterizer weighs texture fetches and "
               "branches differently from 2010 GPU hardware.")
+    md += ["", "| table | row | pad | metric | ours | paper | difference | cause |", "|---|---|---|---|---|---|---|---|"]
+    for csvfile in sorted(glob.glob(os.path.join(res, "table*.csv"))):
+        name = os.path.basename(csvfile)
+        for r in large_cells(csvfile):
+            ours = r.get("ours") or r.get("ours_ratio")
+            paper = r.get("paper") or r.get("paper_ratio")
+            metric = r.get("metric") or "fps ratio to row %s (%s)" % (r.get("ratio_to", "?"), r.get("dataset", ""))
+            md.append("| %s | %s | %s | %s | %s | %s | %+.0f%% | %s |" % (
+                name, r.get("filter") or r.get("label"), r.get("pad", ""), metric, ours, paper, 100 * rel_diff(r), cause(name, r)))
     md.append("")
 
     t = os.path.join(res, "timings.csv")
