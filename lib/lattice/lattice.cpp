@@ -93,7 +93,7 @@ Vec3 LatticeSpec::sample_world(int c, int i, int j, int k) const {
     return world({double(2 * i + c), double(2 * j + c), double(2 * k + c)});
 }
 
-static std::uint64_t mem_available_bytes() {
+std::uint64_t available_memory_bytes() {
     std::ifstream in("/proc/meminfo");
     std::string key;
     std::uint64_t kb = 0;
@@ -105,7 +105,7 @@ static std::uint64_t mem_available_bytes() {
 
 std::uint64_t max_samples_in_memory() {
     // Half of what is available, 4 bytes a sample: the rest is for the work on the samples.
-    return mem_available_bytes() / 2 / sizeof(float);
+    return available_memory_bytes() / 2 / sizeof(float);
 }
 
 void validate_spec(const LatticeSpec& s) {

@@ -64,5 +64,7 @@ void validate_spec(const LatticeSpec& spec);
 // The most samples (all cosets, padding included) the process will allocate: what fits
 // in available memory at 4 bytes a sample with room for the rest of the work.
 std::uint64_t max_samples_in_memory();
+// MemAvailable from /proc/meminfo (8 GiB when unknown).
+std::uint64_t available_memory_bytes();
 
 }  // namespace bcc
