@@ -2,7 +2,7 @@
 """Format Table 4 from bccvol eval --json runs: ours | paper | relative difference.
 
 Every number in the 'ours' column is read from the runs file; the paper column comes
-from paper/table4.csv only. Rows whose method is not available yet say so.
+from paper/table4.csv only. A row without a run says so instead of showing a number.
 """
 import argparse
 import csv
@@ -76,8 +76,7 @@ def main():
             lines.append(group)
         label = "  " + p["label"]
         if r is None:
-            need = "bccvol prefilter (not yet available)" if p["prefiltered"] == "yes" else "no run"
-            lines.append("%-34s %-5d  %s" % (label, pad, "pending: needs " + need))
+            lines.append("%-34s %-5d  %s" % (label, pad, "missing: no run in " + os.path.basename(a.runs)))
             for key, name in METRICS:
                 csv_rows.append([p["row"], p["group"], p["label"], p["kernel"], p["prefiltered"], pad, name, "", p[key], ""])
             continue
@@ -141,7 +140,7 @@ def main():
                 continue
             name = "%s: %s" % (p["group"], p["label"])
             if r is None:
-                md.append("| %s | pending (needs prefilter) |%s" % (name, " |" * (len(METRICS) - 1)))
+                md.append("| %s | missing: no run |%s" % (name, " |" * (len(METRICS) - 1)))
                 continue
             md.append("| %s | " % name + " | ".join(
                 "%.6f / %s / %+.1f%%" % (float(r[k]), p[k], 100 * rel(float(r[k]), float(p[k]))) for k, _ in METRICS) + " |")

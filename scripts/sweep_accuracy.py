@@ -32,11 +32,6 @@ def run(cmd):
     return r.stdout
 
 
-def has_prefilter(bccvol):
-    r = subprocess.run([bccvol, "prefilter", "--help"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    return r.returncode == 0 and "not yet implemented" not in (r.stdout + r.stderr)
-
-
 def bcc_size_for(cc_n):
     # nz = 2 nx = 2 ny gives isotropic doubled steps over a cube; 2 nx^3 samples.
     nx = max(2, round((cc_n ** 3 / 2.0) ** (1.0 / 3.0)))
@@ -71,7 +66,6 @@ def main():
     bccvol = os.path.join(a.build, "bccvol")
     if not os.access(bccvol, os.X_OK):
         sys.exit("sweep_accuracy.py: expected the bccvol binary at %s (run make first)" % bccvol)
-    prefilter = has_prefilter(bccvol)
     os.makedirs(a.out, exist_ok=True)
     sizes = [int(s) for s in a.sizes.split(",")]
     rows = []
@@ -84,8 +78,6 @@ def main():
                      "--pad", str(a.pad), "-q", "-o", vol])
                 for label, cck, bcck, pre in FAMILIES:
                     k = cck if lattice == "cc" else bcck
-                    if pre and not prefilter:
-                        continue
                     src = vol
                     if pre:
                         src = os.path.join(tmp, "%s-%s-%s.vdb" % (lattice, size, k))

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Table 4 of the paper (Marschner-Lobb, CC 40^3 and BCC 31x31x62, N = 100000 points):
-# every row (the prefiltered ones once `bccvol prefilter` exists), with and without
-# --pad 4, printed as
+# all ten rows (prefiltered with bccvol prefilter's defaults where the paper prefilters),
+# with and without --pad 4, printed as
 # ours | paper | relative difference, and written to results/table4.{md,csv,jsonl}.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -32,10 +32,6 @@ bccvol="$build/bccvol"
 mkdir -p "$out/volumes"
 step() { [ "$quiet" = 1 ] || echo "table4: $*" >&2; }
 
-# Prefiltered rows need `bccvol prefilter` (it answers "not yet implemented" before that).
-has_prefilter=1
-"$bccvol" prefilter --help 2>&1 | grep -q "not yet implemented" && has_prefilter=0
-
 name=table4
 pads="0 4"
 box="-1 -1 -1 1 1 1"
@@ -56,15 +52,13 @@ for pad in $pads; do
     # --force: these rows are the samples as they are, prefilter or not (the paper's rows).
     "$bccvol" eval "$vol" --kernel $k --function ml --samples "$samples" --seed "$seed" --force --json >> "$jsonl"
   done
-  if [ "$has_prefilter" = 1 ]; then
-    for k in bcc-quintic bcc-trilinear bcc-tricubic cc-tricubic; do
-      case $k in bcc-*) vol="$out/volumes/ml-bcc31-pad$pad.vdb" ;; *) vol="$out/volumes/ml-cc40-pad$pad.vdb" ;; esac
-      pre="$out/volumes/$(basename "$vol" .vdb)-$k.vdb"
-      step "prefilter for $k, then eval (pad $pad)"
-      "$bccvol" prefilter "$vol" --kernel $k -q -o "$pre"
-      "$bccvol" eval "$pre" --kernel $k --function ml --samples "$samples" --seed "$seed" --json >> "$jsonl"
-    done
-  fi
+  for k in bcc-quintic bcc-trilinear bcc-tricubic cc-tricubic; do
+    case $k in bcc-*) vol="$out/volumes/ml-bcc31-pad$pad.vdb" ;; *) vol="$out/volumes/ml-cc40-pad$pad.vdb" ;; esac
+    pre="$out/volumes/$(basename "$vol" .vdb)-$k.vdb"
+    step "prefilter for $k, then eval (pad $pad)"
+    "$bccvol" prefilter "$vol" --kernel $k -q -o "$pre"
+    "$bccvol" eval "$pre" --kernel $k --function ml --samples "$samples" --seed "$seed" --json >> "$jsonl"
+  done
 done
 mv "$jsonl" "$out/$name.jsonl"
 python3 "$here/format_table4.py" --paper "$here/paper/table4.csv" --runs "$out/$name.jsonl" --out "$out" \
