@@ -66,7 +66,10 @@ target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(bccvol-tests bccvol bccvol-float32-loss)  # the CLI and script tests run them
-catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+# A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
+# ctest then reports it skipped, never passed.
+catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "skipped on --gl")
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 
