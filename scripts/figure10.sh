@@ -30,9 +30,8 @@ while [ $# -gt 0 ]; do
     *) echo "figure10.sh: unknown argument '$1' (expected --ct FILE, --ratio R, --iso V, --build DIR, --out DIR, --quick, --quiet)" >&2; exit 2 ;;
   esac
 done
-b="$build/bccvol"
-[ -x "$b" ] || { echo "figure10.sh: expected the bccvol binary at $b (run make first)" >&2; exit 1; }
-say() { [ "$quiet" = 1 ] || echo "figure10: $*" >&2; }
+. "$here/common.sh"
+b=$bccvol
 if [ -z "$ct" ]; then
   ct="$root/datasets/data/ct-head.nhdr"
   [ -f "$ct" ] || "$root/datasets/fetch-ct-head.sh" "$root/datasets/data" >&2
@@ -43,10 +42,10 @@ mkdir -p "$dir"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-say "resample $(basename "$ct") to BCC and CC with $ratio of its samples"
+step "resample $(basename "$ct") to BCC and CC with $ratio of its samples"
 "$b" resample "$ct" --kernel cc-tricubic --lattice bcc --samples-ratio "$ratio" -q -o "$work/bcc.vdb"
 "$b" resample "$ct" --kernel cc-tricubic --lattice cc --samples-ratio "$ratio" -q -o "$work/cc.vdb"
-say "prefilter for bcc-quintic, bcc-tricubic, cc-tricubic"
+step "prefilter for bcc-quintic, bcc-tricubic, cc-tricubic"
 "$b" prefilter "$work/bcc.vdb" --kernel bcc-quintic -q -o "$work/bcc-quintic.vdb"
 "$b" prefilter "$work/bcc.vdb" --kernel bcc-tricubic -q -o "$work/bcc-tricubic.vdb"
 "$b" prefilter "$work/cc.vdb" --kernel cc-tricubic -q -o "$work/cc-tricubic.vdb"
@@ -65,7 +64,7 @@ view=(--azimuth 90 --elevation 15 --size "$size" --iso "$iso" -q)
 for item in "bcc-quintic:bcc-quintic" "bcc-tricubic:bcc-tricubic" "cc-tricubic:cc-tricubic" "dense-cc-tricubic:cc-tricubic"; do
   name=${item%%:*}
   kernel=${item##*:}
-  say "render $name"
+  step "render $name"
   t0=$(date +%s%N)
   "$b" render "$work/$name.vdb" --kernel "$kernel" "${view[@]}" -o "$dir/$name.png"
   ms=$(( ($(date +%s%N) - t0) / 1000000 ))
@@ -76,4 +75,4 @@ done
 echo >> "$dir/figure10.md.tmp"
 echo "The last row is the dense scan itself (reference). Render time is the whole command on this machine's GL renderer." >> "$dir/figure10.md.tmp"
 mv "$dir/figure10.md.tmp" "$dir/figure10.md"
-say "wrote $dir/figure10.md and the images"
+step "wrote $dir/figure10.md and the images"

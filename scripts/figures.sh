@@ -32,11 +32,8 @@ while [ $# -gt 0 ]; do
     *) echo "figures.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
-bccvol="$build/bccvol"
-[ -x "$bccvol" ] || { echo "figures.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
-"$bccvol" info --gl="$gl" >/dev/null 2>&1 || {
-  echo "figures.sh: skipped: no OpenGL context ($("$bccvol" info --gl="$gl" 2>&1 | head -1))" >&2; exit 77; }
-progress() { [ "$quiet" = 1 ] || echo "figures: $*" >&2; }
+. "$here/common.sh"
+require_gl "$gl"
 vols="$out/volumes"
 figs="$out/figures"
 mkdir -p "$vols" "$figs"
@@ -44,7 +41,7 @@ mkdir -p "$vols" "$figs"
 # Pad 4: the prefilter's periodic wrap-around lands in the padding, not in the box.
 cc="$vols/ml-cc40-pad4.vdb"
 bcc="$vols/ml-bcc28-pad4.vdb"
-progress "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56, prefilter"
+step "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56, prefilter"
 "$bccvol" resample --function ml --lattice cc --size 40 --pad 4 -q -o "$cc"
 "$bccvol" resample --function ml --lattice bcc --size 28x28x56 --pad 4 -q -o "$bcc"
 for k in cc-tricubic bcc-quintic bcc-trilinear bcc-tricubic; do
@@ -64,7 +61,7 @@ panels="7a cc-trilinear $cc Trilinear_B-spline,_CC_40^3
 runs="$figs/figures.jsonl.tmp"
 : > "$runs"
 while read -r panel kernel vol label; do
-  progress "figure $panel: $kernel on $(basename "$vol")"
+  step "figure $panel: $kernel on $(basename "$vol")"
   # --force: 8a and 8c reconstruct the samples of a non-interpolating kernel, as the paper.
   json=$("$bccvol" render "$vol" --kernel "$kernel" --iso 0.5 --function ml --size "$size" --gl "$gl" \
     --azimuth 20 --elevation 55 --distance 5.5 --force --json \

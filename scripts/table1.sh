@@ -25,11 +25,8 @@ while [ $# -gt 0 ]; do
     *) echo "table1.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
-bccvol="$build/bccvol"
-[ -x "$bccvol" ] || { echo "table1.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
-"$bccvol" info --gl="$gl" >/dev/null 2>&1 || {
-  echo "table1.sh: skipped: no OpenGL context ($("$bccvol" info --gl="$gl" 2>&1 | head -1))" >&2; exit 77; }
-step() { [ "$quiet" = 1 ] || echo "table1: $*" >&2; }
+. "$here/common.sh"
+require_gl "$gl"
 mkdir -p "$out/volumes"
 
 # The count per reconstruction does not depend on the data or its size: small volumes.

@@ -53,23 +53,21 @@ done
 name="table$table"
 paper="$here/paper/$name.csv"
 [ -f "$paper" ] || { echo "$name.sh: expected the paper's values in $paper" >&2; exit 2; }
-bccvol="$build/bccvol"
-[ -x "$bccvol" ] || { echo "$name.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
-"$bccvol" info --gl="$gl" >/dev/null 2>&1 || {
-  echo "$name.sh: skipped: no OpenGL context ($("$bccvol" info --gl="$gl" 2>&1 | head -1))" >&2; exit 77; }
-progress() { [ "$quiet" = 1 ] || echo "$name: $*" >&2; }
+. "$here/common.sh"
+script=$name  # table2.sh runs this script for Table 2
+require_gl "$gl"
 vols="$out/volumes"
 mkdir -p "$vols"
 
 # One line per dataset: name, paper column, CC volume, BCC volume, iso-value.
 datasets="$out/$name.datasets.tmp"
-progress "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56"
+step "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56"
 "$bccvol" resample --function ml --lattice cc --size 40 --pad 2 -q -o "$vols/ml-cc40-pad2.vdb"
 "$bccvol" resample --function ml --lattice bcc --size 28x28x56 --pad 2 -q -o "$vols/ml-bcc28-pad2.vdb"
 echo "ml ml $vols/ml-cc40-pad2.vdb $vols/ml-bcc28-pad2.vdb 0.5" > "$datasets"
 if [ "$ct" = 1 ]; then
   "$root/datasets/fetch-ct-head.sh" "$data" >&2
-  progress "resample the head CT onto BCC with 70% of its samples"
+  step "resample the head CT onto BCC with 70% of its samples"
   "$bccvol" resample "$data/ct-head.nhdr" --lattice bcc --samples-ratio 0.7 --kernel cc-trilinear -q -o "$vols/ct-head-bcc.vdb"
   # 500 HU: bone, the same surface on both lattices (their data ranges, and so the default
   # iso-values, differ after resampling).
@@ -86,7 +84,7 @@ rows=$(grep -v '^#' "$paper" | tail -n +2 | cut -d, -f1-4 | tr , ' ')
 while read -r ds column cc bcc iso; do
   while read -r row kernel form fetch; do
     vol=$cc; case $kernel in bcc-*) vol=$bcc ;; esac
-    progress "$ds: row $row, $kernel $form-form $fetch ($size, $frames frames)"
+    step "$ds: row $row, $kernel $form-form $fetch ($size, $frames frames)"
     # --force: frame rates do not depend on which coefficients the file holds.
     json=$("$bccvol" render "$vol" --kernel "$kernel" --form "$form" --fetch "$fetch" --iso "$iso" \
       --size "$size" --step "$step" --bench "$frames" --gl "$gl" --force --json)

@@ -27,10 +27,8 @@ while [ $# -gt 0 ]; do
     *) echo "table4.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
-bccvol="$build/bccvol"
-[ -x "$bccvol" ] || { echo "table4.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
+. "$here/common.sh"
 mkdir -p "$out/volumes"
-step() { [ "$quiet" = 1 ] || echo "table4: $*" >&2; }
 
 name=table4
 pads="0 4"
