@@ -3,7 +3,6 @@
 #include "commands.h"
 #include <util/json.h>
 
-#include <io/atomic_file.h>
 #include <io/volume_file.h>
 #include <kernels/kernel.h>
 #include <prefilter/prefilter.h>
@@ -55,7 +54,7 @@ void run(const PrefilterArgs& a) {
     if (a.json && !a.report) throw UsageError("--json goes with --report");
     if (a.report && !a.output.empty()) throw UsageError("--report writes nothing; expected no -o");
     if (!a.report && !k.interpolating && a.output.empty()) throw UsageError("prefilter: --output is required");
-    if (!a.output.empty()) check_writable(a.output);  // fail before the work, not after
+    if (!a.output.empty()) check_output(a.output);  // fail before the work, not after
 
     Volume v = read_volume(a.input);
     check_lattice(k, v.spec, "'" + a.input + "'");

@@ -3,7 +3,6 @@
 #include "commands.h"
 
 #include <functions/function.h>
-#include <io/atomic_file.h>
 #include <io/raw.h>
 #include <io/volume_file.h>
 #include <kernels/kernel.h>
@@ -34,7 +33,7 @@ void run(const ResampleArgs& a) {
         throw UsageError("resample: expected exactly one of --size or --samples-ratio");
     if (a.ratio < 0 || a.ratio > 64) throw UsageError("--samples-ratio: expected 0 < R <= 64, given " + std::to_string(a.ratio));
     if (a.pad < 0 || a.pad > 64) throw UsageError("--pad: expected 0..64, given " + std::to_string(a.pad));
-    check_writable(a.output);  // fail before the work, not after
+    check_output(a.output);  // fail before the work, not after
 
     Volume out;
     if (!a.pattern.empty()) {

@@ -19,6 +19,8 @@ void add_plan(CLI::App& app);
 
 // The whole command line, recorded in every file written (bccvol:command).
 const std::string& command_line();
+// Before the work: the output name has a volume extension and its folder is writable.
+void check_output(const std::string& path);
 // Stamps provenance (command, version) and writes the volume atomically by extension.
 void write_output(Volume& v, const std::string& path);
 std::string version_string();

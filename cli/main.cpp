@@ -2,6 +2,7 @@
 #include "commands.h"
 
 #include <bccvol_version.h>
+#include <io/atomic_file.h>
 #include <io/volume_file.h>
 #include <io/vdb_file.h>
 #include <io/nrrd.h>
@@ -34,18 +35,30 @@ std::string version_string() {
     return s;
 }
 
+namespace {
+bool ends_with(const std::string& s, const char* end) {
+    const std::string e = end;
+    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+}  // namespace
+
+void check_output(const std::string& path) {
+    if (!ends_with(path, ".vdb") && !ends_with(path, ".nrrd"))
+        throw UsageError("output '" + path + "': expected a .vdb (or, for cc, .nrrd) file name");
+    check_writable(path);
+}
+
 void write_output(Volume& v, const std::string& path) {
+    check_output(path);
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
-    if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".vdb") == 0) {
+    if (ends_with(path, ".vdb")) {
         write_vdb(v, path);
-    } else if (path.size() >= 5 && path.compare(path.size() - 5, 5, ".nrrd") == 0) {
-        if (v.spec.kind != LatticeKind::CC)
-            throw UsageError("output '" + path + "': NRRD holds CC volumes only; expected a .vdb name for bcc data");
-        write_nrrd(v, path);
-    } else {
-        throw UsageError("output '" + path + "': expected a .vdb (or, for cc, .nrrd) file name");
+        return;
     }
+    if (v.spec.kind != LatticeKind::CC)
+        throw UsageError("output '" + path + "': NRRD holds CC volumes only; expected a .vdb name for bcc data");
+    write_nrrd(v, path);
 }
 
 }  // namespace bcc::cli
