@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <cstdio>
 
 namespace bcc {
@@ -25,9 +26,12 @@ double metric_of(const EvalResult& r, ErrorMetric m) {
     return m == ErrorMetric::L1 ? r.l1_mean : m == ErrorMetric::L2 ? r.l2_mean : r.max_error;
 }
 
+// A lattice tried: its volume is kept so that the one chosen is timed without being
+// resampled and prefiltered again.
 struct Trial {
     LatticeSpec spec;
     double error = 0;
+    Volume volume;
 };
 
 Volume make_volume(const Function& f, const Kernel& k, bool prefiltered, const LatticeSpec& spec) {
@@ -43,17 +47,17 @@ Volume make_volume(const Function& f, const Kernel& k, bool prefiltered, const L
 Trial measure(const Function& f, const Kernel& k, bool prefiltered, double samples, const PlanOptions& opt) {
     Trial t;
     t.spec = size_for_ratio(k.lattice, f.box, samples, opt.pad);
+    t.volume = make_volume(f, k, prefiltered, t.spec);
     EvalOptions eo;
     eo.samples = opt.eval_samples;
     eo.seed = opt.seed;
-    t.error = metric_of(eval_cpu(make_volume(f, k, prefiltered, t.spec), k, f, eo), opt.metric);
+    t.error = metric_of(eval_cpu(t.volume, k, f, eo), opt.metric);
     return t;
 }
 
 // The reconstruction cost on the chosen lattice: enough points to time, best of three
 // (the machine is shared).
-double ns_per_eval(const Function& f, const Kernel& k, bool prefiltered, const LatticeSpec& spec) {
-    const Volume v = make_volume(f, k, prefiltered, spec);
+double ns_per_eval(const Function& f, const Kernel& k, const Volume& v) {
     EvalOptions eo;
     eo.samples = 200000;
     double best = 0;
@@ -70,10 +74,11 @@ PlanRow search(const Function& f, const Kernel& k, bool prefiltered, const PlanO
     double lo = 0, hi = 0;
     Trial best;
     for (double n = 4096; n <= opt.max_samples * 1.0001; n *= 2) {
-        const Trial t = measure(f, k, prefiltered, n, opt);
+        Trial t = measure(f, k, prefiltered, n, opt);
         ++row.lattices_tried;
-        best = t;
-        if (t.error <= opt.target) {
+        const bool hit = t.error <= opt.target;
+        best = std::move(t);
+        if (hit) {
             hi = n;
             break;
         }
@@ -82,24 +87,24 @@ PlanRow search(const Function& f, const Kernel& k, bool prefiltered, const PlanO
     if (hi == 0) {
         row.spec = best.spec;
         row.error = best.error;
-        row.ns_per_eval = ns_per_eval(f, k, prefiltered, best.spec);
+        row.ns_per_eval = ns_per_eval(f, k, best.volume);
         return row;
     }
     row.reached = true;
     for (int it = 0; it < 4 && lo > 0; ++it) {
         const double mid = std::sqrt(lo * hi);
-        const Trial t = measure(f, k, prefiltered, mid, opt);
+        Trial t = measure(f, k, prefiltered, mid, opt);
         ++row.lattices_tried;
         if (t.error <= opt.target) {
             hi = mid;
-            best = t;
+            best = std::move(t);
         } else {
             lo = mid;
         }
     }
     row.spec = best.spec;
     row.error = best.error;
-    row.ns_per_eval = ns_per_eval(f, k, prefiltered, best.spec);
+    row.ns_per_eval = ns_per_eval(f, k, best.volume);
     return row;
 }
 
