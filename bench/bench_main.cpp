@@ -12,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace bcc;
@@ -71,19 +72,32 @@ int main(int argc, char** argv) {
                         n / best_pp, 1e9 * best_pp / n, n / best_b, 1e9 * best_b / n, best_b / best_pp);
     }
 
-    // The eval command itself: 1e5 points, quintic pp-form, all threads.
+    // The eval command itself: 1e5 points, the costliest pp-form per point, all threads.
+    const Kernel* slowest = &kernels()[0];
+    for (const Kernel& k : kernels())
+        if (eps[std::string(k.name) + "/pp"] < eps[std::string(slowest->name) + "/pp"]) slowest = &k;
+    const Volume& sv = slowest->lattice == LatticeKind::CC ? cc : bcc;
     EvalOptions o;
     o.samples = 100000;
     double eval_secs = 1e300;
-    for (int r = 0; r < rounds; ++r) eval_secs = std::min(eval_secs, eval_cpu(bcc, find_kernel("bcc-quintic"), ml, o).seconds);
+    for (int r = 0; r < rounds; ++r) eval_secs = std::min(eval_secs, eval_cpu(sv, *slowest, ml, o).seconds);
 
-    const double q = eps["bcc-quintic/pp"] / eps["bcc-quintic/b"];
-    const double l = eps["bcc-linear/pp"] / eps["bcc-linear/b"];
+    // Ratios within this run: pp/B per kernel, and each BCC kernel's pp-form against the
+    // pp-form of the CC kernel the registry pairs it with.
+    std::vector<std::pair<std::string, double>> ratios;
+    for (const Kernel& k : kernels()) {
+        const std::string n = k.name;
+        ratios.push_back({n + " pp/b", eps[n + "/pp"] / eps[n + "/b"]});
+        if (*k.cc_counterpart)
+            ratios.push_back({n + " pp / " + k.cc_counterpart + " pp", eps[n + "/pp"] / eps[std::string(k.cc_counterpart) + "/pp"]});
+    }
     auto write_json = [&](std::FILE* f) {
         std::fprintf(f, "{");
         for (const auto& [key, v] : eps) std::fprintf(f, "\"%s\": %.6g, ", key.c_str(), v);
-        std::fprintf(f, "\"quintic_pp_over_b\": %.4g, \"linear_pp_over_b\": %.4g, \"eval_quintic_pp_1e5_seconds\": %.4g}\n",
-                     q, l, eval_secs);
+        std::fprintf(f, "\"ratios\": {");
+        for (std::size_t i = 0; i < ratios.size(); ++i)
+            std::fprintf(f, "%s\"%s\": %.4g", i ? ", " : "", ratios[i].first.c_str(), ratios[i].second);
+        std::fprintf(f, "}, \"eval_kernel\": \"%s\", \"eval_1e5_seconds\": %.4g}\n", slowest->name, eval_secs);
     };
     if (json_out) {
         std::FILE* f = std::fopen(json_out, "w");
@@ -97,12 +111,9 @@ int main(int argc, char** argv) {
     if (json) {
         write_json(stdout);
     } else {
-        std::printf("ratios (same run):\n");
-        std::printf("  quintic box spline pp/B  %.2fx  (target >= 8x)\n", q);
-        std::printf("  linear box spline pp/B   %.2fx  (target >= 2x)\n", l);
-        std::printf("  quintic pp / tricubic CC pp  %.2fx speed\n", eps["bcc-quintic/pp"] / eps["cc-tricubic/pp"]);
-        std::printf("  linear pp / trilinear CC pp  %.2fx speed\n", eps["bcc-linear/pp"] / eps["cc-trilinear/pp"]);
-        std::printf("eval 1e5 points, bcc-quintic pp, all threads: %.3f s\n", eval_secs);
+        std::printf("ratios (same run; speed, higher is faster):\n");
+        for (const auto& [key, v] : ratios) std::printf("  %-36s %6.2fx\n", key.c_str(), v);
+        std::printf("eval 1e5 points, %s pp, all threads: %.3f s\n", slowest->name, eval_secs);
     }
     return sink == 12345.678 ? 1 : 0;  // keep the sums alive
 }

@@ -131,20 +131,22 @@ int main(int argc, char** argv) {
                 cs.size_string().c_str(), (unsigned long long)cs.sample_count(), bs.size_string().c_str(),
                 (unsigned long long)bs.sample_count(), rounds, std::thread::hardware_concurrency());
 
+    // Every kernel a prefilter serves, on its lattice; mirror too where the kernel has it.
     double per_sample = 0;
-    for (const char* name : {"bcc-quintic", "bcc-tricubic"}) {
-        const Kernel& k = find_kernel(name);
-        PrefilterOptions o;
-        o.epsilon = default_epsilon(k);
-        const Result r = bench_in_child(bs, k, o, rounds);
-        print("BCC " + bs.size_string(), k, o, r);
-        per_sample = std::max(per_sample, r.peak_bytes / double(r.stored));
-    }
-    const Kernel& cubic = find_kernel("cc-tricubic");
-    for (Boundary b : {Boundary::Periodic, Boundary::Mirror}) {
-        PrefilterOptions o;
-        o.boundary = b;
-        print("CC " + cs.size_string() + " " + to_string(b), cubic, o, bench_in_child(cs, cubic, o, rounds));
+    for (const Kernel& k : kernels()) {
+        if (k.interpolating) continue;
+        const bool bcc = k.lattice == LatticeKind::BCC;
+        const LatticeSpec& spec = bcc ? bs : cs;
+        for (Boundary b : {Boundary::Periodic, Boundary::Mirror}) {
+            if (b == Boundary::Mirror && !k.mirror_boundary) continue;
+            PrefilterOptions o;
+            o.epsilon = b == Boundary::Mirror ? 0.0 : default_epsilon(k);
+            o.boundary = b;
+            const Result r = bench_in_child(spec, k, o, rounds);
+            print(std::string(bcc ? "BCC " : "CC ") + spec.size_string() + (bcc ? "" : std::string(" ") + to_string(b)),
+                  k, o, r);
+            if (bcc) per_sample = std::max(per_sample, r.peak_bytes / double(r.stored));
+        }
     }
     // Largest nx x nx x 2nx BCC volume whose measured per-sample peak fits in 24 GiB.
     const double budget = 24.0 * 1024 * 1024 * 1024;

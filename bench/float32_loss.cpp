@@ -130,8 +130,8 @@ int main(int argc, char** argv) {
                         "rounding\n%-14s %-4s %-9s %5s  %-15s  %-15s  %-10s  %-9s  %8s  %s\n",
                         (unsigned long long)opt.samples, (unsigned long long)opt.seed, pad, "kernel", "lat", "size",
                         "eps", "L2 double", "L2 float32", "float-dbl", "max|df|", "max|c|", "max|c-fl(c)|");
-        for (const char* name : {"cc-tricubic", "bcc-quintic", "bcc-trilinear", "bcc-tricubic"}) {
-            const Kernel& k = find_kernel(name);
+        for (const Kernel& k : kernels()) {
+            if (k.interpolating) continue;  // only a prefilter makes coefficients to round
             const Loss r = measure(k, k.lattice == LatticeKind::CC ? cs : bs, ml, opt);
             json ? print_json(r, opt) : print_row(r);
         }

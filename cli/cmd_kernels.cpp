@@ -12,15 +12,18 @@ namespace bcc::cli {
 void add_kernels(CLI::App& app) {
     auto json = std::make_shared<bool>(false);
     auto* s = app.add_subcommand("kernels", "list the reconstruction kernels (the registry)");
-    s->add_flag("--json", *json, "one JSON object per line");
+    s->add_flag("--json", *json, "one JSON object per kernel and line, every registry field (the scripts read this)");
     s->callback([json] {
         if (*json) {
             for (const Kernel& k : kernels()) {
                 JsonObject o;
-                o.add("name", k.name).add("lattice", to_string(k.lattice)).add("description", k.description);
-                o.add("support", k.support_radius).add("degree", k.degree).add("continuity", k.continuity);
-                o.add("interpolating", k.interpolating).add("prefilter", k.prefilter).add("points", k.points);
-                o.add("fetch_nn", k.fetch_nn).add("fetch_lin", k.fetch_lin).add("glsl", k.glsl);
+                o.add("name", k.name).add("lattice", to_string(k.lattice)).add("family", to_string(k.family));
+                o.add("description", k.description).add("support", k.support_radius).add("degree", k.degree);
+                o.add("continuity", k.continuity).add("interpolating", k.interpolating).add("points", k.points);
+                o.add("fetch_nn", k.fetch_nn).add("fetch_lin", k.fetch_lin).add("knots", knots_string(k.knots));
+                o.add("default_epsilon", k.default_epsilon).add("mirror_boundary", k.mirror_boundary);
+                o.add("alternating", to_string(k.alternating)).add("cc_counterpart", k.cc_counterpart);
+                o.add("glsl", k.glsl);
                 std::printf("%s\n", o.str().c_str());
             }
             return;

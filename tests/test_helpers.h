@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <vector>
 
 namespace bcc::test {
 
@@ -77,6 +78,88 @@ inline Vec3 random_position(std::mt19937& rng, const LatticeSpec& s) {
     Vec3 p;
     for (int a = 0; a < 3; ++a) p[a] = std::uniform_real_distribution<double>(0.0, top[a])(rng);
     return p;
+}
+
+// One family of knot planes: normal . x in spacing * Z (lattice coordinates).
+struct KnotPlane {
+    Vec3 normal;
+    double spacing;
+};
+
+// The plane families a registry knot bit set names (kernel.h, KnotPlanes).
+inline std::vector<KnotPlane> knot_planes(unsigned knots) {
+    std::vector<KnotPlane> out;
+    if (knots & kAxisKnots)
+        for (int a = 0; a < 3; ++a) {
+            Vec3 n{0, 0, 0};
+            n[a] = 1;
+            out.push_back({n, 1.0});
+        }
+    if (knots & kDiagonalKnots)
+        for (int a = 0; a < 3; ++a)
+            for (int b = a + 1; b < 3; ++b)
+                for (double sgn : {1.0, -1.0}) {
+                    Vec3 n{0, 0, 0};
+                    n[a] = 1;
+                    n[b] = sgn;
+                    out.push_back({n, 2.0});
+                }
+    return out;
+}
+
+inline double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// x moved along the normal onto the nearest plane of the family.
+inline Vec3 onto_nearest_plane(const KnotPlane& kp, const Vec3& x) {
+    const double c = dot(kp.normal, x), n2 = dot(kp.normal, kp.normal);
+    const double shift = (c - kp.spacing * std::round(c / kp.spacing)) / n2;
+    return {x[0] - shift * kp.normal[0], x[1] - shift * kp.normal[1], x[2] - shift * kp.normal[2]};
+}
+
+// x + t * normal / |normal|.
+inline Vec3 along(const Vec3& x, const Vec3& normal, double t) {
+    const double s = t / std::sqrt(dot(normal, normal));
+    return {x[0] + s * normal[0], x[1] + s * normal[1], x[2] + s * normal[2]};
+}
+
+// Distance from x to the nearest plane of every family but `own` (x lies on one of own's).
+inline double distance_to_other_planes(const std::vector<KnotPlane>& planes, const Vec3& x, const KnotPlane& own) {
+    double d = 1e300;
+    for (const KnotPlane& kp : planes) {
+        if (&kp == &own) continue;
+        const double c = dot(kp.normal, x);
+        d = std::min(d, std::fabs(c - kp.spacing * std::round(c / kp.spacing)) / std::sqrt(dot(kp.normal, kp.normal)));
+    }
+    return d;
+}
+
+// The derivatives of orders 0..deg at t = 0 of the degree-deg polynomial through
+// f(x + j h n/|n|), j = 0..deg: exact when f is one polynomial on that segment.
+inline std::vector<double> derivatives_along(double (*f)(const Vec3&), const Vec3& x, const Vec3& normal, double h,
+                                             int deg) {
+    const int m = deg + 1;
+    // Vandermonde in s = t / h (nodes 0..deg), solved by Gaussian elimination.
+    std::vector<std::vector<double>> a(m, std::vector<double>(m + 1));
+    for (int j = 0; j < m; ++j) {
+        double p = 1;
+        for (int i = 0; i < m; ++i, p *= j) a[j][i] = p;
+        a[j][m] = f(along(x, normal, j * h));
+    }
+    for (int c = 0; c < m; ++c) {
+        int piv = c;
+        for (int r = c + 1; r < m; ++r)
+            if (std::fabs(a[r][c]) > std::fabs(a[piv][c])) piv = r;
+        std::swap(a[c], a[piv]);
+        for (int r = 0; r < m; ++r) {
+            if (r == c) continue;
+            const double q = a[r][c] / a[c][c];
+            for (int i = c; i <= m; ++i) a[r][i] -= q * a[c][i];
+        }
+    }
+    std::vector<double> d(m);
+    double fact = 1, hp = 1;
+    for (int i = 0; i < m; ++i, fact *= i, hp *= h) d[i] = fact * (a[i][m] / a[i][i]) / hp;
+    return d;
 }
 
 }  // namespace bcc::test

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 
 using namespace bcc;
 using namespace bcc::test;
@@ -25,25 +26,7 @@ const int kPoints = 100000;
 
 }  // namespace
 
-TEST_CASE("registry lists the eight kernels with the paper's Table 1 fetch counts", "[kernels]") {
-    const std::vector<std::string> names = {"cc-nearest", "cc-trilinear", "cc-tricubic", "bcc-nearest",
-                                            "bcc-linear", "bcc-quintic", "bcc-trilinear", "bcc-tricubic"};
-    REQUIRE(kernels().size() == names.size());
-    for (const auto& n : names) CHECK(find_kernel(n).name == n);
-    // Table 1: box spline 4/32 NN; BCC B-spline 2x8 NN, 2x1 LIN, 2x64 NN, 2x8 LIN; CC 8, 1, 64, 8.
-    CHECK(find_kernel("bcc-linear").fetch_nn == 4);
-    CHECK(find_kernel("bcc-quintic").fetch_nn == 32);
-    CHECK(find_kernel("bcc-trilinear").fetch_nn == 16);
-    CHECK(find_kernel("bcc-trilinear").fetch_lin == 2);
-    CHECK(find_kernel("bcc-tricubic").fetch_nn == 128);
-    CHECK(find_kernel("bcc-tricubic").fetch_lin == 16);
-    CHECK(find_kernel("cc-trilinear").fetch_lin == 1);
-    CHECK(find_kernel("cc-tricubic").fetch_nn == 64);
-    CHECK(find_kernel("cc-tricubic").fetch_lin == 8);
-    CHECK_THROWS_WITH(find_kernel("bcc-cubic"), Catch::Contains("expected one of") && Catch::Contains("bcc-quintic"));
-}
-
-TEST_CASE("support point counts: 1, 8, 64, 1, 4, 32, 16, 128", "[kernels]") {
+TEST_CASE("every kernel's weighted support has the registry's point count", "[kernels]") {
     std::mt19937 rng(7);
     for (const Kernel& k : kernels()) {
         INFO(k.name);
@@ -174,28 +157,56 @@ TEST_CASE("linear kernels reproduce a linear function exactly", "[kernels]") {
     }
 }
 
-TEST_CASE("C0 continuity of tensor kernels across their knot planes", "[kernels]") {
-    // CC kernels have knots at integers; BCC B-splines at 2Z + c on coset c. Probe each
-    // axis from both sides of a knot with random data.
+TEST_CASE("reconstructions are C0 across the registry's knot planes (random data)", "[kernels]") {
     std::mt19937 rng(23);
     for (const Kernel& k : kernels()) {
-        if (k.continuity < 0 || std::string(k.name).rfind("bcc-l", 0) == 0 || std::string(k.name) == "bcc-quintic")
-            continue;  // box splines: oblique knot planes, see test_box_splines.cpp
+        if (k.continuity < 0) continue;
         INFO(k.name);
+        const std::vector<KnotPlane> planes = knot_planes(k.knots);
+        REQUIRE(!planes.empty());
         const Volume v = test_volume(k, 5);
         const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
         double worst = 0;
         const double eps = 1e-9;
         for (int t = 0; t < 5000; ++t) {
-            Vec3 p = random_position(rng, v.spec);
-            const int a = t % 3;
-            p[a] = std::floor(p[a]);  // a knot for CC and for one BCC coset
-            Vec3 lo = p, hi = p;
-            lo[a] -= eps;
-            hi[a] += eps;
-            worst = std::max(worst, std::fabs(k.pp(cs, hi) - k.pp(cs, lo)));
+            const KnotPlane& kp = planes[t % planes.size()];
+            const Vec3 p = onto_nearest_plane(kp, random_position(rng, v.spec));
+            worst = std::max(worst, std::fabs(k.pp(cs, along(p, kp.normal, eps)) - k.pp(cs, along(p, kp.normal, -eps))));
         }
         CHECK(worst < 1e-7);
+    }
+}
+
+TEST_CASE("kernels are C^k across their knot planes, k the registry's continuity, and not C^(k+1)", "[kernels]") {
+    // Along the normal of a knot plane the kernel is one polynomial of degree <= d on each
+    // side; the derivatives at the plane come exactly from d+1 samples on that side, as long
+    // as no other knot plane is within reach. Derivatives up to order k must agree; some
+    // plane must show a jump of order k+1 (else the registry understates the continuity).
+    std::mt19937 rng(29);
+    for (const Kernel& k : kernels()) {
+        if (k.continuity < 0) continue;
+        INFO(k.name);
+        const std::vector<KnotPlane> planes = knot_planes(k.knots);
+        const int d = k.degree;
+        const double h = 0.01;
+        std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
+        double worst_low = 0, largest_next = 0;
+        int probed = 0;
+        for (int t = 0; t < 4000 && probed < 600; ++t) {
+            const KnotPlane& kp = planes[t % planes.size()];
+            const Vec3 x0 = onto_nearest_plane(kp, {u(rng), u(rng), u(rng)});
+            if (distance_to_other_planes(planes, x0, kp) < (d + 1.5) * h) continue;
+            const std::vector<double> right = derivatives_along(k.value, x0, kp.normal, h, d);
+            const std::vector<double> left = derivatives_along(k.value, x0, kp.normal, -h, d);
+            if (std::fabs(k.value(x0)) == 0 && right[1] == 0 && left[1] == 0) continue;  // outside the support
+            ++probed;
+            for (int j = 0; j <= k.continuity; ++j) worst_low = std::max(worst_low, std::fabs(right[j] - left[j]));
+            if (k.continuity + 1 <= d)
+                largest_next = std::max(largest_next, std::fabs(right[k.continuity + 1] - left[k.continuity + 1]));
+        }
+        CHECK(probed >= 100);
+        CHECK(worst_low < 1e-6);
+        if (k.continuity + 1 <= d) CHECK(largest_next > 1e-3);
     }
 }
 

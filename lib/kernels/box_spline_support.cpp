@@ -77,16 +77,18 @@ bool inside(const CosetView& v, const Point3& b, int lo, int hi) {
 
 // Near the edge: per coset and axis, the clamped element offsets of b + d, then three
 // lookups a point. Kept out of line so that the common path stays small.
-template <std::size_t N>
-[[gnu::noinline]] void gather_clamped(const Stencil<N>& st, const CosetView& even, const CosetView& odd,
-                                      const Point3& b, const Point3* d, float* v) {
-    constexpr int kSpan = 6;  // hi - lo + 1 at most, over both stencils
+// The span of the table is the stencil's own (a template argument), so a wider stencil
+// gets a wider table instead of overrunning a fixed one.
+template <std::size_t N, const Stencil<N>& st>
+[[gnu::noinline]] void gather_clamped(const CosetView& even, const CosetView& odd, const Point3& b, const Point3* d,
+                                      float* v) {
+    constexpr int kSpan = st.hi - st.lo + 1;
     std::ptrdiff_t off[2][3][kSpan];
     for (int c = 0; c < 2; ++c) {
         const CosetView& cv = c ? odd : even;
         const std::ptrdiff_t stride[3] = {1, cv.n[0], std::ptrdiff_t(cv.n[0]) * cv.n[1]};
         for (int i = 0; i < 3; ++i)
-            for (int k = 0; k <= st.hi - st.lo; ++k)
+            for (int k = 0; k < kSpan; ++k)
                 off[c][i][k] = (std::clamp(b[i] + st.lo + k, cv.lo, cv.hi[i]) - cv.lo) * stride[i];
     }
     for (std::size_t j = 0; j < N; j += 2) {
@@ -98,15 +100,15 @@ template <std::size_t N>
 
 // v[j] = the sample at stencil point j, clamp-to-edge; inside both cosets, direct loads
 // at precomputed offsets.
-template <std::size_t N>
-void gather(const Stencil<N>& st, Offsets<N>& table, const CosetView* cs, const Focus& fo, float* v) {
+template <std::size_t N, const Stencil<N>& st>
+void gather(Offsets<N>& table, const CosetView* cs, const Focus& fo, float* v) {
     const Point3 p0 = bcc_to_grid(fo.base);
     const int pi = p0[0] & 1;
     const Point3 b{(p0[0] - pi) >> 1, (p0[1] - pi) >> 1, (p0[2] - pi) >> 1};
     const CosetView& even = cs[pi];
     const CosetView& odd = cs[pi ^ 1];
     if (!inside(even, b, st.lo, st.hi) || !inside(odd, b, st.lo, st.hi))
-        return gather_clamped(st, even, odd, b, st.d[fo.key][pi], v);
+        return gather_clamped<N, st>(even, odd, b, st.d[fo.key][pi], v);
     const std::ptrdiff_t* off = table.get(st, cs, fo.key, pi);
     const auto origin = [&](const CosetView& cv) {
         return cv.data + ((std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo));
@@ -137,7 +139,7 @@ thread_local Offsets<32> quintic_offsets;
 
 std::array<Point3, 4> linear_support(const Focus& fo) { return support(kLinear, fo); }
 std::array<Point3, 32> quintic_support(const Focus& fo) { return support(kQuintic, fo); }
-void linear_gather(const CosetView* cs, const Focus& fo, float* v) { gather(kLinear, linear_offsets, cs, fo, v); }
-void quintic_gather(const CosetView* cs, const Focus& fo, float* v) { gather(kQuintic, quintic_offsets, cs, fo, v); }
+void linear_gather(const CosetView* cs, const Focus& fo, float* v) { gather<4, kLinear>(linear_offsets, cs, fo, v); }
+void quintic_gather(const CosetView* cs, const Focus& fo, float* v) { gather<32, kQuintic>(quintic_offsets, cs, fo, v); }
 
 }  // namespace bcc

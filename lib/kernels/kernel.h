@@ -1,7 +1,9 @@
 #pragma once
-// A kernel is data (DESIGN.md §4): one descriptor per kernel, read by the CLI, eval,
-// render, prefilter and the table scripts. Evaluators take lattice coordinates (CC index
-// space; BCC doubled-grid units) and views of the cosets, and run in double precision.
+// A kernel is data (docs/DESIGN.md §4): one descriptor per kernel, read by the CLI, eval,
+// render, prefilter, the tests and (through `bccvol kernels --json`) the scripts. Nothing
+// outside the registry decides by a kernel's name: what differs between kernels is a
+// field here. Evaluators take lattice coordinates (CC index space; BCC doubled-grid
+// units) and views of the cosets, and run in double precision.
 #include <lattice/volume.h>
 
 #include <string>
@@ -16,25 +18,55 @@ Form parse_form(const std::string& s);  // "pp" | "b"
 // Reconstruction at continuous lattice coordinate p from the samples (coefficients) in cs.
 using EvalFn = double (*)(const CosetView* cs, const Vec3& p);
 // Kernel value at an offset (lattice coordinates) from a lattice point: the kernel
-// itself, for property tests (partition of unity, continuity, symmetry).
+// itself, for property tests (partition of unity, continuity, symmetry) and the prefilter.
 using KernelFn = double (*)(const Vec3& offset);
 
+// How a kernel is built; the scripts group and compare kernels by it.
+enum class Family {
+    Nearest,          // the lattice's Voronoi cell
+    TensorBSpline,    // a tensor-product B-spline on one CC grid
+    BoxSpline,        // a box spline on the BCC lattice
+    TwoCosetBSpline,  // one tensor B-spline per BCC coset, averaged (Csébfalvi-Hadwiger)
+};
+const char* to_string(Family f);  // "nearest" | "tensor-bspline" | "box-spline" | "two-coset-bspline"
+
+// The planes where the kernel's polynomial pieces meet (lattice coordinates), which the
+// continuity tests walk across. A bit set: a kernel's knots may be of several kinds.
+enum KnotPlanes : unsigned {
+    kNoKnots = 0,           // piecewise constant: jumps between cells are the kernel itself
+    kAxisKnots = 1u << 0,   // x_a in Z for every axis a
+    kDiagonalKnots = 1u << 1,  // x_a + x_b and x_a - x_b in 2Z for every pair a < b
+};
+std::string knots_string(unsigned knots);  // "axis", "diagonal", "axis+diagonal", "none"
+
+// What the kernel makes of the coset-alternating pattern (primary 1, secondary 0) when it
+// reconstructs the samples as they are: the paper's §2 example. Not applicable on CC.
+enum class Alternating { NotApplicable, Oscillates, Constant };
+const char* to_string(Alternating a);  // "n/a" | "oscillates" | "constant"
+
 struct Kernel {
-    const char* name;
-    LatticeKind lattice;
-    const char* description;
-    double support_radius;  // lattice units: CC index, BCC doubled grid
-    int degree;
-    int continuity;         // C^k
-    bool interpolating;
-    const char* prefilter;  // which prefilter makes it interpolate ("" when it already does)
-    int points;             // lattice points weighted per evaluation
-    int fetch_nn;           // Table 1: nearest-neighbour texture fetches
-    int fetch_lin;          // Table 1: trilinear texture fetches; 0 = n.a.
-    EvalFn pp;              // piecewise-polynomial form (one sort / separable weights)
-    EvalFn bform;           // B-form: the kernel evaluated at each neighbour, summed
-    KernelFn value;         // the kernel at an offset
-    const char* glsl;       // GLSL function name in shaders/
+    const char* name = nullptr;
+    LatticeKind lattice = LatticeKind::CC;
+    Family family = Family::Nearest;
+    const char* description = "";
+    double support_radius = 0;  // L-inf half-width, lattice units (CC index, BCC doubled grid)
+    int degree = 0;
+    int continuity = -1;        // C^k; -1: discontinuous
+    bool interpolating = false;  // false: reconstruct from its own prefilter's coefficients
+    int points = 0;             // lattice points weighted per evaluation
+    int fetch_nn = 0;           // Table 1: nearest-neighbour texture fetches
+    int fetch_lin = 0;          // Table 1: trilinear texture fetches; 0 = n.a.
+    unsigned knots = kNoKnots;  // KnotPlanes
+    // Prefilter: the epsilon lifting used when the user gives none (a fraction of G(0));
+    // nonzero exactly where G vanishes somewhere, so that the default prefilter works.
+    double default_epsilon = 0;
+    bool mirror_boundary = false;  // has the recursive causal/anti-causal (mirror) prefilter
+    Alternating alternating = Alternating::NotApplicable;
+    const char* cc_counterpart = "";  // BCC kernels: the CC kernel the sweeps compare it with
+    EvalFn pp = nullptr;        // piecewise-polynomial form (one sort / separable weights)
+    EvalFn bform = nullptr;     // B-form: the kernel evaluated at each neighbour, summed
+    KernelFn value = nullptr;   // the kernel at an offset
+    const char* glsl = nullptr;  // GLSL function name, and shaders/<glsl>.glsl
 };
 
 const std::vector<Kernel>& kernels();

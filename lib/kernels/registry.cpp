@@ -14,27 +14,75 @@ Form parse_form(const std::string& s) {
     throw UsageError("unknown form '" + s + "' (expected pp or b)");
 }
 
-// The one table (DESIGN.md §4). Columns: name, lattice, description, support (L-inf
-// half-width, lattice units), degree, C^k, interpolating, prefilter, points weighted,
-// Table 1 NN fetches, LIN fetches (0 = n.a.), pp-form, B-form, kernel, GLSL function.
+const char* to_string(Family f) {
+    switch (f) {
+        case Family::Nearest: return "nearest";
+        case Family::TensorBSpline: return "tensor-bspline";
+        case Family::BoxSpline: return "box-spline";
+        case Family::TwoCosetBSpline: return "two-coset-bspline";
+    }
+    return "?";
+}
+
+std::string knots_string(unsigned knots) {
+    std::string s;
+    if (knots & kAxisKnots) s = "axis";
+    if (knots & kDiagonalKnots) s += s.empty() ? "diagonal" : "+diagonal";
+    return s.empty() ? "none" : s;
+}
+
+const char* to_string(Alternating a) {
+    switch (a) {
+        case Alternating::NotApplicable: return "n/a";
+        case Alternating::Oscillates: return "oscillates";
+        case Alternating::Constant: return "constant";
+    }
+    return "?";
+}
+
+// The one table (docs/DESIGN.md §4). The fields are named (kernel.h says what each
+// means); tests/test_kernels.cpp checks every row against properties it cannot tune.
+// Designated initialisers: standard C++20, accepted by GCC and Clang in C++17 mode.
 const std::vector<Kernel>& kernels() {
     static const std::vector<Kernel> table = {
-        {"cc-nearest", LatticeKind::CC, "nearest neighbour", 0.5, 0, -1, true, "", 1, 1, 0,
-         cc_nearest, cc_nearest, cc_nearest_value, "cc_nearest"},
-        {"cc-trilinear", LatticeKind::CC, "trilinear B-spline", 1.0, 1, 0, true, "", 8, 8, 1,
-         cc_trilinear_pp, cc_trilinear_b, cc_trilinear_value, "cc_trilinear"},
-        {"cc-tricubic", LatticeKind::CC, "tricubic B-spline", 2.0, 3, 2, false, "cc-tricubic", 64, 64, 8,
-         cc_tricubic_pp, cc_tricubic_b, cc_tricubic_value, "cc_tricubic"},
-        {"bcc-nearest", LatticeKind::BCC, "nearest neighbour (Voronoi cell)", 1.0, 0, -1, true, "", 1, 1, 0,
-         bcc_nearest, bcc_nearest, bcc_nearest_value, "bcc_nearest"},
-        {"bcc-linear", LatticeKind::BCC, "linear box spline", 2.0, 1, 0, true, "", 4, 4, 0,
-         bcc_linear_pp, bcc_linear_b, bsp_linear, "bcc_linear"},
-        {"bcc-quintic", LatticeKind::BCC, "quintic box spline", 4.0, 5, 2, false, "bcc-quintic", 32, 32, 0,
-         bcc_quintic_pp, bcc_quintic_b, bsp_quintic, "bcc_quintic"},
-        {"bcc-trilinear", LatticeKind::BCC, "trilinear BCC B-spline (two cosets)", 2.0, 1, 0, false,
-         "bcc-trilinear", 16, 16, 2, bcc_trilinear_pp, bcc_trilinear_b, bcc_trilinear_value, "bcc_trilinear"},
-        {"bcc-tricubic", LatticeKind::BCC, "tricubic BCC B-spline (two cosets)", 4.0, 3, 2, false,
-         "bcc-tricubic", 128, 128, 16, bcc_tricubic_pp, bcc_tricubic_b, bcc_tricubic_value, "bcc_tricubic"},
+        {.name = "cc-nearest", .lattice = LatticeKind::CC, .family = Family::Nearest,
+         .description = "nearest neighbour", .support_radius = 0.5, .degree = 0, .continuity = -1,
+         .interpolating = true, .points = 1, .fetch_nn = 1, .fetch_lin = 0, .knots = kNoKnots,
+         .pp = cc_nearest, .bform = cc_nearest, .value = cc_nearest_value, .glsl = "cc_nearest"},
+        {.name = "cc-trilinear", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
+         .description = "trilinear B-spline", .support_radius = 1.0, .degree = 1, .continuity = 0,
+         .interpolating = true, .points = 8, .fetch_nn = 8, .fetch_lin = 1, .knots = kAxisKnots,
+         .pp = cc_trilinear_pp, .bform = cc_trilinear_b, .value = cc_trilinear_value, .glsl = "cc_trilinear"},
+        {.name = "cc-tricubic", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
+         .description = "tricubic B-spline", .support_radius = 2.0, .degree = 3, .continuity = 2,
+         .interpolating = false, .points = 64, .fetch_nn = 64, .fetch_lin = 8, .knots = kAxisKnots,
+         .mirror_boundary = true,
+         .pp = cc_tricubic_pp, .bform = cc_tricubic_b, .value = cc_tricubic_value, .glsl = "cc_tricubic"},
+        {.name = "bcc-nearest", .lattice = LatticeKind::BCC, .family = Family::Nearest,
+         .description = "nearest neighbour (Voronoi cell)", .support_radius = 1.0, .degree = 0, .continuity = -1,
+         .interpolating = true, .points = 1, .fetch_nn = 1, .fetch_lin = 0, .knots = kNoKnots,
+         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-nearest",
+         .pp = bcc_nearest, .bform = bcc_nearest, .value = bcc_nearest_value, .glsl = "bcc_nearest"},
+        {.name = "bcc-linear", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
+         .description = "linear box spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
+         .interpolating = true, .points = 4, .fetch_nn = 4, .fetch_lin = 0, .knots = kDiagonalKnots,
+         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-trilinear",
+         .pp = bcc_linear_pp, .bform = bcc_linear_b, .value = bsp_linear, .glsl = "bcc_linear"},
+        {.name = "bcc-quintic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
+         .description = "quintic box spline", .support_radius = 4.0, .degree = 5, .continuity = 2,
+         .interpolating = false, .points = 32, .fetch_nn = 32, .fetch_lin = 0, .knots = kDiagonalKnots,
+         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
+         .pp = bcc_quintic_pp, .bform = bcc_quintic_b, .value = bsp_quintic, .glsl = "bcc_quintic"},
+        {.name = "bcc-trilinear", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
+         .description = "trilinear BCC B-spline (two cosets)", .support_radius = 2.0, .degree = 1, .continuity = 0,
+         .interpolating = false, .points = 16, .fetch_nn = 16, .fetch_lin = 2, .knots = kAxisKnots,
+         .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-trilinear",
+         .pp = bcc_trilinear_pp, .bform = bcc_trilinear_b, .value = bcc_trilinear_value, .glsl = "bcc_trilinear"},
+        {.name = "bcc-tricubic", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
+         .description = "tricubic BCC B-spline (two cosets)", .support_radius = 4.0, .degree = 3, .continuity = 2,
+         .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
+         .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-tricubic",
+         .pp = bcc_tricubic_pp, .bform = bcc_tricubic_b, .value = bcc_tricubic_value, .glsl = "bcc_tricubic"},
     };
     return table;
 }

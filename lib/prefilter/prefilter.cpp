@@ -27,8 +27,6 @@ namespace {
 
 const double kZeroThreshold = 1e-8;  // relative to |G_e(0)|
 
-bool is_cubic_bspline(const Kernel& k) { return std::string(k.name) == "cc-tricubic"; }
-
 // The stabilized inverse filter at one frequency: G_e / (G_e^2 + lambda), G real.
 struct Inverse {
     double eps_g0, lambda;
@@ -121,11 +119,14 @@ void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, 
 
 }  // namespace
 
-double default_epsilon(const Kernel& k) {
-    // Period 2 in every axis: xi = (1,0,0) is the character (-1)^{q_x}, on BCC +1 on the
-    // primary and -1 on the secondary coset, the BCC B-splines' null space.
-    const KernelSpectrum s(k, {2, 2, 2});
-    return std::fabs(s.at(1, 0, 0)) < kZeroThreshold * std::fabs(s.dc()) ? 0.01 : 0.0;
+double default_epsilon(const Kernel& k) { return k.default_epsilon; }
+
+// The kernels that have a recursive (mirror-boundary) prefilter, for the refusal below.
+static std::string mirror_kernels() {
+    std::string s;
+    for (const Kernel& m : kernels())
+        if (m.mirror_boundary) s += (s.empty() ? "" : ", ") + std::string(m.name);
+    return s;
 }
 
 void validate(const Kernel& k, const PrefilterOptions& o) {
@@ -133,9 +134,9 @@ void validate(const Kernel& k, const PrefilterOptions& o) {
         throw UsageError("--epsilon: expected a finite number >= 0, given " + num(o.epsilon));
     if (!(o.lambda >= 0) || !std::isfinite(o.lambda))
         throw UsageError("--lambda: expected a finite number >= 0, given " + num(o.lambda));
-    if (o.boundary == Boundary::Mirror && !is_cubic_bspline(k))
-        throw UsageError("--boundary mirror: the recursive filter is the cubic B-spline's; expected --kernel cc-tricubic, given " +
-                         std::string(k.name));
+    if (o.boundary == Boundary::Mirror && !k.mirror_boundary)
+        throw UsageError("--boundary mirror: the recursive filter is the cubic B-spline's; expected --kernel " +
+                         mirror_kernels() + ", given " + std::string(k.name));
     if (o.boundary == Boundary::Mirror && (o.epsilon > 0 || o.lambda > 0))
         throw UsageError("--boundary mirror is the exact recursive inverse; expected --epsilon 0 and --lambda 0");
 }

@@ -28,12 +28,14 @@ struct PrefilterOptions {
     bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
 };
 
-// 0.01 (Csébfalvi et al.'s and the paper's 1%) for kernels whose spectrum vanishes at the
-// coset-alternating frequency, which are the BCC B-splines; 0 for every admissible kernel.
+// The registry's default epsilon: 0.01 (Csébfalvi et al.'s and the paper's 1%) for the
+// kernels whose spectrum vanishes at the coset-alternating frequency, 0 for the others
+// (tests/test_kernels.cpp checks the field against the spectrum).
 double default_epsilon(const Kernel& k);
 
-// UsageError for negative or non-finite stabilizers, and for mirror boundaries with
-// anything but cc-tricubic without stabilizers (the recursive filter is the exact inverse).
+// UsageError for negative or non-finite stabilizers, and for mirror boundaries with a
+// kernel that has no recursive filter (Kernel::mirror_boundary) or with stabilizers (the
+// recursive filter is the exact inverse).
 void validate(const Kernel& k, const PrefilterOptions& o);
 
 // The spectrum of the problem the prefilter solves, over all its frequencies: periodic,

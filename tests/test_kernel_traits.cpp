@@ -1,0 +1,139 @@
+// The registry's traits are data that scripts, the prefilter and the tests act on; each is
+// checked here against what the kernel actually does, so a new row cannot state a trait
+// its evaluators contradict. Nothing here names a kernel.
+#include "test_helpers.h"
+
+#include <kernels/kernel.h>
+#include <kernels/reconstructor.h>
+#include <prefilter/prefilter.h>
+#include <resample/resample.h>
+#include <util/error.h>
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+using namespace bcc;
+using namespace bcc::test;
+
+TEST_CASE("registry rows are complete and consistent", "[kernels][traits]") {
+    std::set<std::string> names;
+    for (const Kernel& k : kernels()) {
+        REQUIRE(k.name != nullptr);
+        INFO(k.name);
+        CHECK(names.insert(k.name).second);
+        CHECK(std::string(k.name).rfind(std::string(to_string(k.lattice)) + "-", 0) == 0);  // "cc-..." / "bcc-..."
+        CHECK(k.pp != nullptr);
+        CHECK(k.bform != nullptr);
+        CHECK(k.value != nullptr);
+        REQUIRE(k.glsl != nullptr);
+        CHECK(std::ifstream(std::string(BCCVOL_SOURCE_DIR) + "/shaders/" + k.glsl + ".glsl").good());
+        CHECK(k.support_radius > 0);
+        CHECK(k.points > 0);
+        // One nearest-neighbour texture fetch per weighted lattice point; LIN merges them.
+        CHECK(k.fetch_nn == k.points);
+        CHECK(k.fetch_lin < k.fetch_nn);
+        CHECK(k.continuity < std::max(k.degree, 1));
+        CHECK((k.knots == kNoKnots) == (k.continuity < 0));
+        const bool bcc_family = k.family == Family::BoxSpline || k.family == Family::TwoCosetBSpline;
+        if (bcc_family) CHECK(k.lattice == LatticeKind::BCC);
+        if (k.family == Family::TensorBSpline) CHECK(k.lattice == LatticeKind::CC);
+        CHECK(k.default_epsilon >= 0);
+        if (k.interpolating) CHECK(k.default_epsilon == 0);
+        if (k.lattice == LatticeKind::CC) {
+            CHECK(std::string(k.cc_counterpart).empty());
+            CHECK(k.alternating == Alternating::NotApplicable);
+        } else {
+            CHECK(k.alternating != Alternating::NotApplicable);
+            const Kernel& cc = find_kernel(k.cc_counterpart);
+            CHECK(cc.lattice == LatticeKind::CC);
+            CHECK(cc.continuity == k.continuity);  // the sweeps compare like with like
+        }
+    }
+}
+
+TEST_CASE("fetch counts agree with the paper's Table 1 wherever the paper lists one", "[kernels][traits]") {
+    std::ifstream in(std::string(BCCVOL_SOURCE_DIR) + "/scripts/paper/table1.csv");
+    REQUIRE(in.good());
+    std::string line;
+    int rows = 0;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#' || line.rfind("kernel,", 0) == 0) continue;
+        std::stringstream s(line);
+        std::string name, fetch, paper;
+        std::getline(s, name, ',');
+        std::getline(s, fetch, ',');
+        std::getline(s, paper, ',');
+        INFO(line);
+        const Kernel& k = find_kernel(name);  // every kernel of the paper stays in the registry
+        ++rows;
+        if (paper == "n.a.") continue;  // the paper had no such variant; ours may
+        CHECK((fetch == "nn" ? k.fetch_nn : k.fetch_lin) == std::stoi(paper));
+    }
+    CHECK(rows >= 12);
+    CHECK_THROWS_WITH(find_kernel("bcc-cubic"), Catch::Contains("expected one of") && Catch::Contains(kernels()[0].name));
+}
+
+TEST_CASE("the default epsilon is nonzero exactly where the spectrum has a zero", "[kernels][traits][prefilter]") {
+    for (const Kernel& k : kernels()) {
+        if (k.interpolating) continue;
+        INFO(k.name);
+        const std::array<int, 3> dims = k.lattice == LatticeKind::CC ? std::array<int, 3>{8, 8, 8}
+                                                                     : std::array<int, 3>{4, 4, 4};
+        PrefilterOptions none;
+        const bool singular = !spectrum_stats(k, dims, none).admissible;
+        CHECK(singular == (k.default_epsilon > 0));
+        PrefilterOptions def;
+        def.epsilon = default_epsilon(k);
+        CHECK(def.epsilon == k.default_epsilon);
+        CHECK(spectrum_stats(k, dims, def).admissible);
+    }
+}
+
+TEST_CASE("the alternating trait is what the kernel makes of the coset-alternating pattern", "[kernels][traits]") {
+    const LatticeSpec spec = parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 0);
+    const Volume alt = coset_alternating(spec);
+    for (const Kernel& k : kernels()) {
+        if (k.lattice != LatticeKind::BCC) continue;
+        INFO(k.name);
+        const Reconstructor rec(alt, k, Form::PP);
+        std::mt19937 rng(31);
+        double lo = 1e300, hi = -1e300;
+        for (int t = 0; t < 500; ++t) {
+            const double f = rec.fn(rec.cs, random_position(rng, spec));
+            lo = std::min(lo, f);
+            hi = std::max(hi, f);
+        }
+        if (k.alternating == Alternating::Constant)
+            CHECK(hi - lo < 1e-9);
+        else
+            CHECK(hi - lo > 0.1);
+    }
+}
+
+TEST_CASE("a mirror-boundary kernel samples to the cubic B-spline the recursive filter inverts", "[kernels][traits][prefilter]") {
+    const double b[3] = {1.0 / 6, 2.0 / 3, 1.0 / 6};  // beta3 at -1, 0, 1
+    int mirror = 0;
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        if (!k.mirror_boundary) {
+            CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, true}), UsageError);
+            continue;
+        }
+        ++mirror;
+        CHECK(k.lattice == LatticeKind::CC);
+        CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, true}));
+        double worst = 0;
+        for (int z = -2; z <= 2; ++z)
+            for (int y = -2; y <= 2; ++y)
+                for (int x = -2; x <= 2; ++x) {
+                    const bool in = std::abs(x) <= 1 && std::abs(y) <= 1 && std::abs(z) <= 1;
+                    const double expect = in ? b[x + 1] * b[y + 1] * b[z + 1] : 0.0;
+                    worst = std::max(worst, std::fabs(k.value({double(x), double(y), double(z)}) - expect));
+                }
+        CHECK(worst < 1e-15);
+    }
+    CHECK(mirror >= 1);
+}
