@@ -1,6 +1,6 @@
 #pragma once
 // The linear and quintic box splines on the BCC lattice (Finkbeiner et al. 2010, §3.2;
-// DESIGN.md §4), in doubled-grid units (primary spacing 2).
+// docs/DESIGN.md §4), in doubled-grid units (primary spacing 2).
 //
 // In BCC coordinates p' = M^-1 p = ((x+y)/2, (x+z)/2, (y+z)/2), M = [xi1 xi2 xi3], the
 // lattice is Z^3 and the directions become e1, e2, e3, -(1,1,1): the knot planes are

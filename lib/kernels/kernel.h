@@ -1,5 +1,5 @@
 #pragma once
-// A kernel is data (DESIGN.md §4): one descriptor per kernel, read by the CLI, eval,
+// A kernel is data (docs/DESIGN.md §4): one descriptor per kernel, read by the CLI, eval,
 // render, prefilter and the table scripts. Evaluators take lattice coordinates (CC index
 // space; BCC doubled-grid units) and views of the cosets, and run in double precision.
 #include <lattice/volume.h>

@@ -14,7 +14,7 @@ Form parse_form(const std::string& s) {
     throw UsageError("unknown form '" + s + "' (expected pp or b)");
 }
 
-// The one table (DESIGN.md §4). Columns: name, lattice, description, support (L-inf
+// The one table (docs/DESIGN.md §4). Columns: name, lattice, description, support (L-inf
 // half-width, lattice units), degree, C^k, interpolating, prefilter, points weighted,
 // Table 1 NN fetches, LIN fetches (0 = n.a.), pp-form, B-form, kernel, GLSL function.
 const std::vector<Kernel>& kernels() {

@@ -1,5 +1,5 @@
 #pragma once
-// CC and BCC lattice geometry (DESIGN.md §2): the one convention everything shares.
+// CC and BCC lattice geometry (docs/DESIGN.md §2): the one convention everything shares.
 //
 // CC of n per axis over [a,b]: x_i = a + i (b-a)/(n-1).
 // BCC in paper notation nx×ny×nz: a doubled integer grid u = 0..2nx-1, v = 0..2ny-1,

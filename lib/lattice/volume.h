@@ -11,7 +11,7 @@
 namespace bcc {
 
 // Read-only view of one coset with clamp-to-edge addressing in the coset's own index
-// range [-pad, dims-1+pad] (DESIGN.md §2). Cheap to copy; used in every evaluator.
+// range [-pad, dims-1+pad] (docs/DESIGN.md §2). Cheap to copy; used in every evaluator.
 struct CosetView {
     const float* data = nullptr;
     int lo = 0;                    // -pad

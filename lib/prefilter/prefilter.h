@@ -1,5 +1,5 @@
 #pragma once
-// Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; DESIGN.md §5): the
+// Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; docs/DESIGN.md §5): the
 // coefficients c with sum_k c_k K(x_j - k) = f_j at every stored sample, padding included,
 // so that reconstructing c with K interpolates f. Periodic boundaries over the stored array
 // (C = F / G with the lattice's DFT; with --pad the wrap-around error lands in the pad), or,

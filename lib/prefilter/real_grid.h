@@ -1,7 +1,7 @@
 #pragma once
 // A real 3D array in FFTW's in-place r2c layout, with its forward and inverse transforms:
 // the one buffer the prefilter works in, so the spectrum overwrites the samples and no
-// second copy is ever held (DESIGN.md §5).
+// second copy is ever held (docs/DESIGN.md §5).
 #include <array>
 #include <complex>
 #include <cstddef>

@@ -1,5 +1,5 @@
 #pragma once
-// A scene (DESIGN.md §7), and nothing else: camera, image size, one headlight, an
+// A scene (docs/DESIGN.md §7), and nothing else: camera, image size, one headlight, an
 // iso-value or a transfer function, the ray step and the gradient step.
 //
 // Units. The ray step is in voxels: the sample spacing of the lattice, i.e. the CC
