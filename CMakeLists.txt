@@ -72,8 +72,9 @@ catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   PROPERTIES SKIP_REGULAR_EXPRESSION "skipped on --gl")
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
+add_test(NAME docs.design_refs COMMAND ${CMAKE_SOURCE_DIR}/tests/test_design_refs.sh ${CMAKE_SOURCE_DIR})
 
-# ---- GL: lib/gl, shaders/ (DESIGN.md §7) -------------------------------------------------
+# ---- GL: lib/gl, shaders/ (docs/DESIGN.md §7) --------------------------------------------
 # Every GL call goes through a glad loader generated at build time by Debian's python3-glad
 # (--reproducible: from the Khronos XML it ships, no network); libEGL and libOSMesa are
 # dlopen'ed, so no GL library is linked. shaders/*.glsl are embedded as string literals.

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# The repository carries its own design: every "DESIGN.md §N" (or "DESIGN.md section N")
+# citation in the tree must name a section that docs/DESIGN.md has, and no file may point
+# outside the repository (the design and the paper used to live in a shared folder next
+# to it). Looks at the files git knows (tracked, and untracked but not ignored), or,
+# without git, at every file outside the build and output folders.
+#
+# usage: tests/test_design_refs.sh [SOURCE_DIR]     (default: the folder above this script)
+set -euo pipefail
+src=${1:-$(cd "$(dirname "$0")/.." && pwd)}
+cd "$src"
+design=docs/DESIGN.md
+self=tests/test_design_refs.sh
+[ -f "$design" ] || { echo "test_design_refs: expected the design at $src/$design, found none" >&2; exit 1; }
+
+files() {
+  if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
+    git ls-files -z --cached --others --exclude-standard
+  else
+    find . -path ./.git -prune -o -path ./build -prune -o -path './build-*' -prune -o -path ./results -prune \
+         -o -path ./datasets/data -prune -o -type f -print0 | sed -z 's|^\./||'
+  fi
+}
+# Every text file but this one (its comments show the patterns), one grep over them all.
+search() {
+  # -s: a file deleted but still tracked is no error; -I: binary files are skipped.
+  files | grep -zvxF "$self" | xargs -0 -r grep -IsnoE "$1" || true
+}
+
+# Section numbers the design has: its "## N. Title" headings.
+sections=$(grep -E '^## [0-9]+\. ' "$design" | sed -E 's/^## ([0-9]+)\..*/\1/' | sort -un)
+[ -n "$sections" ] || { echo "test_design_refs: $design has no '## N. Title' headings" >&2; exit 1; }
+
+fail=0
+cited=0
+# Citations: "DESIGN.md §4", "DESIGN.md §§2-3", "DESIGN.md §2 and §3", "DESIGN.md, §5",
+# "DESIGN.md section 2"; every number in one must be a section. The paper's sections
+# ("paper §2", "Finkbeiner et al. 2010, §3.2") are not citations of the design.
+while IFS= read -r hit; do
+  file=${hit%%:*}
+  rest=${hit#*:}
+  line=${rest%%:*}
+  cite=${rest#*:}
+  for n in $(grep -oE '[0-9]+' <<<"$cite"); do
+    cited=$((cited + 1))
+    if ! grep -qx "$n" <<<"$sections"; then
+      echo "$file:$line: '$cite' names section $n, which $design lacks (it has $(echo $sections))" >&2
+      fail=1
+    fi
+  done
+done < <(search 'DESIGN\.md,? *((§ *)+[0-9]+(( *[-–,] *| +and +)(§ *)*[0-9]+)*|section +[0-9]+)')
+
+# Paths out of the repository.
+while IFS= read -r hit; do
+  echo "$hit   <- refers to a path outside the repository" >&2
+  fail=1
+done < <(search '[.][.]/+shared|/work/(shared|main|wt)\b')
+
+if [ "$cited" = 0 ]; then
+  echo "test_design_refs: found no DESIGN.md citation at all; expected the code's '§N' comments" >&2
+  exit 1
+fi
+[ "$fail" = 0 ] || exit 1
+echo "test_design_refs: $cited citations, each names a section of $design; no file refers outside the repository"
