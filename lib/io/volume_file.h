@@ -1,6 +1,6 @@
 #pragma once
-// One entry point for reading volumes, whatever the format, and the finiteness check
-// every command applies to what it reads.
+// One entry point for reading and one for writing volumes, whatever the format (the table
+// in io/format.h), and the finiteness check every command applies to what it reads.
 #include <io/raw.h>
 #include <lattice/volume.h>
 
@@ -8,15 +8,23 @@
 
 namespace bcc {
 
-// Dispatches by content (the VDB and NRRD magic numbers), then by extension (.vdb, .nrrd,
-// .nhdr); with `raw` given the file is read as headerless data whatever its name.
+// Dispatches by content (the formats' magic bytes), then by extension, case-insensitively;
+// with `raw` given the file is read as headerless data whatever its name.
 // Throws bcc::Error: "cannot read 'x.nrrd': No such file or directory", or an unknown
 // format listing the accepted ones.
 Volume read_volume(const std::string& path, const RawLayout* raw = nullptr);
 
+// Writes by extension (case-insensitive) in the format that writes it, atomically.
+// Throws bcc::UsageError (check_volume_name) when no format writes that name or the
+// format cannot hold v's lattice.
+void write_volume(const Volume& v, const std::string& path);
+
+// The hint of a command that accepts non-finite data when asked.
+extern const char* const kAllowNonfiniteHint;  // "use --allow-nonfinite to accept"
+
 // Throws bcc::Error "WHAT: 3 non-finite samples (first NaN at coset 0 index (4,5,6));
-// expected finite data (use --allow-nonfinite to accept)". Indices are coset indices
-// (negative inside the padding).
-void check_finite(const Volume& v, const std::string& what);
+// expected finite data (HINT)". Indices are coset indices (negative inside the padding).
+// The hint is the caller's: it must name what that command offers (an option, or why not).
+void check_finite(const Volume& v, const std::string& what, const std::string& hint = kAllowNonfiniteHint);
 
 }  // namespace bcc

@@ -1,0 +1,122 @@
+#include <io/format.h>
+#include <io/nrrd.h>
+#include <io/vdb_file.h>
+#include <util/error.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+namespace bcc {
+
+namespace {
+
+Volume read_vdb_file(const std::string& path, const RawLayout*) { return read_vdb(path); }
+Volume read_nrrd_file(const std::string& path, const RawLayout*) { return read_nrrd(path); }
+Volume read_raw_file(const std::string& path, const RawLayout* layout) { return read_raw(path, *layout); }
+
+bool ends_with_nocase(const std::string& s, const std::string& suffix) {
+    if (s.size() < suffix.size()) return false;
+    for (std::size_t i = 0; i < suffix.size(); ++i)
+        if (std::tolower((unsigned char)s[s.size() - suffix.size() + i]) != suffix[i]) return false;
+    return true;
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep, const char* last) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i == 0 ? "" : i + 1 == v.size() ? last : sep) + v[i];
+    return s;
+}
+
+std::string lattice_list(const VolumeFormat& f) {
+    std::vector<std::string> names;
+    for (LatticeKind k : f.lattices) names.push_back(to_string(k));
+    return join(names, ", ", " and ");
+}
+
+bool holds_every_lattice(const VolumeFormat& f) { return f.holds(LatticeKind::CC) && f.holds(LatticeKind::BCC); }
+
+}  // namespace
+
+bool VolumeFormat::holds(LatticeKind k) const { return std::find(lattices.begin(), lattices.end(), k) != lattices.end(); }
+
+const std::vector<VolumeFormat>& volume_formats() {
+    // OpenVDB writes the int64 magic 0x56444220 ("VDB ") in little-endian order.
+    static const std::vector<VolumeFormat> formats = {
+        {"VDB", {".vdb"}, std::string("\x20\x42\x44\x56\0\0\0\0", 8), read_vdb_file, write_vdb, ".vdb",
+         {LatticeKind::CC, LatticeKind::BCC}},
+        {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd, ".nrrd", {LatticeKind::CC}},
+        {"raw", {}, "", read_raw_file, nullptr, "", {LatticeKind::CC}, true, "raw with --dims/--type"},
+    };
+    return formats;
+}
+
+const VolumeFormat* format_by_content(const std::string& path) {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!f) return nullptr;
+    std::string head(64, '\0');
+    head.resize(std::fread(&head[0], 1, head.size(), f.get()));
+    for (const VolumeFormat& v : volume_formats())
+        if (!v.magic.empty() && head.compare(0, v.magic.size(), v.magic) == 0) return &v;
+    return nullptr;
+}
+
+const VolumeFormat* format_by_extension(const std::string& path, bool write) {
+    for (const VolumeFormat& f : volume_formats()) {
+        if (write) {
+            if (f.write && ends_with_nocase(path, f.write_extension)) return &f;
+            continue;
+        }
+        for (const std::string& e : f.extensions)
+            if (ends_with_nocase(path, e)) return &f;
+    }
+    return nullptr;
+}
+
+const VolumeFormat& layout_format() {
+    for (const VolumeFormat& f : volume_formats())
+        if (f.needs_layout) return f;
+    throw std::logic_error("volume_formats(): no format is read with a layout");
+}
+
+std::string readable_formats(bool with_layout) {
+    std::vector<std::string> names;
+    for (const VolumeFormat& f : volume_formats())
+        if (!f.needs_layout) names.insert(names.end(), f.extensions.begin(), f.extensions.end());
+    std::string s = join(names, ", ", ", ");
+    if (with_layout) s += std::string(", or ") + layout_format().layout_help;
+    return s;
+}
+
+std::string writable_formats() {
+    std::vector<std::string> all, limited;
+    for (const VolumeFormat& f : volume_formats()) {
+        if (!f.write) continue;
+        if (holds_every_lattice(f))
+            all.push_back(f.write_extension);
+        else
+            limited.push_back(f.write_extension + " for " + lattice_list(f));
+    }
+    all.insert(all.end(), limited.begin(), limited.end());
+    return "(" + join(all, "; ", "; ") + ")";
+}
+
+std::string writable_formats_for(LatticeKind kind) {
+    std::vector<std::string> names;
+    for (const VolumeFormat& f : volume_formats())
+        if (f.write && f.holds(kind)) names.push_back(f.write_extension);
+    return join(names, ", ", " or ");
+}
+
+void check_volume_name(const std::string& path, LatticeKind kind) {
+    const std::string expected = "expected a " + writable_formats_for(kind) + " file name (the formats that hold " +
+                                 to_string(kind) + ")";
+    const VolumeFormat* f = format_by_extension(path, true);
+    if (!f) throw UsageError("output '" + path + "': " + expected);
+    if (!f->holds(kind))
+        throw UsageError("output '" + path + "': " + f->name + " cannot hold " + to_string(kind) + "; " + expected);
+}
+
+}  // namespace bcc

@@ -1,0 +1,54 @@
+#pragma once
+// The volume file formats as data: one row per format says how a file of it is recognised
+// (magic bytes, extensions), who reads and writes it, and which lattices it can hold.
+// read_volume and write_volume dispatch through this table, and every help string and
+// error message that lists formats is generated from it, so adding a format is one row
+// here plus its reader/writer file (docs/DESIGN.md, "Adding a format").
+#include <io/raw.h>
+#include <lattice/volume.h>
+
+#include <string>
+#include <vector>
+
+namespace bcc {
+
+struct VolumeFormat {
+    const char* name;                     // in messages: "VDB", "NRRD", "raw"
+    std::vector<std::string> extensions;  // read, lower case with the dot; matched case-insensitively
+    std::string magic;                    // leading bytes that identify a file; empty: none
+    // Reads `path`; `layout` is set only for a format that needs one (needs_layout).
+    Volume (*read)(const std::string& path, const RawLayout* layout);
+    void (*write)(const Volume& v, const std::string& path);  // nullptr: read only
+    std::string write_extension;          // what write produces (one of extensions); "" if no writer
+    std::vector<LatticeKind> lattices;    // the lattices a file of this format can hold
+    // Headerless data: chosen only by an explicit layout (--dims/--type), never by name or content.
+    bool needs_layout = false;
+    const char* layout_help = "";         // how a user asks for it, when needs_layout
+
+    bool holds(LatticeKind k) const;
+};
+
+const std::vector<VolumeFormat>& volume_formats();
+
+// By content: the first format whose magic the file starts with; nullptr if none (or the
+// file cannot be read; read_volume checks readability first).
+const VolumeFormat* format_by_content(const std::string& path);
+// By name, case-insensitively: the format reading this extension (write: writing it).
+const VolumeFormat* format_by_extension(const std::string& path, bool write);
+// The one format read with an explicit layout.
+const VolumeFormat& layout_format();
+
+// Help and message text from the table:
+// readable_formats(false) ".vdb, .nrrd, .nhdr"; (true) adds ", or raw with --dims/--type".
+std::string readable_formats(bool with_layout);
+// "(.vdb; .nrrd for cc)": every writable extension with the lattices it is limited to.
+std::string writable_formats();
+// The writable extensions of formats that hold `kind`: ".vdb or .nrrd" / ".vdb".
+std::string writable_formats_for(LatticeKind kind);
+
+// Before the work: `path` names a writable format that holds `kind`; else bcc::UsageError
+// "output 'x.png': expected a .vdb or .nrrd file name (the formats that hold cc)" or
+// "output 'x.nrrd': NRRD cannot hold bcc; expected a .vdb file name (the formats that hold bcc)".
+void check_volume_name(const std::string& path, LatticeKind kind);
+
+}  // namespace bcc
