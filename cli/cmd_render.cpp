@@ -2,15 +2,15 @@
 //   [--azimuth A --elevation E --distance D | --lookat E,T[,U]] [--fov F] [--step S]
 //   [--gradient-step G] [--size WxH] [--background r,g,b] [--color r,g,b]
 //   [--function F [--angle-error OUT.png|exr]] [--bench N] [--count-fetches] [--json]
-//   [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D] [--force] [--quiet] -o OUT.png|exr
+//   [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D] [--force] [--allow-nonfinite] [--quiet]
+//   -o OUT.png|exr
 #include "commands.h"
-#include <util/json.h>
+#include "gl_options.h"
+#include "open_volume.h"
+#include "report.h"
 
-#include <gl/context.h>
 #include <io/atomic_file.h>
 #include <io/image_file.h>
-#include <io/volume_file.h>
-#include <kernels/coefficients.h>
 #include <render/angle_error.h>
 #include <render/ray_caster_gl.h>
 #include <util/error.h>
@@ -28,12 +28,13 @@ namespace bcc::cli {
 namespace {
 
 struct RenderArgs {
-    std::string input, kernel, form = "pp", fetch = "nn", tf, lookat, size = "512x512";
+    VolumeInput input{VolumeUse::Reconstruct};
+    std::string kernel, form = "pp", fetch = "nn", tf, lookat, size = "512x512";
     std::string background = "0,0,0", color = "0.9,0.8,0.6", function, angle_error, output;
-    std::string gl = "auto", shader_dir;
+    GlArgs gl;
     double iso = 0, azimuth = 30, elevation = 25, distance = 0, fov = 30, step = 0.5, gradient_step = 0.1;
-    int bench = 0, gl_device = -1;
-    bool count_fetches = false, json = false, force = false, quiet = false;
+    int bench = 0;
+    bool count_fetches = false, json = false, quiet = false;
     // Which of the options with a default were given.
     const CLI::Option *iso_opt = nullptr, *orbit_opts[3] = {nullptr, nullptr, nullptr};
 };
@@ -116,15 +117,86 @@ void check_options(const RenderArgs& a) {
         throw UsageError("--lookat places the camera itself: expected no --azimuth, --elevation or --distance with it");
 }
 
-void print_summary(const RenderArgs& a, const Volume& v, const KernelVariant& kv, const Scene& s, const GlInfo& gl) {
-    std::printf("%s on %s %s (pad %d, %s), %dx%d, ", to_string(kv).c_str(), to_string(v.spec.kind),
-                v.spec.size_string().c_str(), v.spec.pad, v.coefficients().c_str(), s.width, s.height);
-    std::printf("step %g voxels (%.5g world), ", s.step, world_step(v.spec, s.step));
-    if (s.transfer)
-        std::printf("transfer function %s\n", a.tf.c_str());
-    else
-        std::printf("iso %g, gradient step %g\n", s.iso, s.gradient_step);
-    std::printf("  %s via %s\n", gl.renderer.c_str(), gl.path.c_str());
+// The iso-value (default: mid-range of the data) or the transfer function, which need the volume.
+void set_surface(const RenderArgs& a, const Volume& v, Scene& s) {
+    if (!a.tf.empty()) {
+        s.transfer = read_transfer_function(a.tf);
+        return;
+    }
+    const std::array<double, 2> range = value_range(v);
+    s.iso = a.iso_opt->count() ? a.iso : 0.5 * (range[0] + range[1]);
+    if (!(s.iso > range[0] && s.iso < range[1]))
+        std::fprintf(stderr, "bccvol: warning: iso %g is outside the data range (%g, %g) of '%s': no surface, the image is background\n",
+                     s.iso, range[0], range[1], a.input.path.c_str());
+}
+
+struct Rendered {
+    Image img;  // colour, plus the geometry channels for an EXR or the angle error
+    std::size_t hits = 0;
+    double first_frame = 0, frame = 0;  // seconds; frame: the --bench median
+    std::optional<AngleStats> angles;
+    std::optional<FetchCount> count;
+};
+
+Rendered render(const RenderArgs& a, GlRayCaster& caster, const Scene& s, const Function* f, bool exr) {
+    Rendered r;
+    const auto t0 = std::chrono::steady_clock::now();
+    r.img = caster.colour();
+    r.first_frame = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (float alpha : r.img.channel("A")) r.hits += alpha > 0;
+    if (!s.transfer && (exr || f)) {
+        Image g = caster.geometry();
+        if (f) r.angles = add_angle_error(g, s.camera, *f);
+        for (auto& [name, c] : g.channels) r.img.channels[name] = std::move(c);
+    }
+    if (a.bench) r.frame = caster.median_frame_seconds(a.bench);
+    if (a.count_fetches) r.count = caster.count_fetches();
+    return r;
+}
+
+void write_angle_error(const Image& img, ImageFormat f, const std::string& path) {
+    if (f == ImageFormat::Png) return write_png_gray(img, "angle", 0.0f, 30.0f, path);  // the paper's scale: 0 black, >= 30 white
+    Image e(img.width, img.height);
+    e.channel("angle") = img.channel("angle");
+    write_exr(e, path);
+}
+
+Report render_report(const RenderArgs& a, const Volume& v, const KernelVariant& kv, const Scene& s, const Function* f,
+                     const Rendered& r, const GlInfo& gl) {
+    Report o;
+    o.add("kernel", kv.kernel.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
+    o.add("pad", v.spec.pad).add("coefficients", v.coefficients()).add("form", to_string(kv.form));
+    o.add("fetch", to_string(kv.fetch)).add("variant", to_string(kv)).add("width", s.width).add("height", s.height);
+    s.transfer ? o.add("tf", a.tf) : o.add("iso", s.iso);
+    o.add("step", s.step).add("step_world", world_step(v.spec, s.step)).add("gradient_step", s.gradient_step);
+    o.add("hits", (unsigned long long)r.hits).add("first_frame_seconds", r.first_frame);
+    o.add("fetches_per_sample", kv.fetch == Fetch::LIN ? kv.kernel.fetch_lin : kv.kernel.fetch_nn);
+    o.add("gl_renderer", gl.renderer).add("gl_path", gl.path).text("pixels", s.width * s.height);
+    o.line("{variant} on {lattice} {size} (pad {pad}, {coefficients}), {width}x{height}, step {step} voxels "
+           "({step_world:%.5g} world), " + std::string(s.transfer ? "transfer function {tf}" : "iso {iso}, gradient step {gradient_step}"));
+    o.line("  {gl_renderer} via {gl_path}");
+    o.line("  {hits} of {pixels} pixels hit, first frame {first_frame_seconds:%.3f} s (shader compile included)");
+    if (!a.output.empty()) o.add("output", a.output);
+    if (a.bench) o.add("frames", a.bench).add("ms_per_frame", 1e3 * r.frame).add("fps", 1 / r.frame);
+    if (r.angles) {
+        o.add("function", f->name).add("angle_hits", (unsigned long long)r.angles->hits);
+        o.add("angle_mean", r.angles->mean).add("angle_median", r.angles->median).add("angle_p95", r.angles->p95);
+        o.add("angle_max", r.angles->max);
+        o.line("  angle error vs {function} over {angle_hits} hit pixels: mean {angle_mean:%.3f}, median "
+               "{angle_median:%.3f}, 95th percentile {angle_p95:%.3f}, max {angle_max:%.3f} degrees");
+    }
+    if (a.bench)
+        o.line("  bench: {frames} frames, median {ms_per_frame:%.2f} ms/frame, {fps:%.3g} fps; {fetches_per_sample} "
+               "fetches per sample (Table 1)");
+    if (r.count) {
+        o.add("fetches_measured_min", r.count->min).add("fetches_measured_max", r.count->max);
+        o.add("reconstructions", r.count->reconstructions).add("count_pixels", (unsigned long long)r.count->pixels);
+        o.line("  fetches per reconstruction, measured in the shader: {fetches_measured_min} to {fetches_measured_max} "
+               "over {count_pixels} pixels (registry {fetches_per_sample})");
+    }
+    if (!a.output.empty()) o.line("  wrote {output}");
+    if (!a.angle_error.empty()) o.text("angle_error", a.angle_error).line("  wrote {angle_error}");
+    return o;
 }
 
 void run(const RenderArgs& a) {
@@ -132,7 +204,7 @@ void run(const RenderArgs& a) {
     const Kernel& k = find_kernel(a.kernel);
     const KernelVariant kv{k, parse_form(a.form), parse_fetch(a.fetch)};
     check_variant(kv);
-    const GlBackend backend = parse_gl_backend(a.gl);
+    parse_gl_backend(a.gl.backend);
     Scene s = parse_scene(a);
     const Function* f = a.function.empty() ? nullptr : &find_function(a.function);
     std::optional<ImageFormat> format, angle_format;
@@ -142,91 +214,15 @@ void run(const RenderArgs& a) {
     if (format) check_writable(a.output);
     if (angle_format) check_writable(a.angle_error);
 
-    const Volume v = read_volume(a.input);
-    check_lattice(k, v.spec, "'" + a.input + "'");
-    check_finite(v, a.input);
-    check_coefficients(v, k, a.input, a.force);
+    const Volume v = open_volume(a.input, k);
     s.camera = place_camera(a, v.spec.box);
-    const std::array<double, 2> range = value_range(v);
-    if (!a.tf.empty()) {
-        s.transfer = read_transfer_function(a.tf);
-    } else {
-        s.iso = a.iso_opt->count() ? a.iso : 0.5 * (range[0] + range[1]);
-        if (!(s.iso > range[0] && s.iso < range[1]))
-            std::fprintf(stderr, "bccvol: warning: iso %g is outside the data range (%g, %g) of '%s': no surface, the image is background\n",
-                         s.iso, range[0], range[1], a.input.c_str());
-    }
-
-    const GlContext context = create_context(backend, a.gl_device);
-    GlRayCaster caster(v, kv, s, ShaderLibrary(a.shader_dir));
-    const auto t0 = std::chrono::steady_clock::now();
-    Image img = caster.colour();
-    const double first_frame = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::optional<AngleStats> angles;
-    std::size_t hits = 0;
-    for (float alpha : img.channel("A")) hits += alpha > 0;
-    if (!s.transfer && (format == ImageFormat::Exr || f)) {
-        Image g = caster.geometry();
-        if (f) angles = add_angle_error(g, s.camera, *f);
-        for (auto& [name, c] : g.channels) img.channels[name] = std::move(c);
-    }
-    const double frame = a.bench ? caster.median_frame_seconds(a.bench) : 0;
-    std::optional<FetchCount> count;
-    if (a.count_fetches) count = caster.count_fetches();
-    const int registry_fetches = kv.fetch == Fetch::LIN ? k.fetch_lin : k.fetch_nn;
-
-    if (format) write_image(img, *format, a.output);
-    if (angle_format == ImageFormat::Exr) {
-        Image e(img.width, img.height);
-        e.channel("angle") = img.channel("angle");
-        write_exr(e, a.angle_error);
-    } else if (angle_format) {
-        write_png_gray(img, "angle", 0.0f, 30.0f, a.angle_error);  // the paper's scale: 0 black, >= 30 white
-    }
-
-    const GlInfo& gl = context.info();
-    if (a.json) {
-        JsonObject o;
-        o.add("kernel", k.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
-        o.add("pad", v.spec.pad).add("coefficients", v.coefficients()).add("form", to_string(kv.form));
-        o.add("fetch", to_string(kv.fetch)).add("variant", to_string(kv)).add("width", s.width).add("height", s.height);
-        if (s.transfer)
-            o.add("tf", a.tf);
-        else
-            o.add("iso", s.iso);
-        o.add("step", s.step).add("step_world", world_step(v.spec, s.step)).add("gradient_step", s.gradient_step);
-        o.add("hits", (unsigned long long)hits).add("first_frame_seconds", first_frame);
-        o.add("fetches_per_sample", registry_fetches);
-        o.add("gl_renderer", gl.renderer).add("gl_path", gl.path);
-        if (!a.output.empty()) o.add("output", a.output);
-        if (a.bench) o.add("frames", a.bench).add("ms_per_frame", 1e3 * frame).add("fps", 1 / frame);
-        if (angles) {
-            o.add("function", f->name).add("angle_hits", (unsigned long long)angles->hits);
-            o.add("angle_mean", angles->mean).add("angle_median", angles->median).add("angle_p95", angles->p95);
-            o.add("angle_max", angles->max);
-        }
-        if (count) {
-            o.add("fetches_measured_min", count->min).add("fetches_measured_max", count->max);
-            o.add("reconstructions", count->reconstructions).add("count_pixels", (unsigned long long)count->pixels);
-        }
-        std::printf("%s\n", o.str().c_str());
-        return;
-    }
-    if (a.quiet) return;
-    print_summary(a, v, kv, s, gl);
-    std::printf("  %zu of %d pixels hit, first frame %.3f s (shader compile included)\n", hits, s.width * s.height,
-                first_frame);
-    if (angles)
-        std::printf("  angle error vs %s over %zu hit pixels: mean %.3f, median %.3f, 95th percentile %.3f, max %.3f degrees\n",
-                    f->name, angles->hits, angles->mean, angles->median, angles->p95, angles->max);
-    if (a.bench)
-        std::printf("  bench: %d frames, median %.2f ms/frame, %.3g fps; %d fetches per sample (Table 1)\n", a.bench,
-                    1e3 * frame, 1 / frame, registry_fetches);
-    if (count)
-        std::printf("  fetches per reconstruction, measured in the shader: %g to %g over %zu pixels (registry %d)\n",
-                    count->min, count->max, count->pixels, registry_fetches);
-    if (!a.output.empty()) std::printf("  wrote %s\n", a.output.c_str());
-    if (!a.angle_error.empty()) std::printf("  wrote %s\n", a.angle_error.c_str());
+    set_surface(a, v, s);
+    const GlContext context = open_gl(a.gl);
+    GlRayCaster caster(v, kv, s, shader_library(a.gl));
+    const Rendered r = render(a, caster, s, f, format == ImageFormat::Exr);
+    if (format) write_image(r.img, *format, a.output);
+    if (angle_format) write_angle_error(r.img, *angle_format, a.angle_error);
+    if (a.json || !a.quiet) print(render_report(a, v, kv, s, f, r, context.info()), a.json);
 }
 
 }  // namespace
@@ -234,7 +230,7 @@ void run(const RenderArgs& a) {
 void add_render(CLI::App& app) {
     auto a = std::make_shared<RenderArgs>();
     auto* s = app.add_subcommand("render", "headless GLSL ray casting of an iso-surface or a transfer function");
-    s->add_option("input", a->input, "volume (.vdb, .nrrd)")->required();
+    add_volume_input(*s, a->input, "volume", true);
     s->add_option("-k,--kernel", a->kernel, "kernel: " + kernel_names())->required();
     s->add_option("--form", a->form, "pp or b")->capture_default_str();
     s->add_option("--fetch", a->fetch, "nn or lin texture fetches (Table 1)")->capture_default_str();
@@ -256,10 +252,7 @@ void add_render(CLI::App& app) {
     s->add_option("--bench", a->bench, "time N frames after a warm-up: median ms/frame and fps");
     s->add_flag("--count-fetches", a->count_fetches, "count texture fetches per reconstruction in the shader (Table 1)");
     s->add_flag("--json", a->json, "one JSON object on stdout");
-    s->add_option("--gl", a->gl, "auto (EGL device, EGL surfaceless, OSMesa), egl or osmesa")->capture_default_str();
-    s->add_option("--gl-device", a->gl_device, "EGL device index (-1: hardware first)")->capture_default_str();
-    s->add_option("--shader-dir", a->shader_dir, "read shaders from this folder instead of the embedded ones");
-    s->add_flag("--force", a->force, "reconstruct from whatever the file holds (samples for a non-interpolating kernel, or another kernel's coefficients)");
+    add_gl_options(*s, a->gl, GlUse::Shaders);
     s->add_flag("-q,--quiet", a->quiet, "print nothing but warnings, errors and --json");
     s->add_option("-o,--output", a->output, "image: .png (8-bit sRGB) or .exr (float RGBA; iso-surface: depth, normal.x/y/z; --function: angle)");
     s->callback([a] { run(*a); });

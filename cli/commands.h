@@ -19,9 +19,10 @@ void add_plan(CLI::App& app);
 
 // The whole command line, recorded in every file written (bccvol:command).
 const std::string& command_line();
-// Before the work: the output name has a volume extension and its folder is writable.
-void check_output(const std::string& path);
-// Stamps provenance (command, version) and writes the volume atomically by extension.
+// Before the work: the output name is of a format that holds `kind` (io/format.h), and
+// its folder is writable.
+void check_output(const std::string& path, LatticeKind kind);
+// Stamps provenance (command, version) and writes the volume (write_volume).
 void write_output(Volume& v, const std::string& path);
 std::string version_string();
 

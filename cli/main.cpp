@@ -3,9 +3,8 @@
 
 #include <bccvol_version.h>
 #include <io/atomic_file.h>
+#include <io/format.h>
 #include <io/volume_file.h>
-#include <io/vdb_file.h>
-#include <io/nrrd.h>
 #include <util/error.h>
 
 #include <CLI/Version.hpp>
@@ -35,30 +34,15 @@ std::string version_string() {
     return s;
 }
 
-namespace {
-bool ends_with(const std::string& s, const char* end) {
-    const std::string e = end;
-    return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
-}
-}  // namespace
-
-void check_output(const std::string& path) {
-    if (!ends_with(path, ".vdb") && !ends_with(path, ".nrrd"))
-        throw UsageError("output '" + path + "': expected a .vdb (or, for cc, .nrrd) file name");
+void check_output(const std::string& path, LatticeKind kind) {
+    check_volume_name(path, kind);
     check_writable(path);
 }
 
 void write_output(Volume& v, const std::string& path) {
-    check_output(path);
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
-    if (ends_with(path, ".vdb")) {
-        write_vdb(v, path);
-        return;
-    }
-    if (v.spec.kind != LatticeKind::CC)
-        throw UsageError("output '" + path + "': NRRD holds CC volumes only; expected a .vdb name for bcc data");
-    write_nrrd(v, path);
+    write_volume(v, path);
 }
 
 }  // namespace bcc::cli

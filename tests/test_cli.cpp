@@ -2,8 +2,12 @@
 // and the given, and no partial output file left behind.
 #include "cli_helpers.h"
 
+#include <io/format.h>
+
 #include <catch2/catch.hpp>
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +21,7 @@
 #include <unistd.h>
 #include <vector>
 
+using namespace bcc;
 using namespace bcc::test;
 
 namespace {
@@ -157,4 +162,84 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     r = bccvol(t, "plan --target-error 1e-3 --metric l3");
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Catch::Contains("expected l1, l2 or max"));
+}
+
+namespace {
+
+// A 4^3 CC NRRD of zeros with one NaN at index (1,1,0).
+void write_nan_nrrd(const std::string& path) {
+    std::string data(4 * 4 * 4 * 4, '\0');
+    const float nanv = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(&data[4 * (1 + 4 * 1)], &nanv, 4);
+    write_bytes(path, "NRRD0004\ntype: float\ndimension: 3\nsizes: 4 4 4\nspacings: 1 1 1\nencoding: raw\nendian: little\n\n" + data);
+}
+
+// The options "--x-y" a message names.
+std::vector<std::string> options_named(const std::string& s) {
+    std::vector<std::string> v;
+    for (std::size_t i = s.find("--"); i != std::string::npos; i = s.find("--", i + 2)) {
+        std::size_t j = i + 2;
+        while (j < s.size() && (std::isalnum((unsigned char)s[j]) || s[j] == '-')) ++j;
+        v.push_back(s.substr(i, j - i));
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("cli: a non-finite input's hint names an option of that command, and following it works", "[cli]") {
+    TempDir t;
+    write_nan_nrrd(t / "nan.nrrd");
+    write_bytes(t / "pts.txt", "3 3 3\n1 1 0\n");
+    struct Case {
+        std::string command, args;
+    } cases[] = {
+        {"eval", " --kernel cc-trilinear --at " + t / "pts.txt"},
+        {"render", " --kernel cc-trilinear --size 8 -q -o " + t / "n.png"},
+        {"prefilter", " --kernel cc-tricubic -q -o " + t / "n.vdb"},
+        {"resample", " --lattice cc --size 4 -q -o " + t / "r.vdb"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.command);
+        const Run r = bccvol(t, c.command + " " + t / "nan.nrrd" + c.args);
+        CHECK(r.code == 1);
+        CHECK_THAT(r.err, Catch::Contains("non-finite sample") && Catch::Contains("first NaN at coset 0 index (1,1,0)"));
+        const std::string help = bccvol(t, c.command + " --help").out;
+        for (const std::string& o : options_named(r.err)) CHECK_THAT(help, Catch::Contains(o));
+        if (options_named(r.err).empty()) continue;
+        // Follow the hint: no usage error, and no refusal of the data.
+        const Run again = bccvol(t, c.command + " " + t / "nan.nrrd" + c.args + " " + options_named(r.err)[0]);
+        CHECK(again.code != 2);
+        CHECK_THAT(again.err, !Catch::Contains("non-finite"));
+        if (c.command != "render") CHECK(again.code == 0);  // render needs a GL context as well
+        // Accepted, eval reconstructs what is finite: away from the NaN a number, at it NaN.
+        if (c.command == "eval") CHECK_THAT(again.out, Catch::Equals("3 3 3 0\n1 1 0 nan\n"));
+    }
+    // The prefilter cannot take such data at all: its message says why rather than naming an option.
+    CHECK(options_named(bccvol(t, "prefilter " + t / "nan.nrrd --kernel cc-tricubic -q -o " + t / "n.vdb").err).empty());
+}
+
+TEST_CASE("cli: output names follow the format table, case-insensitively, and a bcc volume to NRRD fails first", "[cli]") {
+    TempDir t;
+    // Refused before the input is even read (it does not exist), so before any work.
+    Run r = bccvol(t, "resample " + t / "missing.vdb --lattice bcc --size 4x4x8 -o " + t / "x.nrrd");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("NRRD cannot hold bcc") && Catch::Contains("expected a .vdb file name"));
+    CHECK(lines(r.err) == 1);
+    REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 4x4x8 -q -o " + t / "b.vdb").code == 0);
+    r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quintic -q -o " + t / "q.nrrd");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("NRRD cannot hold bcc"));
+    CHECK(!t.has("q.nrrd"));
+    // Upper-case names write the format they name.
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 5 -q -o " + t / "C.NRRD").code == 0);
+    CHECK(slurp(t / "C.NRRD").rfind("NRRD000", 0) == 0);
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 5 -q -o " + t / "C.VDB").code == 0);
+    CHECK_THAT(bccvol(t, "info " + t / "C.VDB").out, Catch::Contains("cc 5x5x5"));
+    // The help lists what the table holds.
+    const std::string help = bccvol(t, "resample --help").out;
+    CHECK_THAT(help, Catch::Contains(readable_formats(true)) && Catch::Contains(writable_formats()));
+    for (const char* c : {"eval", "render", "prefilter", "info"})
+        CHECK_THAT(bccvol(t, std::string(c) + " --help").out, Catch::Contains("(" + readable_formats(false) + ")"));
+    CHECK_THAT(help, !Catch::Contains("CC kernel") && !Catch::Contains("source CC volume"));
 }

@@ -1,0 +1,21 @@
+#include "gl_options.h"
+
+namespace bcc::cli {
+
+void add_gl_options(CLI::App& s, GlArgs& g, GlUse use, const std::string& when) {
+    if (use == GlUse::Query) {
+        g.backend.clear();
+        s.add_flag("--gl{auto}", g.backend, when + "the OpenGL context: vendor, renderer, version, path (--gl=egl, --gl=osmesa)");
+        s.add_option("--gl-device", g.device, "with --gl: EGL device index (-1: hardware first)");
+        return;
+    }
+    s.add_option("--gl", g.backend, when + "auto (EGL device, EGL surfaceless, OSMesa), egl or osmesa")->capture_default_str();
+    s.add_option("--gl-device", g.device, when + "EGL device index (-1: hardware first)")->capture_default_str();
+    s.add_option("--shader-dir", g.shader_dir, when + "read shaders from this folder instead of the embedded ones");
+}
+
+GlContext open_gl(const GlArgs& g, std::string* log) { return create_context(parse_gl_backend(g.backend), g.device, log); }
+
+ShaderLibrary shader_library(const GlArgs& g) { return ShaderLibrary(g.shader_dir); }
+
+}  // namespace bcc::cli
