@@ -1,5 +1,5 @@
 // bccvol resample (INPUT [--kernel K] | --function F | --pattern P) --lattice cc|bcc
-//                 (--size S | --samples-ratio R) [--pad P]
+//                 (--size S | --samples-ratio R | --total-samples N) [--pad P]
 //                 [--noise SIGMA --seed S] -o OUT.vdb
 #include "commands.h"
 #include "open_volume.h"
@@ -20,11 +20,11 @@ namespace {
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
     std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output;
-    double ratio = 0, noise = 0;
+    double ratio = 0, total = 0, noise = 0;
     unsigned long long seed = 1;
     int pad = 0;
     bool quiet = false;
-    const CLI::Option* ratio_opt = nullptr;
+    const CLI::Option *ratio_opt = nullptr, *total_opt = nullptr;
 };
 
 std::string number(double x) {
@@ -36,11 +36,13 @@ std::string number(double x) {
 void check_args(const ResampleArgs& a, LatticeKind kind) {
     if (int(!a.input.path.empty()) + int(!a.function.empty()) + int(!a.pattern.empty()) != 1)
         throw UsageError("resample: expected exactly one source: an INPUT file, --function NAME or --pattern NAME");
-    const bool ratio = a.ratio_opt->count() > 0;
-    if (int(!a.size.empty()) + int(ratio) != 1) throw UsageError("resample: expected exactly one of --size or --samples-ratio");
+    const bool ratio = a.ratio_opt->count() > 0, total = a.total_opt->count() > 0;
+    if (int(!a.size.empty()) + int(ratio) + int(total) != 1)
+        throw UsageError("resample: expected exactly one of --size, --samples-ratio or --total-samples");
     if (ratio && !(a.ratio > 0 && a.ratio <= 64)) throw UsageError("--samples-ratio: expected 0 < R <= 64, given " + number(a.ratio));
+    if (total && !(a.total >= 8)) throw UsageError("--total-samples: expected N >= 8, given " + number(a.total));
     if (ratio && a.input.path.empty())
-        throw UsageError("--samples-ratio is relative to a source volume; for --function or --pattern give --size");
+        throw UsageError("--samples-ratio is relative to a source volume; for --function or --pattern give --size or --total-samples");
     if (a.pad < 0 || a.pad > 64) throw UsageError("--pad: expected 0..64, given " + std::to_string(a.pad));
     check_output(a.output, kind);  // fail before the work, not after
 }
@@ -49,7 +51,7 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
 // is what --samples-ratio is relative to.
 LatticeSpec target_spec(const ResampleArgs& a, LatticeKind kind, const Box& box, double source_samples) {
     if (!a.size.empty()) return parse_lattice_size(kind, a.size, box, a.pad);
-    return size_for_ratio(kind, box, a.ratio * source_samples, a.pad);
+    return size_for_ratio(kind, box, a.total_opt->count() ? a.total : a.ratio * source_samples, a.pad);
 }
 
 Box box_or(const ResampleArgs& a, const Box& dflt) { return a.box.empty() ? dflt : Box::parse(a.box); }
@@ -96,6 +98,10 @@ void add_resample(CLI::App& app) {
     s->add_option("-s,--size", a->size, "target size: cc n or nx x ny x nz; bcc paper notation nx x ny x nz (nz even)");
     a->ratio_opt = s->add_option("--samples-ratio", a->ratio,
                                  "instead of --size, for a volume source: target samples / source samples (e.g. 0.7)");
+    a->total_opt = s->add_option("--total-samples", a->total,
+                                 "instead of --size, for any source: the lattice with about N samples (cc n^3 or bcc "
+                                 "nx x ny x nz, the same spacing on every axis, as --samples-ratio picks)")
+                       ->type_name("N");
     s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")->capture_default_str();
     s->add_option("-k,--kernel", a->kernel, "kernel reconstructing a volume source, on its lattice: " + kernel_names())
         ->capture_default_str();

@@ -3,6 +3,7 @@
 #include "cli_helpers.h"
 
 #include <io/format.h>
+#include <resample/resample.h>
 
 #include <catch2/catch.hpp>
 
@@ -185,6 +186,13 @@ std::vector<std::string> options_named(const std::string& s) {
     return v;
 }
 
+std::string json_string(const std::string& json, const std::string& key) {
+    const std::string k = "\"" + key + "\": \"";
+    const std::size_t i = json.find(k);
+    if (i == std::string::npos) return "";
+    return json.substr(i + k.size(), json.find('"', i + k.size()) - i - k.size());
+}
+
 }  // namespace
 
 TEST_CASE("cli: a non-finite input's hint names an option of that command, and following it works", "[cli]") {
@@ -242,4 +250,46 @@ TEST_CASE("cli: output names follow the format table, case-insensitively, and a 
     for (const char* c : {"eval", "render", "prefilter", "info"})
         CHECK_THAT(bccvol(t, std::string(c) + " --help").out, Catch::Contains("(" + readable_formats(false) + ")"));
     CHECK_THAT(help, !Catch::Contains("CC kernel") && !Catch::Contains("source CC volume"));
+}
+
+TEST_CASE("cli: resample --total-samples sizes any source the way --samples-ratio sizes a volume", "[cli]") {
+    TempDir t;
+    auto size_of = [&](const std::string& file) { return json_string(bccvol(t, "info " + file + " --json").out, "size"); };
+    // Function sources: the lattice nearest N samples, the same spacing on every axis.
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --total-samples 64000 -q -o " + t / "c.vdb").code == 0);
+    CHECK(size_of(t / "c.vdb") == "40x40x40");
+    for (const std::string box : {"-1 -1 -1 1 1 1", "0 0 0 2 2 1"}) {
+        INFO(box);
+        REQUIRE(bccvol(t, "resample --function ml --lattice bcc --total-samples 20000 --box '" + box + "' -q -o " +
+                              t / "b.vdb").code == 0);
+        const LatticeSpec want = size_for_ratio(LatticeKind::BCC, Box::parse(box), 20000, 0);
+        CHECK(size_of(t / "b.vdb") == want.size_string());
+        CHECK(std::abs(double(want.sample_count()) - 20000) < 0.15 * 20000);
+    }
+    // Volume sources: --total-samples N is --samples-ratio N / (source samples).
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 10 -q -o " + t / "s.vdb").code == 0);
+    REQUIRE(bccvol(t, "resample " + t / "s.vdb --kernel cc-trilinear --lattice bcc --total-samples 700 -q -o " + t / "n.vdb").code == 0);
+    REQUIRE(bccvol(t, "resample " + t / "s.vdb --kernel cc-trilinear --lattice bcc --samples-ratio 0.7 -q -o " + t / "r.vdb").code == 0);
+    CHECK(size_of(t / "n.vdb") == size_of(t / "r.vdb"));
+    CHECK(slurp(t / "n.vdb").size() == slurp(t / "r.vdb").size());
+    REQUIRE(bccvol(t, "resample --pattern coset-alternating --lattice bcc --total-samples 1024 -q -o " + t / "p.vdb").code == 0);
+    CHECK(size_of(t / "p.vdb") == "8x8x16");
+    // One sizing option, and a sensible N.
+    struct Case {
+        std::string args, expect;
+    } cases[] = {
+        {"--function ml --lattice cc --size 8 --total-samples 512", "expected exactly one of --size, --samples-ratio or --total-samples"},
+        {t / "s.vdb --lattice cc --samples-ratio 0.5 --total-samples 512", "expected exactly one of"},
+        {"--function ml --lattice cc --total-samples 4", "--total-samples: expected N >= 8, given 4"},
+        {"--function ml --lattice cc --total-samples 1e30", "available memory"},
+        {"--function ml --lattice cc --samples-ratio 0.5", "for --function or --pattern give --size or --total-samples"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args);
+        const Run r = bccvol(t, "resample " + c.args + " -q -o " + t / "x.vdb");
+        CHECK(r.code == 2);
+        CHECK_THAT(r.err, Catch::Contains(c.expect));
+        CHECK(lines(r.err) == 1);
+    }
+    CHECK(!t.has("x.vdb"));
 }

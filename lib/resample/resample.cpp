@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace bcc {
 
@@ -76,7 +78,17 @@ Volume coset_alternating(const LatticeSpec& bcc) {
 }
 
 LatticeSpec size_for_ratio(LatticeKind kind, const Box& box, double target_samples, int pad) {
-    if (!(target_samples >= 8)) throw UsageError("samples ratio: expected at least 8 target samples");
+    if (!(target_samples >= 8)) {
+        char given[32];
+        std::snprintf(given, sizeof given, "%g", target_samples);
+        throw UsageError(std::string("lattice size: expected at least 8 target samples, given ") + given);
+    }
+    if (target_samples > double(max_samples_in_memory())) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg, "lattice size: %.4g target samples, but at most %.4g fit in available memory",
+                      target_samples, double(max_samples_in_memory()));
+        throw UsageError(msg);
+    }
     const Vec3 L{box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]};
     // Count as a function of the common step h (doubled-grid step for BCC), then bisect.
     auto size_for = [&](double h) {
@@ -108,7 +120,13 @@ LatticeSpec size_for_ratio(LatticeKind kind, const Box& box, double target_sampl
     s.box = box;
     s.pad = pad;
     s.size = std::fabs(count(a) - target_samples) < std::fabs(count(b) - target_samples) ? a : b;
-    validate_spec(s);
+    try {
+        validate_spec(s);
+    } catch (const UsageError&) {
+        throw;
+    } catch (const Error& e) {
+        throw UsageError(e.what());  // a requested size (the padding may tip it over), not a bad file
+    }
     return s;
 }
 

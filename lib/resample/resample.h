@@ -19,8 +19,9 @@ void add_white_noise(Volume& v, double sigma, std::uint64_t seed);
 // reconstruct the oscillation; BCC B-splines, a constant.
 Volume coset_alternating(const LatticeSpec& bcc);
 
-// The lattice of `kind` over `box` whose sample count is closest to ratio × source_samples,
-// with (nearly) the same spacing on every axis.
+// The lattice of `kind` over `box` whose sample count is closest to target_samples, with
+// (nearly) the same spacing on every axis: the one sizing behind resample's --total-samples
+// (N) and --samples-ratio (R × the source's samples), and plan's candidates.
 LatticeSpec size_for_ratio(LatticeKind kind, const Box& box, double target_samples, int pad);
 
 }  // namespace bcc
