@@ -11,21 +11,22 @@
 - stability.png: L2 error and prefilter noise gain against epsilon and lambda, one line per
   kernel and noise level (stability.jsonl from scripts/stability.sh)
 A chart whose input file is missing is skipped with a message, never drawn from guesses.
+--check exits 0 when this python3 has matplotlib, 1 when not (for the shell scripts).
 """
 import argparse
+import csv
 import json
 import os
 import sys
 
-import matplotlib
+import lib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def load_jsonl(path):
-    with open(path) as f:
-        return [json.loads(l) for l in f if l.strip()]
+try:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+except ImportError:
+    plt = None
 
 
 def save(fig, out, name):
@@ -41,13 +42,14 @@ def label_of(r):
 
 def accuracy_chart(rows, out):
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    lattice = {label_of(r): r["lattice"] for r in rows}
     for ax, metric, name in ((axes[0], "l1_mean", "L1 error $\\mu_1$"), (axes[1], "l2_mean", "L2 error $\\mu_2$")):
         series = {}
         for r in rows:
             series.setdefault(label_of(r), []).append((r["lattice_samples"], r[metric]))
         for lab, pts in sorted(series.items()):
             pts.sort()
-            style = "-" if lab.startswith("bcc") else "--"
+            style = "-" if lattice[lab] == "bcc" else "--"
             ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3, label=lab)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -78,12 +80,13 @@ def best_errors(runs, pad=None):
     return err
 
 
-def speed_accuracy_plot(pts, xlabel, title, out, name):
-    """pts: (cost, error, label); one marker per point, labelled, and the Pareto front."""
+def speed_accuracy_plot(pts, lattice, xlabel, title, out, name):
+    """pts: (cost, error, label); lattice: label -> cc | bcc (the marker); one marker per
+    point, labelled, and the Pareto front."""
     fig, ax = plt.subplots(figsize=(9, 6))
     colors = plt.get_cmap("tab20")
     for i, (c, e, lab) in enumerate(sorted(pts, key=lambda p: p[2])):
-        ax.scatter(c, e, color=colors(i % 20), marker="o" if lab.startswith("bcc") else "s", label=lab)
+        ax.scatter(c, e, color=colors(i % 20), marker="o" if lattice[lab] == "bcc" else "s", label=lab)
         ax.annotate(lab, (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
     front = pareto(pts)
     ax.plot([p[0] for p in front], [p[1] for p in front], "k:", label="Pareto front")
@@ -99,39 +102,40 @@ def speed_accuracy_plot(pts, xlabel, title, out, name):
 
 def speed_accuracy_cpu(t4, bench, out):
     err = best_errors(t4, pad=4)
+    kernel_lattice = {r["kernel"]: r["lattice"] for r in t4}
     # The error does not depend on the form (pp == B to 1e-12); the speed does.
     pts = [(1e9 / eps, err[key.split("/")[0]], key.replace("/", " ")) for key, eps in bench.items()
            if "/" in key and key.split("/")[0] in err]
     if not pts:
         print("charts: no kernel has both an error and a speed; speed-accuracy chart skipped", file=sys.stderr)
         return
-    speed_accuracy_plot(pts, "CPU time per evaluation [ns] (one thread, bccvol-bench)",
+    lattice = {key.replace("/", " "): kernel_lattice[key.split("/")[0]] for key in bench if "/" in key and key.split("/")[0] in err}
+    speed_accuracy_plot(pts, lattice, "CPU time per evaluation [ns] (one thread, bccvol-bench)",
                         "Speed against accuracy, CPU (CC 40^3 / BCC 31x31x62)", out, "speed_accuracy_cpu")
 
 
 def speed_accuracy_render(table3_rows, acc, out):
     err = best_errors(acc)
-    pts = [(1000.0 / float(r["ours_fps"]), err[r["kernel"]], "%s %s %s" % (r["kernel"], r["form"], r["fetch"]))
-           for r in table3_rows if r.get("dataset", "ml") == "ml" and r["kernel"] in err and float(r["ours_fps"]) > 0]
+    kernel_lattice = {r["kernel"]: r["lattice"] for r in acc}
+    rows = [r for r in table3_rows if r.get("dataset", "ml") == "ml" and r["kernel"] in err and float(r["ours_fps"]) > 0]
+    pts = [(1000.0 / float(r["ours_fps"]), err[r["kernel"]], "%s %s %s" % (r["kernel"], r["form"], r["fetch"])) for r in rows]
     if not pts:
         print("charts: no Table 3 row has an error; render speed-accuracy chart skipped", file=sys.stderr)
         return
+    lattice = {"%s %s %s" % (r["kernel"], r["form"], r["fetch"]): kernel_lattice[r["kernel"]] for r in rows}
     renderer = table3_rows[0].get("gl_renderer", "?")
-    speed_accuracy_plot(pts, "render time per frame [ms] (%s, %s, scripts/table3.sh)" % (table3_rows[0].get("size", "?"), renderer),
+    speed_accuracy_plot(pts, lattice, "render time per frame [ms] (%s, %s, scripts/table3.sh)" % (table3_rows[0].get("size", "?"), renderer),
                         "Speed against accuracy, ray casting (CC 40^3 / BCC 28x28x56)", out, "speed_accuracy_render")
 
 
 def scaling_chart(rows, out):
-    import math
     fig, ax = plt.subplots(figsize=(8, 6))
     for step in ("resample", "prefilter", "eval", "render"):
         for lat, style in (("cc", "--"), ("bcc", "-")):
             pts = sorted((r["samples"], r["seconds"]) for r in rows if r["step"] == step and r["lattice"] == lat and r["seconds"] > 0)
             if len(pts) < 2:
                 continue
-            xs, ys = [math.log(n) for n, _ in pts], [math.log(t) for _, t in pts]
-            mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+            slope, _ = lib.fit_loglog(pts)
             ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3,
                     label="%s %s (a = %.2f)" % (step, lat, slope))
     ax.set_xscale("log")
@@ -192,39 +196,45 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--results", default=os.path.join(os.path.dirname(__file__), "..", "results"))
     ap.add_argument("--only", choices=CHARTS, help="draw this chart alone")
+    ap.add_argument("--check", action="store_true", help="exit 0 if matplotlib is there, 1 if not")
     a = ap.parse_args()
+    if a.check or plt is None:
+        if plt is None:
+            print("charts: python3-matplotlib missing for %s (make deps installs it)" % sys.executable, file=sys.stderr)
+        return 0 if plt else 1
     r = a.results
     want = lambda name: a.only in (None, name)  # noqa: E731
     if want("accuracy"):
         if os.path.exists(os.path.join(r, "sweep.jsonl")):
-            accuracy_chart(load_jsonl(os.path.join(r, "sweep.jsonl")), r)
+            accuracy_chart(lib.read_jsonl(os.path.join(r, "sweep.jsonl")), r)
         else:
             print("charts: %s/sweep.jsonl missing; accuracy chart skipped (run scripts/sweep_accuracy.py)" % r, file=sys.stderr)
     if want("speed_accuracy_cpu"):
         if os.path.exists(os.path.join(r, "table4.jsonl")) and os.path.exists(os.path.join(r, "bench.json")):
             with open(os.path.join(r, "bench.json")) as f:
-                speed_accuracy_cpu(load_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
+                speed_accuracy_cpu(lib.read_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
         else:
             print("charts: table4.jsonl or bench.json missing; CPU speed-accuracy chart skipped", file=sys.stderr)
     if want("speed_accuracy_render"):
         t3, acc = os.path.join(r, "table3.csv"), os.path.join(r, "render_accuracy.jsonl")
         if os.path.exists(t3) and os.path.exists(acc):
-            import csv
             with open(t3) as f:
-                speed_accuracy_render(list(csv.DictReader(f)), load_jsonl(acc), r)
+                speed_accuracy_render(list(csv.DictReader(f)), lib.read_jsonl(acc), r)
         else:
             print("charts: table3.csv or render_accuracy.jsonl missing; render speed-accuracy chart skipped", file=sys.stderr)
     if want("scaling"):
         if os.path.exists(os.path.join(r, "scaling.jsonl")):
-            scaling_chart(load_jsonl(os.path.join(r, "scaling.jsonl")), r)
+            scaling_chart(lib.read_jsonl(os.path.join(r, "scaling.jsonl")), r)
         else:
             print("charts: %s/scaling.jsonl missing; scaling chart skipped (run scripts/scaling.py)" % r, file=sys.stderr)
     if want("stability"):
         if os.path.exists(os.path.join(r, "stability.jsonl")):
-            stability_chart(load_jsonl(os.path.join(r, "stability.jsonl")), r)
+            stability_chart(lib.read_jsonl(os.path.join(r, "stability.jsonl")), r)
         else:
             print("charts: %s/stability.jsonl missing; stability chart skipped (run scripts/stability.sh)" % r,
                   file=sys.stderr)
+    return 0
+
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -6,15 +6,10 @@ Writes results/render_accuracy.jsonl, one eval --json per kernel."""
 import argparse
 import json
 import os
-import subprocess
 import tempfile
 
-
-def run(cmd):
-    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
-        raise SystemExit("%s failed (exit %d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
-    return r.stdout
+import lib
+from lib import run
 
 
 def main():
@@ -23,8 +18,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "results"))
     ap.add_argument("--samples", type=int, default=100000)
     a = ap.parse_args()
-    b = os.path.join(a.build, "bccvol")
-    kernels = [json.loads(l) for l in run([b, "kernels", "--json"]).splitlines() if l.strip()]
+    b = lib.bccvol(a.build, "render_accuracy.py")
+    kernels = lib.kernels(b)
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         vols = {"cc": os.path.join(tmp, "cc.vdb"), "bcc": os.path.join(tmp, "bcc.vdb")}
@@ -38,9 +33,7 @@ def main():
                 src = pre
             rows.append(json.loads(run([b, "eval", src, "--kernel", k["name"], "--samples", str(a.samples), "--json"])))
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "render_accuracy.jsonl"), "w") as f:
-        for r in rows:
-            f.write(json.dumps(r) + "\n")
+    lib.write_jsonl(os.path.join(a.out, "render_accuracy.jsonl"), rows)
     print("render_accuracy: %d kernels evaluated on the Table 2-3 lattices" % len(rows))
 
 

@@ -13,7 +13,8 @@ import json
 import os
 import platform
 import re
-import subprocess
+
+import lib
 
 BIG = 0.25  # a relative difference above this counts as large
 
@@ -44,10 +45,9 @@ def machine():
 
 def gl_renderer(build):
     try:
-        r = subprocess.run([os.path.join(build, "bccvol"), "info", "--gl", "--json"], capture_output=True, text=True, timeout=60)
-        j = json.loads(r.stdout)
+        j = json.loads(lib.run([os.path.join(build, "bccvol"), "info", "--gl", "--json"], timeout=60))
         return "%s (%s, %s)" % (j.get("gl_renderer", "?"), j.get("gl_version", "?"), j.get("gl_path", "?"))
-    except Exception as e:  # noqa: BLE001 - the report says what happened instead
+    except (Exception, SystemExit) as e:  # noqa: BLE001 - the report says what happened instead
         return "no GL context (%s)" % e
 
 
@@ -78,7 +78,7 @@ def table4_causes(res):
         worst = 0.0
         with open(scaled) as f:
             for r in csv.DictReader(f):
-                if r["prefiltered"] == "no" and r["metric"] == "mu_1" and r["ours"]:
+                if r["prefiltered"] == "no" and r["metric"] == "mu_1" and r["ours"] and r["rel_diff"]:
                     worst = max(worst, abs(float(r["rel_diff"])))
         s.append("Unprefiltered rows: our lattices span the box end to end (DESIGN.md section 2); sampled over "
                  "[-0.925,0.925]^3 instead (spacing x 0.925), every unprefiltered mu_1 is within %.1f%% of the "
@@ -169,11 +169,12 @@ def main():
     bench = os.path.join(res, "bench.json")
     if os.path.exists(bench):
         b = json.load(open(bench))
-        md += ["## CPU evaluation speed (bccvol-bench, one thread)", "",
-               "| kernel | pp-form evals/s | B-form evals/s | pp / B |", "|---|---|---|---|"]
+        speeds = []
         for k in sorted({key.split("/")[0] for key in b if "/" in key}):
             pp, bf = b.get(k + "/pp"), b.get(k + "/b")
-            md.append("| %s | %.3g | %.3g | %.2f |" % (k, pp, bf, pp / bf))
+            speeds.append([k, "%.3g" % pp, "%.3g" % bf, "%.2f" % (pp / bf)])
+        md += ["## CPU evaluation speed (bccvol-bench, one thread)", ""]
+        md += lib.md_table(["kernel", "pp-form evals/s", "B-form evals/s", "pp / B"], speeds)
         md += ["", "Paper (GPU, Table 2): linear 4.1x, quintic about 50x. On a CPU the B-form's branches are "
                "predictable (the support is visited in the sorted stencil's order), so the gap is smaller.", ""]
 
@@ -184,30 +185,29 @@ def main():
     md.append("- Tables 2 and 3: the paper measured a GeForce 8800 GTX; ours ran on the renderer named above. "
               "Only ratios within one run compare, and a software rasterizer weighs texture fetches and "
               "branches differently from 2010 GPU hardware.")
-    md += ["", "| table | row | pad | metric | ours | paper | difference | cause |", "|---|---|---|---|---|---|---|---|"]
+    large = []
     for csvfile in sorted(glob.glob(os.path.join(res, "table*.csv"))):
         name = os.path.basename(csvfile)
         for r in large_cells(csvfile):
             ours = r.get("ours") or r.get("ours_ratio")
             paper = r.get("paper") or r.get("paper_ratio")
             metric = r.get("metric") or "fps ratio to row %s (%s)" % (r.get("ratio_to", "?"), r.get("dataset", ""))
-            md.append("| %s | %s | %s | %s | %s | %s | %+.0f%% | %s |" % (
-                name, r.get("filter") or r.get("label"), r.get("pad", ""), metric, ours, paper, 100 * rel_diff(r), cause(name, r)))
+            large.append([name, r.get("filter") or r.get("label"), r.get("pad", ""), metric, ours, paper,
+                          "%+.0f%%" % (100 * rel_diff(r)), cause(name, r)])
+    md += [""] + lib.md_table(["table", "row", "pad", "metric", "ours", "paper", "difference", "cause"], large)
     md.append("")
 
     t = os.path.join(res, "timings.csv")
     if os.path.exists(t):
         rows = list(csv.DictReader(open(t)))
         total = sum(float(r["seconds"]) for r in rows)
-        md += ["## Wall time of the steps", "", "| step | seconds | status |", "|---|---|---|"]
-        md += ["| %s | %s | %s |" % (r["step"], r["seconds"], r["status"]) for r in rows]
+        md += ["## Wall time of the steps", ""]
+        md += lib.md_table(["step", "seconds", "status"], [[r["step"], r["seconds"], r["status"]] for r in rows])
         slow = sorted(rows, key=lambda r: -float(r["seconds"]))[:3]
         md += ["", "total %.0f s; slowest: %s" % (total, ", ".join("%s (%s s)" % (r["step"], r["seconds"]) for r in slow)), ""]
     if missing:
         md += ["## Missing", ""] + ["- " + m for m in missing] + [""]
-    with open(os.path.join(res, "REPORT.md.tmp"), "w") as f:
-        f.write("\n".join(md))
-    os.replace(os.path.join(res, "REPORT.md.tmp"), os.path.join(res, "REPORT.md"))
+    lib.write_text(os.path.join(res, "REPORT.md"), "\n".join(md))
     print("report: wrote %s/REPORT.md%s" % (res, " (%d section(s) missing)" % len(missing) if missing else ""))
 
 

@@ -9,33 +9,21 @@ points, so its exponent says how the volume's size alone (caches) changes its co
 """
 import argparse
 import json
-import math
 import os
 import subprocess
 import sys
 import tempfile
-import time
+
+import lib
 
 STEPS = ("resample", "prefilter", "eval", "render")
-KERNEL = {"cc": "cc-tricubic", "bcc": "bcc-quintic"}
 
 
-def run(cmd):
-    t0 = time.time()
-    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
-        raise RuntimeError("%s failed (exit %d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
-    return time.time() - t0, r.stdout
-
-
-def fit(points):
-    """Slope and intercept of log(t) = a log(n) + b."""
-    xs = [math.log(n) for n, _ in points]
-    ys = [math.log(t) for _, t in points]
-    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-    sxx = sum((x - mx) ** 2 for x in xs)
-    a = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sxx if sxx else float("nan")
-    return a, my - a * mx
+def kernels_timed(registry):
+    """lattice -> kernel: the first BCC kernel that needs a prefilter (every step has work
+    to do) and the CC kernel it is compared with."""
+    bcc = next(k for k in registry if k["lattice"] == "bcc" and not k["interpolating"])
+    return {"cc": bcc["cc_counterpart"], "bcc": bcc["name"]}
 
 
 def main():
@@ -45,55 +33,55 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-render", action="store_true", help="skip render (no GL context)")
     a = ap.parse_args()
-    b = os.path.join(a.build, "bccvol")
+    b = lib.bccvol(a.build, "scaling.py")
+    kernel = kernels_timed(lib.kernels(b))
     sizes = [16, 24, 32, 48] if a.quick else [32, 48, 64, 96, 128, 192, 256]
     image = "64x64" if a.quick else "256x256"
     render = not a.no_render and subprocess.run([b, "info", "--gl"], capture_output=True).returncode == 0
     # The fixed cost of starting bccvol (libraries, TBB, OpenVDB init): subtracted from the
     # whole-command times so that the fit sees the work that scales.
-    startup = min(run([b, "kernels"])[0] for _ in range(5))
+    startup = min(lib.timed_run([b, "kernels"])[0] for _ in range(5))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             for lat in ("cc", "bcc"):
-                nx = max(2, round((n ** 3 / 2.0) ** (1 / 3)))
+                nx = max(2, round((n ** 3 / 2.0) ** (1 / 3)))  # TODO(total-samples)
                 size = str(n) if lat == "cc" else "%dx%dx%d" % (nx, nx, 2 * nx)
-                samples = n ** 3 if lat == "cc" else 2 * nx ** 3
-                k = KERNEL[lat]
+                samples = n ** 3 if lat == "cc" else 2 * nx ** 3  # TODO(total-samples)
+                k = kernel[lat]
                 vol, pre = os.path.join(tmp, "v.vdb"), os.path.join(tmp, "p.vdb")
                 t = {}
-                t["resample"] = run([b, "resample", "--function", "ml", "--lattice", lat, "--size", size, "--pad", "2", "-q", "-o", vol])[0] - startup
-                t["prefilter"] = run([b, "prefilter", vol, "--kernel", k, "-q", "-o", pre])[0] - startup
-                _, out = run([b, "eval", pre, "--kernel", k, "--samples", "100000", "--json"])
+                t["resample"] = lib.timed_run([b, "resample", "--function", "ml", "--lattice", lat, "--size", size, "--pad", "2", "-q", "-o", vol])[0] - startup
+                t["prefilter"] = lib.timed_run([b, "prefilter", vol, "--kernel", k, "-q", "-o", pre])[0] - startup
+                out = lib.run([b, "eval", pre, "--kernel", k, "--samples", "100000", "--json"])
                 t["eval"] = json.loads(out)["seconds"]
                 if render:
-                    _, out = run([b, "render", pre, "--kernel", k, "--size", image, "--bench", "3", "--json", "-q"])
+                    out = lib.run([b, "render", pre, "--kernel", k, "--size", image, "--bench", "3", "--json", "-q"])
                     t["render"] = json.loads(out)["ms_per_frame"] / 1000.0
                 for step, sec in t.items():
                     rows.append({"step": step, "lattice": lat, "kernel": k, "size": size, "samples": samples, "seconds": sec})
                 print("scaling: %s %s %s" % (lat, size, " ".join("%s %.3fs" % kv for kv in t.items())), file=sys.stderr)
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "scaling.jsonl"), "w") as f:
-        for r in rows:
-            f.write(json.dumps(r) + "\n")
+    lib.write_jsonl(os.path.join(a.out, "scaling.jsonl"), rows)
     md = ["# Cost against sample count (Marschner-Lobb, pad 2%s)" % (", quick" if a.quick else ""), "",
           "Time fitted as t = c n^a over CC sizes %s^3 and BCC lattices of the same sample count; "
-          "prefilter/eval/render with cc-tricubic (CC) and bcc-quintic (BCC); render %s, median of 3 frames. "
+          "prefilter/eval/render with %s (CC) and %s (BCC); render %s, median of 3 frames. "
           "resample and prefilter are whole commands (file I/O included) less bccvol's start-up (%.3f s)."
-          % (",".join(map(str, sizes)), image, startup), "", "| step | lattice | exponent a | smallest | largest |", "|---|---|---|---|---|"]
+          % (",".join(map(str, sizes)), kernel["cc"], kernel["bcc"], image, startup), ""]
+    fits = []
     for step in STEPS:
         for lat in ("cc", "bcc"):
             pts = [(r["samples"], r["seconds"]) for r in rows if r["step"] == step and r["lattice"] == lat and r["seconds"] > 0]
             if len(pts) < 2:
                 continue
-            slope, _ = fit(pts)
-            md.append("| %s | %s | %.2f | %.3g s | %.3g s |" % (step, lat, slope, pts[0][1], pts[-1][1]))
+            slope, _ = lib.fit_loglog(pts)
+            fits.append([step, lat, "%.2f" % slope, "%.3g s" % pts[0][1], "%.3g s" % pts[-1][1]])
+    md += lib.md_table(["step", "lattice", "exponent a", "smallest", "largest"], fits)
     md += ["", "An exponent near 1 is time linear in the samples, near 0 independent of them. Expected: resample "
            "and prefilter ~1 (the FFT's n log n reads as slightly above), eval ~0 (a fixed number of points), "
            "render ~1/3 (a fixed image, but the step is one voxel, so a ray takes n^(1/3) steps). Small sizes "
            "are dominated by fixed costs; the quick mode's exponents are low for that reason."]
-    with open(os.path.join(a.out, "scaling.md"), "w") as f:
-        f.write("\n".join(md) + "\n")
+    lib.write_text(os.path.join(a.out, "scaling.md"), "\n".join(md) + "\n")
     print("\n".join(md))
 
 

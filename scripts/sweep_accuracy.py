@@ -8,30 +8,41 @@ Writes results/sweep.jsonl (one eval --json per line, plus the lattice's sample 
 and results/sample_ratio.{md,csv}. Every number comes from a bccvol run.
 """
 import argparse
-import csv
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 
-# Families compared at equal error: (label, CC kernel, BCC kernel, prefilter each?).
-FAMILIES = [
-    ("nearest", "cc-nearest", "bcc-nearest", False),
-    ("linear", "cc-trilinear", "bcc-linear", False),
-    ("cubic/quintic", "cc-tricubic", "bcc-quintic", False),
-    ("cubic/quintic prefiltered", "cc-tricubic", "bcc-quintic", True),
-]
+import lib
+
+DEGREE = {0: "nearest", 1: "linear", 2: "quadratic", 3: "cubic", 4: "quartic", 5: "quintic"}
 
 
-def run(cmd):
-    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    if r.returncode != 0:
-        raise RuntimeError("%s failed (exit %d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
-    return r.stdout
+def families(registry):
+    """The kernels compared at equal error, from the registry: (label, CC kernel, BCC kernel,
+    prefilter?) for every BCC kernel and its cc_counterpart, on the samples, then again
+    prefiltered where either needs a prefilter. The two-coset B-splines are left out: they
+    reconstruct each coset as a CC lattice (their alternating response is a constant), while
+    the paper's sample claim is about the BCC lattice's own kernels against CC's."""
+    by_name = {k["name"]: k for k in registry}
+    pairs, labels = [], set()
+    for b in registry:
+        if b["lattice"] != "bcc" or b["family"] == "two-coset-bspline" or not b["cc_counterpart"]:
+            continue
+        c = by_name[b["cc_counterpart"]]
+        words = [DEGREE.get(k["degree"], "degree %d" % k["degree"]) for k in (c, b)]
+        label = words[0] if words[0] == words[1] else "/".join(words)
+        if label in labels:  # two BCC kernels of the same degrees: the name tells them apart
+            label += " (%s)" % b["name"]
+        labels.add(label)
+        pairs.append((label, c, b))
+    return ([(label, c, b, False) for label, c, b in pairs]
+            + [(label + " prefiltered", c, b, True) for label, c, b in pairs
+               if not (c["interpolating"] and b["interpolating"])])
 
 
+# TODO(total-samples): bccvol resample --total-samples N sizes the BCC lattice itself.
 def bcc_size_for(cc_n):
     # nz = 2 nx = 2 ny gives isotropic doubled steps over a cube; 2 nx^3 samples.
     nx = max(2, round((cc_n ** 3 / 2.0) ** (1.0 / 3.0)))
@@ -63,57 +74,50 @@ def main():
     ap.add_argument("--pad", type=int, default=4)
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args()
-    bccvol = os.path.join(a.build, "bccvol")
-    if not os.access(bccvol, os.X_OK):
-        sys.exit("sweep_accuracy.py: expected the bccvol binary at %s (run make first)" % bccvol)
+    bccvol = lib.bccvol(a.build, "sweep_accuracy.py")
+    fams = families(lib.kernels(bccvol))
     os.makedirs(a.out, exist_ok=True)
     sizes = [int(s) for s in a.sizes.split(",")]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
-            bsize, bcount = bcc_size_for(n)
+            bsize, bcount = bcc_size_for(n)  # TODO(total-samples)
             for lattice, size, count in (("cc", str(n), n ** 3), ("bcc", bsize, bcount)):
                 vol = os.path.join(tmp, "%s-%s.vdb" % (lattice, size))
-                run([bccvol, "resample", "--function", "ml", "--lattice", lattice, "--size", size,
-                     "--pad", str(a.pad), "-q", "-o", vol])
-                for label, cck, bcck, pre in FAMILIES:
-                    k = cck if lattice == "cc" else bcck
+                lib.run([bccvol, "resample", "--function", "ml", "--lattice", lattice, "--size", size,
+                         "--pad", str(a.pad), "-q", "-o", vol])
+                for label, cck, bcck, pre in fams:
+                    kernel = cck if lattice == "cc" else bcck
+                    k = kernel["name"]
+                    own = pre and not kernel["interpolating"]  # an interpolating kernel's samples are its coefficients
                     src = vol
-                    if pre:
+                    if own:
                         src = os.path.join(tmp, "%s-%s-%s.vdb" % (lattice, size, k))
                         if not os.path.exists(src):
-                            run([bccvol, "prefilter", vol, "--kernel", k, "-q", "-o", src])
+                            lib.run([bccvol, "prefilter", vol, "--kernel", k, "-q", "-o", src])
                     if not a.quiet:
-                        print("sweep: %s %s %s%s" % (lattice, size, k, " prefiltered" if pre else ""), file=sys.stderr)
+                        print("sweep: %s %s %s%s" % (lattice, size, k, " prefiltered" if own else ""), file=sys.stderr)
                     cmd = [bccvol, "eval", src, "--kernel", k, "--function", "ml", "--samples", str(a.samples), "--json"]
-                    if not pre:
+                    if not own:
                         cmd.append("--force")  # deliberately the samples, prefilter or not
-                    r = json.loads(run(cmd))
+                    r = json.loads(lib.run(cmd))
                     r.update({"family": label, "lattice_samples": count, "prefiltered": pre})
                     rows.append(r)
-    with open(os.path.join(a.out, "sweep.jsonl.tmp"), "w") as f:
-        for r in rows:
-            f.write(json.dumps(r) + "\n")
-    os.replace(os.path.join(a.out, "sweep.jsonl.tmp"), os.path.join(a.out, "sweep.jsonl"))
+    lib.write_jsonl(os.path.join(a.out, "sweep.jsonl"), rows)
 
-    lines = ["# BCC/CC sample ratio at equal error (Marschner-Lobb, pad %d, %d points)" % (a.pad, a.samples), "",
-             "| family | metric | CC samples | BCC samples at the same error / CC samples |", "|---|---|---|---|"]
-    table = []
-    for label, cck, bcck, pre in FAMILIES:
+    shown, table = [], []
+    for label, _, _, _ in fams:
         for metric in ("l1_mean", "l2_mean"):
             cc = sorted((r["lattice_samples"], r[metric]) for r in rows if r["family"] == label and r["lattice"] == "cc")
             bcc = sorted((r["lattice_samples"], r[metric]) for r in rows if r["family"] == label and r["lattice"] == "bcc")
             for n_cc, ratio in equal_error_ratio(cc, bcc):
-                lines.append("| %s | %s | %d | %.3f |" % (label, metric, n_cc, ratio))
+                shown.append([label, metric, "%d" % n_cc, "%.3f" % ratio])
                 table.append([label, metric, n_cc, "%.4f" % ratio])
-    lines.append("")
-    lines.append("A ratio below 1 means BCC reaches the CC error with fewer samples; the paper's claim is about 0.7.")
-    with open(os.path.join(a.out, "sample_ratio.md"), "w") as f:
-        f.write("\n".join(lines) + "\n")
-    with open(os.path.join(a.out, "sample_ratio.csv"), "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["family", "metric", "cc_samples", "bcc_over_cc_samples"])
-        w.writerows(table)
+    lines = ["# BCC/CC sample ratio at equal error (Marschner-Lobb, pad %d, %d points)" % (a.pad, a.samples), ""]
+    lines += lib.md_table(["family", "metric", "CC samples", "BCC samples at the same error / CC samples"], shown)
+    lines += ["", "A ratio below 1 means BCC reaches the CC error with fewer samples; the paper's claim is about 0.7."]
+    lib.write_text(os.path.join(a.out, "sample_ratio.md"), "\n".join(lines) + "\n")
+    lib.write_csv(os.path.join(a.out, "sample_ratio.csv"), ["family", "metric", "cc_samples", "bcc_over_cc_samples"], table)
     print("\n".join(lines))
 
 
