@@ -2,25 +2,17 @@
 """Format Table 4 from bccvol eval --json runs: ours | paper | relative difference.
 
 Every number in the 'ours' column is read from the runs file; the paper column comes
-from paper/table4.csv only. A row without a run says so instead of showing a number.
+from paper/table4.csv only. A row without a run says so instead of showing a number. A
+registry kernel the paper lacks gets rows (on the samples, and prefiltered where it needs
+a prefilter) with an empty paper column.
 """
 import argparse
-import csv
-import json
 import os
 import sys
 
+import lib
+
 METRICS = [("l1_mean", "mu_1"), ("l1_std", "sqrt(sigma_1)"), ("l2_mean", "mu_2"), ("l2_std", "sqrt(sigma_2)")]
-
-
-def read_paper(path):
-    with open(path) as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
-
-
-def read_runs(path):
-    with open(path) as f:
-        return [json.loads(line) for line in f if line.strip()]
 
 
 def find_run(runs, kernel, prefiltered, pad):
@@ -35,30 +27,64 @@ def rel(ours, paper):
     return (ours - paper) / paper
 
 
+def unlisted_rows(paper, registry):
+    """Rows in the paper's layout, paper values empty, for the registry kernels the paper
+    lacks: BCC first, as the paper; on the samples, then prefiltered where needed."""
+    listed = {p["kernel"] for p in paper}
+    rows = []
+    for lattice in ("bcc", "cc"):
+        for k in registry:
+            if k["lattice"] != lattice or k["name"] in listed:
+                continue
+            for pre in ("no",) if k["interpolating"] else ("no", "yes"):
+                rows.append(dict({key: "" for key, _ in METRICS}, row="", group="Not in the paper",
+                                 label=k["description"] + (" (prefiltering)" if pre == "yes" else ""),
+                                 kernel=k["name"], prefiltered=pre))
+    return rows
+
+
+def cells(r, p, text):
+    """The metric cells of a row with a run: ours | paper | difference (text), or
+    ours / paper / difference (Markdown); '-' where the paper has no value."""
+    out = []
+    for key, _ in METRICS:
+        ours = float(r[key])
+        if p[key] == "":
+            out.append(("  %.6f|-|-" if text else "%.6f / - / -") % ours)
+        elif text:
+            out.append("  %.6f|%.6f|%+6.1f%%" % (ours, float(p[key]), 100 * rel(ours, float(p[key]))))
+        else:
+            out.append("%.6f / %s / %+.1f%%" % (ours, p[key], 100 * rel(ours, float(p[key]))))
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--paper", required=True)
     ap.add_argument("--runs", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--bccvol", required=True, help="the binary whose registry names the kernels")
     ap.add_argument("--name", default="table4", help="base name of the written files")
     ap.add_argument("--box-scale", default="1", help="the lattices' box was [-S,S]^3")
     a = ap.parse_args()
-    paper = read_paper(a.paper)
-    runs = read_runs(a.runs)
+    paper = lib.read_paper(a.paper)
+    runs = lib.read_jsonl(a.runs)
     if not runs:
         sys.exit("format_table4.py: expected eval runs in %s, found none" % a.runs)
     pads = sorted({int(r["pad"]) for r in runs})
     samples = runs[0]["samples"]
     seed = runs[0]["seed"]
+    table = paper + unlisted_rows(paper, lib.kernels(a.bccvol))
 
-    rows = []  # (paper row, pad, run or None)
-    for p in paper:
+    rows = []  # (table row, pad, run or None)
+    for p in table:
         for pad in pads:
             rows.append((p, pad, find_run(runs, p["kernel"], p["prefiltered"] == "yes", pad)))
-    # Runs that have no paper row (e.g. BCC B-splines without prefilter): shown as extras.
+    # Runs of a paper kernel that have no paper row (e.g. BCC B-splines without prefilter):
+    # shown as extras.
     extras = [r for r in runs
               if not any(p["kernel"] == r["kernel"] and (p["prefiltered"] == "yes") == (r.get("coefficients", "samples") != "samples")
-                         for p in paper)]
+                         for p in table)]
 
     title = ("Table 4 - Marschner-Lobb, CC 40^3 and BCC 31x31x62, N = %d random points (seed %d).\n"
              "Each cell: ours | paper | (ours - paper) / paper." % (samples, seed))
@@ -66,7 +92,8 @@ def main():
         title += ("\nHypothesis run: lattices over [-%s,%s]^3 (spacing x %s), errors still over [-1,1]^3."
                   % (a.box_scale, a.box_scale, a.box_scale))
     lines = [title, ""]
-    head = "%-34s %-5s" % ("filter", "pad") + "".join("  %-27s" % m[1] for m in METRICS)
+    w = max([34] + [len(p["label"]) + 3 for p in table])  # the filter column
+    head = "%-*s %-5s" % (w, "filter", "pad") + "".join("  %-27s" % m[1] for m in METRICS)
     lines += [head, "-" * len(head)]
     group = None
     csv_rows = []
@@ -76,22 +103,20 @@ def main():
             lines.append(group)
         label = "  " + p["label"]
         if r is None:
-            lines.append("%-34s %-5d  %s" % (label, pad, "missing: no run in " + os.path.basename(a.runs)))
+            lines.append("%-*s %-5d  %s" % (w, label, pad, "missing: no run in " + os.path.basename(a.runs)))
             for key, name in METRICS:
                 csv_rows.append([p["row"], p["group"], p["label"], p["kernel"], p["prefiltered"], pad, name, "", p[key], ""])
             continue
-        cells = []
         for key, name in METRICS:
-            ours, pv = float(r[key]), float(p[key])
-            cells.append("  %.6f|%.6f|%+6.1f%%" % (ours, pv, 100 * rel(ours, pv)))
-            csv_rows.append([p["row"], p["group"], p["label"], p["kernel"], p["prefiltered"], pad, name,
-                             "%.9g" % ours, p[key], "%.6f" % rel(ours, pv)])
-        lines.append("%-34s %-5d" % (label, pad) + "".join("%-29s" % c for c in cells))
+            ours = float(r[key])
+            csv_rows.append([p["row"], p["group"], p["label"], p["kernel"], p["prefiltered"], pad, name, "%.9g" % ours,
+                             p[key], "%.6f" % rel(ours, float(p[key])) if p[key] != "" else ""])
+        lines.append("%-*s %-5d" % (w, label, pad) + "".join("%-29s" % c for c in cells(r, p, True)))
     if extras:
         lines.append("Not in the paper's table (the paper lists these prefiltered only)")
         for r in extras:
-            cells = "".join("  %.6f%-20s" % (float(r[k]), "") for k, _ in METRICS)
-            lines.append("%-34s %-5d" % ("  %s, no prefilter" % r["kernel"], int(r["pad"])) + cells)
+            cols = "".join("  %.6f%-20s" % (float(r[k]), "") for k, _ in METRICS)
+            lines.append("%-*s %-5d" % (w, "  %s, no prefilter" % r["kernel"], int(r["pad"])) + cols)
 
     # What padding changes: the boundary effect of clamp-to-edge.
     if len(pads) > 1 and 0 in pads:
@@ -118,19 +143,12 @@ def main():
                      "  there are the function itself, so pad %d measures the kernel alone (the quantity the\n"
                      "  paper's Table 4 describes). Rows nearer the paper: pad 0: %d, pad %d: %d."
                      % (pads[-1], closer[0], pads[-1], closer[pads[-1]]))
-    text = "\n".join(lines)
-    try:
-        print(text)
-    except BrokenPipeError:  # e.g. piped into head: the files below still get written
-        sys.stdout = None
+    lib.print_text("\n".join(lines))
 
     os.makedirs(a.out, exist_ok=True)
     base = os.path.join(a.out, a.name)
-    with open(base + ".csv.tmp", "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["row", "group", "filter", "kernel", "prefiltered", "pad", "metric", "ours", "paper", "rel_diff"])
-        w.writerows(csv_rows)
-    os.replace(base + ".csv.tmp", base + ".csv")
+    lib.write_csv(base + ".csv", ["row", "group", "filter", "kernel", "prefiltered", "pad", "metric", "ours", "paper", "rel_diff"],
+                  csv_rows)
     md = ["# Table 4: numerical error on Marschner-Lobb", "", title.replace("\n", " "), ""]
     for pad in pads:
         md += ["## pad %d" % pad, "", "| filter | " + " | ".join(m[1] + " ours / paper / diff" for m in METRICS) + " |",
@@ -142,14 +160,11 @@ def main():
             if r is None:
                 md.append("| %s | missing: no run |%s" % (name, " |" * (len(METRICS) - 1)))
                 continue
-            md.append("| %s | " % name + " | ".join(
-                "%.6f / %s / %+.1f%%" % (float(r[k]), p[k], 100 * rel(float(r[k]), float(p[k]))) for k, _ in METRICS) + " |")
+            md.append("| %s | " % name + " | ".join(cells(r, p, False)) + " |")
         md.append("")
     if len(pads) > 1:
         md += ["## Boundary effect", "", "```", "\n".join(lines[lines.index("") + 1:]).split("Boundary effect", 1)[-1], "```", ""]
-    with open(base + ".md.tmp", "w") as f:
-        f.write("\n".join(md))
-    os.replace(base + ".md.tmp", base + ".md")
+    lib.write_text(base + ".md", "\n".join(md))
     print("\nwrote %s.md, %s.csv, %s.jsonl" % (base, base, base))
 
 

@@ -37,11 +37,7 @@ bcc="$out/volumes/ml-bcc12.vdb"
 
 runs="$out/table1.jsonl.tmp"
 : > "$runs"
-"$bccvol" kernels --json | python3 -c '
-import json, sys
-for l in sys.stdin:
-    k = json.loads(l)
-    print(k["name"], k["lattice"], k["fetch_lin"])' |
+kernels name lattice fetch_lin |
 while read -r k lattice lin; do
   vol=$cc; [ "$lattice" = bcc ] && vol=$bcc
   variants="pp:nn b:nn"; [ "$lin" -gt 0 ] && variants="$variants pp:lin"
@@ -54,43 +50,4 @@ while read -r k lattice lin; do
 done
 mv "$runs" "$out/table1.jsonl"
 
-python3 - "$here/paper/table1.csv" "$out" <<'PY'
-import csv, json, sys
-paper_path, out = sys.argv[1], sys.argv[2]
-paper = {(r["kernel"], r["fetch"]): r for r in csv.DictReader(l for l in open(paper_path) if not l.startswith("#"))}
-runs = [json.loads(l) for l in open(out + "/table1.jsonl")]
-renderer = runs[0]["gl_renderer"]
-head = ["kernel", "form", "fetch", "registry", "shader (measured)", "paper", "paper as printed"]
-rows, bad = [], []
-for r in runs:
-    lo, hi = r["fetches_measured_min"], r["fetches_measured_max"]
-    measured = "%g" % lo if lo == hi else "%g..%g" % (lo, hi)
-    if not (lo == hi == r["fetches_per_sample"]):
-        bad.append(r["variant"])
-    p = paper.get((r["kernel"], r["fetch"]))
-    rows.append([r["kernel"], r["form"], r["fetch"], str(r["fetches_per_sample"]), measured,
-                 p["paper"] if p else "-", p["printed"] if p else "(not in the paper)"])
-# The paper's n.a. cells: variants that do not exist, so no run.
-for (k, f), p in paper.items():
-    if not any(r["kernel"] == k and r["fetch"] == f for r in runs):
-        rows.append([k, "-", f, "n.a.", "n.a.", p["paper"], p["printed"]])
-title = ("Table 1 - texture fetches per reconstruction: registry | counted in the shader "
-         "(bccvol render --count-fetches, every ray of a %dx%d image) | paper.\nGL renderer: %s"
-         % (runs[0]["width"], runs[0]["height"], renderer))
-widths = [max(len(x) for x in col) for col in zip(head, *rows)]
-fmt = lambda cells: "  ".join(c.ljust(w) for c, w in zip(cells, widths))
-text = [title, "", fmt(head), "-" * len(fmt(head))] + [fmt(r) for r in rows]
-verdict = ("shader counts differ from the registry: " + ", ".join(bad)) if bad else \
-          "every shader count equals the registry's (%d variants)" % len(runs)
-text += ["", verdict]
-print("\n".join(text))
-md = ["# " + title.replace("\n", "\n\n"), "", "| " + " | ".join(head) + " |",
-      "|" + "|".join("---" for _ in head) + "|"] + ["| " + " | ".join(r) + " |" for r in rows] + ["", verdict]
-open(out + "/table1.md", "w").write("\n".join(md) + "\n")
-with open(out + "/table1.csv", "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(head + ["gl_renderer"])
-    for r in rows:
-        w.writerow(r + [renderer])
-sys.exit(1 if bad else 0)
-PY
+python3 "$here/format_table1.py" --paper "$here/paper/table1.csv" --runs "$out/table1.jsonl" --out "$out"

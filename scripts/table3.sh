@@ -7,7 +7,8 @@
 #
 # Table 2 is the same measurement on other rows (scripts/table2.sh runs this script with
 # --table 2): each table's rows, their variants and which row a ratio divides by are in its
-# paper CSV.
+# paper CSV. A registry kernel the paper lacks, of a family the table has, gets that
+# family's rows with an empty paper column (format_table3.py).
 #
 # Datasets: Marschner-Lobb on CC 40^3 / BCC 28x28x56 (the paper's ML), always. Behind flags,
 # as they take long on a software renderer: --ct, the head CT of datasets/fetch-ct-head.sh
@@ -80,10 +81,11 @@ fi
 
 runs="$out/$name.jsonl.tmp"
 : > "$runs"
-rows=$(grep -v '^#' "$paper" | tail -n +2 | cut -d, -f1-4 | tr , ' ')
+# The paper's rows, then those of the registry's kernels the paper lacks (format_table3.py).
+rows=$(python3 "$here/format_table3.py" --paper "$paper" --bccvol "$bccvol" --list-rows)
 while read -r ds column cc bcc iso; do
-  while read -r row kernel form fetch; do
-    vol=$cc; case $kernel in bcc-*) vol=$bcc ;; esac
+  while read -r row kernel form fetch lattice; do
+    vol=$cc; [ "$lattice" = bcc ] && vol=$bcc
     step "$ds: row $row, $kernel $form-form $fetch ($size, $frames frames)"
     # --force: frame rates do not depend on which coefficients the file holds.
     json=$("$bccvol" render "$vol" --kernel "$kernel" --form "$form" --fetch "$fetch" --iso "$iso" \
@@ -94,49 +96,4 @@ done < "$datasets"
 rm -f "$datasets"
 mv "$runs" "$out/$name.jsonl"
 
-python3 - "$paper" "$out" "$name" <<'PY'
-import csv, json, sys
-paper_path, out, name = sys.argv[1:4]
-paper = list(csv.DictReader(l for l in open(paper_path) if not l.startswith("#")))
-runs = [json.loads(l) for l in open("%s/%s.jsonl" % (out, name))]
-first = runs[0]["run"]
-datasets = list(dict.fromkeys((r["dataset"], r["column"]) for r in runs))
-fps = {(r["dataset"], r["row"]): r["run"]["fps"] for r in runs}
-title = ("%s - frames per second at %dx%d, step %g voxels, median of %d frames (bccvol render --bench); "
-         "ours | paper (NVIDIA GeForce 8800 GTX).\nGL renderer: %s"
-         % ("Table " + name[5:], first["width"], first["height"], first["step"], first["frames"], first["gl_renderer"]))
-head = ["row", "method"]
-for ds, col in datasets:
-    head += ["%s fps (paper %s)" % (ds, col), "%s ratio" % ds]
-ratio_name = {p["ratio_to"] for p in paper if p["ratio_to"]}
-body, csv_rows = [], []
-for p in paper:
-    cells = [p["row"], p["label"]]
-    for ds, col in datasets:
-        ours = fps[(ds, p["row"])]
-        cells.append("%.3g | %s" % (ours, p[col]))
-        ratio = ours_ratio = paper_ratio = ""
-        if p["ratio_to"]:
-            ours_ratio = ours / fps[(ds, p["ratio_to"])]
-            paper_ratio = float(p[col]) / float(paper[int(p["ratio_to"]) - 1][col])
-            ratio = "%.2f | %.2f" % (ours_ratio, paper_ratio)
-        cells.append(ratio)
-        csv_rows.append([p["row"], p["label"], p["kernel"], p["form"], p["fetch"], ds, "%.6g" % ours, p[col],
-                         "%.6g" % ours_ratio if ratio else "", "%.6g" % paper_ratio if ratio else "", p["ratio_to"],
-                         first["gl_renderer"], "%dx%d" % (first["width"], first["height"]), first["frames"]])
-    body.append(cells)
-pairs = ["row %s / row %s" % (p["row"], p["ratio_to"]) for p in paper if p["ratio_to"] and p["row"] != p["ratio_to"]]
-note = "ratio (ours | paper): fps of " + ("; ".join(pairs) if len(ratio_name) > 1 else "every row / row %s" % min(ratio_name))
-widths = [max(len(x) for x in col) for col in zip(head, *body)]
-fmt = lambda cells: "  ".join(c.ljust(w) for c, w in zip(cells, widths))
-text = [title, "", fmt(head), "-" * len(fmt(head))] + [fmt(b) for b in body] + ["", note]
-print("\n".join(text))
-md = ["# " + title.replace("\n", "\n\n"), "", "| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
-md += ["| " + " | ".join(c.replace("|", "/") for c in b) + " |" for b in body] + ["", note.replace("|", "/")]
-open("%s/%s.md" % (out, name), "w").write("\n".join(md) + "\n")
-with open("%s/%s.csv" % (out, name), "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(["row", "label", "kernel", "form", "fetch", "dataset", "ours_fps", "paper_fps", "ours_ratio",
-                "paper_ratio", "ratio_to", "gl_renderer", "size", "frames"])
-    w.writerows(csv_rows)
-PY
+python3 "$here/format_table3.py" --paper "$paper" --bccvol "$bccvol" --runs "$out/$name.jsonl" --out "$out" --name "$name"

@@ -3,6 +3,8 @@
 # all ten rows (prefiltered with bccvol prefilter's defaults where the paper prefilters),
 # with and without --pad 4, printed as
 # ours | paper | relative difference, and written to results/table4.{md,csv,jsonl}.
+# Every registry kernel is run, on the samples and (where it needs one) prefiltered; the
+# kernels the paper lacks get rows with an empty paper column (format_table4.py).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -28,6 +30,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 . "$here/common.sh"
+load_lattices
 mkdir -p "$out/volumes"
 
 name=table4
@@ -38,20 +41,24 @@ if [ "$scale" != 1 ]; then
   pads=6
   box="-$scale -$scale -$scale $scale $scale $scale"
 fi
+# Every kernel on the samples, then each one that needs a prefilter prefiltered; BCC first,
+# as the paper's table.
+all=$(kernels --lattice-order bcc,cc)
+prefiltered=$(kernels --lattice-order bcc,cc --where interpolating=false)
 jsonl="$out/$name.jsonl.tmp"
 : > "$jsonl"
 for pad in $pads; do
   step "resample ML onto CC 40^3 and BCC 31x31x62 over [-$scale,$scale]^3 (pad $pad)"
   "$bccvol" resample --function ml --lattice cc --size 40 --pad $pad --box "$box" -o "$out/volumes/ml-cc40-pad$pad.vdb" -q
   "$bccvol" resample --function ml --lattice bcc --size 31x31x62 --pad $pad --box "$box" -o "$out/volumes/ml-bcc31-pad$pad.vdb" -q
-  for k in bcc-nearest bcc-linear bcc-quintic bcc-trilinear bcc-tricubic cc-nearest cc-trilinear cc-tricubic; do
-    case $k in bcc-*) vol="$out/volumes/ml-bcc31-pad$pad.vdb" ;; *) vol="$out/volumes/ml-cc40-pad$pad.vdb" ;; esac
+  for k in $all; do
+    vol=$(by_lattice $k "$out/volumes/ml-cc40-pad$pad.vdb" "$out/volumes/ml-bcc31-pad$pad.vdb")
     step "eval $k (pad $pad, $samples points)"
     # --force: these rows are the samples as they are, prefilter or not (the paper's rows).
     "$bccvol" eval "$vol" --kernel $k --function ml --samples "$samples" --seed "$seed" --force --json >> "$jsonl"
   done
-  for k in bcc-quintic bcc-trilinear bcc-tricubic cc-tricubic; do
-    case $k in bcc-*) vol="$out/volumes/ml-bcc31-pad$pad.vdb" ;; *) vol="$out/volumes/ml-cc40-pad$pad.vdb" ;; esac
+  for k in $prefiltered; do
+    vol=$(by_lattice $k "$out/volumes/ml-cc40-pad$pad.vdb" "$out/volumes/ml-bcc31-pad$pad.vdb")
     pre="$out/volumes/$(basename "$vol" .vdb)-$k.vdb"
     step "prefilter for $k, then eval (pad $pad)"
     "$bccvol" prefilter "$vol" --kernel $k -q -o "$pre"
@@ -60,4 +67,4 @@ for pad in $pads; do
 done
 mv "$jsonl" "$out/$name.jsonl"
 python3 "$here/format_table4.py" --paper "$here/paper/table4.csv" --runs "$out/$name.jsonl" --out "$out" \
-  --name "$name" --box-scale "$scale"
+  --name "$name" --box-scale "$scale" --bccvol "$bccvol"
