@@ -5,13 +5,11 @@ Every number printed is read from a run or computed here from runs; every verdic
 computed from those numbers, never written in advance. Prints the Markdown to stdout too.
 """
 import argparse
-import csv
-import json
 import os
 import sys
 
-EXPECT_OSCILLATION = {"bcc-nearest", "bcc-linear", "bcc-quintic"}  # a Riesz basis on BCC
-EXPECT_CONSTANT = {"bcc-trilinear", "bcc-tricubic"}                # a B-spline per coset, averaged
+import lib
+
 OSCILLATES = 1e-3   # primary minus secondary mean, well above float32 rounding
 CONSTANT = 1e-9     # spread of all values
 REF_PAD = 16        # the boundary reference
@@ -19,16 +17,10 @@ SPREAD = (0.10, 0.01)
 TINY = 1e-5         # max |f_double - f_float| on a function of range [0, 1]
 
 
-def read_runs(path):
-    with open(path) as f:
-        return [json.loads(l) for l in f if l.strip()]
-
-
-def spacing(lattice, size):
-    """World distance between neighbouring samples of one coset over the ML box [-1,1]^3
-    (BCC: the coset's own spacing, two doubled steps)."""
-    n = int(size.split("x")[0])
-    return 2.0 / (n - 1) if lattice == "cc" else 4.0 / (2 * n - 1)
+def spacing(lattice, step):
+    """World distance between neighbouring samples of one coset, from the lattice's step as
+    bccvol info gives it (BCC: of the doubled grid; a coset's spacing is two of its steps)."""
+    return step if lattice == "cc" else 2 * step
 
 
 class Out:
@@ -39,16 +31,15 @@ class Out:
         self.md.extend(s)
 
     def table(self, head, rows):
-        self.md += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        self.md += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-        self.md.append("")
+        self.md += lib.md_table(head, rows) + [""]
 
     def value(self, section, kernel, metric, value, **key):
         self.csv.append([section, kernel, key.get("pad", ""), key.get("sigma", ""), key.get("epsilon", ""),
                          key.get("lambda", ""), key.get("coefficients", ""), metric, "%.9g" % value])
 
 
-def alternating(runs, o):
+def alternating(runs, o, expect):
+    """expect: kernel -> "oscillates" or "constant", the registry's alternating trait."""
     pts = next(r for r in runs if r["section"] == "alternating-points")
     classes = pts["classes"]
     groups = [c for i, c in enumerate(classes) if c not in classes[:i]]
@@ -64,7 +55,7 @@ def alternating(runs, o):
             seen = "oscillates"
         else:
             seen = "neither"
-        want = "oscillates" if r["kernel"] in EXPECT_OSCILLATION else "constant"
+        want = expect[r["kernel"]]
         good = seen.startswith(want)
         ok += good
         label = r["coefficients"]
@@ -184,7 +175,7 @@ def boundary(runs, o):
     rows, spreads = [], {}
     for k in kernels:
         ref = get[(k, REF_PAD)]
-        h = spacing(ref["eval"]["lattice"], ref["eval"]["size"])
+        h = spacing(ref["eval"]["lattice"], ref["lattice_step"])
         for pad in pads:
             r = get[(k, pad)]
             rep, prof = r["report"], r["eval"]["profile"]
@@ -276,28 +267,23 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--runs", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--bccvol", required=True, help="the binary whose registry says what each kernel should do")
     a = ap.parse_args()
-    runs = read_runs(a.runs)
+    runs = lib.read_jsonl(a.runs)
+    expect = {k["name"]: k["alternating"] for k in lib.kernels(a.bccvol)}
     if not runs:
         sys.exit("format_stability.py: expected runs in %s, found none" % a.runs)
     o = Out()
     o.line("# Stability where methods fail", "",
            "From `scripts/stability.sh` (%d runs in stability.jsonl). Kernel names as in `bccvol kernels`." % len(runs), "")
-    verdicts = [f(runs, o) for f in (alternating, sweeps, boundary, float32)]
+    verdicts = [alternating(runs, o, expect)] + [f(runs, o) for f in (sweeps, boundary, float32)]
     o.md[4:4] = ["Verdicts:", ""] + ["- " + v for _, v in verdicts] + [""]
     text = "\n".join(o.md) + "\n"
     os.makedirs(a.out, exist_ok=True)
-    for name, write in (("stability.md", lambda f: f.write(text)),
-                        ("stability.csv", lambda f: csv.writer(f).writerows(
-                            [["section", "kernel", "pad", "sigma", "epsilon", "lambda", "coefficients", "metric", "value"]] + o.csv))):
-        with open(os.path.join(a.out, name + ".tmp"), "w", newline="") as f:
-            write(f)
-        os.replace(os.path.join(a.out, name + ".tmp"), os.path.join(a.out, name))
-    try:
-        print(text)
-        print("wrote %s/stability.md, stability.csv, stability.jsonl" % a.out)
-    except BrokenPipeError:
-        sys.stdout = None
+    lib.write_text(os.path.join(a.out, "stability.md"), text)
+    lib.write_csv(os.path.join(a.out, "stability.csv"),
+                  ["section", "kernel", "pad", "sigma", "epsilon", "lambda", "coefficients", "metric", "value"], o.csv)
+    lib.print_text(text + "\nwrote %s/stability.md, stability.csv, stability.jsonl" % a.out)
     # The verdicts are findings, not failures: tests/test_stability.sh decides what must hold.
     return 0
 

@@ -26,12 +26,10 @@ while [ $# -gt 0 ]; do
     *) echo "stability.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
-bccvol="$build/bccvol"
+. "$here/common.sh"
 loss="$build/bccvol-float32-loss"
-for b in "$bccvol" "$loss"; do
-  [ -x "$b" ] || { echo "stability.sh: expected $b (build the bccvol and bccvol-float32-loss targets)" >&2; exit 1; }
-done
-step() { [ "$quiet" = 1 ] || echo "stability: $*" >&2; }
+[ -x "$loss" ] || { echo "stability.sh: expected $loss (build the bccvol-float32-loss target)" >&2; exit 1; }
+load_lattices
 
 # Full: the paper's Table 4 sizes and point count. Quick (the test): the same sections with
 # fewer settings on small lattices, in seconds.
@@ -45,8 +43,13 @@ else
 fi
 seed=1        # eval points
 noise_seed=7  # the noise
-prefiltered="cc-tricubic bcc-quintic bcc-trilinear bcc-tricubic"
-bsplines="bcc-trilinear bcc-tricubic"
+# From the registry: the kernels that need a prefilter (lambda sweep, boundary), those whose
+# prefilter needs an epsilon (epsilon sweep), every BCC kernel (alternating example) and
+# the BCC ones that need a prefilter.
+prefiltered=$(kernels --where interpolating=false)
+with_epsilon=$(kernels --where default_epsilon!=0)
+bcc_all=$(kernels --where lattice=bcc)
+bcc_prefiltered=$(kernels --where lattice=bcc --where interpolating=false)
 
 mkdir -p "$out"
 tmp=$(mktemp -d)
@@ -59,43 +62,27 @@ emit() {
   local IFS=,
   echo "{\"section\": \"$s\", $*}" >> "$jsonl"
 }
-vol_for() { case $1 in bcc-*) echo "$2/bcc.vdb" ;; *) echo "$2/cc.vdb" ;; esac; }
+vol_for() { by_lattice "$1" "$2/cc.vdb" "$2/bcc.vdb"; }
 report() { "$bccvol" prefilter "$1" --kernel "$2" "${@:3}" --report --json; }
 eval_json() { "$bccvol" eval "$1" --kernel "$2" --function ml --samples "$samples" --seed "$seed" "${@:3}" --json; }
 
 # ---- 1. the alternating example ---------------------------------------------------------
-# BCC 8x8x16 over [-1,1]^3: doubled step 2/15 on every axis. Interior points, so that no
+# BCC 8x8x16 over [-1,1]^3; the points (alternating_points.py) are interior, so that no
 # kernel reaches the clamped edge (the pattern is the same there anyway).
 step "alternating example: BCC 8x8x16, primary 1, secondary 0"
 alt="$tmp/alt.vdb"
 "$bccvol" resample --pattern coset-alternating --lattice bcc --size 8x8x16 -q -o "$alt"
-python3 - "$tmp/alt_points.txt" >> "$jsonl" <<'PY'
-import json, sys
-h = 2.0 / 15  # doubled-grid step of 8x8x16 over [-1, 1]
-groups = [("primary", [(6, 6, 6), (8, 6, 8), (6, 8, 10), (8, 8, 8)]),
-          ("secondary", [(7, 7, 7), (9, 7, 9), (7, 9, 9), (7, 7, 9)]),
-          # the centre of a doubled-grid cell: midway between its one primary and one secondary corner
-          ("cell centre", [(6.5, 6.5, 6.5), (7.5, 7.5, 7.5), (8.5, 6.5, 7.5), (6.5, 8.5, 9.5)])]
-classes, pts = [], []
-with open(sys.argv[1], "w") as f:
-    for name, uvw in groups:
-        for p in uvw:
-            x = [-1 + c * h for c in p]
-            f.write("%.17g %.17g %.17g\n" % tuple(x))
-            classes.append(name)
-            pts.append(x)
-print(json.dumps({"section": "alternating-points", "size": "8x8x16", "classes": classes, "points": pts}))
-PY
+python3 "$here/alternating_points.py" --bccvol "$bccvol" --volume "$alt" --points "$tmp/alt_points.txt" >> "$jsonl"
 alt_run() {  # kernel file extra-fields [--force]
   local v
   v=$("$bccvol" eval "$2" --kernel "$1" --at "$tmp/alt_points.txt" ${4:-} | awk '{printf "%s%s", (NR > 1 ? ", " : ""), $4}')
   emit alternating "\"kernel\": \"$1\"" "$3" "\"values\": [$v]"
 }
-for k in bcc-nearest bcc-linear bcc-quintic bcc-trilinear bcc-tricubic; do
+for k in $bcc_all; do
   # --force: the samples as they are, whether k interpolates or not (the paper's point)
   alt_run $k "$alt" '"coefficients": "samples"' --force
 done
-for k in bcc-quintic bcc-trilinear bcc-tricubic; do
+for k in $bcc_prefiltered; do
   "$bccvol" prefilter "$alt" --kernel $k -q -o "$tmp/alt-$k.vdb"  # the default epsilon
   alt_run $k "$tmp/alt-$k.vdb" "\"coefficients\": \"prefiltered\", \"report\": $(report "$alt" $k)"
 done
@@ -118,7 +105,7 @@ for s in $sigmas; do
     emit sweep "\"sweep\": \"samples\"" "\"sigma\": $s" "\"eval\": $(eval_json "$(vol_for $k "$d")" $k --force)"
     for l in $lambdas; do sweep_run $k lambda --lambda $l; done
   done
-  for k in $bsplines; do
+  for k in $with_epsilon; do
     step "  sigma $s: $k, epsilon $epsilons"
     for e in $epsilons; do sweep_run $k epsilon --epsilon $e; done
   done
@@ -137,8 +124,10 @@ for pad in 0 4 16; do
   "$bccvol" resample --function ml --lattice bcc --size $bcc --pad $pad -q -o "$d/bcc.vdb"
   for k in $prefiltered; do
     "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k -q -o "$d/p.vdb"
+    # lattice_step: bccvol info's step (BCC: of the doubled grid), for the spread in samples.
     emit boundary "\"pad\": $pad" "\"report\": $(report "$(vol_for $k "$d")" $k)" \
-      "\"eval\": $(eval_json "$d/p.vdb" $k --profile $bins)"
+      "\"eval\": $(eval_json "$d/p.vdb" $k --profile $bins)" \
+      "\"lattice_step\": $("$bccvol" info "$d/p.vdb" --json | python3 "$here/json_get.py" step_x)"
   done
 done
 
@@ -147,11 +136,8 @@ step "float32 loss: bccvol-float32-loss --cc $cc --bcc $bcc --pad 4"
 "$loss" --cc $cc --bcc $bcc --pad 4 --samples $samples --seed $seed --json | sed 's/^{/{"section": "float32", /' >> "$jsonl"
 
 mv "$jsonl" "$out/stability.jsonl"
-python3 "$here/format_stability.py" --runs "$out/stability.jsonl" --out "$out"
-# Debian's python3-matplotlib lives under /usr/bin/python3, which a user's PATH may shadow.
-for py in python3 /usr/bin/python3 ""; do
-  [ -n "$py" ] && "$py" -c "import matplotlib" 2>/dev/null && break
-done
+python3 "$here/format_stability.py" --runs "$out/stability.jsonl" --out "$out" --bccvol "$bccvol"
+py=$(chart_python)
 if [ -n "$py" ]; then
   "$py" "$here/charts.py" --results "$out" --only stability
 else
