@@ -68,7 +68,7 @@ for item in "bcc-quintic:bcc-quintic" "bcc-tricubic:bcc-tricubic" "cc-tricubic:c
   t0=$(date +%s%N)
   "$b" render "$work/$name.vdb" --kernel "$kernel" "${view[@]}" -o "$dir/$name.png"
   ms=$(( ($(date +%s%N) - t0) / 1000000 ))
-  lat=$("$b" info "$work/$name.vdb" --json | python3 -c 'import json,sys; j=json.load(sys.stdin); print(j["lattice"], j["size"], j["samples"])')
+  lat=$("$b" info "$work/$name.vdb" --json | python3 "$here/json_get.py" lattice size samples)
   set -- $lat
   echo "| ![$name]($name.png) | $1 $2 | $3 | $kernel | $ms |" >> "$dir/figure10.md.tmp"
 done

@@ -41,26 +41,33 @@ mkdir -p "$vols" "$figs"
 # Pad 4: the prefilter's periodic wrap-around lands in the padding, not in the box.
 cc="$vols/ml-cc40-pad4.vdb"
 bcc="$vols/ml-bcc28-pad4.vdb"
+# panel, kernel, coefficients (the samples, or the kernel's prefilter of them), label: the
+# paper's panels.
+panels="7a cc-trilinear samples Trilinear_B-spline,_CC_40^3
+7b bcc-linear samples Linear_box_spline,_BCC_28x28x56
+7c bcc-trilinear prefiltered Trilinear_BCC_B-spline_(prefiltered),_BCC_28x28x56
+8a cc-tricubic samples Tricubic_B-spline,_CC_40^3
+8b cc-tricubic prefiltered Tricubic_B-spline_(prefiltered),_CC_40^3
+8c bcc-quintic samples Quintic_box_spline,_BCC_28x28x56
+8d bcc-quintic prefiltered Quintic_box_spline_(prefiltered),_BCC_28x28x56
+8e bcc-tricubic prefiltered Tricubic_BCC_B-spline_(prefiltered),_BCC_28x28x56"
 step "resample Marschner-Lobb onto CC 40^3 and BCC 28x28x56, prefilter"
 "$bccvol" resample --function ml --lattice cc --size 40 --pad 4 -q -o "$cc"
 "$bccvol" resample --function ml --lattice bcc --size 28x28x56 --pad 4 -q -o "$bcc"
-for k in cc-tricubic bcc-quintic bcc-trilinear bcc-tricubic; do
-  case $k in bcc-*) src=$bcc ;; *) src=$cc ;; esac
-  "$bccvol" prefilter "$src" --kernel $k -q -o "${src%.vdb}-$k.vdb"
-done
+load_lattices
+declare -A prefiltered
+while read -r panel kernel coefficients label; do
+  src=$(by_lattice "$kernel" "$cc" "$bcc")
+  [ "$coefficients" = prefiltered ] && [ -z "${prefiltered[$kernel]:-}" ] || continue
+  prefiltered[$kernel]="${src%.vdb}-$kernel.vdb"
+  "$bccvol" prefilter "$src" --kernel "$kernel" -q -o "${prefiltered[$kernel]}"
+done <<< "$panels"
 
-# panel, kernel, volume, label; the panels without prefiltering reconstruct the samples.
-panels="7a cc-trilinear $cc Trilinear_B-spline,_CC_40^3
-7b bcc-linear $bcc Linear_box_spline,_BCC_28x28x56
-7c bcc-trilinear ${bcc%.vdb}-bcc-trilinear.vdb Trilinear_BCC_B-spline_(prefiltered),_BCC_28x28x56
-8a cc-tricubic $cc Tricubic_B-spline,_CC_40^3
-8b cc-tricubic ${cc%.vdb}-cc-tricubic.vdb Tricubic_B-spline_(prefiltered),_CC_40^3
-8c bcc-quintic $bcc Quintic_box_spline,_BCC_28x28x56
-8d bcc-quintic ${bcc%.vdb}-bcc-quintic.vdb Quintic_box_spline_(prefiltered),_BCC_28x28x56
-8e bcc-tricubic ${bcc%.vdb}-bcc-tricubic.vdb Tricubic_BCC_B-spline_(prefiltered),_BCC_28x28x56"
 runs="$figs/figures.jsonl.tmp"
 : > "$runs"
-while read -r panel kernel vol label; do
+while read -r panel kernel coefficients label; do
+  vol=$(by_lattice "$kernel" "$cc" "$bcc")
+  [ "$coefficients" = prefiltered ] && vol=${prefiltered[$kernel]}
   step "figure $panel: $kernel on $(basename "$vol")"
   # --force: 8a and 8c reconstruct the samples of a non-interpolating kernel, as the paper.
   json=$("$bccvol" render "$vol" --kernel "$kernel" --iso 0.5 --function ml --size "$size" --gl "$gl" \
@@ -69,26 +76,4 @@ while read -r panel kernel vol label; do
   echo "{\"panel\": \"$panel\", \"label\": \"${label//_/ }\", \"run\": $json}" >> "$runs"
 done <<< "$panels"
 mv "$runs" "$figs/figures.jsonl"
-
-python3 - "$figs" <<'PY'
-import csv, json, sys
-figs = sys.argv[1]
-runs = [json.loads(l) for l in open(figs + "/figures.jsonl")]
-r0 = runs[0]["run"]
-title = ("Figures 7 and 8 - Marschner-Lobb, iso 0.5, %dx%d: angle between the reconstructed and the analytic "
-         "normal over the hit pixels, degrees.\nGL renderer: %s" % (r0["width"], r0["height"], r0["gl_renderer"]))
-head = ["panel", "reconstruction", "coefficients", "hit pixels", "mean", "median", "95th percentile", "image", "error image"]
-rows = [[r["panel"], r["label"], r["run"]["coefficients"], str(r["run"]["angle_hits"]), "%.2f" % r["run"]["angle_mean"],
-         "%.2f" % r["run"]["angle_median"], "%.2f" % r["run"]["angle_p95"], "fig%s.png" % r["panel"],
-         "fig%s-error.png" % r["panel"]] for r in runs]
-widths = [max(len(x) for x in col) for col in zip(head, *rows)]
-fmt = lambda cells: "  ".join(c.ljust(w) for c, w in zip(cells, widths))
-print("\n".join([title, "", fmt(head), "-" * len(fmt(head))] + [fmt(r) for r in rows]))
-md = ["# " + title.replace("\n", "\n\n"), "", "| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
-md += ["| " + " | ".join(r[:7] + ["![](%s)" % r[7], "![](%s)" % r[8]]) + " |" for r in rows]
-open(figs + "/figures.md", "w").write("\n".join(md) + "\n")
-with open(figs + "/figures.csv", "w", newline="") as f:
-    w = csv.writer(f)
-    w.writerow(head + ["gl_renderer"])
-    w.writerows(r + [r0["gl_renderer"]] for r in rows)
-PY
+python3 "$here/format_figures.py" --runs "$figs/figures.jsonl" --out "$figs"
