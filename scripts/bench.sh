@@ -6,6 +6,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
 build="$root/build"
 out="$root/results"
+quiet=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
@@ -13,6 +14,8 @@ while [ $# -gt 0 ]; do
     *) echo "bench.sh: unknown argument '$1' (expected --build DIR, --out DIR)" >&2; exit 2 ;;
   esac
 done
+. "$here/common.sh"
+[ -x "$build/bccvol-bench" ] || { echo "bench.sh: expected $build/bccvol-bench (build the bccvol-bench target)" >&2; exit 1; }
 mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -21,7 +24,7 @@ trap 'rm -rf "$tmp"' EXIT
   "$build/bccvol-bench" --json-out "$out/bench.json"
   echo
   echo "resample peak memory (max RSS of the process):"
-  python3 "$here/peak_rss.py" "$build/bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
-  python3 "$here/peak_rss.py" "$build/bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
-  "$build/bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
+  python3 "$here/peak_rss.py" "$bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
+  python3 "$here/peak_rss.py" "$bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
+  "$bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
 } | tee "$out/bench.txt"

@@ -23,10 +23,10 @@ while [ $# -gt 0 ]; do
     *) echo "reproduce.sh: unknown argument '$1' (expected --quick, --build DIR, --out DIR, --ct FILE, --quiet)" >&2; exit 2 ;;
   esac
 done
-[ -x "$build/bccvol" ] || { echo "reproduce.sh: expected the bccvol binary at $build/bccvol (run make first)" >&2; exit 1; }
+. "$here/common.sh"
 # Debian's python3 has matplotlib; a python3 earlier on PATH may not.
-py=python3
-[ -x /usr/bin/python3 ] && py=/usr/bin/python3
+py=$(chart_python)
+[ -n "$py" ] || py=python3
 mkdir -p "$out/logs"
 timings="$out/timings.csv"
 echo "step,seconds,status" > "$timings"
@@ -36,12 +36,24 @@ q=(); [ "$quick" = 1 ] && q=(--quick)
 # The speed tables' real and large volumes (the CT head, the mouse-embryo size class) take
 # minutes on a software renderer: full mode only.
 big=(--ct --large); [ "$quick" = 1 ] && big=()
+samples=100000; [ "$quick" = 1 ] && samples=20000
+sizes="20,25,30,35,40,50,60,70,80"; [ "$quick" = 1 ] && sizes="20,30,40,60"
+fetch_ct=0
+if [ -z "$ct" ]; then
+  fetch_ct=1
+  ct="$root/datasets/data/ct-head.nhdr"
+fi
+
+# run_step NAME COMMAND...: runs it with its output in logs/NAME.log, times it into
+# timings.csv. While $counting is 1 it only counts, so that the progress line knows the
+# total before the first step.
+counting=0
 failed=0
-steps_total=14
 n=0
-step() {
+run_step() {
   local name=$1; shift
   n=$((n + 1))
+  [ "$counting" = 0 ] || return 0
   [ "$quiet" = 1 ] || printf '[%2d/%d] %-28s' "$n" "$steps_total" "$name" >&2
   local t0=$(date +%s.%N)
   "$@" > "$out/logs/$name.log" 2>&1
@@ -53,28 +65,28 @@ step() {
   [ $rc = 0 ] || [ "$quiet" = 1 ] || echo "         see $out/logs/$name.log: $(tail -1 "$out/logs/$name.log")" >&2
 }
 
-samples=100000; [ "$quick" = 1 ] && samples=20000
-sizes="20,25,30,35,40,50,60,70,80"; [ "$quick" = 1 ] && sizes="20,30,40,60"
-
-step datasets-ml      "$root/datasets/ml.sh" "$out/data" --build "$build"
-if [ -z "$ct" ]; then
-  step datasets-ct    "$root/datasets/fetch-ct-head.sh" "$root/datasets/data"
-  ct="$root/datasets/data/ct-head.nhdr"
-else
-  step datasets-ct    "$build/bccvol" info "$ct"
-fi
-step table1           "$here/table1.sh" --build "$build" --out "$out" "${q[@]}"
-step table2           "$here/table2.sh" --build "$build" --out "$out" "${q[@]}" "${big[@]}"
-step table3           "$here/table3.sh" --build "$build" --out "$out" "${q[@]}" "${big[@]}"
-step render-accuracy  "$py" "$here/render_accuracy.py" --build "$build" --out "$out" --samples "$samples"
-step table4           "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --quiet
-step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
-step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
-step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
-step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet
-step sweep            "$py" "$here/sweep_accuracy.py" --build "$build" --out "$out" --sizes "$sizes" --samples "$samples" --quiet
-step scaling          "$py" "$here/scaling.py" --build "$build" --out "$out" "${q[@]}"
-step bench-cpu        "$build/bccvol-bench" --points $([ "$quick" = 1 ] && echo 50000 || echo 200000) --json-out "$out/bench.json"
+steps() {
+  run_step datasets-ml      "$root/datasets/ml.sh" "$out/data" --build "$build"
+  if [ "$fetch_ct" = 1 ]; then
+    run_step datasets-ct    "$root/datasets/fetch-ct-head.sh" "$root/datasets/data"
+  else
+    run_step datasets-ct    "$bccvol" info "$ct"
+  fi
+  run_step table1           "$here/table1.sh" --build "$build" --out "$out" "${q[@]}"
+  run_step table2           "$here/table2.sh" --build "$build" --out "$out" "${q[@]}" "${big[@]}"
+  run_step table3           "$here/table3.sh" --build "$build" --out "$out" "${q[@]}" "${big[@]}"
+  run_step render-accuracy  "$py" "$here/render_accuracy.py" --build "$build" --out "$out" --samples "$samples"
+  run_step table4           "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --quiet
+  run_step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
+  run_step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
+  run_step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
+  run_step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet
+  run_step sweep            "$py" "$here/sweep_accuracy.py" --build "$build" --out "$out" --sizes "$sizes" --samples "$samples" --quiet
+  run_step scaling          "$py" "$here/scaling.py" --build "$build" --out "$out" "${q[@]}"
+  run_step bench-cpu        "$build/bccvol-bench" --points "$([ "$quick" = 1 ] && echo 50000 || echo 200000)" --json-out "$out/bench.json"
+}
+counting=1; steps; steps_total=$n
+counting=0; n=0; steps
 "$py" "$here/charts.py" --results "$out" > "$out/logs/charts.log" 2>&1 || failed=$((failed + 1))
 "$py" "$here/report.py" --results "$out" --build "$build" || failed=$((failed + 1))
 [ "$quiet" = 1 ] || echo "reproduce: $mode mode, $failed failed step(s); report: $out/REPORT.md" >&2
