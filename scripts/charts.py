@@ -189,50 +189,48 @@ def stability_chart(rows, out):
     save(fig, out, "stability")
 
 
-CHARTS = ("accuracy", "speed_accuracy_cpu", "speed_accuracy_render", "scaling", "stability")
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+# name: (its input files and how each is read, the chart, the script that writes the inputs)
+CHARTS = {
+    "accuracy": ([("sweep.jsonl", lib.read_jsonl)], accuracy_chart, "scripts/sweep_accuracy.py"),
+    "speed_accuracy_cpu": ([("table4.jsonl", lib.read_jsonl), ("bench.json", read_json)], speed_accuracy_cpu,
+                           "scripts/table4.sh and bccvol-bench --json-out"),
+    "speed_accuracy_render": ([("table3.csv", read_csv), ("render_accuracy.jsonl", lib.read_jsonl)],
+                              speed_accuracy_render, "scripts/table3.sh and scripts/render_accuracy.py"),
+    "scaling": ([("scaling.jsonl", lib.read_jsonl)], scaling_chart, "scripts/scaling.py"),
+    "stability": ([("stability.jsonl", lib.read_jsonl)], stability_chart, "scripts/stability.sh"),
+}
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--results", default=os.path.join(os.path.dirname(__file__), "..", "results"))
-    ap.add_argument("--only", choices=CHARTS, help="draw this chart alone")
+    ap.add_argument("--only", choices=list(CHARTS), help="draw this chart alone")
     ap.add_argument("--check", action="store_true", help="exit 0 if matplotlib is there, 1 if not")
     a = ap.parse_args()
     if a.check or plt is None:
         if plt is None:
             print("charts: python3-matplotlib missing for %s (make deps installs it)" % sys.executable, file=sys.stderr)
         return 0 if plt else 1
-    r = a.results
-    want = lambda name: a.only in (None, name)  # noqa: E731
-    if want("accuracy"):
-        if os.path.exists(os.path.join(r, "sweep.jsonl")):
-            accuracy_chart(lib.read_jsonl(os.path.join(r, "sweep.jsonl")), r)
-        else:
-            print("charts: %s/sweep.jsonl missing; accuracy chart skipped (run scripts/sweep_accuracy.py)" % r, file=sys.stderr)
-    if want("speed_accuracy_cpu"):
-        if os.path.exists(os.path.join(r, "table4.jsonl")) and os.path.exists(os.path.join(r, "bench.json")):
-            with open(os.path.join(r, "bench.json")) as f:
-                speed_accuracy_cpu(lib.read_jsonl(os.path.join(r, "table4.jsonl")), json.load(f), r)
-        else:
-            print("charts: table4.jsonl or bench.json missing; CPU speed-accuracy chart skipped", file=sys.stderr)
-    if want("speed_accuracy_render"):
-        t3, acc = os.path.join(r, "table3.csv"), os.path.join(r, "render_accuracy.jsonl")
-        if os.path.exists(t3) and os.path.exists(acc):
-            with open(t3) as f:
-                speed_accuracy_render(list(csv.DictReader(f)), lib.read_jsonl(acc), r)
-        else:
-            print("charts: table3.csv or render_accuracy.jsonl missing; render speed-accuracy chart skipped", file=sys.stderr)
-    if want("scaling"):
-        if os.path.exists(os.path.join(r, "scaling.jsonl")):
-            scaling_chart(lib.read_jsonl(os.path.join(r, "scaling.jsonl")), r)
-        else:
-            print("charts: %s/scaling.jsonl missing; scaling chart skipped (run scripts/scaling.py)" % r, file=sys.stderr)
-    if want("stability"):
-        if os.path.exists(os.path.join(r, "stability.jsonl")):
-            stability_chart(lib.read_jsonl(os.path.join(r, "stability.jsonl")), r)
-        else:
-            print("charts: %s/stability.jsonl missing; stability chart skipped (run scripts/stability.sh)" % r,
+    for name, (inputs, chart, source) in CHARTS.items():
+        if a.only not in (None, name):
+            continue
+        paths = [os.path.join(a.results, f) for f, _ in inputs]
+        missing = [f for (f, _), p in zip(inputs, paths) if not os.path.exists(p)]
+        if missing:
+            print("charts: %s missing in %s; %s chart skipped (run %s)" % (" and ".join(missing), a.results, name, source),
                   file=sys.stderr)
+            continue
+        chart(*[read(p) for (_, read), p in zip(inputs, paths)], a.results)
     return 0
 
 
