@@ -45,13 +45,13 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             for lat in ("cc", "bcc"):
-                nx = max(2, round((n ** 3 / 2.0) ** (1 / 3)))  # TODO(total-samples)
-                size = str(n) if lat == "cc" else "%dx%dx%d" % (nx, nx, 2 * nx)
-                samples = n ** 3 if lat == "cc" else 2 * nx ** 3  # TODO(total-samples)
                 k = kernel[lat]
                 vol, pre = os.path.join(tmp, "v.vdb"), os.path.join(tmp, "p.vdb")
                 t = {}
-                t["resample"] = lib.timed_run([b, "resample", "--function", "ml", "--lattice", lat, "--size", size, "--pad", "2", "-q", "-o", vol])[0] - startup
+                t["resample"] = lib.timed_run([b, "resample", "--function", "ml", "--lattice", lat, "--total-samples", str(n ** 3),
+                                               "--pad", "2", "-q", "-o", vol])[0] - startup
+                info = json.loads(lib.run([b, "info", vol, "--json"]))
+                size, samples = info["size"], info["samples"]
                 t["prefilter"] = lib.timed_run([b, "prefilter", vol, "--kernel", k, "-q", "-o", pre])[0] - startup
                 out = lib.run([b, "eval", pre, "--kernel", k, "--samples", "100000", "--json"])
                 t["eval"] = json.loads(out)["seconds"]

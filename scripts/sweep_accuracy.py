@@ -42,13 +42,6 @@ def families(registry):
                if not (c["interpolating"] and b["interpolating"])])
 
 
-# TODO(total-samples): bccvol resample --total-samples N sizes the BCC lattice itself.
-def bcc_size_for(cc_n):
-    # nz = 2 nx = 2 ny gives isotropic doubled steps over a cube; 2 nx^3 samples.
-    nx = max(2, round((cc_n ** 3 / 2.0) ** (1.0 / 3.0)))
-    return "%dx%dx%d" % (nx, nx, 2 * nx), nx * nx * 2 * nx
-
-
 def equal_error_ratio(cc, bcc):
     """cc, bcc: sorted lists of (samples, error). For each CC point inside the BCC range,
     the BCC sample count with the same error (log-log interpolation), divided by the CC
@@ -81,11 +74,13 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
-            bsize, bcount = bcc_size_for(n)  # TODO(total-samples)
-            for lattice, size, count in (("cc", str(n), n ** 3), ("bcc", bsize, bcount)):
-                vol = os.path.join(tmp, "%s-%s.vdb" % (lattice, size))
-                lib.run([bccvol, "resample", "--function", "ml", "--lattice", lattice, "--size", size,
+            # CC n^3, and the BCC lattice bccvol sizes to the same sample count.
+            for lattice in ("cc", "bcc"):
+                vol = os.path.join(tmp, "%s-%d.vdb" % (lattice, n))
+                lib.run([bccvol, "resample", "--function", "ml", "--lattice", lattice, "--total-samples", str(n ** 3),
                          "--pad", str(a.pad), "-q", "-o", vol])
+                info = json.loads(lib.run([bccvol, "info", vol, "--json"]))
+                size, count = info["size"], info["samples"]
                 for label, cck, bcck, pre in fams:
                     kernel = cck if lattice == "cc" else bcck
                     k = kernel["name"]
