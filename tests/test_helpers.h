@@ -133,6 +133,11 @@ inline double distance_to_other_planes(const std::vector<KnotPlane>& planes, con
     return d;
 }
 
+// Whether the kernel is piecewise polynomial of the row's degree, so that a fit of that
+// degree recovers its derivatives exactly. The cosine-weighted family is not: on each
+// piece it is a polynomial of the row's degree times the analytic weight W (kernel.h).
+inline bool polynomial_pieces(const Kernel& k) { return k.family != Family::CosineWeighted; }
+
 // The derivatives of orders 0..deg at t = 0 of the degree-deg polynomial through
 // f(x + j h n/|n|), j = 0..deg: exact when f is one polynomial on that segment.
 inline std::vector<double> derivatives_along(double (*f)(const Vec3&), const Vec3& x, const Vec3& normal, double h,

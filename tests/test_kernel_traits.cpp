@@ -37,7 +37,8 @@ TEST_CASE("registry rows are complete and consistent", "[kernels][traits]") {
         CHECK(k.fetch_lin < k.fetch_nn);
         CHECK(k.continuity < std::max(k.degree, 1));
         CHECK((k.knots == kNoKnots) == (k.continuity < 0));
-        const bool bcc_family = k.family == Family::BoxSpline || k.family == Family::TwoCosetBSpline;
+        const bool bcc_family = k.family == Family::BoxSpline || k.family == Family::TwoCosetBSpline ||
+                                k.family == Family::CosineWeighted || k.family == Family::DcSpline;
         if (bcc_family) CHECK(k.lattice == LatticeKind::BCC);
         if (k.family == Family::TensorBSpline) CHECK(k.lattice == LatticeKind::CC);
         CHECK(k.default_epsilon >= 0);

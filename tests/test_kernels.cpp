@@ -182,31 +182,54 @@ TEST_CASE("kernels are C^k across their knot planes, k the registry's continuity
     // side; the derivatives at the plane come exactly from d+1 samples on that side, as long
     // as no other knot plane is within reach. Derivatives up to order k must agree; some
     // plane must show a jump of order k+1 (else the registry understates the continuity).
+    //
+    // Where the pieces are a degree-d polynomial P times an analytic weight W (see
+    // polynomial_pieces), the fit has degree m = d + 4 instead. Its error in the j-th
+    // derivative is of order h^(m+1-j) max |f^(m+1)| (for j = 1 exactly h^m / (m+1) times
+    // it). Along an axis normal P has degree d and W's derivatives are at most pi^r / 6,
+    // so max |f^(m+1)| < 1e4 for d <= 3, and at h = 0.01 the error is below 1e-7 for
+    // j <= 3: far under the 1e-6 agreement and the 1e-3 jump. The test checks that bound
+    // on every probe rather than trusting it: the fits of degree m and m + 1 must agree.
     std::mt19937 rng(29);
     for (const Kernel& k : kernels()) {
         if (k.continuity < 0) continue;
         INFO(k.name);
         const std::vector<KnotPlane> planes = knot_planes(k.knots);
         const int d = k.degree;
+        const bool polynomial = polynomial_pieces(k);
+        const int m = polynomial ? d : d + 4;  // the fit's degree
+        const int reach = polynomial ? d : m + 1;  // the furthest sample, in steps h
         const double h = 0.01;
         std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
-        double worst_low = 0, largest_next = 0;
+        double worst_low = 0, largest_next = 0, worst_fit_low = 0, worst_fit_next = 0;
         int probed = 0;
         for (int t = 0; t < 4000 && probed < 600; ++t) {
             const KnotPlane& kp = planes[t % planes.size()];
             const Vec3 x0 = onto_nearest_plane(kp, {u(rng), u(rng), u(rng)});
-            if (distance_to_other_planes(planes, x0, kp) < (d + 1.5) * h) continue;
-            const std::vector<double> right = derivatives_along(k.value, x0, kp.normal, h, d);
-            const std::vector<double> left = derivatives_along(k.value, x0, kp.normal, -h, d);
+            if (distance_to_other_planes(planes, x0, kp) < (reach + 1.5) * h) continue;
+            const std::vector<double> right = derivatives_along(k.value, x0, kp.normal, h, m);
+            const std::vector<double> left = derivatives_along(k.value, x0, kp.normal, -h, m);
             if (std::fabs(k.value(x0)) == 0 && right[1] == 0 && left[1] == 0) continue;  // outside the support
             ++probed;
             for (int j = 0; j <= k.continuity; ++j) worst_low = std::max(worst_low, std::fabs(right[j] - left[j]));
             if (k.continuity + 1 <= d)
                 largest_next = std::max(largest_next, std::fabs(right[k.continuity + 1] - left[k.continuity + 1]));
+            if (!polynomial)
+                for (double side : {h, -h}) {
+                    const std::vector<double> a = derivatives_along(k.value, x0, kp.normal, side, m);
+                    const std::vector<double> b = derivatives_along(k.value, x0, kp.normal, side, m + 1);
+                    for (int j = 0; j <= k.continuity + 1; ++j) {
+                        double& worst = j <= k.continuity ? worst_fit_low : worst_fit_next;
+                        worst = std::max(worst, std::fabs(a[j] - b[j]));
+                    }
+                }
         }
         CHECK(probed >= 100);
         CHECK(worst_low < 1e-6);
         if (k.continuity + 1 <= d) CHECK(largest_next > 1e-3);
+        // The fit's own error, two orders of magnitude under what it is compared with.
+        CHECK(worst_fit_low < 1e-8);
+        CHECK(worst_fit_next < 1e-5);
     }
 }
 

@@ -27,8 +27,12 @@ enum class Family {
     TensorBSpline,    // a tensor-product B-spline on one CC grid
     BoxSpline,        // a box spline on the BCC lattice
     TwoCosetBSpline,  // one tensor B-spline per BCC coset, averaged (Csébfalvi-Hadwiger)
+    CosineWeighted,   // one tensor B-spline per BCC coset, blended by a cosine weight (Csébfalvi 2013):
+                      // piecewise polynomial times an analytic weight, not piecewise polynomial
+    DcSpline,         // trilinear on the doubled grid after a discrete filter (Domonkos-Csébfalvi)
 };
-const char* to_string(Family f);  // "nearest" | "tensor-bspline" | "box-spline" | "two-coset-bspline"
+// "nearest" | "tensor-bspline" | "box-spline" | "two-coset-bspline" | "cosine-weighted" | "dc-spline"
+const char* to_string(Family f);
 
 // The planes where the kernel's polynomial pieces meet (lattice coordinates), which the
 // continuity tests walk across. A bit set: a kernel's knots may be of several kinds.

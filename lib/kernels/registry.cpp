@@ -20,6 +20,8 @@ const char* to_string(Family f) {
         case Family::TensorBSpline: return "tensor-bspline";
         case Family::BoxSpline: return "box-spline";
         case Family::TwoCosetBSpline: return "two-coset-bspline";
+        case Family::CosineWeighted: return "cosine-weighted";
+        case Family::DcSpline: return "dc-spline";
     }
     return "?";
 }
