@@ -1,4 +1,5 @@
 #include <kernels/bcc_bsplines.h>
+#include <kernels/bcc_cosine_weighted.h>
 #include <kernels/box_spline.h>
 #include <kernels/cc_kernels.h>
 #include <kernels/kernel.h>
@@ -85,6 +86,16 @@ const std::vector<Kernel>& kernels() {
          .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
          .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-tricubic",
          .pp = bcc_tricubic_pp, .bform = bcc_tricubic_b, .value = bcc_tricubic_value, .glsl = "bcc_tricubic"},
+        {.name = "bcc-cwlb", .lattice = LatticeKind::BCC, .family = Family::CosineWeighted,
+         .description = "cosine-weighted trilinear B-spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
+         .interpolating = true, .points = 16, .fetch_nn = 16, .fetch_lin = 2, .knots = kAxisKnots,
+         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-trilinear",
+         .pp = bcc_cwlb_pp, .bform = bcc_cwlb_b, .value = bcc_cwlb_value, .glsl = "bcc_cwlb"},
+        {.name = "bcc-cwcb", .lattice = LatticeKind::BCC, .family = Family::CosineWeighted,
+         .description = "cosine-weighted tricubic B-spline", .support_radius = 4.0, .degree = 3, .continuity = 2,
+         .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
+         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
+         .pp = bcc_cwcb_pp, .bform = bcc_cwcb_b, .value = bcc_cwcb_value, .glsl = "bcc_cwcb"},
     };
     return table;
 }
