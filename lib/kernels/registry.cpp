@@ -1,5 +1,6 @@
 #include <kernels/bcc_bsplines.h>
 #include <kernels/bcc_cosine_weighted.h>
+#include <kernels/bcc_dc_spline.h>
 #include <kernels/box_spline.h>
 #include <kernels/cc_kernels.h>
 #include <kernels/kernel.h>
@@ -96,6 +97,11 @@ const std::vector<Kernel>& kernels() {
          .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
          .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
          .pp = bcc_cwcb_pp, .bform = bcc_cwcb_b, .value = bcc_cwcb_value, .glsl = "bcc_cwcb"},
+        {.name = "bcc-dc", .lattice = LatticeKind::BCC, .family = Family::DcSpline,
+         .description = "DC-spline (trilinear on the doubled grid)", .support_radius = 2.0, .degree = 1, .continuity = 0,
+         .interpolating = true, .points = 8, .fetch_nn = 8, .fetch_lin = 6, .knots = kAxisKnots,
+         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-trilinear",
+         .pp = bcc_dc_pp, .bform = bcc_dc_b, .value = bcc_dc_value, .glsl = "bcc_dc"},
     };
     return table;
 }
