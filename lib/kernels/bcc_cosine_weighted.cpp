@@ -1,17 +1,39 @@
 #include <kernels/bcc_cosine_weighted.h>
 #include <kernels/tensor_bspline.h>
 
+#include <array>
 #include <cmath>
 
 namespace bcc {
 
 namespace {
 
-// cos(pi x) with x first reduced to [-1, 1]: exact (+-1) at integers, so the kernel is
-// exactly 0 and 1 at lattice points, and exactly even.
+// (-1)^n / (2n)!, n = 0..10: the Taylor series of cos in z = t^2.
+constexpr std::array<double, 11> cos_taylor() {
+    std::array<double, 11> k{};
+    double f = 1.0;
+    for (int n = 0; n <= 10; ++n) {
+        if (n > 0) f /= -double((2 * n - 1) * (2 * n));
+        k[n] = f;
+    }
+    return k;
+}
+constexpr std::array<double, 11> kCosTaylor = cos_taylor();
+
+// cos(pi x): x reduced to a in [0, 1/2] by periodicity, evenness and
+// cos(pi a) = -cos(pi (1 - a)), then the series to (pi a)^20, whose remainder is below
+// (pi/2)^22 / 22! < 2e-17: std::cos's accuracy without its call (three per evaluation
+// were most of what the weight added). Exact (+-1) at integers, so the kernel is exactly
+// 0 and 1 at lattice points, and exactly even.
 double cos_pi(double x) {
     constexpr double pi = 3.14159265358979323846;
-    return std::cos(pi * (x - 2.0 * std::round(0.5 * x)));
+    double a = std::fabs(x - 2.0 * std::floor(0.5 * x + 0.5));  // in [0, 1]
+    const bool flip = a > 0.5;
+    if (flip) a = 1.0 - a;
+    const double z = (pi * a) * (pi * a);
+    double c = 0.0;
+    for (int n = 10; n >= 0; --n) c = c * z + kCosTaylor[n];
+    return flip ? -c : c;
 }
 
 // Written as a sum over 6 so that W is exactly 1 and 0 on the two cosets.
