@@ -1,6 +1,7 @@
 // The bccvol binary as a user meets it: exit codes, one-line errors naming the expected
 // and the given, and no partial output file left behind.
 #include "cli_helpers.h"
+#include "test_helpers.h"
 
 #include <catch2/catch.hpp>
 
@@ -149,7 +150,7 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     CHECK_THAT(r.out, !Catch::Contains("fastest frame:"));
     r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame --json -q");
     CHECK(r.code == 0);
-    CHECK(lines(r.out) == 12);
+    CHECK(lines(r.out) == bcc::test::plan_candidate_count());  // one JSON line per candidate
     CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
     r = bccvol(t, "plan --target-error -1");
     CHECK(r.code == 2);

@@ -35,6 +35,14 @@ inline void fill(Volume& v, const std::function<double(const Vec3&)>& f) {
                 }
 }
 
+// The candidates bccvol plan tries (lib/eval/plan.cpp): every kernel on the samples, and
+// each non-interpolating one prefiltered too.
+inline int plan_candidate_count() {
+    int n = 0;
+    for (const Kernel& k : kernels()) n += k.interpolating ? 1 : 2;
+    return n;
+}
+
 // Calls visit(k) for every lattice point k (lattice coordinates) within radius r of p
 // in the L-inf norm.
 inline void for_lattice_points_near(LatticeKind kind, const Vec3& p, double r,

@@ -1,3 +1,5 @@
+#include "test_helpers.h"
+
 #include <eval/plan.h>
 #include <resample/resample.h>
 #include <util/error.h>
@@ -13,8 +15,7 @@ TEST_CASE("plan finds, per kernel, a lattice meeting the target and ranks them",
     o.eval_samples = 4000;
     o.max_samples = 3e5;
     const PlanResult p = plan(find_function("ml"), o);
-    // 8 kernels on samples + the 4 non-interpolating ones prefiltered.
-    REQUIRE(p.rows.size() == 12);
+    REQUIRE(int(p.rows.size()) == test::plan_candidate_count());
     REQUIRE(p.fewest >= 0);
     int reached = 0;
     for (const PlanRow& r : p.rows) {

@@ -146,8 +146,10 @@ TEST_CASE("render gl: the sphere's depth and normals are the analytic ones, top 
             const Volume v = sphere_volume(k);
             const double half_step = 0.5 * world_step(v.spec, scene.step);
             // Smooth kernels (C2: tricubic, quintic) to 1 degree; the C0 ones have a gradient
-            // constant per cell, which on this lattice is off by up to 6 degrees.
-            const double max_angle = k.continuity >= 2 ? 1.0 : 6.0;
+            // constant per cell, which on this lattice is off by up to 6 degrees. The C0
+            // cosine-weighted one is, near each coset's points (W = 1), that coset's trilinear
+            // alone on a grid twice as coarse, plus grad W (T0 - T1): 6.3 measured, held to 7.
+            const double max_angle = k.continuity >= 2 ? 1.0 : (test::polynomial_pieces(k) ? 6.0 : 7.0);
             for (const KernelVariant& kv : variants(k)) {
                 INFO(to_string(kv) << " on " << v.spec.size_string());
                 GlRayCaster rc(v, kv, scene, ShaderLibrary());

@@ -10,6 +10,7 @@ src=$2
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$src/scripts/stability.sh" --build "$build" --out "$out" --quick --quiet > "$out/stdout.txt"
+"$build/bccvol" kernels --json > "$out/kernels.jsonl"
 for f in stability.md stability.csv stability.jsonl; do [ -s "$out/$f" ] || { echo "missing $f" >&2; exit 1; }; done
 grep -q "^# Stability where methods fail" "$out/stdout.txt"
 for py in python3 /usr/bin/python3 ""; do
@@ -79,9 +80,11 @@ for r in br:
     for key in ("min_G", "min_G_eff", "noise_gain", "condition"):
         assert key in r["report"], key
 
-# 4. float32: nonzero and tiny
+# 4. float32: every kernel a prefilter makes coefficients for (the registry's, in its order),
+# nonzero and tiny
 fl = by["float32"]
-assert [r["kernel"] for r in fl] == ["cc-tricubic", "bcc-quintic", "bcc-trilinear", "bcc-tricubic"], fl
+registry = [json.loads(l) for l in open(out + "/kernels.jsonl")]
+assert [r["kernel"] for r in fl] == [k["name"] for k in registry if not k["interpolating"]], fl
 for r in fl:
     assert 0 < r["max_diff"] < 1e-5, r
     assert r["l2_difference"] != 0 and abs(r["l2_difference"]) < 1e-4 * r["l2_double"], r
