@@ -187,9 +187,10 @@ TEST_CASE("kernels are C^k across their knot planes, k the registry's continuity
     // polynomial_pieces), the fit has degree m = d + 4 instead. Its error in the j-th
     // derivative is of order h^(m+1-j) max |f^(m+1)| (for j = 1 exactly h^m / (m+1) times
     // it). Along an axis normal P has degree d and W's derivatives are at most pi^r / 6,
-    // so max |f^(m+1)| < 1e4 for d <= 3, and at h = 0.01 the error is below 1e-7 for
-    // j <= 3: far under the 1e-6 agreement and the 1e-3 jump. The test checks that bound
-    // on every probe rather than trusting it: the fits of degree m and m + 1 must agree.
+    // so max |f^(m+1)| < 1e4 for d <= 3, and at h = 0.01 the error is of order 1e-9 for
+    // j <= 2 and 1e-6 for j = 3: under the 1e-6 agreement asked of the orders <= k (k <= 2)
+    // and far under the 1e-3 jump asked of order k + 1. The test checks that bound on every
+    // probe rather than trusting it: the fits of degree m and m + 1 must agree.
     std::mt19937 rng(29);
     for (const Kernel& k : kernels()) {
         if (k.continuity < 0) continue;
