@@ -35,6 +35,14 @@ inline void fill(Volume& v, const std::function<double(const Vec3&)>& f) {
                 }
 }
 
+// The candidates bccvol plan tries (lib/eval/plan.cpp): every kernel on the samples, and
+// each non-interpolating one prefiltered too.
+inline int plan_candidate_count() {
+    int n = 0;
+    for (const Kernel& k : kernels()) n += k.interpolating ? 1 : 2;
+    return n;
+}
+
 // Calls visit(k) for every lattice point k (lattice coordinates) within radius r of p
 // in the L-inf norm.
 inline void for_lattice_points_near(LatticeKind kind, const Vec3& p, double r,
@@ -132,6 +140,11 @@ inline double distance_to_other_planes(const std::vector<KnotPlane>& planes, con
     }
     return d;
 }
+
+// Whether the kernel is piecewise polynomial of the row's degree, so that a fit of that
+// degree recovers its derivatives exactly. The cosine-weighted family is not: on each
+// piece it is a polynomial of the row's degree times the analytic weight W (kernel.h).
+inline bool polynomial_pieces(const Kernel& k) { return k.family != Family::CosineWeighted; }
 
 // The derivatives of orders 0..deg at t = 0 of the degree-deg polynomial through
 // f(x + j h n/|n|), j = 0..deg: exact when f is one polynomial on that segment.
