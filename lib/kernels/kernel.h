@@ -9,6 +9,8 @@
 
 namespace bcc {
 
+struct TensorProfile;  // kernels/tensor_profile.h
+
 enum class Form { PP, B };
 const char* to_string(Form f);
 Form parse_form(const std::string& s);  // "pp" | "b"
@@ -35,6 +37,9 @@ struct Kernel {
     EvalFn bform;           // B-form: the kernel evaluated at each neighbour, summed
     KernelFn value;         // the kernel at an offset
     const char* glsl;       // GLSL function name in shaders/
+    // The 1-D factor of a tensor-product CC kernel (resampling filters axis by axis);
+    // nullptr for every other kernel.
+    const TensorProfile* tensor = nullptr;
 };
 
 const std::vector<Kernel>& kernels();

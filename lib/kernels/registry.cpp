@@ -2,6 +2,7 @@
 #include <kernels/box_spline.h>
 #include <kernels/cc_kernels.h>
 #include <kernels/kernel.h>
+#include <kernels/tensor_profile.h>
 #include <util/error.h>
 
 namespace bcc {
@@ -16,15 +17,16 @@ Form parse_form(const std::string& s) {
 
 // The one table (DESIGN.md §4). Columns: name, lattice, description, support (L-inf
 // half-width, lattice units), degree, C^k, interpolating, prefilter, points weighted,
-// Table 1 NN fetches, LIN fetches (0 = n.a.), pp-form, B-form, kernel, GLSL function.
+// Table 1 NN fetches, LIN fetches (0 = n.a.), pp-form, B-form, kernel, GLSL function, 1-D tensor
+// profile (CC tensor-product kernels only).
 const std::vector<Kernel>& kernels() {
     static const std::vector<Kernel> table = {
         {"cc-nearest", LatticeKind::CC, "nearest neighbour", 0.5, 0, -1, true, "", 1, 1, 0,
-         cc_nearest, cc_nearest, cc_nearest_value, "cc_nearest"},
+         cc_nearest, cc_nearest, cc_nearest_value, "cc_nearest", &nearest_profile},
         {"cc-trilinear", LatticeKind::CC, "trilinear B-spline", 1.0, 1, 0, true, "", 8, 8, 1,
-         cc_trilinear_pp, cc_trilinear_b, cc_trilinear_value, "cc_trilinear"},
+         cc_trilinear_pp, cc_trilinear_b, cc_trilinear_value, "cc_trilinear", &linear_profile},
         {"cc-tricubic", LatticeKind::CC, "tricubic B-spline", 2.0, 3, 2, false, "cc-tricubic", 64, 64, 8,
-         cc_tricubic_pp, cc_tricubic_b, cc_tricubic_value, "cc_tricubic"},
+         cc_tricubic_pp, cc_tricubic_b, cc_tricubic_value, "cc_tricubic", &cubic_profile},
         {"bcc-nearest", LatticeKind::BCC, "nearest neighbour (Voronoi cell)", 1.0, 0, -1, true, "", 1, 1, 0,
          bcc_nearest, bcc_nearest, bcc_nearest_value, "bcc_nearest"},
         {"bcc-linear", LatticeKind::BCC, "linear box spline", 2.0, 1, 0, true, "", 4, 4, 0,
