@@ -1,5 +1,6 @@
 #include <kernels/reconstructor.h>
 #include <resample/resample.h>
+#include <resample/separable.h>
 #include <util/error.h>
 #include <util/progress.h>
 #include <util/random.h>
@@ -43,14 +44,32 @@ Volume resample_function(const Function& f, const LatticeSpec& target, bool quie
     return out;
 }
 
-Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
-    const Reconstructor rec(src, k, Form::PP);
-    Volume out(target);
-    fill(out, "resample", quiet, rec);
+namespace {
+
+void describe(Volume& out, const Volume& src, const Kernel& k) {
     auto it = src.meta.find("bccvol:source");
     out.meta["bccvol:source"] = (it != src.meta.end() ? it->second : std::string("volume")) +
                                 " reconstructed with " + k.name + " on " + to_string(src.spec.kind) + " " +
                                 src.spec.size_string();
+}
+
+}  // namespace
+
+Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
+    if (!separable_applies(src, k)) return resample_volume_pointwise(src, k, target, quiet);
+    check_lattice(k, src.spec, "the volume");
+    Volume out(target);
+    Progress progress("resample", std::uint64_t(target.coset_count()) * target.stored_dims()[2], quiet);
+    resample_separable(src, k, out, progress);
+    describe(out, src, k);
+    return out;
+}
+
+Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
+    const Reconstructor rec(src, k, Form::PP);
+    Volume out(target);
+    fill(out, "resample", quiet, rec);
+    describe(out, src, k);
     return out;
 }
 

@@ -8,8 +8,12 @@
 namespace bcc {
 
 Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet);
-// Reconstructs src with kernel k (pp-form) at every target sample.
+// Reconstructs src with kernel k (pp-form) at every target sample: axis by axis where the
+// kernel is a tensor product on a CC source (resample/separable.h), else pointwise.
 Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
+// The general path: the kernel's 3-D pp-form evaluator at each target sample in turn (for
+// every kernel; the reference the separable path is tested against).
+Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
 
 // Adds Gaussian white noise of standard deviation sigma to every stored sample; sample
 // (c,i,j,k) gets normal number (its storage position) of stream `seed`.
