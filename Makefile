@@ -9,7 +9,7 @@ PACKAGES := build-essential cmake pkg-config \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
-  python3 python3-matplotlib
+  python3 python3-matplotlib teem-apps
 
 .PHONY: all deps build test demo bench tables clean
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# make bench: kernel evaluation speed (ratios in one run) and the peak memory of a
-# 256^3 CC -> BCC resample, written to results/bench.txt.
+# make bench: kernel evaluation speed (ratios in one run), the peak memory of a
+# 256^3 CC -> BCC resample and resampling speed against teem-unu (bench_resample_teem.sh),
+# written to results/bench.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -24,4 +25,6 @@ trap 'rm -rf "$tmp"' EXIT
   python3 "$here/peak_rss.py" "$build/bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
   python3 "$here/peak_rss.py" "$build/bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
   "$build/bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
+  echo
+  "$here/bench_resample_teem.sh" --build "$build"
 } | tee "$out/bench.txt"
