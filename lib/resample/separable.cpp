@@ -20,10 +20,14 @@ std::atomic<std::uint64_t> separable_runs{0};
 // One axis of one target coset: for every target sample along it (padding included) the
 // storage offsets of its taps in the source axis, clamped to the source's stored range as
 // CosetView clamps, and their weights. Sample s's taps are [s * taps, (s + 1) * taps).
+// `start` is the same clamping for a source line with taps - 1 copies of each edge sample
+// on either side: sample s weights that line's elements start[s] .. start[s] + taps - 1,
+// so the x pass reads taps consecutive elements and no index per tap.
 struct AxisFilter {
     int taps = 0;
     int n = 0;                   // target samples (stored) on this axis
     std::vector<int> index;      // source storage offsets
+    std::vector<int> start;      // first tap in the edge-extended line
     std::vector<double> weight;
     std::vector<int> used;       // the distinct source offsets referenced, ascending
 };
@@ -35,6 +39,7 @@ AxisFilter axis_filter(const TensorProfile& p, const LatticeSpec& src, const Lat
     f.taps = p.taps;
     f.n = dst.stored_dims()[a];
     f.index.resize(std::size_t(f.n) * p.taps);
+    f.start.resize(std::size_t(f.n));
     f.weight.resize(std::size_t(f.n) * p.taps);
     const double h = dst.step()[a], lo = dst.box.lo[a];
     const double src_lo = src.box.lo[a], inv_step = 1.0 / src.step()[a];
@@ -45,6 +50,8 @@ AxisFilter axis_filter(const TensorProfile& p, const LatticeSpec& src, const Lat
         const double lat = dst.kind == LatticeKind::CC ? double(i) : double(2 * i + coset);
         const double q = ((lo + lat * h) - src_lo) * inv_step;
         const int i0 = p.taps_at(q, &f.weight[std::size_t(s) * p.taps]);
+        // Taps wholly beyond an edge all read that edge sample, extended line or not.
+        f.start[std::size_t(s)] = std::clamp(i0, first - (p.taps - 1), last) - first + (p.taps - 1);
         for (int t = 0; t < p.taps; ++t) {
             const int offset = std::clamp(i0 + t, first, last) - first;
             f.index[std::size_t(s) * p.taps + t] = offset;
@@ -81,9 +88,9 @@ void weighted_rows(Out* __restrict d, const double* const* p, const double* w, i
     }
 }
 
-// A thread's buffers: source rows filtered along x, and the ring of x-y filtered slices.
+// A thread's buffers: one edge-extended source row, source rows filtered along x, and the ring of x-y filtered slices.
 struct Scratch {
-    std::vector<double> rows, ring;
+    std::vector<double> line, rows, ring;
 };
 
 // One target coset. Work goes in chunks of output z slices; a chunk keeps the x-then-y
@@ -99,17 +106,23 @@ struct CosetJob {
 
     // Source slice `s` filtered along x (only the rows y references), then along y.
     template <int TAPS>
-    void xy_slice(int s, double* rows, double* dst) const {
+    void xy_slice(int s, double* line, double* rows, double* dst) const {
         const int taps = TAPS > 0 ? TAPS : x.taps;
         const float* slice = src + std::size_t(s) * ns[1] * ns[0];
         for (int j : y.used) {
-            const float* __restrict row = slice + std::size_t(j) * ns[0];
+            const float* row = slice + std::size_t(j) * ns[0];
+            double* __restrict e = line;  // the row, edge-extended, in double once
+            for (int t = 0; t < taps - 1; ++t) {
+                e[t] = row[0];
+                e[taps - 1 + ns[0] + t] = row[ns[0] - 1];
+            }
+            for (int i = 0; i < ns[0]; ++i) e[taps - 1 + i] = row[i];
             double* __restrict r = rows + std::size_t(j) * x.n;
-            const int* ix = x.index.data();
             const double* wx = x.weight.data();
-            for (int i = 0; i < x.n; ++i, ix += taps, wx += taps) {
-                double acc = wx[0] * row[ix[0]];
-                for (int t = 1; t < taps; ++t) acc += wx[t] * row[ix[t]];
+            for (int i = 0; i < x.n; ++i, wx += taps) {
+                const double* v = e + x.start[std::size_t(i)];
+                double acc = wx[0] * v[0];
+                for (int t = 1; t < taps; ++t) acc += wx[t] * v[t];
                 r[i] = acc;
             }
         }
@@ -126,6 +139,8 @@ struct CosetJob {
         // Grown once per thread and reused: fresh pages would cost a fault each.
         std::vector<double>& rows = scratch.rows;
         std::vector<double>& ring = scratch.ring;
+        std::vector<double>& line = scratch.line;
+        if (line.size() < std::size_t(ns[0] + 2 * (taps - 1))) line.resize(std::size_t(ns[0] + 2 * (taps - 1)));
         if (rows.size() < std::size_t(ns[1]) * x.n) rows.resize(std::size_t(ns[1]) * x.n);
         if (ring.size() < std::size_t(taps) * out_slice()) ring.resize(std::size_t(taps) * out_slice());
         std::vector<int> held(std::size_t(taps), -1);  // source slice in each ring slot
@@ -135,7 +150,7 @@ struct CosetJob {
                 const int s = z.index[std::size_t(kt) * taps + t];
                 double* slot = ring.data() + std::size_t(s % taps) * out_slice();
                 if (held[std::size_t(s % taps)] != s) {
-                    xy_slice<TAPS>(s, rows.data(), slot);
+                    xy_slice<TAPS>(s, line.data(), rows.data(), slot);
                     held[std::size_t(s % taps)] = s;
                 }
                 p[t] = slot;
