@@ -64,7 +64,7 @@ AxisFilter axis_filter(const TensorProfile& p, const LatticeSpec& src, const Lat
 }
 
 // d[i] = sum over t of w[t] p[t][i], accumulated from t = 0 upward as the 3-D evaluators
-// accumulate. TAPS > 0 fixes the tap count at compile time so GCC unrolls the taps and
+// accumulate. TAPS > 0 fixes the tap count at compile time, so GCC unrolls the taps and
 // vectorises over i; TAPS == 0 is the same sum for any count.
 template <int TAPS, class Out>
 void weighted_rows(Out* __restrict d, const double* const* p, const double* w, int taps, int n) {
@@ -81,14 +81,16 @@ void weighted_rows(Out* __restrict d, const double* const* p, const double* w, i
             d[i] = Out(acc);
         }
     } else {
-        std::vector<double> acc(std::size_t(n), 0.0);
-        for (int t = 0; t < taps; ++t)
-            for (int i = 0; i < n; ++i) acc[std::size_t(i)] += w[t] * p[t][i];
-        for (int i = 0; i < n; ++i) d[i] = Out(acc[std::size_t(i)]);
+        for (int i = 0; i < n; ++i) {
+            double acc = w[0] * p[0][i];
+            for (int t = 1; t < taps; ++t) acc += w[t] * p[t][i];
+            d[i] = Out(acc);
+        }
     }
 }
 
-// A thread's buffers: one edge-extended source row, source rows filtered along x, and the ring of x-y filtered slices.
+// A thread's buffers: one edge-extended source row, the source rows filtered along x, and
+// the ring of x-y filtered source slices.
 struct Scratch {
     std::vector<double> line, rows, ring;
 };
