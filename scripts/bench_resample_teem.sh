@@ -24,8 +24,8 @@ while [ $# -gt 0 ]; do
     *) echo "bench_resample_teem.sh: unknown argument '$1' (expected --build DIR, --data FILE.nhdr, --rounds N)" >&2; exit 2 ;;
   esac
 done
-bccvol="$build/bccvol"
-[ -x "$bccvol" ] || { echo "bench_resample_teem.sh: expected the bccvol binary at $bccvol (run make first)" >&2; exit 1; }
+quiet=1
+. "$here/common.sh"
 echo "resample against teem-unu (whole process, median of $rounds alternating rounds):"
 if ! command -v teem-unu >/dev/null; then
   echo "  skipped: teem-unu not found (Debian package teem-apps)"
@@ -45,10 +45,12 @@ extra=()
 if grep -q -- '--force' <<<"$help"; then extra+=(--force); fi
 if grep -q -- '--filter' <<<"$help"; then extra+=(--filter point); fi
 
-# timed NAME CMD...: runs CMD, appends "NAME user sys wall" (seconds) to $tmp/times.
+# timed NAME OUTPUT CMD...: runs CMD, appends "NAME user sys wall" (seconds) to $tmp/times.
+# OUTPUT is removed first, so that no run pays for deleting the last run's file.
 timed() {
-  local name=$1 TIMEFORMAT="$1 %3U %3S %3R"
-  shift
+  local TIMEFORMAT="$1 %3U %3S %3R"
+  rm -f "$2"
+  shift 2
   { time "$@" >/dev/null 2>"$tmp/err" || { cat "$tmp/err" >&2; exit 1; }; } 2>>"$tmp/times"
 }
 
@@ -60,9 +62,9 @@ echo "  $(basename "$data") -> cc $size float; bccvol flags: ${extra[*]:-(none)}
 for r in $(seq "$rounds"); do
   for job in tent:cc-trilinear cubic:1,0:cc-tricubic; do
     unu_k=${job%:*} bcc_k=${job##*:}
-    timed "bccvol.$bcc_k" "$bccvol" resample "$data" --kernel "$bcc_k" "${extra[@]}" --lattice cc --size "$size" \
+    timed "bccvol.$bcc_k" "$tmp/b.$bcc_k.nrrd" "$bccvol" resample "$data" --kernel "$bcc_k" "${extra[@]}" --lattice cc --size "$size" \
       -o "$tmp/b.$bcc_k.nrrd" -q
-    timed "unu.$bcc_k" teem-unu resample -i "$data" -s x1.5 x1.5 x1.5 -k "$unu_k" -c node -t float \
+    timed "unu.$bcc_k" "$tmp/u.$bcc_k.nrrd" teem-unu resample -i "$data" -s x1.5 x1.5 x1.5 -k "$unu_k" -c node -t float \
       -o "$tmp/u.$bcc_k.nrrd"
   done
 done
@@ -76,7 +78,7 @@ done
 # CC -> BCC at --samples-ratio 0.7 against CC -> CC at the same ratio (VDB out on both sides).
 for r in $(seq "$rounds"); do
   for lat in bcc cc; do
-    timed "$lat.ratio" "$bccvol" resample "$data" --kernel cc-tricubic "${extra[@]}" --lattice "$lat" \
+    timed "$lat.ratio" "$tmp/$lat.vdb" "$bccvol" resample "$data" --kernel cc-tricubic "${extra[@]}" --lattice "$lat" \
       --samples-ratio 0.7 -o "$tmp/$lat.vdb" -q
   done
 done
