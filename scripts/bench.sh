@@ -27,4 +27,6 @@ trap 'rm -rf "$tmp"' EXIT
   python3 "$here/peak_rss.py" "$bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
   python3 "$here/peak_rss.py" "$bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
   "$bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
+  echo
+  "$here/bench_resample_teem.sh" --build "$build"
 } | tee "$out/bench.txt"

@@ -41,6 +41,7 @@ TEST_CASE("registry rows are complete and consistent", "[kernels][traits]") {
                                 k.family == Family::CosineWeighted || k.family == Family::DcSpline;
         if (bcc_family) CHECK(k.lattice == LatticeKind::BCC);
         if (k.family == Family::TensorBSpline) CHECK(k.lattice == LatticeKind::CC);
+        if (k.tensor) CHECK(k.lattice == LatticeKind::CC);  // axis-by-axis resampling of one CC grid
         CHECK(k.default_epsilon >= 0);
         if (k.interpolating) CHECK(k.default_epsilon == 0);
         if (k.lattice == LatticeKind::CC) {

@@ -11,6 +11,8 @@
 
 namespace bcc {
 
+struct TensorProfile;  // kernels/tensor_profile.h
+
 enum class Form { PP, B };
 const char* to_string(Form f);
 Form parse_form(const std::string& s);  // "pp" | "b"
@@ -67,6 +69,9 @@ struct Kernel {
     bool mirror_boundary = false;  // has the recursive causal/anti-causal (mirror) prefilter
     Alternating alternating = Alternating::NotApplicable;
     const char* cc_counterpart = "";  // BCC kernels: the CC kernel the sweeps compare it with
+    // The 1-D factor of a tensor-product CC kernel: resampling then filters axis by axis
+    // (lib/resample/separable.cpp); nullptr for every other kernel.
+    const TensorProfile* tensor = nullptr;
     EvalFn pp = nullptr;        // piecewise-polynomial form (one sort / separable weights)
     EvalFn bform = nullptr;     // B-form: the kernel evaluated at each neighbour, summed
     KernelFn value = nullptr;   // the kernel at an offset

@@ -4,6 +4,7 @@
 #include <kernels/box_spline.h>
 #include <kernels/cc_kernels.h>
 #include <kernels/kernel.h>
+#include <kernels/tensor_profile.h>
 #include <util/error.h>
 
 namespace bcc {
@@ -52,15 +53,17 @@ const std::vector<Kernel>& kernels() {
         {.name = "cc-nearest", .lattice = LatticeKind::CC, .family = Family::Nearest,
          .description = "nearest neighbour", .support_radius = 0.5, .degree = 0, .continuity = -1,
          .interpolating = true, .points = 1, .fetch_nn = 1, .fetch_lin = 0, .knots = kNoKnots,
+         .tensor = &nearest_profile,
          .pp = cc_nearest, .bform = cc_nearest, .value = cc_nearest_value, .glsl = "cc_nearest"},
         {.name = "cc-trilinear", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
          .description = "trilinear B-spline", .support_radius = 1.0, .degree = 1, .continuity = 0,
          .interpolating = true, .points = 8, .fetch_nn = 8, .fetch_lin = 1, .knots = kAxisKnots,
+         .tensor = &linear_profile,
          .pp = cc_trilinear_pp, .bform = cc_trilinear_b, .value = cc_trilinear_value, .glsl = "cc_trilinear"},
         {.name = "cc-tricubic", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
          .description = "tricubic B-spline", .support_radius = 2.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 64, .fetch_nn = 64, .fetch_lin = 8, .knots = kAxisKnots,
-         .mirror_boundary = true,
+         .mirror_boundary = true, .tensor = &cubic_profile,
          .pp = cc_tricubic_pp, .bform = cc_tricubic_b, .value = cc_tricubic_value, .glsl = "cc_tricubic"},
         {.name = "bcc-nearest", .lattice = LatticeKind::BCC, .family = Family::Nearest,
          .description = "nearest neighbour (Voronoi cell)", .support_radius = 1.0, .degree = 0, .continuity = -1,
