@@ -21,6 +21,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 find_package(Threads REQUIRED)
+# NIfTI input through Debian's nifticlib (libnifti2-dev: libnifti2, which reads NIfTI-1 and -2,
+# and its znzlib). Not through its NIFTIConfig.cmake: Debian 12's NIFTITargets.cmake names
+# /usr/lib/libznz.so.3.0.0 (the library is under /usr/lib/x86_64-linux-gnu) and nifti_tool
+# (not installed), so find_package(NIFTI) stops every configure with "does not exist".
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(NIFTI_ZNZ_LIBRARY znz REQUIRED)
+add_library(bccvol_nifti INTERFACE)
+target_include_directories(bccvol_nifti SYSTEM INTERFACE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(bccvol_nifti INTERFACE ${NIFTI2_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ZLIB::ZLIB m)
 
 configure_file(lib/version.h.in ${CMAKE_BINARY_DIR}/generated/bccvol_version.h @ONLY)
 
@@ -39,6 +49,7 @@ target_link_libraries(bccvol_lib PUBLIC OpenVDB::openvdb TBB::tbb ZLIB::ZLIB PNG
 # Threaded FFTW plans for the prefilter (Debian's libfftw3-dev ships libfftw3_threads).
 find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
 target_link_libraries(bccvol_lib PUBLIC ${FFTW3_THREADS_LIBRARY})
+target_link_libraries(bccvol_lib PRIVATE bccvol_nifti)  # only lib/io/nifti.cpp includes nifticlib
 
 file(GLOB BCCVOL_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(bccvol ${BCCVOL_CLI_SOURCES})
@@ -61,7 +72,7 @@ enable_testing()
 include(Catch)
 file(GLOB BCCVOL_TEST_SOURCES CONFIGURE_DEPENDS tests/test_*.cpp)
 add_executable(bccvol-tests tests/main.cpp ${BCCVOL_TEST_SOURCES})
-target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2)
+target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2 bccvol_nifti)  # test_nifti writes with nifticlib
 target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

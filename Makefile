@@ -9,7 +9,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 # python3-imath; without it every configure prints a missing-file error for it.
 PACKAGES := build-essential cmake pkg-config python3-imath \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
-  libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev \
+  libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
   python3 python3-matplotlib
 

@@ -1,4 +1,5 @@
 #include <io/format.h>
+#include <io/nifti.h>
 #include <io/nrrd.h>
 #include <io/vdb_file.h>
 #include <util/error.h>
@@ -16,6 +17,7 @@ namespace {
 Volume read_vdb_file(const std::string& path, const RawLayout*) { return read_vdb(path); }
 Volume read_nrrd_file(const std::string& path, const RawLayout*) { return read_nrrd(path); }
 Volume read_raw_file(const std::string& path, const RawLayout* layout) { return read_raw(path, *layout); }
+Volume read_nifti_file(const std::string& path, const RawLayout*) { return read_nifti(path); }
 
 bool ends_with_nocase(const std::string& s, const std::string& suffix) {
     if (s.size() < suffix.size()) return false;
@@ -48,6 +50,8 @@ const std::vector<VolumeFormat>& volume_formats() {
         {"VDB", {".vdb"}, std::string("\x20\x42\x44\x56\0\0\0\0", 8), read_vdb_file, write_vdb, ".vdb",
          {LatticeKind::CC, LatticeKind::BCC}},
         {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd, ".nrrd", {LatticeKind::CC}},
+        // Read only (a scan comes in; bccvol writes VDB and NRRD). Its magic is not at the start.
+        {"NIfTI", {".nii", ".nii.gz"}, "", read_nifti_file, nullptr, "", {LatticeKind::CC}, false, "", looks_like_nifti},
         {"raw", {}, "", read_raw_file, nullptr, "", {LatticeKind::CC}, true, "raw with --dims/--type"},
     };
     return formats;
@@ -60,6 +64,8 @@ const VolumeFormat* format_by_content(const std::string& path) {
     head.resize(std::fread(&head[0], 1, head.size(), f.get()));
     for (const VolumeFormat& v : volume_formats())
         if (!v.magic.empty() && head.compare(0, v.magic.size(), v.magic) == 0) return &v;
+    for (const VolumeFormat& v : volume_formats())
+        if (v.detect && v.detect(path)) return &v;
     return nullptr;
 }
 

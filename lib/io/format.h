@@ -24,14 +24,17 @@ struct VolumeFormat {
     // Headerless data: chosen only by an explicit layout (--dims/--type), never by name or content.
     bool needs_layout = false;
     const char* layout_help = "";         // how a user asks for it, when needs_layout
+    // Content test for a format whose signature is not its leading bytes (NIfTI-1's magic is
+    // at byte 344, and a .nii.gz must be decompressed first); nullptr: `magic` alone decides.
+    bool (*detect)(const std::string& path) = nullptr;
 
     bool holds(LatticeKind k) const;
 };
 
 const std::vector<VolumeFormat>& volume_formats();
 
-// By content: the first format whose magic the file starts with; nullptr if none (or the
-// file cannot be read; read_volume checks readability first).
+// By content: the first format whose magic the file starts with or whose detect accepts it;
+// nullptr if none (or the file cannot be read; read_volume checks readability first).
 const VolumeFormat* format_by_content(const std::string& path);
 // By name, case-insensitively: the format reading this extension (write: writing it).
 const VolumeFormat* format_by_extension(const std::string& path, bool write);

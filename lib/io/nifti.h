@@ -1,0 +1,31 @@
+#pragma once
+// NIfTI-1 and NIfTI-2 single-file volumes (.nii, .nii.gz), read through Debian's nifticlib
+// (libnifti2): scalar 3-D data (or 4-D with one volume) of any real datatype, as a CC volume.
+// docs/DESIGN.md §3 says what is read, what is refused and why the samples do not go
+// through nifticlib's own data reader.
+#include <lattice/volume.h>
+
+#include <cstddef>
+#include <string>
+
+namespace bcc {
+
+// Box = [0, n-1] * |pixdim| per axis, voxel 0 at the origin; an axis with a negative pixdim is
+// flipped as the NRRD reader does it. Samples become float32 after scl_slope/scl_inter.
+// meta: bccvol:source "nifti:PATH", bccvol:nifti_qform / bccvol:nifti_sform when the file has
+// them. An oblique (not diagonal) qform or sform gives one "bccvol: warning:" line on stderr
+// unless `warn` is false. Throws bcc::Error "PATH: ..." (expected vs given) for everything
+// else, before allocating anything the file's size cannot back.
+Volume read_nifti(const std::string& path, bool warn = true);
+
+// The fuzzing entry point: the same reader over bytes in memory. nifticlib opens files by
+// name only (and decides on gzip by the name), so the bytes go to a temporary
+// bccvol-nifti-XXXXXX.nii (.nii.gz when `gzip`) under $TMPDIR, removed again whatever happens.
+// Warnings are not printed. Throws what read_nifti throws.
+Volume read_nifti_bytes(const void* data, std::size_t size, bool gzip);
+
+// The format table's content test: the file starts with a NIfTI-1 or NIfTI-2 header
+// (any of its magics), plain or gzip-compressed.
+bool looks_like_nifti(const std::string& path);
+
+}  // namespace bcc
