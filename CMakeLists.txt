@@ -85,6 +85,13 @@ add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<
 add_test(NAME build.configure_clean COMMAND ${CMAKE_SOURCE_DIR}/tests/test_configure_clean.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME docs.design_refs COMMAND ${CMAKE_SOURCE_DIR}/tests/test_design_refs.sh ${CMAKE_SOURCE_DIR})
+# Interop (issue 10): files bccvol writes, read by vdb_print, teem-unu and exrheader; Teem's
+# NRRDs read by bccvol. Skipped (77) only when the tool is missing (make deps installs it) or,
+# for exrheader, when no GL context can be made.
+foreach(check vdb_print unu exrheader teem_nrrd)
+  add_test(NAME interop.${check} COMMAND ${CMAKE_SOURCE_DIR}/tests/test_interop.py $<TARGET_FILE_DIR:bccvol> ${check})
+  set_tests_properties(interop.${check} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
 
 # ---- GL: lib/gl, shaders/ (docs/DESIGN.md §7) --------------------------------------------
 # Every GL call goes through a glad loader generated at build time by Debian's python3-glad

@@ -4,14 +4,16 @@ BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
 
-# Every Debian 12 package the project needs (build, tests, scripts, GL, charts).
+# Every Debian 12 package the project needs (build, tests, scripts, GL, charts). The tests
+# run the tools users read bccvol's files with: vdb_print (libopenvdb-tools), teem-unu
+# (teem-apps), exrheader (openexr).
 # python3-imath: Debian's libimath-dev exports the PyImath target, whose library lives in
 # python3-imath; without it every configure prints a missing-file error for it.
 PACKAGES := build-essential cmake pkg-config python3-imath \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
-  python3 python3-matplotlib
+  python3 python3-matplotlib teem-apps openexr
 
 .PHONY: all deps build test demo bench tables clean
 
