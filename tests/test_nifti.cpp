@@ -267,7 +267,7 @@ TEST_CASE("NIfTI: nifticlib's own writer, .nii and .nii.gz, 3-D and 4-D with one
         }
 }
 
-TEST_CASE("NIfTI: scl_slope and scl_inter are applied; slope 0 (or NaN) means none", "[io][nifti]") {
+TEST_CASE("NIfTI: scl_slope and scl_inter are applied, and slope 0 (or NaN) means none", "[io][nifti]") {
     TempDir t;
     NiftiFile f;
     f.datatype = DT_UINT8;
@@ -341,7 +341,7 @@ TEST_CASE("NIfTI: NaN and Inf float samples arrive as they are (nifticlib's load
     CHECK_THROWS_WITH(check_finite(v, "nan.nii.gz"), Catch::Contains("2 non-finite samples"));
 }
 
-TEST_CASE("NIfTI: the qform and sform are recorded; only an oblique one is called oblique", "[io][nifti]") {
+TEST_CASE("NIfTI: the qform and sform are recorded, and only an oblique one is called oblique", "[io][nifti]") {
     TempDir t;
     NiftiFile f;
     const auto values = values_for(type_cases()[2], std::size_t(f.count()));
@@ -575,7 +575,7 @@ TEST_CASE("NIfTI: the fuzzing entry point reads bytes in memory and leaves no fi
     CHECK(left.empty());
 }
 
-TEST_CASE("cli: a NIfTI scan resamples to BCC; bad ones give one line and exit 1", "[cli][nifti]") {
+TEST_CASE("cli: a NIfTI scan resamples to BCC, and a bad one gives one line and exit 1", "[cli][nifti]") {
     TempDir t;
     NiftiFile f;
     f.dim = {4, 9, 8, 7, 1, 1, 1, 1};
