@@ -143,7 +143,7 @@ TEST_CASE("gl: each way of making a context works here or says why not", "[gl]")
     }
 }
 
-TEST_CASE("gl: backend and fetch names; variants that do not exist are usage errors", "[gl]") {
+TEST_CASE("gl: backend and fetch names, and variants that do not exist are usage errors", "[gl]") {
     CHECK(parse_gl_backend("osmesa") == GlBackend::OSMesa);
     CHECK_THROWS_WITH(parse_gl_backend("glx"), Catch::Contains("expected auto, egl or osmesa"));
     CHECK(parse_fetch("lin") == Fetch::LIN);
