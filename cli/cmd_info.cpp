@@ -103,6 +103,11 @@ Report volume_report(const std::string& file, const Volume& v) {
     if (all.nonfinite) r.line("  non-finite    {nonfinite} samples");
     r.line("  coefficients  {coefficients}");
     r.line("  source        {text_source}");
+    // How resample made the samples from a volume (absent for functions and older files).
+    for (const char* key : {"filter", "reconstruction"}) {
+        auto it = v.meta.find(std::string("bccvol:") + key);
+        if (it != v.meta.end()) r.literal(printf_string("  %-13s %s", key, it->second.c_str()));
+    }
     r.line("  command       {text_command}");
     r.line("  version       {text_version}");
     return r;

@@ -1,5 +1,5 @@
-// bccvol resample (INPUT [--kernel K] | --function F | --pattern P) --lattice cc|bcc
-//                 (--size S | --samples-ratio R | --total-samples N) [--pad P]
+// bccvol resample (INPUT [--kernel K] [--filter point|lowpass] [--force] | --function F | --pattern P)
+//                 --lattice cc|bcc (--size S | --samples-ratio R | --total-samples N) [--pad P]
 //                 [--noise SIGMA --seed S] -o OUT.vdb
 #include "commands.h"
 #include "open_volume.h"
@@ -8,6 +8,7 @@
 #include <io/format.h>
 #include <kernels/kernel.h>
 #include <resample/resample.h>
+#include <resample/resample_volume.h>
 #include <util/error.h>
 
 #include <cstdio>
@@ -19,7 +20,7 @@ namespace {
 
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
-    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output;
+    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter;
     double ratio = 0, total = 0, noise = 0;
     unsigned long long seed = 1;
     int pad = 0;
@@ -43,6 +44,9 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
     if (total && !(a.total >= 8)) throw UsageError("--total-samples: expected N >= 8, given " + number(a.total));
     if (ratio && a.input.path.empty())
         throw UsageError("--samples-ratio is relative to a source volume; for --function or --pattern give --size or --total-samples");
+    if (!a.filter.empty() && parse_filter(a.filter) == Filter::Lowpass && a.input.path.empty())
+        throw UsageError("--filter lowpass is for a volume source: a function or pattern is sampled at every target "
+                         "position as it is (expected --filter point or none)");
     if (a.pad < 0 || a.pad > 64) throw UsageError("--pad: expected 0..64, given " + std::to_string(a.pad));
     check_output(a.output, kind);  // fail before the work, not after
 }
@@ -67,9 +71,14 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
         return resample_function(f, target_spec(a, kind, box_or(a, f.box), 0), a.quiet);
     }
     const Kernel& k = find_kernel(a.kernel);
-    const Volume src = open_volume(a.input, k);
+    Volume src = open_volume(a.input, k);
     const LatticeSpec spec = target_spec(a, kind, box_or(a, src.spec.box), double(src.spec.sample_count()));
-    return resample_volume(src, k, spec, a.quiet);
+    ResampleOptions o;
+    o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
+    o.force = a.input.force;
+    o.quiet = a.quiet;
+    o.source_name = a.input.path;
+    return resample_volume(std::move(src), k, spec, o);
 }
 
 void run(const ResampleArgs& a) {
@@ -79,11 +88,13 @@ void run(const ResampleArgs& a) {
     if (a.noise != 0) add_white_noise(out, a.noise, a.seed);
     out.meta["bccvol:coefficients"] = "samples";
     write_output(out, a.output);
-    if (!a.quiet)
-        std::fprintf(stderr, "wrote %s: %s %s, %llu samples (%llu stored with pad %d)\n", a.output.c_str(),
-                     to_string(out.spec.kind), out.spec.size_string().c_str(),
-                     (unsigned long long)out.spec.sample_count(), (unsigned long long)out.spec.stored_count(),
-                     out.spec.pad);
+    if (a.quiet) return;
+    std::fprintf(stderr, "wrote %s: %s %s, %llu samples (%llu stored with pad %d)\n", a.output.c_str(),
+                 to_string(out.spec.kind), out.spec.size_string().c_str(), (unsigned long long)out.spec.sample_count(),
+                 (unsigned long long)out.spec.stored_count(), out.spec.pad);
+    auto filter = out.meta.find("bccvol:filter"), rec = out.meta.find("bccvol:reconstruction");
+    if (filter != out.meta.end() && rec != out.meta.end())
+        std::fprintf(stderr, "  filter %s; %s\n", filter->second.c_str(), rec->second.c_str());
 }
 
 }  // namespace
@@ -103,8 +114,15 @@ void add_resample(CLI::App& app) {
                                  "nx x ny x nz, the same spacing on every axis, as --samples-ratio picks)")
                        ->type_name("N");
     s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")->capture_default_str();
-    s->add_option("-k,--kernel", a->kernel, "kernel reconstructing a volume source, on its lattice: " + kernel_names())
+    s->add_option("-k,--kernel", a->kernel,
+                  "kernel reconstructing a volume source, on its lattice (samples are prefiltered for a kernel that "
+                  "does not interpolate, unless --force): " + kernel_names())
         ->capture_default_str();
+    s->add_option("--filter", a->filter,
+                  "volume source: point (sample the reconstruction) or lowpass (first remove what the target's "
+                  "Nyquist zone cannot hold); default lowpass when the target has fewer samples per unit volume "
+                  "than the source, else point")
+        ->type_name("point|lowpass");
     s->add_option("--box", a->box, "world box 'x0 y0 z0 x1 y1 z1' (default: the function's, the source's, or -1..1 for a pattern)");
     s->add_option("--noise", a->noise, "add Gaussian white noise of this standard deviation to every sample");
     s->add_option("--seed", a->seed, "seed of the noise")->capture_default_str();

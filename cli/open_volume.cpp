@@ -31,6 +31,10 @@ CLI::Option* add_volume_input(CLI::App& s, VolumeInput& in, const std::string& w
         s.add_option("--endian", in.endian, "raw input: little or big")->capture_default_str();
     }
     if (in.use == VolumeUse::Prefilter) s.add_flag("--force", in.force, "prefilter data that already hold coefficients");
+    if (in.use == VolumeUse::Resample)
+        s.add_flag("--force", in.force,
+                   "reconstruct the source as it is: samples without the prefilter a non-interpolating kernel needs, "
+                   "or another kernel's coefficients");
     if (in.use == VolumeUse::Reconstruct)
         s.add_flag("--force", in.force,
                    "reconstruct from whatever the file holds (samples for a non-interpolating kernel, or another "

@@ -13,7 +13,7 @@
 namespace bcc::cli {
 
 enum class VolumeUse {
-    Resample,     // source samples reconstructed as they are; raw input; --allow-nonfinite
+    Resample,     // raw input; --force, --allow-nonfinite (the coefficient rule: resample_volume.h)
     Prefilter,    // samples (--force: whatever it holds); always finite: the DFT spreads a NaN everywhere
     Reconstruct,  // eval, render: the kernel's coefficients (--force: whatever it holds); --allow-nonfinite
 };

@@ -120,8 +120,10 @@ TEST_CASE("cli: bad files and outputs exit 1, one line, no partial output", "[cl
     auto files = t.files();
     std::sort(files.begin(), files.end());
     CHECK(files == std::vector<std::string>{"cc.vdb", "cut.vdb", "junk.vdb", "nan.nrrd", "short.nrrd"});
-    // The same NaN input is accepted when asked for.
-    CHECK(bccvol(t, "resample " + t / "nan.nrrd --lattice bcc --size 4x4x8 --allow-nonfinite -q -o " + t / "out.vdb").code == 0);
+    // The same NaN input is accepted when asked for (by a kernel that needs no prefilter,
+    // onto a finer lattice: nothing spreads the NaN).
+    CHECK(bccvol(t, "resample " + t / "nan.nrrd --kernel cc-trilinear --lattice bcc --size 4x4x8 --allow-nonfinite -q -o " +
+                        t / "out.vdb").code == 0);
 }
 
 TEST_CASE("cli: eval refuses coefficients that do not belong to the kernel, and says what to run", "[cli]") {
@@ -205,7 +207,8 @@ TEST_CASE("cli: a non-finite input's hint names an option of that command, and f
         {"eval", " --kernel cc-trilinear --at " + t / "pts.txt"},
         {"render", " --kernel cc-trilinear --size 8 -q -o " + t / "n.png"},
         {"prefilter", " --kernel cc-tricubic -q -o " + t / "n.vdb"},
-        {"resample", " --lattice cc --size 4 -q -o " + t / "r.vdb"},
+        // An interpolating kernel onto the source's own grid: no prefilter, no low-pass.
+        {"resample", " --kernel cc-trilinear --lattice cc --size 4 -q -o " + t / "r.vdb"},
     };
     for (const Case& c : cases) {
         INFO(c.command);
@@ -225,6 +228,25 @@ TEST_CASE("cli: a non-finite input's hint names an option of that command, and f
     }
     // The prefilter cannot take such data at all: its message says why rather than naming an option.
     CHECK(options_named(bccvol(t, "prefilter " + t / "nan.nrrd --kernel cc-tricubic -q -o " + t / "n.vdb").err).empty());
+    // resample accepts them, but its own prefilter and low-pass would spread them: a second
+    // refusal names the options that avoid those steps, and following it works.
+    struct Step {
+        std::string args, names, follow;
+    } steps[] = {
+        {" --lattice cc --size 4", "--force", " --force"},
+        {" --kernel cc-trilinear --lattice cc --size 3", "--filter point", " --filter point"},
+    };
+    for (const Step& st : steps) {
+        INFO(st.args);
+        const std::string base = "resample " + t / "nan.nrrd" + st.args + " --allow-nonfinite -q -o " + t / "r2.vdb";
+        const Run r = bccvol(t, base);
+        CHECK(r.code == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK_THAT(r.err, Catch::Contains("non-finite sample") && Catch::Contains(st.names));
+        CHECK(!t.has("r2.vdb"));
+        CHECK(bccvol(t, base + st.follow).code == 0);
+        std::remove((t / "r2.vdb").c_str());
+    }
 }
 
 TEST_CASE("cli: output names follow the format table, case-insensitively, and a bcc volume to NRRD fails first", "[cli]") {
@@ -292,4 +314,68 @@ TEST_CASE("cli: resample --total-samples sizes any source the way --samples-rati
         CHECK(lines(r.err) == 1);
     }
     CHECK(!t.has("x.vdb"));
+}
+
+TEST_CASE("cli: resample prefilters for a kernel that needs it, low-passes onto coarser lattices, and says so", "[cli]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 20 -q -o " + t / "scan.vdb").code == 0);
+    auto info = [&](const std::string& f) { return bccvol(t, "info " + f).out; };
+    auto json = [&](const std::string& f, const std::string& key) {
+        return json_string(bccvol(t, "info " + f + " --json").out, "bccvol:" + key);
+    };
+    // Onto its own grid with the default cc-tricubic: prefiltered, so the samples come back.
+    REQUIRE(bccvol(t, "resample " + t / "scan.vdb --lattice cc --size 20 -q -o " + t / "id.vdb").code == 0);
+    CHECK_THAT(info(t / "id.vdb"), Catch::Contains("filter        point") &&
+                                       Catch::Contains("reconstruction prefiltered for cc-tricubic (epsilon 0)") &&
+                                       Catch::Contains("prefiltered for cc-tricubic (epsilon 0) and reconstructed with cc-tricubic"));
+    CHECK(json(t / "id.vdb", "filter") == "point");
+    auto number = [&](const std::string& f, const std::string& key) {
+        const std::string j = bccvol(t, "info " + f + " --json").out, k = "\"" + key + "\": ";
+        const std::size_t i = j.find(k);
+        return i == std::string::npos ? std::nan("") : std::strtod(j.c_str() + i + k.size(), nullptr);
+    };
+    for (const char* key : {"min", "max"}) CHECK(number(t / "id.vdb", key) == Approx(number(t / "scan.vdb", key)).margin(1e-6));
+    // --force: the samples as they are (the approximating cubic B-spline).
+    REQUIRE(bccvol(t, "resample " + t / "scan.vdb --lattice cc --size 20 --force -q -o " + t / "f.vdb").code == 0);
+    CHECK(json(t / "f.vdb", "reconstruction") == "--force: samples reconstructed as they are");
+    CHECK(number(t / "f.vdb", "max") < number(t / "scan.vdb", "max") - 1e-3);  // the blur lowers the peak
+    // Onto fewer samples: lowpass by default, point when asked; the summary line says which.
+    Run r = bccvol(t, "resample " + t / "scan.vdb --lattice bcc --samples-ratio 0.5 -o " + t / "b.vdb");
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.err, Catch::Contains("filter lowpass rhombic-dodecahedron; prefiltered for cc-tricubic"));
+    CHECK(json(t / "b.vdb", "filter") == "lowpass rhombic-dodecahedron");
+    CHECK_THAT(info(t / "b.vdb"), Catch::Contains("filter        lowpass rhombic-dodecahedron"));
+    REQUIRE(bccvol(t, "resample " + t / "scan.vdb --lattice cc --samples-ratio 0.5 --filter point -q -o " + t / "c.vdb").code == 0);
+    CHECK(json(t / "c.vdb", "filter") == "point");
+    REQUIRE(bccvol(t, "resample " + t / "scan.vdb --lattice cc --samples-ratio 0.5 -q -o " + t / "c.vdb").code == 0);
+    CHECK(json(t / "c.vdb", "filter") == "lowpass cube");
+    // A function is sampled as it is: no filter recorded, and lowpass is a usage error.
+    CHECK_THAT(info(t / "scan.vdb"), !Catch::Contains("filter "));
+    struct Case {
+        std::string args, expect;
+        int code;
+    } cases[] = {
+        {"--function ml --lattice cc --size 8 --filter lowpass", "--filter lowpass is for a volume source", 2},
+        {"--pattern coset-alternating --lattice bcc --size 4x4x8 --filter lowpass", "--filter lowpass is for a volume source", 2},
+        {t / "scan.vdb --lattice cc --size 8 --filter gauss", "--filter: expected point or lowpass, given 'gauss'", 2},
+        // Another kernel's coefficients: the rule eval and render follow.
+        {t / "b.vdb --kernel bcc-linear --lattice cc --size 8", "", 0},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args);
+        const Run run = bccvol(t, "resample " + c.args + " -q -o " + t / "x.vdb");
+        CHECK(run.code == c.code);
+        if (c.code == 0) continue;
+        CHECK_THAT(run.err, Catch::Contains(c.expect));
+        CHECK(lines(run.err) == 1);
+        CHECK(!t.has("x.vdb"));
+    }
+    REQUIRE(bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quintic -q -o " + t / "q.vdb").code == 0);
+    r = bccvol(t, "resample " + t / "q.vdb --kernel bcc-linear --lattice cc --size 8 -q -o " + t / "y.vdb");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("holds coefficients for bcc-quintic") && Catch::Contains("--force"));
+    CHECK(!t.has("y.vdb"));
+    REQUIRE(bccvol(t, "resample " + t / "q.vdb --kernel bcc-linear --lattice cc --size 8 --force -q -o " + t / "y.vdb").code == 0);
+    REQUIRE(bccvol(t, "resample " + t / "q.vdb --kernel bcc-quintic --lattice bcc --size 10x10x20 -q -o " + t / "z.vdb").code == 0);
+    CHECK(json(t / "z.vdb", "reconstruction") == "bcc-quintic coefficients as stored");
 }

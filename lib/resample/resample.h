@@ -8,7 +8,9 @@
 namespace bcc {
 
 Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet);
-// Reconstructs src with kernel k (pp-form) at every target sample.
+// Reconstructs src with kernel k (pp-form) at every target sample, from whatever src holds:
+// the last step of resample_volume(src, k, target, ResampleOptions) (resample_volume.h),
+// which applies the coefficient rule, the filter and the prefilter first; call that one.
 Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
 
 // Adds Gaussian white noise of standard deviation sigma to every stored sample; sample
