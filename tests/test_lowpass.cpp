@@ -136,8 +136,17 @@ TEST_CASE("Nyquist zones: the reciprocal lattice aliases, the zone tiles, its vo
             if (kind == LatticeKind::CC) {
                 for (int a = 0; a < 3; ++a) rep[a] -= 2 * kPi / h[a] * std::round(f[a] * h[a] / (2 * kPi));
             } else {
-                const Vec3 r = reduce_to_bcc_zone({f[0] * h[0] / kPi, f[1] * h[1] / kPi, f[2] * h[2] / kPi});
+                const Vec3 t{f[0] * h[0] / kPi, f[1] * h[1] / kPi, f[2] * h[2] / kPi};
+                const Vec3 r = reduce_to_bcc_zone(t);
                 rep = {kPi * r[0] / h[0], kPi * r[1] / h[1], kPi * r[2] / h[2]};
+                // The representative is an alias: t - r is a point of D3.
+                int sum = 0;
+                for (int a = 0; a < 3; ++a) {
+                    const double m = t[a] - r[a];
+                    REQUIRE(std::fabs(m - std::round(m)) < 1e-9);
+                    sum += int(std::lround(m));
+                }
+                REQUIRE(sum % 2 == 0);
             }
             REQUIRE(z.contains(rep));
             if (!z.contains(f)) continue;
@@ -239,5 +248,21 @@ TEST_CASE("low-pass of a BCC source: its even extension, the zone applied to the
             for (std::size_t s = 0; s < same.coset[c].size(); ++s)
                 change = std::max(change, double(std::fabs(same.coset[c][s] - before.coset[c][s])));
         CHECK(change < 2e-6);
+    }
+}
+
+TEST_CASE("low-pass of the coset-alternating pattern: the BCC zone's vertex frequency", "[lowpass]") {
+    // Primary 1, secondary 0 is 0.5 plus half the character t = (1,0,0) (lattice units), a
+    // vertex of the source's zone: xi_x = pi / h, which a CC target of step H keeps iff
+    // H <= h. Taken for the DC (t mod Z^3) it would always pass.
+    const Box unit{{0, 0, 0}, {1, 1, 1}};
+    const LatticeSpec src = parse_lattice_size(LatticeKind::BCC, "8x8x16", unit, 0);  // h = 1/15
+    for (const auto& [size, kept] : {std::pair<const char*, bool>{"16", true}, {"15", false}}) {
+        INFO("CC " << size);
+        Volume v(src);
+        std::fill(v.coset[0].begin(), v.coset[0].end(), 1.0f);
+        lowpass(v, nyquist_zone(parse_lattice_size(LatticeKind::CC, size, unit, 0)), true);
+        for (int c = 0; c < 2; ++c)
+            for (float x : v.coset[c]) REQUIRE(x == Approx(kept ? 1.0 - c : 0.5).margin(1e-6));
     }
 }
