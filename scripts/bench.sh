@@ -22,6 +22,7 @@ trap 'rm -rf "$tmp"' EXIT
   echo
   echo "resample peak memory (max RSS of the process):"
   python3 "$here/peak_rss.py" "$build/bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
-  python3 "$here/peak_rss.py" "$build/bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
+  python3 "$here/peak_rss.py" "$build/bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --filter point --force --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
+  python3 "$here/peak_rss.py" "$build/bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc-lowpass.vdb" -q
   "$build/bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
 } | tee "$out/bench.txt"

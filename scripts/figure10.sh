@@ -43,8 +43,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 step "resample $(basename "$ct") to BCC and CC with $ratio of its samples"
-"$b" resample "$ct" --kernel cc-tricubic --lattice bcc --samples-ratio "$ratio" -q -o "$work/bcc.vdb"
-"$b" resample "$ct" --kernel cc-tricubic --lattice cc --samples-ratio "$ratio" -q -o "$work/cc.vdb"
+"$b" resample "$ct" --kernel cc-tricubic --filter point --force --lattice bcc --samples-ratio "$ratio" -q -o "$work/bcc.vdb"
+"$b" resample "$ct" --kernel cc-tricubic --filter point --force --lattice cc --samples-ratio "$ratio" -q -o "$work/cc.vdb"
 step "prefilter for bcc-quintic, bcc-tricubic, cc-tricubic"
 "$b" prefilter "$work/bcc.vdb" --kernel bcc-quintic -q -o "$work/bcc-quintic.vdb"
 "$b" prefilter "$work/bcc.vdb" --kernel bcc-tricubic -q -o "$work/bcc-tricubic.vdb"

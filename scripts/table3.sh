@@ -68,7 +68,7 @@ echo "ml ml $vols/ml-cc40-pad2.vdb $vols/ml-bcc28-pad2.vdb 0.5" > "$datasets"
 if [ "$ct" = 1 ]; then
   "$root/datasets/fetch-ct-head.sh" "$data" >&2
   step "resample the head CT onto BCC with 70% of its samples"
-  "$bccvol" resample "$data/ct-head.nhdr" --lattice bcc --samples-ratio 0.7 --kernel cc-trilinear -q -o "$vols/ct-head-bcc.vdb"
+  "$bccvol" resample "$data/ct-head.nhdr" --lattice bcc --samples-ratio 0.7 --kernel cc-trilinear --filter point -q -o "$vols/ct-head-bcc.vdb"
   # 500 HU: bone, the same surface on both lattices (their data ranges, and so the default
   # iso-values, differ after resampling).
   echo "ct-head carp $data/ct-head.nhdr $vols/ct-head-bcc.vdb 500" >> "$datasets"
