@@ -6,6 +6,9 @@
 #include <resample/resample_volume.h>
 #include <util/error.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <cmath>
 #include <cstdio>
 
@@ -57,9 +60,11 @@ Volume extended(const Volume& src, int extra) {
     const int p = s.pad;
     for (int c = 0; c < s.coset_count(); ++c) {
         const CosetView v = src.view(c);
-        for (int k = -p; k < d[2] - p; ++k)
-            for (int j = -p; j < d[1] - p; ++j)
-                for (int i = -p; i < d[0] - p; ++i) out.at(c, i, j, k) = float(v(i, j, k));
+        tbb::parallel_for(tbb::blocked_range<int>(-p, d[2] - p), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = -p; j < d[1] - p; ++j)
+                    for (int i = -p; i < d[0] - p; ++i) out.at(c, i, j, k) = float(v(i, j, k));
+        });
     }
     return out;
 }
