@@ -8,8 +8,11 @@
 namespace bcc {
 
 Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet);
-// Reconstructs src with kernel k (pp-form) at every target sample: axis by axis where the
-// kernel is a tensor product on a CC source (resample/separable.h), else pointwise.
+// Reconstructs src with kernel k (pp-form) at every target sample, from whatever src holds:
+// the last step of resample_volume(src, k, target, ResampleOptions) (resample_volume.h),
+// which applies the coefficient rule, the filter and the prefilter first; call that one.
+// Axis by axis where the kernel is a tensor product on a CC source (resample/separable.h),
+// else pointwise.
 Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
 // The general path: the kernel's 3-D pp-form evaluator at each target sample in turn (for
 // every kernel; the reference the separable path is tested against).
