@@ -123,7 +123,7 @@ TEST_CASE("the default filter: lowpass onto fewer samples per unit volume, point
     CHECK_THROWS_AS(parse_filter("gauss"), UsageError);
 }
 
-TEST_CASE("lowpass removes what the coarser lattice would alias; point aliases it", "[resample]") {
+TEST_CASE("lowpass removes what the coarser lattice would alias, point aliases it", "[resample]") {
     // CC 33^3 over [0,1]^3 holding 0.5 + cos(20 pi x): beyond the Nyquist frequency 16 pi of
     // CC 17^3, whose samples (every second one of the source) see it as cos(12 pi x).
     const Box unit{{0, 0, 0}, {1, 1, 1}};
