@@ -1,16 +1,20 @@
-// bccvol plan --target-error E [--metric l1|l2|max] [--function F]: which lattice, kernel
-// and resolution reach an error with the fewest samples, which reconstructs fastest on the
-// CPU, and which renders the fastest frame.
+// bccvol plan --target-error E [--metric l1|l2|rmse|max|psnr] [--function F | --reference SCAN]:
+// which lattice, kernel and resolution reach an error with the fewest samples, which
+// reconstructs fastest on the CPU, which renders the fastest frame, and how many samples
+// BCC needs at that error against CC.
 #include "commands.h"
 #include "gl_options.h"
 #include "report.h"
 
 #include <eval/plan.h>
+#include <io/format.h>
+#include <io/volume_file.h>
 #include <render/camera.h>
 #include <render/ray_caster_gl.h>
 #include <util/error.h>
 #include <util/progress.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -28,6 +32,13 @@ struct PlanArgs {
     bool json = false, quiet = false, frame = true;
     GlArgs gl;
     std::string image = "256x256";
+    // --reference: the scan, how it is reconstructed onto the candidates (resample's
+    // default kernel), and how each candidate is measured against it.
+    std::string reference, source_kernel = "cc-tricubic";
+    unsigned long long points = 200000;
+    double margin = 0, mask_above = 0;
+    const CLI::Option *function_opt = nullptr, *samples_opt = nullptr, *max_opt = nullptr, *margin_opt = nullptr,
+                      *mask_opt = nullptr, *points_opt = nullptr, *source_kernel_opt = nullptr;
 };
 
 // A rendered frame per candidate that reaches the target: the orbit view of bccvol
@@ -38,7 +49,7 @@ struct Frame {
     Fetch fetch = Fetch::NN;
 };
 
-std::vector<Frame> time_frames(const Function& f, const PlanResult& p, const PlanArgs& a, std::string* renderer) {
+std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const PlanArgs& a, std::string* renderer) {
     std::vector<Frame> out(p.rows.size());
     const GlContext context = open_gl(a.gl);
     *renderer = context.info().renderer;
@@ -50,7 +61,7 @@ std::vector<Frame> time_frames(const Function& f, const PlanResult& p, const Pla
         const PlanRow& r = p.rows[i];
         if (!r.reached) continue;
         if (!a.quiet && Progress::stderr_is_terminal()) std::fprintf(stderr, "plan: frame for %s\n", r.kernel->name);
-        const Volume v = candidate_volume(f, r);
+        const Volume v = candidate_volume(src, r);
         Scene s;
         s.width = w;
         s.height = h;
@@ -71,6 +82,12 @@ std::vector<Frame> time_frames(const Function& f, const PlanResult& p, const Pla
 std::string label(const PlanRow& r) { return std::string(r.kernel->name) + (r.prefiltered ? " (prefiltered)" : ""); }
 std::string lattice_label(const PlanRow& r) { return std::string(to_string(r.spec.kind)) + " " + r.spec.size_string(); }
 
+// The samples at the target error, or why there is no such number.
+std::string at_target_text(const PlanRow& r) {
+    if (std::isfinite(r.samples_at_target)) return printf_string("%.0f", r.samples_at_target);
+    return r.reached ? "(met at the first size)" : "(not reached)";
+}
+
 // One candidate: a JSON line of its own, a row of the text table.
 Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, const std::vector<Frame>* frames,
                   bool fastest_frame, const std::string& renderer) {
@@ -81,6 +98,11 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
     j.add("samples", (unsigned long long)r.spec.sample_count()).add("metric", to_string(o.metric));
     j.add("error", r.error).add("target", o.target).add("ns_per_eval", r.ns_per_eval);
     j.add("fewest_samples", p.fewest == int(i)).add("fastest", p.fastest == int(i));
+    j.add("lattices_tried", r.lattices_tried).add("samples_at_target", r.samples_at_target);
+    for (const EqualError& e : p.pairs)
+        if (e.bcc == int(i)) j.add("compared_with", label(p.rows[e.cc])).add("bcc_over_cc", e.ratio);
+    if (p.best.bcc == int(i) || p.best.cc == int(i))
+        j.add(p.best.bcc == int(i) ? "best_bcc" : "best_cc", true).add("best_bcc_over_cc", p.best.ratio);
     std::string frame;
     if (frames && r.reached) {
         const Frame& f = (*frames)[i];
@@ -89,28 +111,59 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
         frame = printf_string("%.1f (%s)", f.ms, to_string(f.fetch));
     }
     j.text("label", label(r)).text("lattice_size", lattice_label(r)).text("frame", frame);
+    j.text("at_target", at_target_text(r));
     j.text("note", r.reached ? "" : "  (not reached up to this size)");
-    j.line("  {label:%-28s} {lattice_size:%-18s} {samples:%10u} {error:%12.6g} {ns_per_eval:%9.1f} {frame:%10s}{note}");
+    j.line("  {label:%-28s} {lattice_size:%-18s} {samples:%10u} {error:%12.6g} {at_target:%12s} {ns_per_eval:%9.1f} "
+           "{frame:%10s}{note}");
     return j;
 }
 
-const char* const kHow =
+const char* const kHowFunction =
     "how: for each kernel, the sample count was doubled from 4096 until the measured error met the\n"
     "target, then bisected four times between the last miss and the first hit (the error is taken to\n"
-    "fall with resolution); ties in samples go to the lower error. Speed is the measured CPU cost of\n"
-    "one reconstruction on that lattice (200000 points, best of 3); the frame is bccvol render's default\n"
-    "view of that lattice (iso at mid-range, median of 3 frames, the faster of NN and LIN fetches) on\n"
-    "this machine's GL renderer (--no-frame skips it).";
+    "fall with resolution); ties in samples go to the lower error.";
+const char* const kHowScan =
+    "how: every candidate lattice is the scan reconstructed there (with the resample kernel, from the\n"
+    "scan's coefficients for it, made once), prefiltered where the row says so, and measured against the\n"
+    "scan at its own grid points inside the box less the margin (eval --reference). For each kernel the\n"
+    "sample count was doubled from 4096 until the error met the target, then bisected four times between\n"
+    "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the\n"
+    "doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
+const char* const kHowCommon =
+    "'at target' is the sample count at exactly the target error, interpolated log-log (PSNR: linear in\n"
+    "dB) between the last miss and the first hit; BCC/CC compares those counts. Speed is the measured CPU\n"
+    "cost of one reconstruction on that lattice (200000 points, best of 3); the frame is bccvol render's\n"
+    "default view of that lattice (iso at mid-range, median of 3 frames, the faster of NN and LIN fetches)\n"
+    "on this machine's GL renderer (--no-frame skips it).";
+
+// BCC against CC at the target error: each BCC candidate against its registry counterpart,
+// then the best of each lattice.
+void add_equal_error(Report& t, const PlanResult& p) {
+    t.literal("BCC/CC samples at the target error (BCC samples at target / CC samples at target):");
+    for (const EqualError& e : p.pairs)
+        t.literal(printf_string("  %-28s vs %-28s %s", label(p.rows[e.bcc]).c_str(), label(p.rows[e.cc]).c_str(),
+                                std::isfinite(e.ratio) ? printf_string("%.3f", e.ratio).c_str() : "n/a (not bracketed)"));
+    if (p.best.bcc >= 0 && p.best.cc >= 0)
+        t.literal(printf_string("BCC/CC sample ratio at equal error: %.3f (%s, %.0f samples, against %s, %.0f samples)",
+                                p.best.ratio, label(p.rows[p.best.bcc]).c_str(), p.rows[p.best.bcc].samples_at_target,
+                                label(p.rows[p.best.cc]).c_str(), p.rows[p.best.cc].samples_at_target));
+    else
+        t.literal("BCC/CC sample ratio at equal error: n/a (a lattice has no candidate whose search bracketed the target)");
+}
 
 // The text: the table, then the choices and how they were made.
-Report plan_report(const PlanArgs& a, const Function& f, const PlanResult& p, const PlanOptions& o,
+Report plan_report(const PlanArgs& a, const PlanSource& src, const PlanResult& p, const PlanOptions& o,
                    std::vector<Report> rows, const std::vector<Frame>& frames, int fastest_frame,
                    const std::string& renderer) {
     Report t;
-    t.literal(printf_string("target: %s error <= %g on %s (pad %d, %llu points per evaluation)", to_string(o.metric),
-                            o.target, f.name, o.pad, (unsigned long long)o.eval_samples));
-    t.literal(printf_string("  %-28s %-18s %10s %12s %9s %10s", "kernel", "lattice", "samples", "error", "ns/eval",
-                            a.frame ? "ms/frame" : ""));
+    const std::string per_eval = a.reference.empty()
+                                     ? printf_string("%llu points per evaluation", (unsigned long long)o.eval_samples)
+                                     : printf_string("at most %llu of its grid points per evaluation", a.points);
+    t.literal(printf_string("target: %s %s %g on %s (pad %d, %s)", to_string(o.metric),
+                            higher_is_better(o.metric) ? ">=" : "<=", o.target, src.describe().c_str(), o.pad,
+                            per_eval.c_str()));
+    t.literal(printf_string("  %-28s %-18s %10s %12s %12s %9s %10s", "kernel", "lattice", "samples", "error",
+                            "at target", "ns/eval", a.frame ? "ms/frame" : ""));
     t.list("rows", std::move(rows));
     if (p.fewest < 0) {
         t.literal(printf_string("no kernel reaches the target up to %.3g samples (--max-samples)", o.max_samples));
@@ -128,10 +181,27 @@ Report plan_report(const PlanArgs& a, const Function& f, const PlanResult& p, co
                                 lattice_label(ff).c_str(), frames[fastest_frame].ms, a.image.c_str(),
                                 to_string(frames[fastest_frame].fetch), renderer.c_str()));
     }
-    return t.literal(kHow);
+    add_equal_error(t, p);
+    t.literal(a.reference.empty() ? kHowFunction : kHowScan);
+    return t.literal(kHowCommon);
+}
+
+// --reference replaces --function and --samples; its own options need it.
+void check_args(const PlanArgs& a) {
+    if (a.reference.empty()) {
+        for (const CLI::Option* o : {a.margin_opt, a.mask_opt, a.points_opt, a.source_kernel_opt})
+            if (o->count()) throw UsageError(o->get_name() + " is for --reference SCAN: expected --reference with it");
+        return;
+    }
+    if (a.function_opt->count())
+        throw UsageError("--function and --reference are two sources: expected one of them, given both");
+    if (a.samples_opt->count())
+        throw UsageError("--samples counts random points for --function; with --reference give --points N");
+    if (a.points == 0) throw UsageError("--points: expected at least 1, given 0");
 }
 
 PlanOptions options(const PlanArgs& a) {
+    check_args(a);
     PlanOptions o;
     o.target = a.target;
     o.metric = parse_metric(a.metric);
@@ -145,23 +215,40 @@ PlanOptions options(const PlanArgs& a) {
     return o;
 }
 
-void run(const PlanArgs& a) {
-    const PlanOptions o = options(a);
-    const Function& f = find_function(a.function);
-    const PlanResult p = plan(f, o);
+void run_plan(const PlanArgs& a, const PlanSource& src, const PlanOptions& o) {
+    const PlanResult p = plan(src, o);
     std::vector<Frame> frames(p.rows.size());
     std::string renderer;
     int fastest_frame = -1;
     if (a.frame) {
-        frames = time_frames(f, p, a, &renderer);
+        frames = time_frames(src, p, a, &renderer);
         for (int i = 0; i < int(p.rows.size()); ++i)
             if (p.rows[i].reached && (fastest_frame < 0 || frames[i].ms < frames[fastest_frame].ms)) fastest_frame = i;
     }
     std::vector<Report> rows;
     for (std::size_t i = 0; i < p.rows.size(); ++i)
         rows.push_back(row_report(p, o, i, a.frame ? &frames : nullptr, int(i) == fastest_frame, renderer));
-    if (!a.json) return print(plan_report(a, f, p, o, std::move(rows), frames, fastest_frame, renderer), false);
+    if (!a.json) return print(plan_report(a, src, p, o, std::move(rows), frames, fastest_frame, renderer), false);
     for (const Report& r : rows) print(r, true);
+}
+
+void run(const PlanArgs& a) {
+    PlanOptions o = options(a);
+    if (a.reference.empty()) return run_plan(a, FunctionSource(find_function(a.function), o.eval_samples, o.seed), o);
+    const Kernel& k = find_kernel(a.source_kernel);
+    const Volume scan = read_volume(a.reference);
+    ReferenceOptions ro;
+    if (a.margin_opt->count()) ro.margin = a.margin;
+    if (a.mask_opt->count()) ro.mask_above = a.mask_above;
+    ro.points = a.points;
+    ro.seed = a.seed;
+    if (ro.margin && !(*ro.margin >= 0)) throw UsageError("--margin: expected a world distance >= 0");
+    // No lattice beyond the scan's own sample count unless asked: that stores more than the scan.
+    if (!a.max_opt->count()) o.max_samples = std::max(4096.0, double(scan.spec.sample_count()));
+    const ScanSource src(scan, a.reference, k, ro, a.quiet);
+    if (o.metric == ErrorMetric::PSNR && !(src.peak() > 0))
+        throw Error("--metric psnr: the scan '" + a.reference + "' is constant (no peak); expected another metric");
+    run_plan(a, src, o);
 }
 
 }  // namespace
@@ -170,12 +257,31 @@ void add_plan(CLI::App& app) {
     auto a = std::make_shared<PlanArgs>();
     auto* s = app.add_subcommand("plan", "the lattice, kernel and resolution that reach an error most cheaply");
     s->add_option("-e,--target-error", a->target, "the error to reach")->required();
-    s->add_option("-m,--metric", a->metric, "l1 (mu_1), l2 (mu_2) or max")->capture_default_str();
-    s->add_option("-f,--function", a->function, "analytic function: " + function_names())->capture_default_str();
-    s->add_option("-n,--samples", a->samples, "random points per evaluation")->capture_default_str();
-    s->add_option("--seed", a->seed, "seed of the point generator")->capture_default_str();
+    s->add_option("-m,--metric", a->metric,
+                  "l1 (mu_1), l2 (mu_2, the mean squared error), rmse, max, or psnr (--reference; higher is better)")
+        ->capture_default_str();
+    a->function_opt =
+        s->add_option("-f,--function", a->function, "analytic function: " + function_names())->capture_default_str();
+    a->samples_opt =
+        s->add_option("-n,--samples", a->samples, "--function: random points per evaluation")->capture_default_str();
+    s->add_option("--seed", a->seed, "seed of the points (--function) or of the subset (--reference)")
+        ->capture_default_str();
+    s->add_option("-r,--reference", a->reference,
+                  "instead of --function: a cc scan (" + readable_formats(false) +
+                      "); every candidate is made from it and measured against it");
+    a->source_kernel_opt = s->add_option("--resample-kernel", a->source_kernel,
+                                         "--reference: the kernel that reconstructs the scan onto each candidate")
+                               ->capture_default_str();
+    a->points_opt = s->add_option("--points", a->points,
+                                  "--reference: scan grid points per evaluation, a seeded random subset")
+                        ->capture_default_str();
+    a->margin_opt = s->add_option("--margin", a->margin,
+                                  "--reference: world distance cut from each face (default: as eval --reference)");
+    a->mask_opt = s->add_option("--mask-above", a->mask_above, "--reference: only scan points with a value >= T");
     s->add_option("-p,--pad", a->pad, "padding of every lattice tried")->capture_default_str();
-    s->add_option("--max-samples", a->max_samples, "the largest lattice tried")->capture_default_str();
+    a->max_opt = s->add_option("--max-samples", a->max_samples,
+                               "the largest lattice tried (--reference: default the scan's sample count)")
+                     ->capture_default_str();
     s->add_flag("!--no-frame", a->frame, "skip the rendered-frame timing (no GL needed)");
     s->add_option("--image", a->image, "image size of the timed frame, WxH")->capture_default_str();
     add_gl_options(*s, a->gl, GlUse::Shaders);

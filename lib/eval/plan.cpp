@@ -6,96 +6,131 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <cstdio>
+#include <map>
+#include <memory>
+#include <utility>
 
 namespace bcc {
 
-ErrorMetric parse_metric(const std::string& s) {
-    if (s == "l1") return ErrorMetric::L1;
-    if (s == "l2") return ErrorMetric::L2;
-    if (s == "max") return ErrorMetric::Max;
-    throw UsageError("unknown metric '" + s + "' (expected l1, l2 or max)");
-}
-
-const char* to_string(ErrorMetric m) { return m == ErrorMetric::L1 ? "l1" : m == ErrorMetric::L2 ? "l2" : "max"; }
-
 namespace {
-
-double metric_of(const EvalResult& r, ErrorMetric m) {
-    return m == ErrorMetric::L1 ? r.l1_mean : m == ErrorMetric::L2 ? r.l2_mean : r.max_error;
-}
 
 // A lattice tried: its volume is kept so that the one chosen is timed without being
 // resampled and prefiltered again.
 struct Trial {
     LatticeSpec spec;
     double error = 0;
-    Volume volume;
+    std::shared_ptr<const Volume> volume;
 };
 
-Volume make_volume(const Function& f, const Kernel& k, bool prefiltered, const LatticeSpec& spec) {
-    Volume v = resample_function(f, spec, true);
-    if (prefiltered) {
-        PrefilterOptions po;
-        po.epsilon = default_epsilon(k);
-        prefilter(v, k, po);
+// The source's samples on each lattice tried, shared by every candidate on that lattice:
+// the doubling sizes are the same for every kernel of a lattice, so a scan is
+// reconstructed onto each of them once, not once per kernel. Kept up to a memory cap.
+class SampleCache {
+public:
+    explicit SampleCache(const PlanSource& src)
+        : src_(src), cap_(std::min<std::uint64_t>(1ULL << 30, available_memory_bytes() / 8)) {}
+
+    std::shared_ptr<const Volume> get(const LatticeSpec& spec) {
+        const std::string key = std::string(to_string(spec.kind)) + " " + spec.size_string() + " " +
+                                std::to_string(spec.pad);
+        if (auto it = map_.find(key); it != map_.end()) return it->second;
+        auto v = std::make_shared<const Volume>(src_.samples(spec));
+        const std::uint64_t bytes = 4 * spec.stored_count();
+        if (bytes_ + bytes <= cap_) {
+            map_.emplace(key, v);
+            bytes_ += bytes;
+        }
+        return v;
     }
-    return v;
+
+private:
+    const PlanSource& src_;
+    std::uint64_t cap_, bytes_ = 0;
+    std::map<std::string, std::shared_ptr<const Volume>> map_;
+};
+
+void prefilter_for(Volume& v, const Kernel& k) {
+    PrefilterOptions po;
+    po.epsilon = default_epsilon(k);
+    prefilter(v, k, po);
 }
 
-Trial measure(const Function& f, const Kernel& k, bool prefiltered, double samples, const PlanOptions& opt) {
+bool progress_shown(const PlanOptions& opt) { return !opt.quiet && Progress::stderr_is_terminal(); }
+
+Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, bool prefiltered, double samples,
+              const PlanOptions& opt) {
     Trial t;
-    t.spec = size_for_ratio(k.lattice, f.box, samples, opt.pad);
-    t.volume = make_volume(f, k, prefiltered, t.spec);
-    EvalOptions eo;
-    eo.samples = opt.eval_samples;
-    eo.seed = opt.seed;
-    t.error = metric_of(eval_cpu(t.volume, k, f, eo), opt.metric);
+    t.spec = size_for_ratio(k.lattice, src.box(), samples, opt.pad);
+    t.volume = cache.get(t.spec);
+    if (prefiltered) {
+        auto v = std::make_shared<Volume>(*t.volume);
+        prefilter_for(*v, k);
+        t.volume = std::move(v);
+    }
+    t.error = src.error(*t.volume, k, opt.metric);
+    if (progress_shown(opt))
+        std::fprintf(stderr, "plan:   %s %s (%llu samples): %s %.6g\n", to_string(t.spec.kind),
+                     t.spec.size_string().c_str(), (unsigned long long)t.spec.sample_count(), to_string(opt.metric),
+                     t.error);
     return t;
 }
 
-// The reconstruction cost on the chosen lattice: enough points to time, best of three
-// (the machine is shared).
-double ns_per_eval(const Function& f, const Kernel& k, const Volume& v) {
-    EvalOptions eo;
-    eo.samples = 200000;
-    double best = 0;
-    for (int i = 0; i < 3; ++i) best = std::max(best, eval_cpu(v, k, f, eo).evals_per_second);
-    return best > 0 ? 1e9 / best : 0;
+// The reconstruction cost on the chosen lattice: 200000 points uniform in the box (the
+// eval points of seed 1), best of three (the machine is shared).
+double ns_per_eval(const Box& box, const Kernel& k, const Volume& v) {
+    std::vector<Vec3> x(200000);
+    for (std::size_t j = 0; j < x.size(); ++j) x[j] = eval_point(1, j, box);
+    double best = 1e300;
+    for (int i = 0; i < 3; ++i) {
+        double secs = 0;
+        reconstruct_cpu(v, k, Form::PP, x, &secs);
+        best = std::min(best, secs);
+    }
+    return best > 0 ? 1e9 * best / double(x.size()) : 0;
+}
+
+// a better than b in metric m (NaN is worse than anything).
+bool better(double a, double b, ErrorMetric m) {
+    if (std::isnan(b)) return !std::isnan(a);
+    return higher_is_better(m) ? a > b : a < b;
 }
 
 // Doubling the sample count until the target is met, then bisecting (in log samples)
 // between the last miss and the first hit: the error is taken to fall with resolution.
-PlanRow search(const Function& f, const Kernel& k, bool prefiltered, const PlanOptions& opt) {
+PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, bool prefiltered, const PlanOptions& opt) {
     PlanRow row;
     row.kernel = &k;
     row.prefiltered = prefiltered;
+    auto tried = [&](const Trial& t) {
+        ++row.lattices_tried;
+        row.trials.push_back({t.spec.sample_count(), t.error});
+        return meets(t.error, opt.target, opt.metric);
+    };
     double lo = 0, hi = 0;
     Trial best;
-    for (double n = 4096; n <= opt.max_samples * 1.0001; n *= 2) {
-        Trial t = measure(f, k, prefiltered, n, opt);
-        ++row.lattices_tried;
-        const bool hit = t.error <= opt.target;
+    for (double n = std::min(4096.0, opt.max_samples);;) {
+        Trial t = measure(src, cache, k, prefiltered, n, opt);
+        const bool hit = tried(t);
         best = std::move(t);
         if (hit) {
             hi = n;
             break;
         }
         lo = n;
+        // The largest lattice is tried too, unless the last doubling came within 25% of it.
+        if (2 * n <= opt.max_samples * 1.0001)
+            n *= 2;
+        else if (opt.max_samples > 1.25 * n)
+            n = opt.max_samples;
+        else
+            break;
     }
-    if (hi == 0) {
-        row.spec = best.spec;
-        row.error = best.error;
-        row.ns_per_eval = ns_per_eval(f, k, best.volume);
-        return row;
-    }
-    row.reached = true;
-    for (int it = 0; it < 4 && lo > 0; ++it) {
+    row.reached = hi > 0;
+    for (int it = 0; row.reached && it < opt.bisections && lo > 0; ++it) {
         const double mid = std::sqrt(lo * hi);
-        Trial t = measure(f, k, prefiltered, mid, opt);
-        ++row.lattices_tried;
-        if (t.error <= opt.target) {
+        Trial t = measure(src, cache, k, prefiltered, mid, opt);
+        if (tried(t)) {
             hi = mid;
             best = std::move(t);
         } else {
@@ -104,38 +139,102 @@ PlanRow search(const Function& f, const Kernel& k, bool prefiltered, const PlanO
     }
     row.spec = best.spec;
     row.error = best.error;
-    row.ns_per_eval = ns_per_eval(f, k, best.volume);
+    row.ns_per_eval = ns_per_eval(src.box(), k, *best.volume);
+    // The bracket: the largest miss below the lattice chosen.
+    row.samples_at_target = std::nan("");
+    if (row.reached) {
+        const PlanTrial* miss = nullptr;
+        for (const PlanTrial& t : row.trials)
+            if (t.samples < row.spec.sample_count() && !meets(t.error, opt.target, opt.metric) &&
+                (!miss || t.samples > miss->samples))
+                miss = &t;
+        if (miss)
+            row.samples_at_target = samples_at_error(double(miss->samples), miss->error,
+                                                     double(row.spec.sample_count()), row.error, opt.target, opt.metric);
+    }
     return row;
+}
+
+void rank(PlanResult& res, const PlanOptions& opt) {
+    for (int i = 0; i < int(res.rows.size()); ++i) {
+        const PlanRow& r = res.rows[i];
+        if (!r.reached) continue;
+        // Fewest samples; on a tie, the better error.
+        const PlanRow* f0 = res.fewest < 0 ? nullptr : &res.rows[res.fewest];
+        if (!f0 || r.spec.sample_count() < f0->spec.sample_count() ||
+            (r.spec.sample_count() == f0->spec.sample_count() && better(r.error, f0->error, opt.metric)))
+            res.fewest = i;
+        if (res.fastest < 0 || r.ns_per_eval < res.rows[res.fastest].ns_per_eval) res.fastest = i;
+    }
+}
+
+double ratio_of(const PlanResult& res, int bcc, int cc) {
+    if (bcc < 0 || cc < 0) return std::nan("");
+    return res.rows[bcc].samples_at_target / res.rows[cc].samples_at_target;  // NaN propagates
+}
+
+// The BCC/CC comparisons at equal error, pairs by the registry's cc_counterpart.
+void compare_lattices(PlanResult& res) {
+    const int n = int(res.rows.size());
+    for (int i = 0; i < n; ++i) {
+        const PlanRow& b = res.rows[i];
+        if (b.kernel->lattice != LatticeKind::BCC || !*b.kernel->cc_counterpart) continue;
+        const Kernel& c = find_kernel(b.kernel->cc_counterpart);
+        const bool pre = b.prefiltered && !c.interpolating;
+        for (int j = 0; j < n; ++j)
+            if (res.rows[j].kernel == &c && res.rows[j].prefiltered == pre)
+                res.pairs.push_back({i, j, ratio_of(res, i, j)});
+    }
+    for (int i = 0; i < n; ++i) {
+        const PlanRow& r = res.rows[i];
+        if (!std::isfinite(r.samples_at_target)) continue;
+        int& slot = r.kernel->lattice == LatticeKind::BCC ? res.best.bcc : res.best.cc;
+        if (slot < 0 || r.samples_at_target < res.rows[slot].samples_at_target) slot = i;
+    }
+    res.best.ratio = ratio_of(res, res.best.bcc, res.best.cc);
 }
 
 }  // namespace
 
-Volume candidate_volume(const Function& f, const PlanRow& row) {
-    return make_volume(f, *row.kernel, row.prefiltered, row.spec);
+double samples_at_error(double n0, double e0, double n1, double e1, double target, ErrorMetric m) {
+    // The error's scale in which it is taken to be linear in log samples.
+    auto s = [m](double e) { return higher_is_better(m) ? e : std::log(e); };
+    const double s0 = s(e0), s1 = s(e1), st = s(target);
+    if (!std::isfinite(s0) || !std::isfinite(s1) || !std::isfinite(st) || s0 == s1) return n1;
+    const double t = std::clamp((st - s0) / (s1 - s0), 0.0, 1.0);
+    return std::exp(std::log(n0) + t * (std::log(n1) - std::log(n0)));
 }
 
-PlanResult plan(const Function& f, const PlanOptions& opt) {
-    if (!(opt.target > 0) || !std::isfinite(opt.target))
+Volume candidate_volume(const PlanSource& src, const PlanRow& row) {
+    Volume v = src.samples(row.spec);
+    if (row.prefiltered) prefilter_for(v, *row.kernel);
+    return v;
+}
+
+Volume candidate_volume(const Function& f, const PlanRow& row) {
+    return candidate_volume(FunctionSource(f, 2, 1), row);
+}
+
+PlanResult plan(const PlanSource& src, const PlanOptions& opt) {
+    if (!std::isfinite(opt.target) || (!higher_is_better(opt.metric) && !(opt.target > 0)))
         throw UsageError("--target-error: expected a positive number, given " + std::to_string(opt.target));
+    if (opt.bisections < 0 || opt.bisections > 20)
+        throw UsageError("bisections: expected 0..20, given " + std::to_string(opt.bisections));
     PlanResult res;
+    SampleCache cache(src);
     for (const Kernel& k : kernels())
         for (bool pre : {false, true}) {
             if (pre && k.interpolating) continue;  // its prefilter is the identity
-            if (!opt.quiet && Progress::stderr_is_terminal())
-                std::fprintf(stderr, "plan: %s%s\n", k.name, pre ? " (prefiltered)" : "");
-            res.rows.push_back(search(f, k, pre, opt));
+            if (progress_shown(opt)) std::fprintf(stderr, "plan: %s%s\n", k.name, pre ? " (prefiltered)" : "");
+            res.rows.push_back(search(src, cache, k, pre, opt));
         }
-    for (int i = 0; i < int(res.rows.size()); ++i) {
-        const PlanRow& r = res.rows[i];
-        if (!r.reached) continue;
-        // Fewest samples; on a tie, the lower error.
-        const PlanRow* f0 = res.fewest < 0 ? nullptr : &res.rows[res.fewest];
-        if (!f0 || r.spec.sample_count() < f0->spec.sample_count() ||
-            (r.spec.sample_count() == f0->spec.sample_count() && r.error < f0->error))
-            res.fewest = i;
-        if (res.fastest < 0 || r.ns_per_eval < res.rows[res.fastest].ns_per_eval) res.fastest = i;
-    }
+    rank(res, opt);
+    compare_lattices(res);
     return res;
+}
+
+PlanResult plan(const Function& f, const PlanOptions& opt) {
+    return plan(FunctionSource(f, opt.eval_samples, opt.seed), opt);
 }
 
 }  // namespace bcc

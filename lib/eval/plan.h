@@ -1,27 +1,33 @@
 #pragma once
 // The cheapest setting for a scene: for every kernel (prefiltered where that is an
-// option), the smallest isotropic lattice whose error against the analytic function
-// meets a target, then the candidate with the fewest samples and the one that
-// reconstructs fastest. Everything is measured in-process: resample, prefilter, eval.
-#include <eval/error_stats.h>
+// option), the smallest isotropic lattice whose error against the source — an analytic
+// function or a scan (plan_source.h) — meets a target, then the candidate with the fewest
+// samples, the one that reconstructs fastest, and the BCC/CC sample ratio at the target
+// error. Everything is measured in-process: resample, prefilter, eval.
+#include <eval/error_metric.h>
+#include <eval/plan_source.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace bcc {
 
-enum class ErrorMetric { L1, L2, Max };
-ErrorMetric parse_metric(const std::string& s);  // l1 | l2 | max
-const char* to_string(ErrorMetric m);
-
 struct PlanOptions {
     double target = 1e-3;
     ErrorMetric metric = ErrorMetric::L2;
-    std::uint64_t eval_samples = 20000;
-    std::uint64_t seed = 1;
+    std::uint64_t eval_samples = 20000;  // plan(Function): random points per evaluation
+    std::uint64_t seed = 1;              // plan(Function): their seed
     int pad = 4;
     double max_samples = 16.8e6;  // the largest lattice tried (about 256^3)
+    int bisections = 4;           // between the last miss and the first hit
     bool quiet = true;
+};
+
+// One lattice measured: its sample count and error (NaN: not measurable there).
+struct PlanTrial {
+    std::uint64_t samples = 0;
+    double error = 0;
 };
 
 struct PlanRow {
@@ -32,18 +38,42 @@ struct PlanRow {
     double error = 0;     // its error in the chosen metric
     double ns_per_eval = 0;  // CPU reconstruction cost on that lattice, all threads
     int lattices_tried = 0;
+    std::vector<PlanTrial> trials;  // every lattice measured, in the order tried
+    // The sample count at exactly the target error: log-log interpolation between the
+    // last miss and the first hit (for PSNR, linear in dB against log samples, the same
+    // as log-log in the mean squared error); NaN when the search did not bracket it.
+    double samples_at_target = 0;
+};
+
+// A BCC candidate and the CC candidate it is compared with: the BCC kernel's
+// cc_counterpart, prefiltered when both can be (an interpolating kernel's samples are its
+// coefficients). ratio = BCC samples_at_target / CC samples_at_target.
+struct EqualError {
+    int bcc = -1, cc = -1;  // indices into rows
+    double ratio = 0;       // NaN when either did not bracket the target
 };
 
 struct PlanResult {
     std::vector<PlanRow> rows;
     int fewest = -1;   // index into rows, -1 when nothing reaches the target
     int fastest = -1;
+    std::vector<EqualError> pairs;  // one per BCC candidate that has a CC counterpart
+    // The BCC candidate and the CC candidate with the fewest samples at the target error,
+    // and their ratio (NaN, indices -1 when a lattice has no bracketed candidate).
+    EqualError best;
 };
 
+PlanResult plan(const PlanSource& src, const PlanOptions& opt);
+// The analytic planner: FunctionSource(f, opt.eval_samples, opt.seed).
 PlanResult plan(const Function& f, const PlanOptions& opt);
 
-// The volume a row stands for: f sampled on its lattice, prefiltered (default epsilon)
+// The volume a row stands for: the source on its lattice, prefiltered (default epsilon)
 // when the row says so. For timing a candidate further (e.g. a rendered frame).
+Volume candidate_volume(const PlanSource& src, const PlanRow& row);
 Volume candidate_volume(const Function& f, const PlanRow& row);
+
+// The sample count where the error crosses `target`, interpolated between a miss
+// (n0, e0) and a hit (n1, e1) as PlanRow::samples_at_target says.
+double samples_at_error(double n0, double e0, double n1, double e1, double target, ErrorMetric m);
 
 }  // namespace bcc

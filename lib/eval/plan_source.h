@@ -1,0 +1,66 @@
+#pragma once
+// What the planner's candidates are made from and measured against (docs/DESIGN.md §10):
+// an analytic function (sampled on each lattice, error at random points), or a scan
+// (reconstructed onto each lattice, error at the scan's own grid points).
+#include <eval/error_metric.h>
+#include <eval/reference_error.h>
+#include <functions/function.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace bcc {
+
+class PlanSource {
+public:
+    virtual ~PlanSource() = default;
+    virtual Box box() const = 0;                                // every candidate lattice spans it
+    virtual std::string describe() const = 0;                   // for the report: "ml", "scan 'x.nhdr'"
+    virtual Volume samples(const LatticeSpec& spec) const = 0;  // the lattice's samples of the source
+    // The error of v reconstructed with k, in the metric; NaN where it cannot be measured
+    // (a scan with no grid point left inside the lattice's box less the margin).
+    virtual double error(const Volume& v, const Kernel& k, ErrorMetric m) const = 0;
+};
+
+class FunctionSource final : public PlanSource {
+public:
+    // `points` seeded random points per evaluation (eval_points). PSNR is refused: a
+    // function has no peak.
+    FunctionSource(const Function& f, std::uint64_t points, std::uint64_t seed);
+    Box box() const override { return f_.box; }
+    std::string describe() const override { return f_.name; }
+    Volume samples(const LatticeSpec& spec) const override;
+    double error(const Volume& v, const Kernel& k, ErrorMetric m) const override;
+
+private:
+    const Function& f_;
+    EvalOptions eval_;
+};
+
+class ScanSource final : public PlanSource {
+public:
+    // `scan`: a CC volume of samples (check_reference), which must outlive this. Each
+    // candidate lattice reconstructs it with `resample_kernel`; a kernel that does not
+    // interpolate reconstructs the scan's coefficients for it, made once here (default
+    // epsilon; the recursive mirror-boundary filter where the kernel has one, so that the
+    // scan's faces, cut through the object, do not wrap around). `eval` gives the margin,
+    // the mask and the points of each evaluation (eval_reference).
+    ScanSource(const Volume& scan, const std::string& name, const Kernel& resample_kernel, ReferenceOptions eval,
+               bool quiet);
+    Box box() const override { return scan_.spec.box; }
+    std::string describe() const override { return "scan '" + name_ + "'"; }
+    Volume samples(const LatticeSpec& spec) const override;
+    double error(const Volume& v, const Kernel& k, ErrorMetric m) const override;
+    double peak() const { return ref_.peak; }
+
+private:
+    const Volume& scan_;
+    std::string name_;
+    const Kernel& kernel_;
+    ReferenceOptions eval_;
+    Reference ref_;
+    std::shared_ptr<const Volume> coefficients_;  // the scan itself when the kernel interpolates
+};
+
+}  // namespace bcc
