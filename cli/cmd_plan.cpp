@@ -246,8 +246,6 @@ void run(const PlanArgs& a) {
     // No lattice beyond the scan's own sample count unless asked: that stores more than the scan.
     if (!a.max_opt->count()) o.max_samples = std::max(4096.0, double(scan.spec.sample_count()));
     const ScanSource src(scan, a.reference, k, ro, a.quiet);
-    if (o.metric == ErrorMetric::PSNR && !(src.peak() > 0))
-        throw Error("--metric psnr: the scan '" + a.reference + "' is constant (no peak); expected another metric");
     run_plan(a, src, o);
 }
 

@@ -163,7 +163,7 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     CHECK_THAT(r.err, Catch::Contains("expected a positive number"));
     r = bccvol(t, "plan --target-error 1e-3 --metric l3");
     CHECK(r.code == 2);
-    CHECK_THAT(r.err, Catch::Contains("expected l1, l2 or max"));
+    CHECK_THAT(r.err, Catch::Contains("expected l1, l2, rmse, max or psnr"));
 }
 
 namespace {

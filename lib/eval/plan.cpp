@@ -220,6 +220,7 @@ PlanResult plan(const PlanSource& src, const PlanOptions& opt) {
         throw UsageError("--target-error: expected a positive number, given " + std::to_string(opt.target));
     if (opt.bisections < 0 || opt.bisections > 20)
         throw UsageError("bisections: expected 0..20, given " + std::to_string(opt.bisections));
+    src.check_metric(opt.metric);
     PlanResult res;
     SampleCache cache(src);
     for (const Kernel& k : kernels())

@@ -17,9 +17,12 @@ FunctionSource::FunctionSource(const Function& f, std::uint64_t points, std::uin
 Volume FunctionSource::samples(const LatticeSpec& spec) const { return resample_function(f_, spec, true); }
 
 double FunctionSource::error(const Volume& v, const Kernel& k, ErrorMetric m) const {
+    return metric_value(eval_cpu(v, k, f_, eval_), m, 0);
+}
+
+void FunctionSource::check_metric(ErrorMetric m) const {
     if (m == ErrorMetric::PSNR)
         throw UsageError("--metric psnr: expected --reference SCAN (PSNR's peak is the scan's value range; a function has none)");
-    return metric_value(eval_cpu(v, k, f_, eval_), m, 0);
 }
 
 ScanSource::ScanSource(const Volume& scan, const std::string& name, const Kernel& resample_kernel,
@@ -47,6 +50,11 @@ Volume ScanSource::samples(const LatticeSpec& spec) const {
     Volume v = resample_volume(*coefficients_, kernel_, spec, true);
     v.meta["bccvol:coefficients"] = "samples";
     return v;
+}
+
+void ScanSource::check_metric(ErrorMetric m) const {
+    if (m == ErrorMetric::PSNR && !(ref_.peak > 0))
+        throw Error("--metric psnr: the scan '" + name_ + "' is constant (no peak); expected another metric");
 }
 
 double ScanSource::error(const Volume& v, const Kernel& k, ErrorMetric m) const {

@@ -21,6 +21,8 @@ public:
     // The error of v reconstructed with k, in the metric; NaN where it cannot be measured
     // (a scan with no grid point left inside the lattice's box less the margin).
     virtual double error(const Volume& v, const Kernel& k, ErrorMetric m) const = 0;
+    // Before any work: throws when the source cannot give metric m.
+    virtual void check_metric(ErrorMetric m) const = 0;
 };
 
 class FunctionSource final : public PlanSource {
@@ -32,6 +34,7 @@ public:
     std::string describe() const override { return f_.name; }
     Volume samples(const LatticeSpec& spec) const override;
     double error(const Volume& v, const Kernel& k, ErrorMetric m) const override;
+    void check_metric(ErrorMetric m) const override;  // UsageError for PSNR
 
 private:
     const Function& f_;
@@ -52,6 +55,7 @@ public:
     std::string describe() const override { return "scan '" + name_ + "'"; }
     Volume samples(const LatticeSpec& spec) const override;
     double error(const Volume& v, const Kernel& k, ErrorMetric m) const override;
+    void check_metric(ErrorMetric m) const override;  // Error for PSNR on a constant scan
     double peak() const { return ref_.peak; }
 
 private:
