@@ -80,9 +80,10 @@ Volume index_ramp() {
 //         |mu1_fun(IN_D) - mu1_fun(IN_f)| <= mean |R[delta]| = eps1,
 //         |rmse_fun(IN_D) - rmse_fun(IN_f)| <= sqrt(mean R[delta]^2) = eps_rms  (Minkowski).
 // (3) Together, by the triangle inequality: |mu1_ref(IN_D) - mu1_fun(IN_f)| <= (1) + eps1.
-// A reference grid misplaced by half a scan spacing moves mu_ref by about |grad f| h / 2
-// (~1e-2, measured by shifting the grid), far beyond (1)'s ~3e-4; the direct check below
-// (the mean over this test's own grid points) catches any shift at all.
+// Measured: (1) 3e-5 to 1e-4 against bounds of 2.5e-4 to 3.2e-4; (2) 1.5e-3 to 2.0e-3
+// against 1.9e-3 to 2.9e-3. A reference grid misplaced by half a scan spacing moves mu_ref
+// by about 5e-3 (tried: it fails (1) and (3)); the direct check below, the statistics at
+// this test's own grid points, catches any misplacement at all.
 TEST_CASE("eval --reference on a scan of ML agrees with eval --function within the dense lattice's error",
           "[eval][reference]") {
     const Function& ml = find_function("ml");
