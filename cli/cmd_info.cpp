@@ -101,7 +101,9 @@ Report volume_report(const std::string& file, const Volume& v) {
            (s.kind == LatticeKind::BCC ? " (doubled grid)" : ""));
     r.line("  value range   [{min:%.9g}, {max:%.9g}] inside, [{min_with_pad:%.9g}, {max_with_pad:%.9g}] with pad");
     if (all.nonfinite) r.line("  non-finite    {nonfinite} samples");
-    r.line("  coefficients  {coefficients}");
+    const auto method = v.meta.find("bccvol:prefilter_method");  // fft | quasi:<filter> (docs/DESIGN.md §3)
+    if (method == v.meta.end()) r.line("  coefficients  {coefficients}");
+    else r.text("text_method", method->second).line("  coefficients  {coefficients} ({text_method})");
     r.line("  source        {text_source}");
     r.line("  command       {text_command}");
     r.line("  version       {text_version}");

@@ -1,5 +1,6 @@
-// bccvol prefilter IN --kernel K [--epsilon E] [--lambda L] [--boundary periodic|mirror]
+// bccvol prefilter IN --kernel K [--method fft] [--epsilon E] [--lambda L] [--boundary periodic|mirror]
 //                  [--force] [--report [--json]] [--quiet] -o OUT.vdb
+// bccvol prefilter IN --kernel K --method quasi [--filter NAME] [--force] [--report [--json]] -o OUT.vdb
 #include "commands.h"
 #include "open_volume.h"
 #include "report.h"
@@ -7,6 +8,7 @@
 #include <io/format.h>
 #include <kernels/kernel.h>
 #include <prefilter/prefilter.h>
+#include <prefilter/quasi.h>
 #include <util/error.h>
 
 #include <cstdio>
@@ -18,15 +20,16 @@ namespace {
 
 struct PrefilterArgs {
     VolumeInput input{VolumeUse::Prefilter};
-    std::string kernel, boundary = "periodic", output;
+    std::string kernel, boundary = "periodic", output, method = "fft", filter;
     double epsilon = 0, lambda = 0;
-    bool epsilon_given = false, report = false, json = false, quiet = false;
+    bool epsilon_given = false, lambda_given = false, boundary_given = false;
+    bool report = false, json = false, quiet = false;
 };
 
 Report spectrum_report(const Kernel& k, const Volume& v, const PrefilterOptions& o, const SpectrumStats& s) {
     Report r;
     r.add("kernel", k.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
-    r.add("pad", v.spec.pad).add("boundary", to_string(o.boundary)).add("epsilon", o.epsilon).add("lambda", o.lambda);
+    r.add("pad", v.spec.pad).add("method", to_string(Method::Fft)).add("boundary", to_string(o.boundary)).add("epsilon", o.epsilon).add("lambda", o.lambda);
     r.add("min_G", s.min_g).add("min_G_at", frequency_string(s.min_g_at)).add("max_G", s.max_g).add("G0", s.g0);
     r.add("min_G_eff", s.min_eff).add("condition", s.condition).add("noise_gain", s.noise_gain);
     r.add("admissible", s.admissible).text("min_G_eff_at", frequency_string(s.min_eff_at));
@@ -40,11 +43,31 @@ Report spectrum_report(const Kernel& k, const Volume& v, const PrefilterOptions&
     return r;
 }
 
+Report quasi_report(const Kernel& k, const Volume& v, const QuasiFilter& f) {
+    Report r;
+    r.add("kernel", k.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
+    r.add("pad", v.spec.pad).add("method", method_string(f)).add("filter", f.name).add("description", f.description);
+    r.add("taps", int(f.taps.size())).add("noise_gain", noise_gain(f));
+    r.line("{kernel} on {lattice} {size} (pad {pad}), quasi-interpolation filter {filter}: {description}");
+    r.line("  {taps} taps, one pass, no spectrum, no division; past the edge clamped per coset");
+    r.line("  white-noise gain ||c||/||f|| = {noise_gain:%.6g} (sqrt of the sum of the squared taps)");
+    return r;
+}
+
 PrefilterOptions options(const PrefilterArgs& a, const Kernel& k) {
     PrefilterOptions o;
-    o.epsilon = a.epsilon_given ? a.epsilon : default_epsilon(k);
-    o.lambda = a.lambda;
-    o.boundary = parse_boundary(a.boundary);
+    o.method = parse_method(a.method);
+    o.filter = a.filter.c_str();  // a outlives o
+    if (o.method == Method::Quasi) {
+        for (auto [given, name] : {std::pair{a.epsilon_given, "--epsilon"}, std::pair{a.lambda_given, "--lambda"},
+                                   std::pair{a.boundary_given, "--boundary"}})
+            if (given)
+                throw UsageError(std::string(name) + " goes with --method fft; --method quasi is a fixed local filter");
+    } else {
+        o.epsilon = a.epsilon_given ? a.epsilon : default_epsilon(k);
+        o.lambda = a.lambda;
+        o.boundary = parse_boundary(a.boundary);
+    }
     o.quiet = a.quiet;
     validate(k, o);
     if (a.json && !a.report) throw UsageError("--json goes with --report");
@@ -58,10 +81,21 @@ void run(const PrefilterArgs& a) {
     const Kernel& k = find_kernel(a.kernel);
     const PrefilterOptions o = options(a, k);
     Volume v = open_volume(a.input, k);
+    if (o.method == Method::Quasi) {
+        const QuasiFilter& f = quasi_filter_for(k, o.filter);
+        if (a.report) return print(quasi_report(k, v, f), a.json);
+        quasi_prefilter(v, k, f.name, a.quiet);
+        write_output(v, a.output);
+        if (!a.quiet)
+            std::fprintf(stderr, "wrote %s: %s coefficients by quasi-interpolation (%s), noise gain %.3g\n",
+                         a.output.c_str(), k.name, f.name, noise_gain(f));
+        return;
+    }
     if (k.interpolating) {
         if (!a.quiet) std::fprintf(stderr, "%s interpolates already; no prefilter needed\n", k.name);
         if (a.output.empty()) return;
         v.meta["bccvol:coefficients"] = "samples";
+        v.meta.erase("bccvol:prefilter_method");
         write_output(v, a.output);
         return;
     }
@@ -77,19 +111,32 @@ void run(const PrefilterArgs& a) {
 
 void add_prefilter(CLI::App& app) {
     auto a = std::make_shared<PrefilterArgs>();
-    auto* s = app.add_subcommand("prefilter", "generalized interpolation with FFTW (CC, BCC): coefficients for a kernel");
+    auto* s = app.add_subcommand("prefilter",
+                                 "coefficients for a kernel: generalized interpolation with FFTW (CC, BCC), or "
+                                 "quasi-interpolation by a short filter");
     add_volume_input(*s, a->input, "volume of samples", true);
     s->add_option("-k,--kernel", a->kernel, "kernel: " + kernel_names())->required();
+    s->add_option("--method", a->method,
+                  "fft (generalized interpolation: reconstructs the samples) or quasi (a short local filter: "
+                  "approximation order 4; kernels " + quasi_kernel_names() + ")")
+        ->capture_default_str();
+    std::string filters;
+    for (const QuasiFilter& f : quasi_filters()) filters += std::string(filters.empty() ? "" : "; ") + f.name + ": " + f.description;
+    s->add_option("--filter", a->filter, "with --method quasi: " + filters + " (default: the kernel's first)");
     auto* eps = s->add_option("--epsilon", a->epsilon,
                               "lift G by epsilon G(0) (default 0.01 for the BCC B-splines, 0 otherwise)");
-    s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")->capture_default_str();
-    s->add_option("--boundary", a->boundary, "periodic (FFT), or mirror (recursive, cc-tricubic)")->capture_default_str();
-    s->add_flag("--report", a->report, "print min|G|, max|G|, condition and white-noise gain; write nothing");
+    auto* lambda = s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")->capture_default_str();
+    auto* boundary =
+        s->add_option("--boundary", a->boundary, "periodic (FFT), or mirror (recursive, cc-tricubic)")->capture_default_str();
+    s->add_flag("--report", a->report,
+                "print min|G|, max|G|, condition and white-noise gain (quasi: the filter and its gain); write nothing");
     s->add_flag("--json", a->json, "with --report: one JSON object on stdout");
     s->add_option("-o,--output", a->output, "output volume " + writable_formats());
     s->add_flag("-q,--quiet", a->quiet, "no progress or summary on stderr");
-    s->callback([a, eps] {
+    s->callback([a, eps, lambda, boundary] {
         a->epsilon_given = eps->count() > 0;
+        a->lambda_given = lambda->count() > 0;
+        a->boundary_given = boundary->count() > 0;
         run(*a);
     });
 }

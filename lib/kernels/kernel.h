@@ -65,6 +65,10 @@ struct Kernel {
     // nonzero exactly where G vanishes somewhere, so that the default prefilter works.
     double default_epsilon = 0;
     bool mirror_boundary = false;  // has the recursive causal/anti-causal (mirror) prefilter
+    // Quasi-interpolation (prefilter --method quasi): the short discrete filters, by name in
+    // lib/prefilter/quasi_filter.cpp, that give this kernel approximation order 4, comma
+    // separated, the default first ("n8,n6"); "" = none.
+    const char* quasi_filters = "";
     Alternating alternating = Alternating::NotApplicable;
     const char* cc_counterpart = "";  // BCC kernels: the CC kernel the sweeps compare it with
     EvalFn pp = nullptr;        // piecewise-polynomial form (one sort / separable weights)

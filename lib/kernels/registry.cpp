@@ -75,7 +75,7 @@ const std::vector<Kernel>& kernels() {
         {.name = "bcc-quintic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "quintic box spline", .support_radius = 4.0, .degree = 5, .continuity = 2,
          .interpolating = false, .points = 32, .fetch_nn = 32, .fetch_lin = 0, .knots = kDiagonalKnots,
-         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
+         .quasi_filters = "n8,n6", .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
          .pp = bcc_quintic_pp, .bform = bcc_quintic_b, .value = bsp_quintic, .glsl = "bcc_quintic"},
         {.name = "bcc-trilinear", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "trilinear BCC B-spline (two cosets)", .support_radius = 2.0, .degree = 1, .continuity = 0,

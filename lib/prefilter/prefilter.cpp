@@ -1,6 +1,7 @@
 #include <prefilter/bcc_dft.h>
 #include <prefilter/kernel_spectrum.h>
 #include <prefilter/prefilter.h>
+#include <prefilter/quasi_filter.h>
 #include <prefilter/recursive_bspline.h>
 #include <util/error.h>
 #include <util/progress.h>
@@ -16,6 +17,14 @@
 namespace bcc {
 
 const char* to_string(Boundary b) { return b == Boundary::Mirror ? "mirror" : "periodic"; }
+
+const char* to_string(Method m) { return m == Method::Quasi ? "quasi" : "fft"; }
+
+Method parse_method(const std::string& s) {
+    if (s == "fft") return Method::Fft;
+    if (s == "quasi") return Method::Quasi;
+    throw UsageError("unknown method '" + s + "' (expected fft or quasi)");
+}
 
 Boundary parse_boundary(const std::string& s) {
     if (s == "periodic") return Boundary::Periodic;
@@ -130,6 +139,14 @@ static std::string mirror_kernels() {
 }
 
 void validate(const Kernel& k, const PrefilterOptions& o) {
+    if (o.method == Method::Quasi) {
+        quasi_filter_for(k, o.filter);  // throws for a kernel without it
+        if (o.epsilon != 0 || o.lambda != 0 || o.boundary != Boundary::Periodic)
+            throw UsageError("--method quasi is a fixed local filter; --epsilon, --lambda and --boundary go with "
+                             "--method fft");
+        return;
+    }
+    if (*o.filter) throw UsageError("--filter goes with --method quasi");
     if (!(o.epsilon >= 0) || !std::isfinite(o.epsilon))
         throw UsageError("--epsilon: expected a finite number >= 0, given " + num(o.epsilon));
     if (!(o.lambda >= 0) || !std::isfinite(o.lambda))
@@ -145,7 +162,14 @@ std::string frequency_string(const std::array<int, 3>& f) {
     return "(" + std::to_string(f[0]) + "," + std::to_string(f[1]) + "," + std::to_string(f[2]) + ")";
 }
 
+// The spectrum, the core and the Volume overload are the FFT method's.
+static void require_fft(const PrefilterOptions& o) {
+    if (o.method != Method::Fft)
+        throw UsageError(std::string("--method ") + to_string(o.method) + " has no spectrum; quasi_prefilter applies it");
+}
+
 SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, const PrefilterOptions& o) {
+    require_fft(o);
     validate(k, o);
     SpectrumStats st;
     std::array<int, 3> freqs = dims;  // coset frequencies per axis
@@ -220,6 +244,7 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     apply(k, st, o, g);
     store_cosets(g, v);
     v.meta["bccvol:coefficients"] = k.name;
+    v.meta["bccvol:prefilter_method"] = to_string(Method::Fft);
     v.meta["bccvol:epsilon"] = num(o.epsilon, "%.17g");
     v.meta["bccvol:lambda"] = num(o.lambda, "%.17g");
     v.meta["bccvol:boundary"] = to_string(o.boundary);

@@ -18,6 +18,13 @@ enum class Boundary { Periodic, Mirror };
 const char* to_string(Boundary b);
 Boundary parse_boundary(const std::string& s);  // "periodic" | "mirror", else UsageError
 
+// fft: generalized interpolation, below (the default). quasi: one pass of a short filter
+// for the kernels whose registry row names one (quasi.h); epsilon, lambda and the boundary
+// do not apply to it.
+enum class Method { Fft, Quasi };
+const char* to_string(Method m);                // "fft" | "quasi"
+Method parse_method(const std::string& s);  // else UsageError
+
 // Stabilizers are explicit: with G_e = G + epsilon G(0) the coefficients are
 // C = F G_e / (G_e^2 + lambda) (G is real: every kernel is symmetric); both 0 is the
 // exact inverse C = F / G.
@@ -26,6 +33,8 @@ struct PrefilterOptions {
     double lambda = 0;
     Boundary boundary = Boundary::Periodic;
     bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
+    Method method = Method::Fft;
+    const char* filter = "";  // quasi: one of the kernel's quasi_filters (quasi_filter.h); "" = its default
 };
 
 // The registry's default epsilon: 0.01 (Csébfalvi et al.'s and the paper's 1%) for the
@@ -35,7 +44,8 @@ double default_epsilon(const Kernel& k);
 
 // UsageError for negative or non-finite stabilizers, and for mirror boundaries with a
 // kernel that has no recursive filter (Kernel::mirror_boundary) or with stabilizers (the
-// recursive filter is the exact inverse).
+// recursive filter is the exact inverse). Quasi: a kernel without that filter, or any
+// stabilizer or mirror boundary; fft: a filter name.
 void validate(const Kernel& k, const PrefilterOptions& o);
 
 // The spectrum of the problem the prefilter solves, over all its frequencies: periodic,
@@ -65,12 +75,14 @@ void require_admissible(const Kernel& k, const SpectrumStats& s, const Prefilter
 
 // The double-precision core: cosets[c] holds coset c's stored samples (x fastest, padding
 // included) and is overwritten by its coefficients. Throws before any work when the
-// options are invalid or the spectrum has a zero that nothing stabilizes.
+// options are invalid or the spectrum has a zero that nothing stabilizes. The FFT method
+// only (this, spectrum_stats and the Volume overload refuse Method::Quasi: quasi.h).
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o);
 
 // The float volume in place, through the double core; records bccvol:coefficients (the
-// kernel's name), bccvol:epsilon, bccvol:lambda, bccvol:boundary, bccvol:min_G,
-// bccvol:max_G, bccvol:condition and bccvol:noise_gain, and keeps every other entry.
+// kernel's name), bccvol:prefilter_method (fft), bccvol:epsilon, bccvol:lambda,
+// bccvol:boundary, bccvol:min_G, bccvol:max_G, bccvol:condition and bccvol:noise_gain, and
+// keeps every other entry.
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o);
 
 // A volume's cosets (x fastest, padding included) as the double grids the core works on,

@@ -1,0 +1,34 @@
+#pragma once
+// Quasi-interpolation (docs/DESIGN.md §5): instead of solving for interpolating coefficients
+// (the FFT prefilter), one pass of a short discrete filter (quasi_filter.h) over the samples.
+// Local (each coefficient reads its nearest neighbours; past the stored edge they are
+// clamped per coset, the rule reconstruction uses, docs/DESIGN.md §2), no wrap-around, no
+// division, in place: the extra memory is a few slices.
+#include <kernels/kernel.h>
+#include <lattice/volume.h>
+#include <prefilter/quasi_filter.h>
+
+#include <array>
+#include <string>
+
+namespace bcc {
+
+// Filters the stored samples in place: cosets[c] holds coset c (x fastest, padding included,
+// `dims` the stored dims of one coset; BCC 2 cosets, CC 1), in float or double (the sums are
+// double either way). Slices go in order, each one's rows in parallel (TBB); the old values
+// a later slice still reads are kept in a ring of z_reach(f) + 1 slices.
+template <class T>
+void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 3>& dims, T* const* cosets,
+                  bool quiet = true);
+
+// "quasi:<filter>": bccvol:prefilter_method for coefficients this filter made.
+std::string method_string(const QuasiFilter& f);
+
+// The float volume in place with the kernel's filter `filter` ("" = its default): records
+// bccvol:coefficients (the kernel), bccvol:prefilter_method and bccvol:noise_gain, and
+// removes the FFT method's entries (epsilon, lambda, boundary, min_G, max_G, condition),
+// which would not describe these coefficients. Throws UsageError when the kernel has no such
+// filter, Error when the lattice is not the kernel's. Returns the filter used.
+const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string& filter, bool quiet = true);
+
+}  // namespace bcc
