@@ -4,6 +4,8 @@
 #include "test_helpers.h"
 
 #include <io/format.h>
+#include <io/vdb_file.h>
+#include <prefilter/quasi.h>
 #include <resample/resample.h>
 
 #include <catch2/catch.hpp>
@@ -293,4 +295,76 @@ TEST_CASE("cli: resample --total-samples sizes any source the way --samples-rati
         CHECK(lines(r.err) == 1);
     }
     CHECK(!t.has("x.vdb"));
+}
+
+TEST_CASE("cli: prefilter --method quasi end to end: the library's coefficients, the method recorded, eval without --force",
+          "[cli][quasi]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 12x12x24 --pad 2 -q -o " + t / "s.vdb").code == 0);
+    Run r = bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic --method quasi -o " + t / "q.vdb");
+    REQUIRE(r.code == 0);
+    CHECK_THAT(r.err, Catch::Contains("bcc-quintic coefficients by quasi-interpolation (n8)"));
+    const Volume q = read_vdb(t / "q.vdb");
+    CHECK(q.coefficients() == "bcc-quintic");
+    CHECK(q.meta.at("bccvol:prefilter_method") == "quasi:n8");
+    CHECK(q.meta.count("bccvol:epsilon") == 0);
+    Volume lib = read_vdb(t / "s.vdb");
+    quasi_prefilter(lib, find_kernel("bcc-quintic"), "");
+    CHECK(q.coset[0] == lib.coset[0]);  // the CLI is the library
+    CHECK(q.coset[1] == lib.coset[1]);
+    CHECK(q.coset[0] != read_vdb(t / "s.vdb").coset[0]);
+
+    r = bccvol(t, "info " + t / "q.vdb");
+    CHECK_THAT(r.out, Catch::Contains("coefficients  bcc-quintic (quasi:n8)"));
+    r = bccvol(t, "info " + t / "q.vdb --json");
+    CHECK_THAT(r.out, Catch::Contains("\"bccvol:prefilter_method\": \"quasi:n8\""));
+    // eval takes the kernel's own coefficients, however made: no --force.
+    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-quintic --samples 2000 --json");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("\"coefficients\": \"bcc-quintic\""));
+    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-tricubic --samples 100");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("holds coefficients for bcc-quintic"));
+    // Coefficients are not filtered again unless --force; another filter by name.
+    r = bccvol(t, "prefilter " + t / "q.vdb --kernel bcc-quintic --method quasi -q -o " + t / "qq.vdb");
+    CHECK(r.code == 1);
+    CHECK_THAT(r.err, Catch::Contains("holds coefficients for 'bcc-quintic'"));
+    REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic --method quasi --filter n6 -q -o " + t / "q6.vdb").code == 0);
+    CHECK(read_vdb(t / "q6.vdb").meta.at("bccvol:prefilter_method") == "quasi:n6");
+    // The FFT path records its method too.
+    REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic -q -o " + t / "f.vdb").code == 0);
+    CHECK(read_vdb(t / "f.vdb").meta.at("bccvol:prefilter_method") == "fft");
+    CHECK_THAT(bccvol(t, "info " + t / "f.vdb").out, Catch::Contains("coefficients  bcc-quintic (fft)"));
+    // --report: the filter and its noise gain, nothing written.
+    r = bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic --method quasi --report --json");
+    CHECK(r.code == 0);
+    CHECK_THAT(r.out, Catch::Contains("\"method\": \"quasi:n8\"") && Catch::Contains("\"noise_gain\": 1.68"));
+    CHECK(t.files() == std::vector<std::string>{"f.vdb", "q.vdb", "q6.vdb", "s.vdb"});
+}
+
+TEST_CASE("cli: prefilter --method quasi usage errors: one line, exit 2, nothing written", "[cli][quasi]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "s.vdb").code == 0);
+    const std::string s = "prefilter " + t / "s.vdb ", out = " -o " + t / "out.vdb";
+    const std::string have = "expected --kernel " + quasi_kernel_names();
+    struct Case {
+        std::string args, expect;
+    } cases[] = {
+        {"--kernel bcc-tricubic --method quasi", "bcc-tricubic has no quasi-interpolation filter; " + have},
+        {"--kernel bcc-linear --method quasi", "bcc-linear has no quasi-interpolation filter; " + have},
+        {"--kernel bcc-quintic --method quasi --epsilon 0", "--epsilon goes with --method fft"},
+        {"--kernel bcc-quintic --method quasi --lambda 1e-3", "--lambda goes with --method fft"},
+        {"--kernel bcc-quintic --method quasi --boundary periodic", "--boundary goes with --method fft"},
+        {"--kernel bcc-quintic --filter n6", "--filter goes with --method quasi"},
+        {"--kernel bcc-quintic --method quasi --filter n99", "has no quasi filter 'n99' (expected one of: n8, n6)"},
+        {"--kernel bcc-quintic --method wavelet", "unknown method 'wavelet' (expected fft or quasi)"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.args);
+        const Run r = bccvol(t, s + c.args + out);
+        CHECK(r.code == 2);
+        CHECK_THAT(r.err, Catch::Contains("usage error") && Catch::Contains(c.expect));
+        CHECK(lines(r.err) == 1);
+    }
+    CHECK(t.files() == std::vector<std::string>{"s.vdb"});
 }
