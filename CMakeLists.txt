@@ -55,6 +55,8 @@ add_executable(bccvol-bench-prefilter bench/bench_prefilter.cpp)
 target_link_libraries(bccvol-bench-prefilter PRIVATE bccvol_lib)
 add_executable(bccvol-float32-loss bench/float32_loss.cpp)  # float32 coefficient loss (scripts/stability.sh)
 target_link_libraries(bccvol-float32-loss PRIVATE bccvol_lib)
+add_executable(bccvol-bench-quasi bench/bench_quasi.cpp)  # quasi vs FFT prefilter (scripts/stability.sh)
+target_link_libraries(bccvol-bench-quasi PRIVATE bccvol_lib)
 
 # Tests: Debian's Catch2WithMain lacks benchmarking, so the suite has its own main.
 enable_testing()
@@ -65,7 +67,7 @@ target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2)
 target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(bccvol-tests bccvol bccvol-float32-loss)  # the CLI and script tests run them
+add_dependencies(bccvol-tests bccvol bccvol-float32-loss bccvol-bench-quasi)  # the CLI and script tests run them
 # A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
 # ctest then reports it skipped, never passed.
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
