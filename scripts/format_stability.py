@@ -168,7 +168,8 @@ def spread(profile, ref, threshold):
 
 
 def boundary(runs, o):
-    br = [r for r in runs if r["section"] == "boundary"]
+    # The FFT prefilter's rows; quasi-interpolation's (with a "method") are section 5's.
+    br = [r for r in runs if r["section"] == "boundary" and "method" not in r]
     pads = sorted({r["pad"] for r in br if r["pad"] != REF_PAD})
     kernels = list(dict.fromkeys(r["eval"]["kernel"] for r in br))
     get = {(r["eval"]["kernel"], r["pad"]): r for r in br}
@@ -263,6 +264,124 @@ def float32(runs, o):
     return tiny, verdict
 
 
+QUASI_GAIN = 0.03  # measured white-noise gain within 3% of sqrt(sum of squared taps)
+
+
+def quasi(runs, o):
+    """Section 5: every kernel with a quasi filter, its quasi rows beside its FFT rows."""
+    bench = [r for r in runs if r["section"] == "quasi"]
+    kernels = list(dict.fromkeys(r["kernel"] for r in bench))
+    o.line("## 5. Quasi-interpolation against the exact prefilter", "",
+           "`bccvol prefilter --method quasi`: one pass of a short filter over the samples (approximation "
+           "order 4 instead of interpolation; no FFT, no division, local), for every kernel whose registry row "
+           "names a quasi filter, with each of its filters, beside the FFT prefilter at the kernel's default "
+           "epsilon. Error, noise and boundary rows come from the runs of sections 2 and 3 (the same lattices, "
+           "points and noise), noise gain, time and memory from `bccvol-bench-quasi`.", "")
+    if not kernels:
+        verdict = "**Verdict: holds** - no kernel has a quasi filter (nothing to compare)."
+        o.line(verdict, "")
+        return True, verdict
+    method = lambda r: r.get("method", "fft")  # noqa: E731
+    ok_gain, ok_local, notes = True, True, []
+    for k in kernels:
+        methods = [r["method"] for r in bench if r["kernel"] == k and r["case"] == "noise"]
+        # (a) error, Table 4's layout
+        br = {(method(r), r["pad"]): r for r in runs if r["section"] == "boundary" and r["eval"]["kernel"] == k}
+        smp = {r["pad"]: r for r in runs if r["section"] == "quasi-samples" and r["eval"]["kernel"] == k}
+        rows = []
+        for pad in sorted(smp):
+            for label, e in [("samples", smp[pad]["eval"])] + [(m, br[(m, pad)]["eval"]) for m in methods]:
+                rows.append([label, str(pad), "%.6f" % e["l1_mean"], "%.6f" % e["l1_std"], "%.6f" % e["l2_mean"],
+                             "%.6f" % e["l2_std"], "%.6f" % e["max_error"]])
+                for name in ("l1_mean", "l1_std", "l2_mean", "l2_std", "max_error"):
+                    o.value("quasi-error", k, name, e[name], pad=pad, coefficients=label)
+        e0 = next(iter(smp.values()))["eval"]
+        o.line("### %s: error (Table 4's layout), ML on %s %s, %d points" % (k, e0["lattice"].upper(), e0["size"],
+                                                                            e0["samples"]), "")
+        o.table(["coefficients", "pad", "mu_1", "sqrt(sigma_1)", "mu_2", "sqrt(sigma_2)", "max"], rows)
+        # (b) noise: the coefficients' gain, analytic and measured, and what reaches f_r
+        sw = [r for r in runs if r["section"] == "sweep" and r["eval"]["kernel"] == k]
+        l2 = {}
+        for r in sw:
+            if r["sweep"] == "quasi":
+                l2[(r["report"]["method"], r["sigma"])] = r["eval"]["l2_mean"]
+            elif r["sweep"] == "lambda" and r["report"]["lambda"] == 0:
+                l2[("fft", r["sigma"])] = r["eval"]["l2_mean"]
+            elif r["sweep"] == "samples":
+                l2[("samples", r["sigma"])] = r["eval"]["l2_mean"]
+        sigmas = sorted({s for _, s in l2})
+        rows = []
+        for m in ["samples"] + methods:
+            nb = next((r for r in bench if r["kernel"] == k and r["case"] == "noise" and r["method"] == m), None)
+            cells = ["%.4g" % nb["analytic"], "%.4g" % nb["measured"], "%.4g" % nb["measured_interior"]] if nb else ["1", "", ""]
+            if nb:
+                rel = nb["measured_interior"] / nb["analytic"] - 1
+                cells.append("%+.2f%%" % (100 * rel))
+                if m != "fft":
+                    ok_gain &= abs(rel) < QUASI_GAIN
+                for name in ("analytic", "measured", "measured_interior"):
+                    o.value("quasi-noise", k, "noise_gain_" + name, nb[name], coefficients=m)
+            else:
+                cells.append("")
+            cells += ["%.4e" % l2[(m, s)] if (m, s) in l2 else "" for s in sigmas]
+            cells += ["%.3f" % (max(0.0, l2[(m, s)] - l2[(m, 0)]) ** 0.5 / s) if (m, s) in l2 and (m, 0) in l2 else ""
+                      for s in sigmas if s > 0]
+            rows.append([m] + cells)
+        nsize = next(r["size"] for r in bench if r["kernel"] == k and r["case"] == "noise")
+        o.line("### %s: noise" % k, "",
+               "Coefficient noise gain ||c||/||f|| for white noise: analytic (quasi: sqrt of the sum of the squared "
+               "taps; fft: `prefilter --report`, the RMS of the inverse filter's gain over the spectrum) and "
+               "measured on Gaussian noise on BCC %s (all stored samples, and those not next to the clamped "
+               "edge). L2 and the noise reaching the reconstruction, sqrt(mu_2(sigma) - mu_2(0)) / sigma, from "
+               "section 2's runs (fft: lambda 0, the default epsilon)." % nsize, "")
+        o.table(["coefficients", "gain (analytic)", "gain (measured)", "measured, interior", "interior vs analytic"]
+                + ["L2, sigma %g" % s for s in sigmas] + ["f_r noise / sigma at %g" % s for s in sigmas if s > 0], rows)
+        # (c) the boundary, each method against its own pad-16 reference
+        rows = []
+        for m in methods:
+            ref = br[(m, REF_PAD)]
+            h = spacing(ref["eval"]["lattice"], ref["lattice_step"])
+            for pad in sorted(p for (mm, p) in br if mm == m and p != REF_PAD):
+                r = br[(m, pad)]
+                prof, rprof = r["eval"]["profile"], ref["eval"]["profile"]
+                face = prof[0]["l2_mean"] / rprof[0]["l2_mean"]
+                sp = [spread(prof, rprof, t) for t in SPREAD]
+                same = all(a["l2_mean"] == b["l2_mean"] for a, b in zip(prof, rprof))
+                if m != "fft" and pad >= 4:
+                    ok_local &= same
+                rows.append([m, pad, "%.4e" % r["eval"]["l2_mean"], "%.4e" % ref["eval"]["l2_mean"], "%.4g" % face]
+                            + ["%.3f (%.1f h)" % (x, x / h) for x in sp] + ["yes" if same else "no"])
+                for name, v in (("l2_mean", r["eval"]["l2_mean"]), ("face_bin_l2_ratio", face)) + tuple(
+                        ("spread_%g" % t, x) for t, x in zip(SPREAD, sp)):
+                    o.value("quasi-boundary", k, name, v, pad=pad, coefficients=m)
+        o.line("### %s: the boundary" % k, "",
+               "As section 3: L2 per distance bin against the same method at pad %d. The FFT's wrap-around "
+               "spreads from the faces as far as its inverse filter's decay; quasi-interpolation reads the nearest "
+               "neighbours only, clamped per coset at the stored edge, so with a pad as wide as kernel plus filter "
+               "its reconstruction in the box is the reference's, bin for bin ('identical')." % REF_PAD, "")
+        o.table(["coefficients", "pad", "L2", "L2 pad %d" % REF_PAD, "face-bin L2 / ref"]
+                + ["spread >%g%%" % (100 * t) for t in SPREAD] + ["identical to ref"], rows)
+        # (d) time and memory
+        rows = []
+        for r in [r for r in bench if r["kernel"] == k and r["case"] == "time"]:
+            rows.append([r["method"], r["size"], "%.4f s" % r["seconds"], "%.3f" % r["ratio_to_fft"],
+                         "%.0f MiB" % (r["peak_bytes"] / 2 ** 20), "%.2fx" % r["peak_over_input"]])
+            for name in ("seconds", "ratio_to_fft", "peak_bytes", "peak_over_input"):
+                o.value("quasi-time", k, name, r[name], coefficients=r["method"])
+        t0 = next(r for r in bench if r["kernel"] == k and r["case"] == "time")
+        o.line("### %s: time and memory" % k, "",
+               "`bccvol-bench-quasi`: the library call on ML, BCC %s, best of %d with the methods alternating, %d "
+               "hardware threads; peak: the resident-set high-water mark of a fresh process that resamples and "
+               "filters once, over the float input's size." % (t0["size"], t0["rounds"], t0["threads"]), "")
+        o.table(["coefficients", "lattice", "time", "vs fft", "peak", "peak / input"], rows)
+    verdict = ("**Verdict: %s** - quasi-interpolation's measured white-noise gain is sqrt(sum of squared taps) "
+               "(within %g%% away from the edge) and, at pad 4 and wider, its reconstruction in the box is the "
+               "padded reference's bin for bin: the clamped edge stays in the pad."
+               % ("holds" if ok_gain and ok_local else "does NOT hold", 100 * QUASI_GAIN))
+    o.line(verdict, "")
+    return ok_gain and ok_local, verdict
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--runs", required=True)
@@ -276,7 +395,7 @@ def main():
     o = Out()
     o.line("# Stability where methods fail", "",
            "From `scripts/stability.sh` (%d runs in stability.jsonl). Kernel names as in `bccvol kernels`." % len(runs), "")
-    verdicts = [alternating(runs, o, expect)] + [f(runs, o) for f in (sweeps, boundary, float32)]
+    verdicts = [alternating(runs, o, expect)] + [f(runs, o) for f in (sweeps, boundary, float32, quasi)]
     o.md[4:4] = ["Verdicts:", ""] + ["- " + v for _, v in verdicts] + [""]
     text = "\n".join(o.md) + "\n"
     os.makedirs(a.out, exist_ok=True)

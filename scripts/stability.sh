@@ -8,7 +8,12 @@
 #     function, and the prefilter's noise gain;
 #  3. the periodic prefilter's boundary error: eval --profile at pad 0 and 4 against a
 #     pad-16 reference (same points), related to min|G|;
-#  4. the loss of storing the coefficients as float32 (bccvol-float32-loss).
+#  4. the loss of storing the coefficients as float32 (bccvol-float32-loss);
+#  5. quasi-interpolation (prefilter --method quasi) against the exact prefilter, for every
+#     kernel with a quasi filter and each of its filters: error (Table 4's layout, pad 0 and
+#     4), noise gain (sqrt of the sum of squared taps, and measured by bccvol-bench-quasi),
+#     the noise that reaches the reconstruction (its rows in section 2's runs), boundary
+#     spread (its rows in section 3's runs) and time and peak memory (bccvol-bench-quasi).
 # Every number in results/stability.{md,csv} comes from the runs in stability.jsonl.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -31,6 +36,8 @@ done
 . "$here/common.sh"
 loss="$build/bccvol-float32-loss"
 [ -x "$loss" ] || { echo "stability.sh: expected $loss (build the bccvol-float32-loss target)" >&2; exit 1; }
+bench_quasi="$build/bccvol-bench-quasi"
+[ -x "$bench_quasi" ] || { echo "stability.sh: expected $bench_quasi (build the bccvol-bench-quasi target)" >&2; exit 1; }
 load_lattices
 
 # Full: the paper's Table 4 sizes and point count. Quick (the test): the same sections with
@@ -38,10 +45,12 @@ load_lattices
 if [ "$quick" = 1 ]; then
   cc=16 bcc=12x12x24 samples=3000 bins=8
   sigmas="0 0.05" epsilons="0.001 0.01 0.1" lambdas="0 1e-6 1e-4 1e-3 1e-2 1e-1"
+  quasi_size=32x32x64 quasi_noise=24x24x48 quasi_rounds=1
 else
   cc=40 bcc=31x31x62 samples=100000 bins=40
   sigmas="0 0.01 0.05 0.1" epsilons="0.0001 0.0003 0.001 0.003 0.01 0.03 0.1 0.3"
   lambdas="0 1e-6 1e-5 1e-4 1e-3 3e-3 1e-2 3e-2 1e-1"
+  quasi_size=203x203x406 quasi_noise=31x31x62 quasi_rounds=5
 fi
 seed=1        # eval points
 noise_seed=7  # the noise
@@ -52,6 +61,16 @@ prefiltered=$(kernels --where interpolating=false)
 with_epsilon=$(kernels --where default_epsilon!=0)
 bcc_all=$(kernels --where lattice=bcc)
 bcc_prefiltered=$(kernels --where lattice=bcc --where interpolating=false)
+# The kernels with a quasi-interpolation filter, a line each: "KERNEL FILTER,FILTER...".
+quasi_rows=$(kernels --where quasi_filters!= name quasi_filters)
+# for_quasi CMD...: CMD ... KERNEL FILTER for every such kernel and each of its filters.
+for_quasi() {
+  local k fs f
+  while read -r k fs; do
+    [ -n "$k" ] || continue
+    for f in ${fs//,/ }; do "$@" "$k" "$f"; done
+  done <<< "$quasi_rows"
+}
 
 mkdir -p "$out"
 tmp=$(mktemp -d)
@@ -96,6 +115,12 @@ sweep_run() {  # kernel sweep-name prefilter-options...; in folder $d at noise $
   emit sweep "\"sweep\": \"$name\"" "\"sigma\": $s" "\"report\": $(report "$(vol_for $k "$d")" $k "$@")" \
     "\"eval\": $(eval_json "$d/p.vdb" $k)"
 }
+quasi_sweep() {  # kernel filter; in folder $d at noise $s
+  local q=(--method quasi --filter $2)
+  "$bccvol" prefilter "$(vol_for $1 "$d")" --kernel $1 "${q[@]}" -q -o "$d/p.vdb"
+  emit sweep "\"sweep\": \"quasi\"" "\"sigma\": $s" "\"report\": $(report "$(vol_for $1 "$d")" $1 "${q[@]}")" \
+    "\"eval\": $(eval_json "$d/p.vdb" $1)"
+}
 step "noise sweep: ML CC $cc / BCC $bcc, pad 4, sigma $sigmas, $samples points"
 for s in $sigmas; do
   d="$tmp/noise-$s"
@@ -111,6 +136,7 @@ for s in $sigmas; do
     step "  sigma $s: $k, epsilon $epsilons"
     for e in $epsilons; do sweep_run $k epsilon --epsilon $e; done
   done
+  for_quasi quasi_sweep
 done
 
 # ---- 3. the boundary ----------------------------------------------------------------------
@@ -118,6 +144,13 @@ done
 # distance from the z axis, so points near the centre reconstruct better whatever the
 # boundary), so the spread is read against a reference at the same points: pad 16, where
 # every kernel's wrap-around error has died out inside the pad (pad 16 and 32 agree to 1e-5).
+quasi_boundary() {  # kernel filter; in folder $d at pad $pad
+  local q=(--method quasi --filter $2)
+  "$bccvol" prefilter "$(vol_for $1 "$d")" --kernel $1 "${q[@]}" -q -o "$d/p.vdb"
+  emit boundary "\"pad\": $pad" "\"method\": \"quasi:$2\"" "\"report\": $(report "$(vol_for $1 "$d")" $1 "${q[@]}")" \
+    "\"eval\": $(eval_json "$d/p.vdb" $1 --profile $bins)" \
+    "\"lattice_step\": $("$bccvol" info "$d/p.vdb" --json | python3 "$here/json_get.py" step_x)"
+}
 for pad in 0 4 16; do
   step "boundary: pad $pad, eval --profile $bins"
   d="$tmp/pad-$pad"
@@ -131,11 +164,25 @@ for pad in 0 4 16; do
       "\"eval\": $(eval_json "$d/p.vdb" $k --profile $bins)" \
       "\"lattice_step\": $("$bccvol" info "$d/p.vdb" --json | python3 "$here/json_get.py" step_x)"
   done
+  for_quasi quasi_boundary
 done
 
 # ---- 4. float32 ---------------------------------------------------------------------------
 step "float32 loss: bccvol-float32-loss --cc $cc --bcc $bcc --pad 4"
 "$loss" --cc $cc --bcc $bcc --pad 4 --samples $samples --seed $seed --json | sed 's/^{/{"section": "float32", /' >> "$jsonl"
+
+# ---- 5. quasi-interpolation ---------------------------------------------------------------
+# Its error, noise and boundary rows were run in sections 2 and 3; here the samples as they
+# are (Table 4's unprefiltered row, pads 0 and 4 of section 3), then noise gain, time and
+# memory from bccvol-bench-quasi (one JSON line per kernel and method).
+for pad in 0 4; do
+  while read -r k fs; do
+    [ -n "$k" ] || continue
+    emit quasi-samples "\"pad\": $pad" "\"eval\": $(eval_json "$(vol_for $k "$tmp/pad-$pad")" $k --force)"
+  done <<< "$quasi_rows"
+done
+step "quasi-interpolation: bccvol-bench-quasi --bcc $quasi_size --noise-size $quasi_noise --rounds $quasi_rounds"
+"$bench_quasi" --bcc $quasi_size --noise-size $quasi_noise --rounds $quasi_rounds | sed 's/^{/{"section": "quasi", /' >> "$jsonl"
 
 mv "$jsonl" "$out/stability.jsonl"
 python3 "$here/format_stability.py" --runs "$out/stability.jsonl" --out "$out" --bccvol "$bccvol"
