@@ -381,6 +381,7 @@ TEST_CASE("cli: resample prefilters for a kernel that needs it, low-passes onto 
     REQUIRE(bccvol(t, "resample " + t / "q.vdb --kernel bcc-linear --lattice cc --size 8 --force -q -o " + t / "y.vdb").code == 0);
     REQUIRE(bccvol(t, "resample " + t / "q.vdb --kernel bcc-quintic --lattice bcc --size 10x10x20 -q -o " + t / "z.vdb").code == 0);
     CHECK(json(t / "z.vdb", "reconstruction") == "bcc-quintic coefficients as stored");
+}
 
 TEST_CASE("cli: prefilter --method quasi end to end: the library's coefficients, the method recorded, eval without --force",
           "[cli][quasi]") {
