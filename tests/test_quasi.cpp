@@ -213,7 +213,7 @@ TEST_CASE("quasi filters: taps as specified, sum 1, symmetric, second moment -(2
     CHECK(noise_gain(*n8) == Approx(std::sqrt(25.0 / 9.0 + 8.0 / 144.0)).epsilon(1e-15));
 }
 
-TEST_CASE("registry: the quasi filters a row names exist, on its lattice; the quintic defaults to n8", "[quasi][traits]") {
+TEST_CASE("registry: the quasi filters a row names exist, on its lattice, and the quintic defaults to n8", "[quasi][traits]") {
     for (const Kernel& k : kernels()) {
         INFO(k.name);
         const auto fs = quasi_filters_of(k);  // throws for a name the table lacks
@@ -425,7 +425,7 @@ TEST_CASE("quasi refusals: kernels without a filter, filters a kernel lacks, FFT
     CHECK_THROWS_WITH(parse_method("wavelet"), Catch::Contains("expected fft or quasi"));
 }
 
-TEST_CASE("quasi metadata: the kernel and the method; the FFT's entries go; eval's rule accepts them", "[quasi]") {
+TEST_CASE("quasi metadata: the kernel and the method, the FFT entries go, and eval's rule accepts them", "[quasi]") {
     for (const Kernel* k : kernels_with_quasi()) {
         INFO(k->name);
         Volume v = random_volume(LatticeKind::BCC, "6x6x12", 1, 2);
