@@ -1,7 +1,7 @@
 // bccvol render VOL --kernel K [--form pp|b] [--fetch nn|lin] [--iso V | --tf FILE]
 //   [--azimuth A --elevation E --distance D | --lookat E,T[,U]] [--fov F] [--step S]
 //   [--gradient-step G] [--size WxH] [--background r,g,b] [--color r,g,b]
-//   [--function F [--angle-error OUT.png|exr]] [--bench N] [--count-fetches] [--json]
+//   [--function F [--angle-error OUT.png|exr]] [--bench N] [--count-fetches] [--no-skip] [--json]
 //   [--gl auto|egl|osmesa] [--gl-device N] [--shader-dir D] [--force] [--allow-nonfinite] [--quiet]
 //   -o OUT.png|exr
 #include "commands.h"
@@ -34,7 +34,7 @@ struct RenderArgs {
     GlArgs gl;
     double iso = 0, azimuth = 30, elevation = 25, distance = 0, fov = 30, step = 0.5, gradient_step = 0.1;
     int bench = 0;
-    bool count_fetches = false, json = false, quiet = false;
+    bool count_fetches = false, json = false, quiet = false, no_skip = false;
     // Which of the options with a default were given.
     const CLI::Option *iso_opt = nullptr, *orbit_opts[3] = {nullptr, nullptr, nullptr};
 };
@@ -92,6 +92,7 @@ Scene parse_scene(const RenderArgs& a) {
     s.gradient_step = a.gradient_step;
     s.background = parse_rgb(a.background, "--background");
     s.color = parse_rgb(a.color, "--color");
+    s.skip = !a.no_skip;
     return s;
 }
 
@@ -136,6 +137,7 @@ struct Rendered {
     double first_frame = 0, frame = 0;  // seconds; frame: the --bench median
     std::optional<AngleStats> angles;
     std::optional<FetchCount> count;
+    SkipStats skip;
 };
 
 Rendered render(const RenderArgs& a, GlRayCaster& caster, const Scene& s, const Function* f, bool exr) {
@@ -151,6 +153,7 @@ Rendered render(const RenderArgs& a, GlRayCaster& caster, const Scene& s, const 
     }
     if (a.bench) r.frame = caster.median_frame_seconds(a.bench);
     if (a.count_fetches) r.count = caster.count_fetches();
+    r.skip = caster.skip_stats();
     return r;
 }
 
@@ -176,6 +179,15 @@ Report render_report(const RenderArgs& a, const Volume& v, const KernelVariant& 
            "({step_world:%.5g} world), " + std::string(s.transfer ? "transfer function {tf}" : "iso {iso}, gradient step {gradient_step}"));
     o.line("  {gl_renderer} via {gl_path}");
     o.line("  {hits} of {pixels} pixels hit, first frame {first_frame_seconds:%.3f} s (shader compile included)");
+    o.add("skip", r.skip.on);
+    if (r.skip.on) {
+        o.add("skip_brick_voxels", r.skip.brick_voxels).add("skip_bricks", (unsigned long long)r.skip.bricks);
+        o.add("skip_bricks_skippable", (unsigned long long)r.skip.skippable).add("skip_build_seconds", r.skip.build_seconds);
+        o.line("  empty-space skipping: {skip_bricks_skippable} of {skip_bricks} bricks ({skip_brick_voxels}^3 voxels) "
+               "skippable, built in {skip_build_seconds:%.3f} s");
+    } else {
+        o.line("  empty-space skipping off (--no-skip)");
+    }
     if (!a.output.empty()) o.add("output", a.output);
     if (a.bench) o.add("frames", a.bench).add("ms_per_frame", 1e3 * r.frame).add("fps", 1 / r.frame);
     if (r.angles) {
@@ -251,6 +263,8 @@ void add_render(CLI::App& app) {
     s->add_option("--angle-error", a->angle_error, "with --function: angle error image (.png: 0 black, >= 30 degrees white; .exr: degrees)");
     s->add_option("--bench", a->bench, "time N frames after a warm-up: median ms/frame and fps");
     s->add_flag("--count-fetches", a->count_fetches, "count texture fetches per reconstruction in the shader (Table 1)");
+    s->add_flag("--no-skip", a->no_skip,
+                "sample every step: no empty-space skipping (the image is the same; the paper's tables time this)");
     s->add_flag("--json", a->json, "one JSON object on stdout");
     add_gl_options(*s, a->gl, GlUse::Shaders);
     s->add_flag("-q,--quiet", a->quiet, "print nothing but warnings, errors and --json");

@@ -9,6 +9,8 @@
 // its normal the gradient of the reconstruction by central differences, shaded by a
 // headlight (Blinn-Phong). u_geometry: the pixel holds (normal, depth) instead of a colour.
 // RAYCAST_TF: emission-absorption through a 1D transfer function, front to back.
+// SKIP: empty-space skipping (brick_grid.glsl): samples in a brick whose class says what
+// they hold are not reconstructed; the image is the same.
 // COUNT_FETCHES: the pixel holds (texture fetches, reconstructions) along its ray.
 
 uniform vec2 u_size;                // pixels
@@ -49,6 +51,29 @@ float nonzero(float x) {
     return abs(x) < 1e-20 ? 1e-20 : x;
 }
 
+#include "brick_grid.glsl"
+
+// At most MAX_STEPS steps per ray, in this one place: a span longer than MAX_STEPS steps is
+// sampled with the step that spreads MAX_STEPS over it, so that no step count overflows
+// (`--step 1e-9`) and every ray still reaches the far side of the box. Mesa's llvmpipe ends
+// every loop of a shader once 65535 iterations have run in all of them together, which
+// silently cut long rays short; 32768 steps leave room for the skipped runs and the
+// bisection. At the default step (half a voxel) that is a ray through 16384 voxels.
+const int MAX_STEPS = 32768;
+
+float ray_step(vec2 span) {
+    return max(u_step, (span.y - span.x) / float(MAX_STEPS));
+}
+
+// Sample i of the span is at t = span.x + i step (the last one clamped to the span's end).
+int step_count(vec2 span, float step) {
+    return int(min(ceil((span.y - span.x) / step), float(MAX_STEPS)));
+}
+
+float sample_t(vec2 span, float step, int i) {
+    return min(span.x + float(i) * step, span.y);
+}
+
 // [t_near, t_far] of the ray inside the box (from the eye on); t_near >= t_far: it misses.
 vec2 clip_to_box(vec3 dir) {
     vec3 inv = 1.0 / vec3(nonzero(dir.x), nonzero(dir.y), nonzero(dir.z));
@@ -65,42 +90,70 @@ vec4 transfer(float v) {
 }
 
 // Front-to-back compositing; a is the opacity of one voxel, so a step of s voxels has
-// 1 - (1 - a)^s. Stops once the ray is 99% opaque.
-vec4 composite(vec3 o, vec3 d, vec2 span) {
+// 1 - (1 - a)^s. Stops once the ray is 99% opaque. A skipped run is fully transparent: its
+// samples would add nothing. One flat loop (a sample or a skipped run per iteration), so
+// that SIMD lanes on different runs never wait for each other.
+vec4 composite(vec3 o, vec3 d, vec2 span, float step, float step_voxels) {
     vec4 acc = vec4(0.0);
-    int n = int(ceil((span.y - span.x) / u_step));
-    for (int i = 0; i < n && acc.a < 0.99; ++i) {
-        vec4 c = transfer(volume_at(o + (span.x + float(i) * u_step) * d));
-        float a = 1.0 - pow(1.0 - c.a, u_step_voxels);
-        acc += (1.0 - acc.a) * a * vec4(c.rgb, 1.0);
+    int n = step_count(span, step);
+    int run_end = -1;  // the last sample of the run the ray is in
+    for (int i = 0; i < n && acc.a < 0.99;) {
+        float t = sample_t(span, step, i);
+        int cls = BRICK_MARCH;
+        if (i > run_end) run_end = brick_run(o, d, t, span.x, step, i, n - 1, cls);
+        if (cls == BRICK_MARCH) {
+            vec4 c = transfer(volume_at(o + t * d));
+            float a = 1.0 - pow(1.0 - c.a, step_voxels);
+            acc += (1.0 - acc.a) * a * vec4(c.rgb, 1.0);
+            ++i;
+        } else {
+            i = run_end + 1;
+        }
     }
     return acc;
 }
 #else
 const int BISECTIONS = 10;  // the crossing to 1/1024 of a step
 
-// The first t in span where the reconstruction crosses u_iso (either way).
-bool first_crossing(vec3 o, vec3 d, vec2 span, out float t_hit) {
-    int n = int(ceil((span.y - span.x) / u_step));
-    float t0 = span.x, f0 = volume_at(o + t0 * d) - u_iso;
-    for (int i = 1; i <= n; ++i) {
-        float t1 = min(span.x + float(i) * u_step, span.y);
-        float f1 = volume_at(o + t1 * d) - u_iso;
-        if ((f0 < 0.0) != (f1 < 0.0)) {
-            for (int k = 0; k < BISECTIONS; ++k) {
-                float tm = 0.5 * (t0 + t1), fm = volume_at(o + tm * d) - u_iso;
-                if ((fm < 0.0) == (f0 < 0.0)) {
-                    t0 = tm;
-                    f0 = fm;
-                } else {
-                    t1 = tm;
-                }
-            }
-            t_hit = 0.5 * (t0 + t1);
+// The crossing between t0 and t1 (below0: the side t0 is on), to 1/1024 of their distance.
+float bisect(vec3 o, vec3 d, float t0, float t1, bool below0) {
+    for (int k = 0; k < BISECTIONS; ++k) {
+        float tm = 0.5 * (t0 + t1);
+        if ((volume_at(o + tm * d) - u_iso < 0.0) == below0)
+            t0 = tm;
+        else
+            t1 = tm;
+    }
+    return 0.5 * (t0 + t1);
+}
+
+// The first t in span where the reconstruction crosses u_iso (either way), between the first
+// two successive samples on either side of it. Only the side of each sample matters, and in
+// a skipped run every sample's side is the run's class: the same pair is found, bisected
+// alike. One flat loop, as in composite().
+bool first_crossing(vec3 o, vec3 d, vec2 span, float step, out float t_hit) {
+    int n = step_count(span, step);
+    float t0 = span.x;
+    bool below0 = false, started = false;
+    int run_end = -1;
+    for (int i = 0; i <= n;) {
+        float t1 = sample_t(span, step, i);
+        int cls = BRICK_MARCH;
+        if (i > run_end) run_end = brick_run(o, d, t1, span.x, step, i, n, cls);
+        bool below1 = cls == BRICK_MARCH ? volume_at(o + t1 * d) - u_iso < 0.0 : cls == BRICK_BELOW;
+        if (started && below1 != below0) {
+            t_hit = bisect(o, d, t0, t1, below0);
             return true;
         }
-        t0 = t1;
-        f0 = f1;
+        started = true;
+        below0 = below1;
+        if (cls == BRICK_MARCH) {
+            t0 = t1;
+            ++i;
+        } else {
+            t0 = sample_t(span, step, run_end);
+            i = run_end + 1;
+        }
     }
     return false;
 }
@@ -131,12 +184,14 @@ void main() {
     vec3 dir = normalize(u_forward + ndc.x * u_right + ndc.y * u_up);
     vec2 span = clip_to_box(dir);
     vec3 o = (u_eye - u_box_lo) * u_to_lattice, d = dir * u_to_lattice;
+    float step = ray_step(span);
 #ifdef RAYCAST_TF
-    vec4 c = span.x < span.y ? composite(o, d, span) : vec4(0.0);
+    float step_voxels = step == u_step ? u_step_voxels : u_step_voxels * (step / u_step);
+    vec4 c = span.x < span.y ? composite(o, d, span, step, step_voxels) : vec4(0.0);
     o_color = vec4(c.rgb + (1.0 - c.a) * u_background, c.a);
 #else
     float t = 0.0;
-    bool hit = span.x < span.y && first_crossing(o, d, span, t);
+    bool hit = span.x < span.y && first_crossing(o, d, span, step, t);
     vec3 n = hit ? world_normal(o + t * d, dir) : vec3(0.0);
     if (u_geometry)
         o_color = hit ? vec4(n, t) : vec4(0.0, 0.0, 0.0, -1.0);

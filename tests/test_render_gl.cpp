@@ -210,6 +210,7 @@ TEST_CASE("render gl: fetches per reconstruction, counted in the shader, are Tab
     scene.camera = parse_lookat("0.3,0.2,0.1,1,1,1", 40);  // inside the box: every ray reconstructs
     scene.width = scene.height = 12;
     scene.iso = 1e9;  // no hit: every ray runs through the whole box
+    scene.skip = false;  // and samples it all (skipping would step over every brick)
     with_context(GlBackend::Auto, [&](const GlInfo&) {
         for (const Kernel& k : kernels()) {
             const Volume v = k.lattice == LatticeKind::CC ? test::random_volume(LatticeKind::CC, "8", 1, 2)
@@ -277,12 +278,26 @@ TEST_CASE("render gl: bccvol render writes EXR channels as documented, and bench
         CHECK(json_number(r.out, "fps") > 0);
         CHECK(json_number(r.out, "ms_per_frame") == Approx(1e3 / json_number(r.out, "fps")));
         CHECK(json_number(r.out, "fetches_per_sample") == 4);
+        // Empty-space skipping is on unless --no-skip, and says so.
+        CHECK_THAT(r.out, Catch::Contains("\"skip\": true"));
+        CHECK(json_number(r.out, "skip_bricks") >= 1);
+        CHECK(json_number(r.out, "skip_bricks_skippable") <= json_number(r.out, "skip_bricks"));
+        const Run plain = bccvol(t, "render " + t / "s.vdb --kernel bcc-linear --iso 0.5 --size 24x20 --lookat 0,-3,2,0,0,0.3 "
+                                    "--no-skip --json -o " + t / "plain.exr");
+        REQUIRE(plain.code == 0);
+        CHECK_THAT(plain.out, Catch::Contains("\"skip\": false"));
+        CHECK(std::isnan(json_number(plain.out, "skip_bricks")));
+        const std::vector<float>& red = img.channel("R");
+        const std::vector<float> plain_red = read_exr(t / "plain.exr").channel("R");
+        REQUIRE(plain_red.size() == red.size());
+        for (std::size_t i = 0; i < red.size(); ++i) CHECK(std::fabs(red[i] - plain_red[i]) <= 1.0f / 255);
         CHECK_THAT(r.out, Catch::Contains("\"variant\": \"bcc-linear pp nn\"") &&
                               Catch::Contains("\"gl_renderer\": \"" + info.renderer + "\""));
         const Run text = bccvol(t, "render " + t / "s.vdb --kernel bcc-linear --size 16 --bench 1 --count-fetches");
         CHECK(text.code == 0);
         CHECK_THAT(text.out, Catch::Contains("median") && Catch::Contains("fps") && Catch::Contains(info.renderer) &&
-                                 Catch::Contains("4 to 4") && Catch::Contains("(registry 4)"));
+                                 Catch::Contains("4 to 4") && Catch::Contains("(registry 4)") &&
+                                 Catch::Contains("empty-space skipping: "));
         const Run png = bccvol(t, "render " + t / "s.vdb --kernel bcc-linear --iso 0.5 --size 24x20 -q -o " + t / "s.png");
         CHECK(png.code == 0);
         CHECK(png.out.empty());

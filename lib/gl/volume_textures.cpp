@@ -13,9 +13,7 @@ TextureLayout texture_layout(const Kernel& k) {
     return k.fetch_lin > 0 ? TextureLayout::BccCosets : TextureLayout::BccInterleaved;
 }
 
-namespace {
-
-GlTexture upload(const std::array<int, 3>& n, const float* data, Fetch fetch) {
+GlTexture r32f_texture_3d(const std::array<int, 3>& n, const float* data, Fetch fetch) {
     GLint max_size = 0;
     glGetIntegerv(GL_MAX_3D_TEXTURE_SIZE, &max_size);
     if (*std::max_element(n.begin(), n.end()) > max_size)
@@ -34,13 +32,11 @@ GlTexture upload(const std::array<int, 3>& n, const float* data, Fetch fetch) {
     return t;
 }
 
-}  // namespace
-
 VolumeTextures::VolumeTextures(const Volume& v, TextureLayout layout, Fetch fetch)
     : layout_(layout), pad_(v.spec.pad) {
     const std::array<int, 3> n = v.spec.stored_dims();
     if (layout != TextureLayout::BccInterleaved) {
-        for (int c = 0; c < v.spec.coset_count(); ++c) textures_.push_back(upload(n, v.coset[c].data(), fetch));
+        for (int c = 0; c < v.spec.coset_count(); ++c) textures_.push_back(r32f_texture_3d(n, v.coset[c].data(), fetch));
         return;
     }
     // Fig. 6: slice 2k of the texture is slice k of the primary coset, 2k+1 the secondary's.
@@ -49,7 +45,7 @@ VolumeTextures::VolumeTextures(const Volume& v, TextureLayout layout, Fetch fetc
     for (int k = 0; k < n[2]; ++k)
         for (int c = 0; c < 2; ++c)
             std::memcpy(&interleaved[(2 * std::size_t(k) + c) * slice], &v.coset[c][k * slice], slice * sizeof(float));
-    textures_.push_back(upload({n[0], n[1], 2 * n[2]}, interleaved.data(), fetch));
+    textures_.push_back(r32f_texture_3d({n[0], n[1], 2 * n[2]}, interleaved.data(), fetch));
 }
 
 void VolumeTextures::bind(const GlProgram& p, int first_unit) const {

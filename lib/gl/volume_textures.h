@@ -7,6 +7,7 @@
 #include <gl/objects.h>
 #include <lattice/volume.h>
 
+#include <array>
 #include <vector>
 
 namespace bcc {
@@ -14,6 +15,10 @@ namespace bcc {
 enum class TextureLayout { Cc, BccCosets, BccInterleaved };
 // The BCC kernels with LIN fetches are exactly those that are a CC B-spline per coset.
 TextureLayout texture_layout(const Kernel& k);
+
+// One R32F 3D texture, CLAMP_TO_EDGE, NEAREST for NN and LINEAR for LIN; Error where a side
+// exceeds GL_MAX_3D_TEXTURE_SIZE. The volume's textures and the ray caster's brick grid.
+GlTexture r32f_texture_3d(const std::array<int, 3>& n, const float* data, Fetch fetch);
 
 class VolumeTextures {
 public:

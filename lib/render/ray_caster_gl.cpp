@@ -31,6 +31,7 @@ GlProgram raycast_program(const KernelVariant& v, const Scene& s, const ShaderLi
     check_variant(v);
     std::string defines = variant_defines(v);
     if (s.transfer) defines += "#define RAYCAST_TF\n";
+    if (s.skip) defines += "#define SKIP\n";
     if (count) defines += "#define COUNT_FETCHES\n";
     return build_program(lib, defines, {"fullscreen_vertex.glsl"}, {kernel_shader_file(v.kernel), "raycast_fragment.glsl"});
 }
@@ -53,6 +54,26 @@ GlTexture transfer_texture(const Scene& s) {
     return t;
 }
 
+// The scene's brick classes as a texture (docs/DESIGN.md §7), built on the CPU once per caster.
+GlTexture brick_class_texture(const Volume& v, const Kernel& k, const Scene& s, SkipStats& stats) {
+    stats.on = s.skip;
+    if (!s.skip) return GlTexture();
+    const auto t0 = std::chrono::steady_clock::now();
+    const BrickGrid g = build_brick_grid(v, k);
+    const std::vector<BrickClass> classes =
+        s.transfer ? classify_transfer(g, *s.transfer, kTransferEntries) : classify_iso(g, s.iso);
+    // One texel per brick: class + 4 x skip radius (shaders/brick_grid.glsl decodes it).
+    const std::vector<int> radius = skip_radius(g, classes);
+    std::vector<float> texels(classes.size());
+    for (std::size_t i = 0; i < classes.size(); ++i) texels[i] = float(int(classes[i]) + 4 * radius[i]);
+    stats.brick_voxels = kBrickVoxels;
+    stats.brick = g.brick;
+    stats.bricks = classes.size();
+    stats.skippable = count_skippable(classes);
+    stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r32f_texture_3d(g.dims, texels.data(), Fetch::NN);
+}
+
 std::array<float, 3> f3(const Vec3& v, double scale = 1.0) {
     return {float(v[0] * scale), float(v[1] * scale), float(v[2] * scale)};
 }
@@ -68,14 +89,21 @@ GlRayCaster::GlRayCaster(const Volume& v, const KernelVariant& variant, const Sc
       textures_(raycast_textures(v, variant)),
       target_(scene.width, scene.height, GL_RGBA32F),
       vao_(make_vertex_array()),
-      transfer_(transfer_texture(scene)) {}
+      transfer_(transfer_texture(scene)),
+      brick_class_(brick_class_texture(v, variant.kernel, scene, skip_stats_)) {}
 
 void GlRayCaster::draw(const GlProgram& p, bool geometry, bool strict) {
     auto loc = [&](const char* name) { return strict ? uniform_location(p, name) : glGetUniformLocation(p.id(), name); };
     auto vec3 = [&](const char* name, const std::array<float, 3>& x) { glUniform3f(loc(name), x[0], x[1], x[2]); };
     target_.bind();
-    // Unit 0: the transfer function; the volume's textures follow.
+    // Unit 0: the transfer function; the volume's textures follow (one or two), then the bricks.
     textures_.bind(p, 1);
+    if (scene_.skip) {
+        glActiveTexture(GL_TEXTURE3);
+        glBindTexture(GL_TEXTURE_3D, brick_class_.id());
+        glUniform1i(loc("u_brick_class"), 3);
+        glUniform1f(loc("u_brick"), float(skip_stats_.brick));
+    }
     const CameraFrame fr = camera_frame(scene_.camera);
     const double half_height = std::tan(0.5 * scene_.camera.fov_deg * 3.14159265358979323846 / 180.0);
     glUniform2f(loc("u_size"), float(scene_.width), float(scene_.height));

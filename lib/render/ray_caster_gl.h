@@ -9,6 +9,7 @@
 #include <gl/shader_library.h>
 #include <gl/volume_textures.h>
 #include <io/image_file.h>
+#include <render/brick_grid.h>
 #include <render/scene.h>
 
 #include <array>
@@ -23,6 +24,16 @@ struct FetchCount {
     double min = 0, max = 0;
     double fetches = 0, reconstructions = 0;  // totals over the image
     std::size_t pixels = 0;
+};
+
+// Empty-space skipping as built for a scene (Scene::skip): the brick grid's size and how
+// many of its bricks the rays may step over.
+struct SkipStats {
+    bool on = false;
+    int brick_voxels = 0;
+    double brick = 0;  // side, lattice units
+    std::size_t bricks = 0, skippable = 0;
+    double build_seconds = 0;  // the grid and its classes, on the CPU (not in any frame time)
 };
 
 class GlRayCaster {
@@ -45,6 +56,7 @@ public:
     double median_frame_seconds(int frames);
     // The same rays through a copy of the program built with COUNT_FETCHES.
     FetchCount count_fetches();
+    const SkipStats& skip_stats() const { return skip_stats_; }
 
 private:
     // Draws into the target; `strict`: every uniform set must be in the program (the
@@ -61,6 +73,8 @@ private:
     RenderTarget target_;
     GlVertexArray vao_;
     GlTexture transfer_;
+    SkipStats skip_stats_;
+    GlTexture brick_class_;  // Scene::skip: one BrickClass per brick
 };
 
 }  // namespace bcc

@@ -1,6 +1,7 @@
 #pragma once
 // A scene (docs/DESIGN.md §7), and nothing else: camera, image size, one headlight, an
-// iso-value or a transfer function, the ray step and the gradient step.
+// iso-value or a transfer function, the ray step and the gradient step, and whether rays
+// skip empty space (which changes the time a frame takes, never the image).
 //
 // Units. The ray step is in voxels: the sample spacing of the lattice, i.e. the CC
 // spacing, and for BCC the spacing of one coset (the primary's, 2 doubled-grid units;
@@ -28,14 +29,18 @@ struct Scene {
     std::optional<TransferFunction> transfer;  // emission-absorption instead of the iso-surface
     Vec3 background{0, 0, 0};     // linear RGB where the rays miss (or see through)
     Vec3 color{0.9, 0.8, 0.6};    // the iso-surface's diffuse colour, linear RGB
+    // Empty-space skipping (render/brick_grid.h): rays step over bricks whose reconstruction
+    // cannot cross the iso-value or is fully transparent. On for users (render, and plan's
+    // frame timing through this default); off (render --no-skip) for the paper's tables.
+    bool skip = true;
 };
 
 // World distance of `step` voxels on this lattice.
 double world_step(const LatticeSpec& spec, double step);
 
 // Smallest and largest stored value (coefficients, padding included). Every kernel here has
-// non-negative weights that sum to one, so a reconstruction never leaves this range and an
-// iso-value outside it has no surface.
+// non-negative weights that sum to one (tests/test_skip_gl.cpp checks it over the registry),
+// so a reconstruction never leaves this range and an iso-value outside it has no surface.
 std::array<double, 2> value_range(const Volume& v);
 
 // The orbit distance at which the sphere around the box fills the field of view.
