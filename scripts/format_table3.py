@@ -69,9 +69,12 @@ def write_tables(rows, runs, out, name):
     datasets = list(dict.fromkeys((r["dataset"], r["column"]) for r in runs))
     fps = {(r["dataset"], r["row"]): r["run"]["fps"] for r in runs}
     by_row = {p["row"]: p for p in rows}
-    title = ("%s - frames per second at %dx%d, step %g voxels, median of %d frames (bccvol render --bench); "
+    skip = any(r["run"].get("skip", False) for r in runs)
+    title = ("%s - frames per second at %dx%d, step %g voxels, median of %d frames (bccvol render --bench%s); "
              "ours | paper (NVIDIA GeForce 8800 GTX).\nGL renderer: %s"
-             % ("Table " + name[5:], first["width"], first["height"], first["step"], first["frames"], first["gl_renderer"]))
+             % ("Table " + name[5:], first["width"], first["height"], first["step"], first["frames"],
+                " with empty-space skipping, not comparable with the paper" if skip else " --no-skip",
+                first["gl_renderer"]))
     head = ["row", "method"]
     for ds, col in datasets:
         head += ["%s fps (paper %s)" % (ds, col), "%s ratio" % ds]

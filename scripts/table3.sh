@@ -2,7 +2,8 @@
 # Table 3 of the paper: frames per second of every kernel variant the table has (box
 # splines in pp-form; BCC and CC B-splines with NN and LIN fetches) at 512x512, and each
 # one's ratio to the trilinear CC B-spline with LIN fetches. Ours from bccvol render --bench
-# (median ms/frame of N frames after a warm-up, glFinish timing), the paper's from
+# --no-skip (median ms/frame of N frames after a warm-up, glFinish timing; every sample of
+# every ray, without render's default empty-space skipping), the paper's from
 # scripts/paper/table3.csv only; written to results/table3.{md,csv,jsonl} and the terminal.
 #
 # Table 2 is the same measurement on other rows (scripts/table2.sh runs this script with
@@ -88,8 +89,9 @@ while read -r ds column cc bcc iso; do
     vol=$cc; [ "$lattice" = bcc ] && vol=$bcc
     step "$ds: row $row, $kernel $form-form $fetch ($size, $frames frames)"
     # --force: frame rates do not depend on which coefficients the file holds.
+    # --no-skip: every sample of every ray, as the paper's renderer takes them.
     json=$("$bccvol" render "$vol" --kernel "$kernel" --form "$form" --fetch "$fetch" --iso "$iso" \
-      --size "$size" --step "$step" --bench "$frames" --gl "$gl" --force --json)
+      --size "$size" --step "$step" --bench "$frames" --gl "$gl" --no-skip --force --json)
     echo "{\"dataset\": \"$ds\", \"column\": \"$column\", \"row\": \"$row\", \"run\": $json}" >> "$runs"
   done <<< "$rows"
 done < "$datasets"
