@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# make bench: kernel evaluation speed (ratios in one run) and the peak memory of a
-# 256^3 CC -> BCC resample, written to results/bench.txt.
+# make bench: kernel evaluation speed (ratios in one run), the peak memory of a 256^3
+# CC -> BCC resample, resampling against Teem, and rendered frames with and without
+# empty-space skipping; written to results/bench.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -29,4 +30,6 @@ trap 'rm -rf "$tmp"' EXIT
   "$bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
   echo
   "$here/bench_resample_teem.sh" --build "$build"
+  echo
+  "$here/bench_render_skip.sh" --build "$build"
 } | tee "$out/bench.txt"
