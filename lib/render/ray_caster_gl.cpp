@@ -60,8 +60,9 @@ GlTexture brick_class_texture(const Volume& v, const Kernel& k, const Scene& s, 
     if (!s.skip) return GlTexture();
     const auto t0 = std::chrono::steady_clock::now();
     const BrickGrid g = build_brick_grid(v, k);
+    // Against the float iso-value the shader compares with.
     const std::vector<BrickClass> classes =
-        s.transfer ? classify_transfer(g, *s.transfer, kTransferEntries) : classify_iso(g, s.iso);
+        s.transfer ? classify_transfer(g, *s.transfer, kTransferEntries) : classify_iso(g, double(float(s.iso)));
     // One texel per brick: class + 4 x skip radius (shaders/brick_grid.glsl decodes it).
     const std::vector<int> radius = skip_radius(g, classes);
     std::vector<float> texels(classes.size());
