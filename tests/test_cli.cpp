@@ -64,7 +64,7 @@ TEST_CASE("cli: usage errors exit 2 with the valid choices named", "[cli]") {
         {"resample --function carp --lattice cc --size 8 -o " + t / "a.vdb", "expected one of: ml"},
         {"resample --function ml --lattice bcc --size 31x31x61 -o " + t / "a.vdb", "even nz"},
         {"resample --function ml --lattice cc --size 0 -o " + t / "a.vdb", "expected 2.."},
-        {"resample --function ml --lattice cc --size 100000x100000x100000 -o " + t / "a.vdb", "available memory"},
+        {"resample --function ml --lattice cc --size 100000x100000x100000 -o " + t / "a.vdb", "--max-memory is"},
         {"resample --function ml --lattice fcc --size 8 -o " + t / "a.vdb", "expected cc or bcc"},
         {"resample --function ml --lattice cc --size 8", "--output is required"},
         {"resample --function ml --lattice cc --size 8 -o " + t / "a.png", "expected a .vdb"},

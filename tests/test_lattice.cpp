@@ -46,9 +46,9 @@ TEST_CASE("bad sizes are refused with what was expected and given", "[lattice]")
     CHECK_THROWS_WITH(parse_lattice_size(LatticeKind::CC, "-5", Box{}, 0), Catch::Contains("given '-5'"));
     // Products that overflow 32 bits, and sizes beyond memory, fail before allocating.
     CHECK_THROWS_WITH(parse_lattice_size(LatticeKind::CC, "1000000x1000000x1000000", Box{}, 0),
-                      Catch::Contains("fit in available memory"));
+                      Catch::Contains("--max-memory is"));
     CHECK_THROWS_WITH(parse_lattice_size(LatticeKind::BCC, "100000x100000x2", Box{}, 0),
-                      Catch::Contains("fit in available memory"));
+                      Catch::Contains("--max-memory is"));
     CHECK_THROWS_AS(parse_lattice_size(LatticeKind::CC, "99999999999999999999", Box{}, 0), UsageError);
     CHECK_THROWS_WITH(Box::parse("1 1 1 0 0 0"), Catch::Contains("lo < hi"));
     CHECK_THROWS_WITH(parse_lattice("fcc"), Catch::Contains("expected cc or bcc"));

@@ -1,5 +1,6 @@
 #include <lattice/lattice.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,12 @@
 #include <vector>
 
 namespace bcc {
+
+namespace {
+// A volume's samples (4 B) and, while it is read or written, the file's copy of them: the
+// VDB tree on either side of the reader's pipe, or the tree the writer builds (§11).
+constexpr unsigned kBytesPerSample = 8;
+}  // namespace
 
 const char* to_string(LatticeKind k) { return k == LatticeKind::BCC ? "bcc" : "cc"; }
 
@@ -93,44 +100,35 @@ Vec3 LatticeSpec::sample_world(int c, int i, int j, int k) const {
     return world({double(2 * i + c), double(2 * j + c), double(2 * k + c)});
 }
 
-std::uint64_t available_memory_bytes() {
-    std::ifstream in("/proc/meminfo");
-    std::string key;
-    std::uint64_t kb = 0;
-    std::string unit;
-    while (in >> key >> kb >> unit)
-        if (key == "MemAvailable:") return kb * 1024;
-    return std::uint64_t(8) << 30;  // unknown: assume a modest machine
-}
+std::uint64_t max_samples_in_memory() { return memory_budget() / kBytesPerSample; }
 
-std::uint64_t max_samples_in_memory() {
-    // Half of what is available, 4 bytes a sample: the rest is for the work on the samples.
-    return available_memory_bytes() / 2 / sizeof(float);
-}
-
-void validate_spec(const LatticeSpec& s) {
+void validate_shape(const LatticeSpec& s) {
     const std::string given = "given " + s.size_string();
     for (int a = 0; a < 3; ++a)
         if (s.size[a] < 2)
             throw Error(std::string(to_string(s.kind)) + " size: expected at least 2 samples per axis, " + given);
+    for (int a = 0; a < 3; ++a)  // as parse_lattice_size; keeps stored_dims() and its products in range
+        if (s.size[a] > 1000000)
+            throw Error(std::string(to_string(s.kind)) + " size: expected at most 1000000 samples per axis, " + given);
     if (s.kind == LatticeKind::BCC && s.size[2] % 2 != 0)
         throw Error("bcc size nx x ny x nz: expected an even nz (two cosets of nz/2 slices), " + given);
     if (s.pad < 0 || s.pad > 64) throw Error("pad: expected 0..64, given " + std::to_string(s.pad));
     for (int a = 0; a < 3; ++a)
-        if (!(s.box.lo[a] < s.box.hi[a])) throw Error("box: expected lo < hi on every axis, given " + s.box.to_string());
-    // Overflow-safe size check before anything is allocated.
-    long double n = s.coset_count();
-    for (int d : s.stored_dims()) n *= (long double)d;
-    const long double limit = (long double)max_samples_in_memory();
-    if (n > limit || n > (long double)std::numeric_limits<std::int64_t>::max() / 8) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%.4Lg samples (%.1Lf GiB as float) but at most %.4Lg fit in available memory",
-                      n, n * 4 / (1024.0L * 1024 * 1024), limit);
-        throw Error(std::string(to_string(s.kind)) + " size " + s.size_string() + ": " + buf);
-    }
+        if (!(std::isfinite(s.box.lo[a]) && std::isfinite(s.box.hi[a]) && s.box.lo[a] < s.box.hi[a]))
+            throw Error("box: expected finite lo < hi on every axis, given " + s.box.to_string());
 }
 
-LatticeSpec parse_lattice_size(LatticeKind kind, const std::string& text, const Box& box, int pad) {
+void validate_spec(const LatticeSpec& s) {
+    validate_shape(s);
+    // Overflow-safe size check before anything is allocated (docs/DESIGN.md §11).
+    long double n = s.coset_count();
+    for (int d : s.stored_dims()) n *= (long double)d;
+    char how[96];
+    std::snprintf(how, sizeof how, "%.4Lg samples, 4 B each and as much again for the file's copy", n);
+    require_memory(double(n * kBytesPerSample), std::string(to_string(s.kind)) + " size " + s.size_string(), how);
+}
+
+LatticeSpec parse_lattice_size(LatticeKind kind, const std::string& text, const Box& box, int pad, bool check_memory) {
     LatticeSpec s;
     s.kind = kind;
     s.box = box;
@@ -166,7 +164,8 @@ LatticeSpec parse_lattice_size(LatticeKind kind, const std::string& text, const 
             throw UsageError(std::string(to_string(kind)) + " size: expected 2..1000000 per axis, given '" + text + "'");
     s.size = {int(v[0]), int(v[1]), int(v[2])};
     try {
-        validate_spec(s);
+        if (check_memory) validate_spec(s);
+        else validate_shape(s);
     } catch (const UsageError&) {
         throw;
     } catch (const Error& e) {

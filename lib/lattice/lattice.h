@@ -57,14 +57,16 @@ struct LatticeSpec {
 
 // Parses "40" (CC cube), "40x40x40", "31x31x62" (BCC, nz even). Rejects zero, negative,
 // odd BCC nz and sizes whose sample count overflows or exceeds `max_samples`.
-LatticeSpec parse_lattice_size(LatticeKind kind, const std::string& s, const Box& box, int pad);
-// Validation shared by parsing and by files read from disk.
+// check_memory false: the shape only (a file's claim, compared with its grids before the budget).
+LatticeSpec parse_lattice_size(LatticeKind kind, const std::string& s, const Box& box, int pad,
+                               bool check_memory = true);
+// Validation shared by parsing and by files read from disk: validate_shape (sizes, pad,
+// box), then the memory budget (util/memory_budget.h).
 void validate_spec(const LatticeSpec& spec);
+void validate_shape(const LatticeSpec& spec);
 
-// The most samples (all cosets, padding included) the process will allocate: what fits
-// in available memory at 4 bytes a sample with room for the rest of the work.
+// The most samples (all cosets, padding included) one volume may have: the memory budget
+// (util/memory_budget.h) at 8 bytes a sample, the samples and the file's copy of them.
 std::uint64_t max_samples_in_memory();
-// MemAvailable from /proc/meminfo (8 GiB when unknown).
-std::uint64_t available_memory_bytes();
 
 }  // namespace bcc

@@ -3,6 +3,7 @@
 #include <prefilter/prefilter.h>
 #include <prefilter/recursive_bspline.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 #include <util/progress.h>
 
 #include <tbb/blocked_range.h>
@@ -209,13 +210,10 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     // Fail on the options and the spectrum before the doubles are allocated.
     const SpectrumStats st = spectrum_stats(k, v.spec.stored_dims(), o);
     require_admissible(k, st, o);
-    // The double working copy (8 B a sample, FFTW rows padded) is the peak: refuse before
-    // allocating it rather than die half-way.
-    const double need = 8.2 * double(v.spec.stored_count());
-    if (need > double(available_memory_bytes()))
-        throw Error("prefilter " + v.spec.size_string() + ": expected " + std::to_string(long(need / (1 << 20))) +
-                    " MiB of working memory (8 B a sample in double), given " +
-                    std::to_string(long(available_memory_bytes() >> 20)) + " MiB available");
+    // The peak is the float volume (4 B a sample, held) and its double working copy (8 B,
+    // FFTW rows padded): refuse before allocating it rather than die half-way (§11).
+    require_memory(12.2 * double(v.spec.stored_count()), "prefilter " + v.spec.size_string(),
+                   "12.2 B a sample: the float volume and its double working copy");
     std::vector<RealGrid> g = load_cosets(v);
     apply(k, st, o, g);
     store_cosets(g, v);
