@@ -40,9 +40,18 @@ target_link_libraries(bccvol_lib PUBLIC OpenVDB::openvdb TBB::tbb ZLIB::ZLIB PNG
 find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
 target_link_libraries(bccvol_lib PUBLIC ${FFTW3_THREADS_LIBRARY})
 
+# The guarded VDB reader's child (docs/DESIGN.md §3): OpenVDB parses untrusted files in this
+# process, never in bccvol's. The library looks for it next to the running program, then here.
+add_executable(bccvol-vdb-reader cli/vdb_reader/main.cpp)
+target_link_libraries(bccvol-vdb-reader PRIVATE bccvol_lib)
+target_link_options(bccvol-vdb-reader PRIVATE -Wl,--as-needed)  # OpenVDB's libraries only: a fast start
+set_property(SOURCE lib/io/vdb_guard.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  BCCVOL_VDB_READER_BUILD_PATH="$<TARGET_FILE:bccvol-vdb-reader>")
+
 file(GLOB BCCVOL_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(bccvol ${BCCVOL_CLI_SOURCES})
 target_link_libraries(bccvol PRIVATE bccvol_lib)
+add_dependencies(bccvol bccvol-vdb-reader)
 if(TARGET CLI11::CLI11)
   target_link_libraries(bccvol PRIVATE CLI11::CLI11)
 endif()
@@ -65,7 +74,7 @@ target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2)
 target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(bccvol-tests bccvol bccvol-float32-loss)  # the CLI and script tests run them
+add_dependencies(bccvol-tests bccvol bccvol-float32-loss bccvol-vdb-reader)  # the CLI and script tests run them
 # A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
 # ctest then reports it skipped, never passed.
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}

@@ -1,16 +1,21 @@
 #include <io/vdb_file.h>
 #include <io/atomic_file.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
+#include <array>
 #include <cerrno>
+#include <climits>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <sstream>
 
@@ -134,6 +139,8 @@ FileContents load(const std::string& path) {
         return FileContents{stream.getMetadata(), stream.getGrids()};
     } catch (const openvdb::Exception& e) {
         throw Error(path + ": expected a readable OpenVDB file, found a damaged or foreign one (" + e.what() + ")");
+    } catch (const std::bad_alloc&) {
+        throw;  // the reader's memory limit, reported as such by the guard
     } catch (const std::exception& e) {
         // Not caught as std::ios_base::failure: with libstdc++'s dual ABI the type thrown
         // by the stream need not match the one this file would name.
@@ -153,6 +160,16 @@ std::string describe_grids(const openvdb::GridPtrVec& grids) {
     return s;
 }
 
+// OpenVDB keeps every grid of a name and a lookup by name takes one of them: which one is
+// an accident of the file, so a repeated name is refused.
+void check_unique_names(const openvdb::GridPtrVec& grids, const std::string& path) {
+    std::map<std::string, int> seen;
+    for (const auto& g : grids)
+        if (++seen[g->getName()] == 2)
+            throw Error(path + ": two grids named '" + g->getName() + "'; expected one grid of each name, found " +
+                        describe_grids(grids));
+}
+
 std::string string_meta(const openvdb::MetaMap& m, const std::string& path, const char* key) {
     auto p = m[key];
     if (!p) throw Error(path + ": expected metadata '" + key + "', found none");
@@ -161,6 +178,8 @@ std::string string_meta(const openvdb::MetaMap& m, const std::string& path, cons
     return s->value();
 }
 
+// Parsed and checked, but not against the memory budget: the grids are compared with it
+// first, so that a file claiming a size its grids do not have says so.
 LatticeSpec spec_from_metadata(const openvdb::MetaMap& m, const std::string& path) {
     LatticeSpec s;
     const std::string lattice = string_meta(m, path, kLattice);
@@ -169,7 +188,7 @@ LatticeSpec spec_from_metadata(const openvdb::MetaMap& m, const std::string& pat
     else throw Error(path + ": bccvol:lattice: expected cc or bcc, found '" + lattice + "'");
     const std::string size = string_meta(m, path, kSize);
     try {
-        s = parse_lattice_size(s.kind, size, Box::parse(string_meta(m, path, kBox)), 0);
+        s = parse_lattice_size(s.kind, size, Box::parse(string_meta(m, path, kBox)), 0, /*check_memory=*/false);
     } catch (const Error& e) {
         throw Error(path + ": unparsable metadata: " + e.what());
     }
@@ -177,15 +196,87 @@ LatticeSpec spec_from_metadata(const openvdb::MetaMap& m, const std::string& pat
     if (!pad) throw Error(path + ": expected metadata 'bccvol:pad' as an int32, found " +
                           (m[kPad] ? m[kPad]->typeName() : std::string("none")));
     s.pad = pad->value();
-    try {
-        validate_spec(s);
-    } catch (const Error& e) {
-        throw Error(path + ": " + e.what());
-    }
+    if (s.pad < 0 || s.pad > 64) throw Error(path + ": bccvol:pad: expected 0..64, found " + std::to_string(s.pad));
     return s;
 }
 
-std::string bbox_string(const openvdb::CoordBBox& b) {
+// The active voxels of a tree, tiles included, counted and bounded in 64 bits, serially
+// (no TBB in the reader's child). OpenVDB's own evalActiveVoxelBoundingBox and
+// CoordBBox::dim() work in int32 and overflow for coordinates near INT_MAX, and a root
+// tile's origin in a damaged file need not even be aligned.
+struct Extent {
+    std::array<std::int64_t, 3> lo{INT64_MAX, INT64_MAX, INT64_MAX}, hi{INT64_MIN, INT64_MIN, INT64_MIN};
+    std::uint64_t count = 0;
+
+    void add(const openvdb::Coord& a, const openvdb::Coord& b) {  // one active box, inclusive
+        std::uint64_t n = 1;
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], std::int64_t(a[k]));
+            hi[k] = std::max(hi[k], std::int64_t(b[k]));
+            n *= std::uint64_t(std::int64_t(b[k]) - a[k] + 1);
+        }
+        count = count + n < count ? UINT64_MAX : count + n;
+    }
+    void add_tile(const openvdb::Coord& o, std::int64_t span) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], std::int64_t(o[k]));
+            hi[k] = std::max(hi[k], std::int64_t(o[k]) + span - 1);
+        }
+        const std::uint64_t n = std::uint64_t(span) * std::uint64_t(span) * std::uint64_t(span);
+        count = count + n < count ? UINT64_MAX : count + n;
+    }
+    std::int64_t dim(int k) const { return hi[k] - lo[k] + 1; }
+    long double volume() const { return (long double)dim(0) * dim(1) * dim(2); }
+    // OpenVDB's dense copy steps to max + 1 along each axis (and never ends past INT_MAX):
+    // the last root tile's span is kept clear at both ends.
+    static constexpr std::int64_t kMost = INT32_MAX - 4096, kLeast = std::int64_t(INT32_MIN) + 4096;
+    bool in_range() const {
+        for (int k = 0; k < 3; ++k)
+            if (lo[k] < kLeast || hi[k] > kMost) return false;
+        return true;
+    }
+    openvdb::CoordBBox bbox() const {  // only when in_range()
+        return openvdb::CoordBBox(openvdb::Coord(int(lo[0]), int(lo[1]), int(lo[2])),
+                                  openvdb::Coord(int(hi[0]), int(hi[1]), int(hi[2])));
+    }
+    std::string str() const {
+        if (!count) return "nothing";
+        std::ostringstream o;
+        o << "[" << lo[0] << "," << lo[1] << "," << lo[2] << "]..[" << hi[0] << "," << hi[1] << "," << hi[2] << "]";
+        return o.str();
+    }
+};
+
+Extent active_extent(const openvdb::FloatTree& tree) {
+    using RootT = openvdb::FloatTree::RootNodeType;
+    using Int2 = RootT::ChildNodeType;
+    using Int1 = Int2::ChildNodeType;
+    using LeafT = Int1::ChildNodeType;
+    Extent e;
+    const RootT& root = tree.root();
+    for (auto t = root.cbeginValueOn(); t; ++t) e.add_tile(t.getCoord(), Int2::DIM);
+    for (auto n2 = root.cbeginChildOn(); n2; ++n2) {
+        for (auto t = n2->cbeginValueOn(); t; ++t) e.add_tile(t.getCoord(), Int1::DIM);
+        for (auto n1 = n2->cbeginChildOn(); n1; ++n1) {
+            for (auto t = n1->cbeginValueOn(); t; ++t) e.add_tile(t.getCoord(), LeafT::DIM);
+            for (auto leaf = n1->cbeginChildOn(); leaf; ++leaf) {
+                if (leaf->isEmpty()) continue;
+                if (leaf->isDense()) {  // bccvol's own files: every inner leaf
+                    const openvdb::Coord o = leaf->origin();
+                    e.add(o, o.offsetBy(LeafT::DIM - 1));
+                    continue;
+                }
+                for (auto v = leaf->getValueMask().beginOn(); v; ++v) {
+                    const openvdb::Coord c = leaf->offsetToGlobalCoord(v.pos());
+                    e.add(c, c);
+                }
+            }
+        }
+    }
+    return e;
+}
+
+std::string extent_string(const openvdb::CoordBBox& b) {
     std::ostringstream o;
     o << "[" << b.min().x() << "," << b.min().y() << "," << b.min().z() << "]..[" << b.max().x() << ","
       << b.max().y() << "," << b.max().z() << "]";
@@ -196,20 +287,22 @@ std::string bbox_string(const openvdb::CoordBBox& b) {
 // and the transform the spec implies (else an edited file would be silently misplaced).
 void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, int c, const std::string& path) {
     const auto want = coset_bbox(s);
-    const auto have = g.evalActiveVoxelBoundingBox();
+    const Extent have = active_extent(g.tree());
     const std::string what = path + ": grid '" + g.getName() + "'";
-    if (have != want || g.activeVoxelCount() != want.volume())
-        throw Error(what + ": expected " + std::to_string(want.volume()) + " active voxels over " + bbox_string(want) +
+    bool same = have.count == want.volume();
+    for (int k = 0; k < 3; ++k) same = same && have.lo[k] == want.min()[k] && have.hi[k] == want.max()[k];
+    if (!same)
+        throw Error(what + ": expected " + std::to_string(want.volume()) + " active voxels over " + extent_string(want) +
                     " for " + to_string(s.kind) + " " + s.size_string() + " pad " + std::to_string(s.pad) +
-                    ", found " + std::to_string(g.activeVoxelCount()) + " over " + bbox_string(have));
+                    ", found " + std::to_string(have.count) + " over " + have.str());
     const Vec3 h = s.step();
     for (const auto& ijk : {openvdb::Coord(0, 0, 0), openvdb::Coord(1, 1, 1)}) {
         const openvdb::Vec3d w = g.indexToWorld(ijk);
         const Vec3 e = s.sample_world(c, ijk.x(), ijk.y(), ijk.z());
-        bool same = true;
+        bool at = true;
         for (int a = 0; a < 3; ++a)  // rounding in the map only, relative to step and position
-            same = same && std::abs(w[a] - e[a]) <= 1e-9 * std::abs(h[a]) + 1e-12 * std::abs(e[a]);
-        if (!same) {
+            at = at && std::abs(w[a] - e[a]) <= 1e-9 * std::abs(h[a]) + 1e-12 * std::abs(e[a]);
+        if (!at) {
             char buf[256];
             std::snprintf(buf, sizeof buf, ": expected voxel (%d,%d,%d) at world (%.9g,%.9g,%.9g) as bccvol:box and "
                           "bccvol:size imply, found (%.9g,%.9g,%.9g)",
@@ -219,48 +312,60 @@ void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, int c, 
     }
 }
 
-void copy_to(const openvdb::FloatGrid& g, const openvdb::CoordBBox& bbox, float* data) {
-    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(bbox, data);
-    openvdb::tools::copyToDense(g, dense);
-}
+// Below this fraction of active voxels in their bounding box a grid is not a lattice
+// volume (bccvol's own are full); reading it densely would allocate for empty space.
+constexpr long double kMinFill = 1.0L / 16;
 
-Volume read_bccvol(const FileContents& c, const std::string& path) {
-    Volume v(spec_from_metadata(*c.meta, path));
-    const auto names = grid_names(v);
+}  // namespace
+
+struct VdbFile::Impl {
+    std::string path;
+    FileContents contents;
+    LatticeSpec spec;
+    std::map<std::string, std::string> meta;
+    openvdb::FloatGrid::ConstPtr grid[2];
+    openvdb::CoordBBox bbox[2];  // the stored index box of each coset
+
+    void open_bccvol();
+    void open_foreign(bool densify);
+};
+
+void VdbFile::Impl::open_bccvol() {
+    spec = spec_from_metadata(*contents.meta, path);
+    const std::vector<std::string> names =
+        spec.kind == LatticeKind::CC ? std::vector<std::string>{"cc"} : std::vector<std::string>{"primary", "secondary"};
     for (int i = 0; i < int(names.size()); ++i) {
         openvdb::GridBase::Ptr base;
-        for (const auto& g : *c.grids)
+        for (const auto& g : *contents.grids)
             if (g->getName() == names[i]) base = g;
         if (!base)
-            throw Error(path + ": expected grid '" + names[i] + "' (FloatGrid) for a " + to_string(v.spec.kind) +
-                        " volume, found " + describe_grids(*c.grids));
-        auto grid = openvdb::GridBase::grid<openvdb::FloatGrid>(base);
-        if (!grid)
-            throw Error(path + ": expected grid '" + names[i] + "' to be a FloatGrid, found " + base->type());
-        check_coset_grid(*grid, v.spec, i, path);
-        copy_to(*grid, coset_bbox(v.spec), v.coset[i].data());
+            throw Error(path + ": expected grid '" + names[i] + "' (FloatGrid) for a " + to_string(spec.kind) +
+                        " volume, found " + describe_grids(*contents.grids));
+        auto g = openvdb::GridBase::grid<openvdb::FloatGrid>(base);
+        if (!g) throw Error(path + ": expected grid '" + names[i] + "' to be a FloatGrid, found " + base->type());
+        check_coset_grid(*g, spec, i, path);
+        grid[i] = g;
+        bbox[i] = coset_bbox(spec);
     }
-    for (auto it = c.meta->beginMeta(); it != c.meta->endMeta(); ++it) {
+    for (auto it = contents.meta->beginMeta(); it != contents.meta->endMeta(); ++it) {
         if (is_spec_key(it->first)) continue;
-        auto s = openvdb::DynamicPtrCast<const openvdb::StringMetadata>(it->second);
-        v.meta[it->first] = s ? s->value() : it->second->str();
+        auto str = openvdb::DynamicPtrCast<const openvdb::StringMetadata>(it->second);
+        meta[it->first] = str ? str->value() : it->second->str();
     }
-    return v;
 }
 
 // A file from another tool: its first FloatGrid, densely over the active bounding box.
 // Inactive voxels take the tree's value there (the background, or -background inside a
 // level set), as copyToDense gives it.
-Volume read_foreign(const FileContents& c, const std::string& path) {
-    openvdb::FloatGrid::Ptr grid;
-    for (const auto& g : *c.grids)
-        if ((grid = openvdb::GridBase::grid<openvdb::FloatGrid>(g))) break;
-    if (!grid)
-        throw Error(path + ": expected a FloatGrid (or a bccvol file), found " + describe_grids(*c.grids));
-    const std::string what = path + ": grid '" + grid->getName() + "'";
-    const auto bbox = grid->evalActiveVoxelBoundingBox();
-    if (bbox.empty()) throw Error(what + ": expected active voxels, found none");
-    const auto& xf = grid->transform();
+void VdbFile::Impl::open_foreign(bool densify) {
+    openvdb::FloatGrid::Ptr g;
+    for (const auto& base : *contents.grids)
+        if ((g = openvdb::GridBase::grid<openvdb::FloatGrid>(base))) break;
+    if (!g) throw Error(path + ": expected a FloatGrid (or a bccvol file), found " + describe_grids(*contents.grids));
+    const std::string what = path + ": grid '" + g->getName() + "'";
+    const Extent e = active_extent(g->tree());
+    if (!e.count) throw Error(what + ": expected active voxels, found none");
+    const auto& xf = g->transform();
     const openvdb::Mat4d m = xf.baseMap()->getAffineMap()->getMat4();
     bool axis_aligned = xf.isLinear();
     for (int r = 0; r < 3; ++r)
@@ -268,25 +373,84 @@ Volume read_foreign(const FileContents& c, const std::string& path) {
     if (!axis_aligned)
         throw Error(what + ": expected an axis-aligned linear transform with positive voxel sizes, found " +
                     xf.mapType() + " " + xf.baseMap()->str());
+    const std::string dims = std::to_string(e.dim(0)) + "x" + std::to_string(e.dim(1)) + "x" + std::to_string(e.dim(2));
+    const long double fill = (long double)e.count / e.volume();
+    if (fill < kMinFill && !densify) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      ": its %llu active voxels fill %.2Lg of their bounding box %s (%s); expected a dense lattice "
+                      "volume (at least 1/16 active), or --densify to read the whole box (needs ",
+                      (unsigned long long)e.count, fill, e.str().c_str(), dims.c_str());
+        throw Error(what + buf + format_bytes(double(8 * e.volume())) + ")");
+    }
+    for (int k = 0; k < 3; ++k)
+        if (e.dim(k) > 1000000)
+            throw Error(what + ": expected at most 1000000 voxels per axis, found an active bounding box of " + dims +
+                        " over " + e.str());
+    if (!e.in_range())
+        throw Error(what + ": expected voxel coordinates in [" + std::to_string(Extent::kLeast) + ", " +
+                    std::to_string(Extent::kMost) + "], found active voxels over " + e.str());
     LatticeSpec s;
     s.kind = LatticeKind::CC;
-    const auto dim = bbox.dim();
-    s.size = {dim.x(), dim.y(), dim.z()};
-    const openvdb::Vec3d lo = xf.indexToWorld(bbox.min()), hi = xf.indexToWorld(bbox.max());
+    s.size = {int(e.dim(0)), int(e.dim(1)), int(e.dim(2))};
+    const openvdb::CoordBBox b = e.bbox();
+    const openvdb::Vec3d lo = xf.indexToWorld(b.min()), hi = xf.indexToWorld(b.max());
     s.box.lo = {lo.x(), lo.y(), lo.z()};
     s.box.hi = {hi.x(), hi.y(), hi.z()};
-    Volume v;
     try {
-        v = Volume(s);
-    } catch (const Error& e) {
-        throw Error(what + ": " + e.what());
+        validate_spec(s);
+    } catch (const Error& ex) {
+        throw Error(what + ": " + ex.what());
     }
-    copy_to(*grid, bbox, v.coset[0].data());
-    v.meta["bccvol:source"] = "vdb:" + path + ":" + grid->getName();
+    spec = s;
+    grid[0] = g;
+    bbox[0] = b;
+    meta["bccvol:source"] = "vdb:" + path + ":" + g->getName();
+}
+
+VdbFile::VdbFile(const std::string& path, bool densify) : impl_(std::make_unique<Impl>()) {
+    Impl& f = *impl_;
+    f.path = path;
+    f.contents = load(path);
+    if (!f.contents.meta || !f.contents.grids) throw Error(path + ": expected an OpenVDB file with grids, found none");
+    check_unique_names(*f.contents.grids, path);
+    if ((*f.contents.meta)[kLattice]) {
+        f.open_bccvol();
+        try {
+            validate_spec(f.spec);  // the memory budget, now that the grids agree with the size
+        } catch (const Error& e) {
+            throw Error(path + ": " + e.what());
+        }
+    } else {
+        f.open_foreign(densify);
+    }
+}
+
+VdbFile::~VdbFile() = default;
+
+const LatticeSpec& VdbFile::spec() const { return impl_->spec; }
+const std::map<std::string, std::string>& VdbFile::meta() const { return impl_->meta; }
+
+void VdbFile::copy_slab(int c, int z0, int z1, float* out) const {
+    const openvdb::CoordBBox& b = impl_->bbox[c];
+    const int depth = b.max().z() - b.min().z() + 1;
+    if (c < 0 || c >= impl_->spec.coset_count() || z0 < 0 || z1 > depth || z0 >= z1)
+        throw std::logic_error("VdbFile::copy_slab: slices " + std::to_string(z0) + ".." + std::to_string(z1) +
+                               " of " + std::to_string(depth));
+    const openvdb::CoordBBox slab(openvdb::Coord(b.min().x(), b.min().y(), b.min().z() + z0),
+                                  openvdb::Coord(b.max().x(), b.max().y(), b.min().z() + z1 - 1));
+    openvdb::tools::Dense<float, openvdb::tools::LayoutXYZ> dense(slab, out);
+    openvdb::tools::copyToDense(*impl_->grid[c], dense, /*serial=*/true);
+}
+
+Volume read_vdb_unguarded(const std::string& path, bool densify) {
+    const VdbFile f(path, densify);
+    Volume v(f.spec());
+    v.meta = f.meta();
+    for (int c = 0; c < v.spec.coset_count(); ++c) f.copy_slab(c, 0, v.spec.stored_dims()[2], v.coset[c].data());
     return v;
 }
 
-}  // namespace
 
 // io::File::write never checks its stream, so a full disk would leave a short file that
 // the rename then publishes. This writes the same seekable format (what io::File writes
@@ -325,13 +489,6 @@ void write_vdb(const Volume& v, const std::string& path) {
         throw Error("cannot write '" + path + "': " + (err ? std::strerror(err) : e.what()));
     }
     out.commit();
-}
-
-Volume read_vdb(const std::string& path) {
-    const FileContents c = load(path);
-    if (!c.meta || !c.grids) throw Error(path + ": expected an OpenVDB file with grids, found none");
-    if ((*c.meta)[kLattice]) return read_bccvol(c, path);
-    return read_foreign(c, path);
 }
 
 }  // namespace bcc

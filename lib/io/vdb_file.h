@@ -8,6 +8,8 @@
 // and every Volume::meta entry as a string.
 #include <lattice/volume.h>
 
+#include <map>
+#include <memory>
 #include <string>
 
 namespace bcc {
@@ -17,7 +19,42 @@ void write_vdb(const Volume& v, const std::string& path);
 
 // A bccvol file comes back exactly as written. A foreign file (no bccvol:lattice) gives its
 // first FloatGrid as a CC volume over the grid's active bounding box, with bccvol:source =
-// "vdb:PATH:GRID". Every failure, a damaged file included, is a one-line bcc::Error.
+// "vdb:PATH:GRID". Every failure, a damaged file included, is a one-line bcc::Error: OpenVDB
+// parses the file in a child process (lib/io/vdb_guard.h), so a file that crashes it cannot
+// touch this process's heap.
 Volume read_vdb(const std::string& path);
+
+// A foreign grid whose active voxels fill under 1/16 of their bounding box is not a lattice
+// volume and is refused, unless this is set (the CLI's --densify): then the box is read
+// densely, inactive voxels taking the tree's value. Process-wide, like the memory budget.
+void set_vdb_densify(bool on);
+bool vdb_densify();
+
+// A VDB file parsed by OpenVDB *in this process* and validated before any dense array is
+// allocated: unique grid names, the grids' active voxels counted and bounded in 64 bits
+// (tiles included), against bccvol's metadata or, for a foreign grid, against the fill rule,
+// and the dense size against the memory budget. OpenVDB 10.0 can corrupt the heap on a
+// damaged file, so untrusted files are opened with this only in the guarded reader's child
+// (and by fuzzers and tests, which want to see the crash).
+class VdbFile {
+public:
+    VdbFile(const std::string& path, bool densify);  // throws bcc::Error
+    ~VdbFile();
+    VdbFile(const VdbFile&) = delete;
+    VdbFile& operator=(const VdbFile&) = delete;
+
+    const LatticeSpec& spec() const;
+    const std::map<std::string, std::string>& meta() const;  // what Volume::meta gets
+    // Coset c's stored samples of the stored z slices [z0, z1) (0 is the first, at -pad), x
+    // fastest, into out (stored_dims x * y * (z1 - z0) floats).
+    void copy_slab(int c, int z0, int z1, float* out) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// VdbFile into a Volume, all in this process: what the guarded reader's child does.
+Volume read_vdb_unguarded(const std::string& path, bool densify);
 
 }  // namespace bcc

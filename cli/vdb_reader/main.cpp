@@ -1,0 +1,5 @@
+// bccvol-vdb-reader: the child process in which bccvol's VDB reader lets OpenVDB parse an
+// untrusted file (docs/DESIGN.md §3). Not for users: bccvol starts it with a pipe on fd 3.
+#include <io/vdb_guard.h>
+
+int main(int argc, char** argv) { return bcc::vdb_reader_main(argc, argv); }

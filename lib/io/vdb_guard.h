@@ -1,0 +1,34 @@
+#pragma once
+// The guarded VDB reader (docs/DESIGN.md §3): OpenVDB parses an untrusted file in a child
+// process, `bccvol-vdb-reader`, which validates it (VdbFile) and streams the lattice, the
+// metadata and the samples down a pipe; this process checks every size the child sends
+// against the memory budget before allocating, and reads exactly that many bytes. A crash,
+// a signal, the time limit or the memory limit in the child is one bcc::Error naming the
+// file: "FILE: damaged OpenVDB file (the reader died: SIGSEGV, ...)". Nothing the child
+// writes to stderr (OpenVDB's warnings) reaches ours.
+#include <lattice/volume.h>
+
+#include <cstdint>
+#include <string>
+
+namespace bcc {
+
+struct VdbGuard {
+    std::string reader;         // the reader program; "" finds it (vdb_reader_path)
+    double seconds = 0;         // time limit; 0: 60 s + 1 s per 16 MiB of file
+    std::uint64_t memory = 0;   // the child's allocation limit; 0: the memory budget
+    bool densify = false;       // VdbFile's densify
+};
+
+// read_vdb's work, with every limit explicit (tests run it with fake readers).
+Volume read_vdb_guarded(const std::string& path, const VdbGuard& g);
+
+// bccvol-vdb-reader next to this program (/proc/self/exe), else in the build folder it was
+// built in; throws bcc::Error naming both places when neither has it.
+std::string vdb_reader_path();
+
+// The child: `bccvol-vdb-reader [--max-memory BYTES] [--cpu-seconds S] [--densify] FILE`,
+// writing the protocol of vdb_guard.cpp to file descriptor 3. Returns the exit status.
+int vdb_reader_main(int argc, char** argv);
+
+}  // namespace bcc
