@@ -4,8 +4,10 @@
 #include <bccvol_version.h>
 #include <io/atomic_file.h>
 #include <io/format.h>
+#include <io/vdb_file.h>
 #include <io/volume_file.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 
 #include <CLI/Version.hpp>
 #include <OpenEXR/OpenEXRConfig.h>
@@ -54,6 +56,19 @@ int main(int argc, char** argv) {
     CLI::App app{"bccvol: volume data on the body-centered cubic lattice (resample, prefilter, render, eval)"};
     app.set_version_flag("--version", cli::version_string());
     app.require_subcommand(1);
+    // Global options, accepted before or after the subcommand (fallthrough), applied the
+    // moment they are parsed so that every later check sees them.
+    app.fallthrough();
+    app.add_option_function<std::string>(
+           "--max-memory", [](const std::string& s) { set_memory_budget(parse_memory_size(s)); },
+           "cap on what one run may allocate, e.g. 512M or 4G (binary units); default 80% of the smallest of "
+           "physical memory, the cgroup limit and RLIMIT_AS, here " + format_bytes(double(default_memory_budget())))
+        ->type_name("SIZE")
+        ->trigger_on_parse();
+    app.add_flag_callback("--densify", [] { set_vdb_densify(true); },
+                          "read a sparse foreign VDB grid (active voxels under 1/16 of their bounding box) densely "
+                          "over its whole box, 8 B a voxel of the box")
+        ->trigger_on_parse();
     cli::add_resample(app);
     cli::add_prefilter(app);
     cli::add_render(app);
