@@ -49,6 +49,9 @@ const char kHello[8] = {'B', 'C', 'C', 'V', 'D', 'B', '1', '\0'};
 const char kEnd[8] = {'B', 'C', 'C', 'E', 'N', 'D', '1', '\0'};
 enum Status : std::uint32_t { kOk = 0, kError = 1 };
 constexpr int kOutFd = 3;
+// Asked for on the command line, so that a reader started by hand (whose fd 3 may be any
+// inherited pipe, make's jobserver say) writes nothing there.
+const char* const kProtocol = "bccvol-vdb-1";
 
 // What OpenVDB may allocate for a file of a given size, in the child. Every node of a tree
 // costs at least its masks in the file, uncompressed (a leaf: 64 B of value mask for about
@@ -424,9 +427,8 @@ Volume read_vdb_guarded(const std::string& path, const VdbGuard& g) {
     const double seconds = g.seconds > 0 ? g.seconds : 60.0 + bytes / double(16 << 20);
     // The child works out the default itself (the same machine and limits), so that its
     // messages say where the budget came from.
-    std::vector<std::string> args{"--cpu-seconds", std::to_string(int(std::ceil(seconds)))};
-    if (g.memory || !memory_budget_is_default())
-        args.insert(args.begin(), {"--max-memory", std::to_string(g.memory ? g.memory : memory_budget())});
+    std::vector<std::string> args{"--protocol", kProtocol, "--cpu-seconds", std::to_string(int(std::ceil(seconds)))};
+    if (!memory_budget_is_default()) args.insert(args.end(), {"--max-memory", std::to_string(memory_budget())});
     if (g.densify) args.push_back("--densify");
     args.push_back("--");
     args.push_back(path);
@@ -464,19 +466,21 @@ int vdb_reader_main(int argc, char** argv) {
     limit(RLIMIT_CORE, 0, 0);
     std::uint64_t memory = 0;
     long cpu = 0;
-    bool densify = false;
+    bool densify = false, protocol = false;
     std::string path;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--max-memory" && i + 1 < argc) memory = std::strtoull(argv[++i], nullptr, 10);
+        if (a == "--protocol" && i + 1 < argc) protocol = std::string(argv[++i]) == kProtocol;
+        else if (a == "--max-memory" && i + 1 < argc) memory = std::strtoull(argv[++i], nullptr, 10);
         else if (a == "--cpu-seconds" && i + 1 < argc) cpu = std::strtol(argv[++i], nullptr, 10);
         else if (a == "--densify") densify = true;
         else if (a == "--" && i + 1 < argc) path = argv[++i];
         else path = a;
     }
-    if (::fcntl(kOutFd, F_GETFD) < 0 || path.empty()) {
-        std::fprintf(stderr, "bccvol-vdb-reader: the child of bccvol's VDB reader (docs/DESIGN.md §3); "
-                             "expected [--max-memory B] [--cpu-seconds S] [--densify] FILE and a pipe on fd 3\n");
+    if (!protocol || ::fcntl(kOutFd, F_GETFD) < 0 || path.empty()) {
+        std::fprintf(stderr, "bccvol-vdb-reader: the child of bccvol's VDB reader (docs/DESIGN.md §3), not for use by "
+                             "hand; expected --protocol %s [--max-memory B] [--cpu-seconds S] [--densify] FILE and a "
+                             "pipe on fd 3\n", kProtocol);
         return 2;
     }
     // The address space this program has now (its libraries) plus what reading may need:

@@ -16,7 +16,6 @@ namespace bcc {
 struct VdbGuard {
     std::string reader;         // the reader program; "" finds it (vdb_reader_path)
     double seconds = 0;         // time limit; 0: 60 s + 1 s per 16 MiB of file
-    std::uint64_t memory = 0;   // the child's allocation limit; 0: the memory budget
     bool densify = false;       // VdbFile's densify
 };
 
@@ -27,7 +26,8 @@ Volume read_vdb_guarded(const std::string& path, const VdbGuard& g);
 // built in; throws bcc::Error naming both places when neither has it.
 std::string vdb_reader_path();
 
-// The child: `bccvol-vdb-reader [--max-memory BYTES] [--cpu-seconds S] [--densify] FILE`,
+// The child: `bccvol-vdb-reader --protocol bccvol-vdb-1 [--max-memory BYTES] [--cpu-seconds S]
+// [--densify] FILE`,
 // writing the protocol of vdb_guard.cpp to file descriptor 3. Returns the exit status.
 int vdb_reader_main(int argc, char** argv);
 
