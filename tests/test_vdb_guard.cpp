@@ -271,6 +271,14 @@ TEST_CASE("vdb guard: the parent trusts no size, length or byte count of the chi
     // A signal, with a megabyte of stderr first (the parent drains it, never deadlocks).
     CHECK_THAT(msg_for("segv", "head -c 1000000 /dev/zero | tr '\\0' x >&2; printf '\\nlast words\\n' >&2; kill -SEGV $$"),
                Catch::Contains(file + ": damaged OpenVDB file (the reader died: SIGSEGV, 'last words')"));
+    // Under a budget below what the file could need, a crash may be the memory limit: said.
+    write_bytes(t / "big.bin", std::string(64 * 1024, 'x'));
+    {
+        const Budget b(std::uint64_t(1) << 20);
+        CHECK_THAT(message_of([&] { guarded(t / "big.bin", fake_reader(t, "oom", "kill -SEGV $$")); }),
+                   Catch::Contains("big.bin: damaged OpenVDB file, or one that needs more memory than the reader may "
+                                   "use (--max-memory is 1.0 MiB; the reader died: SIGSEGV)"));
+    }
     // An exit status.
     CHECK_THAT(msg_for("exit", "echo oops >&2; exit 7"), Catch::Contains("it exited with status 7, 'oops'"));
     // The time limit.

@@ -62,6 +62,18 @@ const char* const kProtocol = "bccvol-vdb-1";
 constexpr std::uint64_t kTreeBytesPerFileByte = 64;
 constexpr std::uint64_t kReaderSlack = 96ull << 20;
 
+// What the child may allocate for a file of `file_bytes` under the budget, and whether the
+// file's size (not the budget) is what limits it. The parent works it out too, to say which.
+struct ReaderLimit {
+    std::uint64_t bytes;
+    bool by_file;
+};
+ReaderLimit reader_limit(std::uint64_t file_bytes) {
+    const std::uint64_t tree = kTreeBytesPerFileByte * file_bytes + kReaderSlack;
+    const std::uint64_t budget = memory_budget() + kReaderSlack;
+    return tree < budget ? ReaderLimit{tree, true} : ReaderLimit{budget, false};
+}
+
 // Bounds on what the parent accepts, whatever the child says.
 constexpr std::uint32_t kMaxMessage = 64 * 1024;
 constexpr std::uint32_t kMaxMetaCount = 65536;
@@ -266,6 +278,11 @@ public:
         if (killed_for_time_ || (WIFSIGNALED(status_) && WTERMSIG(status_) == SIGXCPU))
             s = path + ": damaged or oversized OpenVDB file (the reader ran past its time limit of " + seconds_text() +
                 " and was stopped";
+        else if (WIFSIGNALED(status_) && !limit_.by_file)
+            // Under a budget smaller than the file could need, a crash may be OpenVDB or
+            // blosc failing to allocate ("Error allocating memory!") as much as damage.
+            s = path + ": damaged OpenVDB file, or one that needs more memory than the reader may use (" +
+                memory_budget_text() + "; the reader died: " + signal_name(WTERMSIG(status_));
         else if (WIFSIGNALED(status_))
             s = path + ": damaged OpenVDB file (the reader died: " + signal_name(WTERMSIG(status_));
         else if (!malformed.empty())
@@ -283,6 +300,7 @@ public:
         if (pid_ > 0) ::kill(pid_, SIGKILL);
     }
     void set_seconds(double s) { seconds_ = s; }
+    void set_limit(const ReaderLimit& l) { limit_ = l; }
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -351,6 +369,7 @@ private:
     int status_ = 0;
     bool killed_for_time_ = false;
     double seconds_ = 0;
+    ReaderLimit limit_{0, true};
     Clock::time_point deadline_;
     std::string stderr_;
 };
@@ -434,6 +453,7 @@ Volume read_vdb_guarded(const std::string& path, const VdbGuard& g) {
     args.push_back(path);
     Child child(g.reader.empty() ? vdb_reader_path() : g.reader, args, seconds);
     child.set_seconds(seconds);
+    child.set_limit(reader_limit(std::uint64_t(bytes)));
     try {
         Volume v = receive(child, path);
         child.finish();
@@ -489,11 +509,10 @@ int vdb_reader_main(int argc, char** argv) {
     // gigabytes.
     struct stat st {};
     const std::uint64_t file_bytes = ::stat(path.c_str(), &st) == 0 ? std::uint64_t(st.st_size) : 0;
-    const std::uint64_t tree_bound = kTreeBytesPerFileByte * file_bytes + kReaderSlack;
     if (memory) set_memory_budget(memory);
-    const std::uint64_t budget = memory_budget() + kReaderSlack;  // before RLIMIT_AS changes the default
-    const bool by_file = tree_bound < budget;
-    const std::uint64_t may = by_file ? tree_bound : budget;
+    const ReaderLimit lim = reader_limit(file_bytes);  // before RLIMIT_AS changes the default budget
+    const bool by_file = lim.by_file;
+    const std::uint64_t may = lim.bytes;
     const std::uint64_t as = current_address_space() + may;
     limit(RLIMIT_AS, as, as);
     if (cpu > 0) limit(RLIMIT_CPU, std::uint64_t(cpu), std::uint64_t(cpu) + 1);
