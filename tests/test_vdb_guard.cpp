@@ -574,13 +574,31 @@ TEST_CASE("memory budget: the default is 80% of the smallest limit, and --max-me
     CHECK(memory_budget() == d);
 }
 
-TEST_CASE("memory budget: the cgroup limit counts where it is below physical memory", "[budget]") {
-    // The real system's files: whatever they say, the default never exceeds 80% of them.
-    for (const char* f : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
-        std::ifstream in(f);
-        unsigned long long v = 0;
-        if (in >> v && v > 0) CHECK(default_memory_budget() <= std::uint64_t(double(v) * 0.8) + 1);
-    }
+TEST_CASE("memory budget: the cgroup limit is the smallest of the cgroup and its ancestors, v1 and v2", "[budget]") {
+    TempDir t;
+    auto put = [&](const std::string& rel, const std::string& text) {
+        std::filesystem::create_directories(std::filesystem::path(t / rel).parent_path());
+        write_bytes(t / rel, text);
+    };
+    // v2: the process in /a/b, limited at /a; "max" means none.
+    put("v2/sys/a/b/memory.max", "max\n");
+    put("v2/sys/a/memory.max", "1073741824\n");
+    put("v2/cgroup", "0::/a/b\n");
+    CHECK(cgroup_memory_limit(t / "v2/cgroup", t / "v2/sys") == 1073741824ull);
+    put("v2/sys/a/b/memory.max", "536870912\n");
+    CHECK(cgroup_memory_limit(t / "v2/cgroup", t / "v2/sys") == 536870912ull);
+    // v1: the memory controller's line among others; the path is missing in this mount
+    // namespace, so the mount's own file counts (v1's "no limit" is a huge number).
+    put("v1/cgroup", "9:name=systemd:/\n4:memory,foo:/docker/abc\n0::/\n");
+    put("v1/sys/memory/memory.limit_in_bytes", "9223372036854771712\n");
+    CHECK(cgroup_memory_limit(t / "v1/cgroup", t / "v1/sys") == 9223372036854771712ull);
+    put("v1/sys/memory/docker/memory.limit_in_bytes", "2147483648\n");
+    CHECK(cgroup_memory_limit(t / "v1/cgroup", t / "v1/sys") == 2147483648ull);
+    // Nothing readable: no limit.
+    CHECK(cgroup_memory_limit(t / "none", t / "none") == 0);
+    // And the real system: the default never exceeds 80% of what the cgroup says.
+    const std::uint64_t real = cgroup_memory_limit("/proc/self/cgroup", "/sys/fs/cgroup");
+    if (real) CHECK(default_memory_budget() <= std::uint64_t(double(real) * 0.8) + 1);
 }
 
 TEST_CASE("cli: --max-memory is one global option, before or after the command", "[budget][cli]") {

@@ -33,13 +33,10 @@ std::uint64_t read_limit_file(const std::string& path) {
     return end && *end == '\0' ? v : 0;
 }
 
-// The smallest limit on the cgroup of this process and its ancestors. v2: "0::/path" in
-// /proc/self/cgroup, memory.max under /sys/fs/cgroup/path; v1: "N:...memory...:/path",
-// memory.limit_in_bytes under /sys/fs/cgroup/memory/path. In a container the path may not
-// exist in its mount namespace (the mount is the cgroup itself), so the mount's own file
-// is read too.
-std::uint64_t cgroup_limit() {
-    std::ifstream in("/proc/self/cgroup");
+}  // namespace
+
+std::uint64_t cgroup_memory_limit(const std::string& proc_cgroup, const std::string& sys_root) {
+    std::ifstream in(proc_cgroup);
     std::uint64_t best = 0;
     auto take = [&](std::uint64_t v) {
         if (v && (!best || v < best)) best = v;
@@ -56,13 +53,15 @@ std::uint64_t cgroup_limit() {
         const auto a = line.find(':'), b = line.find(':', a + 1);
         if (a == std::string::npos || b == std::string::npos) continue;
         const std::string controllers = line.substr(a + 1, b - a - 1), path = line.substr(b + 1);
-        if (line.compare(0, a, "0") == 0 && controllers.empty()) walk("/sys/fs/cgroup", path, "memory.max");
+        if (line.compare(0, a, "0") == 0 && controllers.empty()) walk(sys_root, path, "memory.max");
         std::istringstream names(controllers);
         for (std::string n; std::getline(names, n, ',');)
-            if (n == "memory") walk("/sys/fs/cgroup/memory", path, "memory.limit_in_bytes");
+            if (n == "memory") walk(sys_root + "/memory", path, "memory.limit_in_bytes");
     }
     return best;
 }
+
+namespace {
 
 SystemLimit smallest_system_limit() {
     SystemLimit best;
@@ -72,7 +71,7 @@ SystemLimit smallest_system_limit() {
     const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
     if (pages > 0 && page > 0) take(std::uint64_t(pages) * std::uint64_t(page), "physical memory");
     // cgroup v1 reports "no limit" as a huge number: only a limit below physical memory counts.
-    take(cgroup_limit(), "cgroup limit");
+    take(cgroup_memory_limit("/proc/self/cgroup", "/sys/fs/cgroup"), "cgroup limit");
     rlimit r{};
     if (::getrlimit(RLIMIT_AS, &r) == 0 && r.rlim_cur != RLIM_INFINITY) take(std::uint64_t(r.rlim_cur), "RLIMIT_AS");
     return best;

@@ -17,6 +17,13 @@ bool memory_budget_is_default();
 // 80% of the smallest limit the system reports (8 GiB when it reports none).
 std::uint64_t default_memory_budget();
 
+// The smallest memory limit on a cgroup and its ancestors, 0 if none: v2, a line "0::/path"
+// in proc_cgroup (/proc/self/cgroup) and memory.max under sys_root/path (/sys/fs/cgroup);
+// v1, "N:...memory...:/path" and memory.limit_in_bytes under sys_root/memory/path. In a
+// container the path may not exist in its mount namespace (the mount is the cgroup
+// itself), so the mount's own file counts too.
+std::uint64_t cgroup_memory_limit(const std::string& proc_cgroup, const std::string& sys_root);
+
 // "3.2G", "512M", "2GiB", "100k", "1e9" (bytes); binary units, case-insensitive.
 // Throws bcc::UsageError naming the expected form, for anything not finite or below 1 MiB.
 std::uint64_t parse_memory_size(const std::string& text);
