@@ -388,6 +388,28 @@ TEST_CASE("vdb: a sparse foreign grid is refused with its fill fraction, or read
     CHECK_NOTHROW(read_vdb(t / "edge.vdb"));
 }
 
+TEST_CASE("vdb: the reader's slabs put every voxel of an unaligned foreign box in its place", "[vdb][guard]") {
+    TempDir t;
+    // z from 3 to 23: slabs end at the leaf boundaries 8, 16 and 24, not at multiples of 8
+    // of the stored index.
+    auto g = openvdb::FloatGrid::create(-7.0f);
+    g->setName("d");
+    auto acc = g->getAccessor();
+    auto value = [](int i, int j, int k) { return float(i * 10000 + j * 100 + k); };
+    for (int k = 3; k <= 23; ++k)
+        for (int j = -2; j <= 3; ++j)
+            for (int i = 5; i <= 9; ++i) acc.setValueOn(openvdb::Coord(i, j, k), value(i, j, k));
+    write_openvdb(t / "block.vdb", {g});
+    const Volume v = read_vdb(t / "block.vdb");
+    REQUIRE(v.spec.size == std::array<int, 3>{5, 6, 21});
+    int wrong = 0;
+    for (int k = 0; k < 21; ++k)
+        for (int j = 0; j < 6; ++j)
+            for (int i = 0; i < 5; ++i) wrong += v.at(0, i, j, k) != value(i + 5, j - 2, k + 3);
+    CHECK(wrong == 0);
+    CHECK(v.meta.at("bccvol:source") == "vdb:" + (t / "block.vdb") + ":d");
+}
+
 TEST_CASE("vdb: two grids of one name are refused, naming it", "[vdb]") {
     TempDir t;
     openvdb::MetaMap m;

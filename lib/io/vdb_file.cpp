@@ -443,6 +443,8 @@ void VdbFile::copy_slab(int c, int z0, int z1, float* out) const {
     openvdb::tools::copyToDense(*impl_->grid[c], dense, /*serial=*/true);
 }
 
+int VdbFile::first_z(int c) const { return impl_->bbox[c].min().z(); }
+
 Volume read_vdb_unguarded(const std::string& path, bool densify) {
     const VdbFile f(path, densify);
     Volume v(f.spec());

@@ -48,6 +48,7 @@ public:
     // Coset c's stored samples of the stored z slices [z0, z1) (0 is the first, at -pad), x
     // fastest, into out (stored_dims x * y * (z1 - z0) floats).
     void copy_slab(int c, int z0, int z1, float* out) const;
+    int first_z(int c) const;  // the voxel index of stored slice 0 (-pad in a bccvol file)
 
 private:
     struct Impl;

@@ -134,8 +134,8 @@ void send_samples(const VdbFile& f) {
     std::vector<float> buf(slice * std::size_t(most));
     for (int c = 0; c < s.coset_count(); ++c)
         for (int z = 0; z < d[2];) {
-            const int abs = z - s.pad;  // the absolute index, for the leaf alignment
-            const int to_leaf = 8 - (((abs % 8) + 8) % 8);
+            const int index = f.first_z(c) + z;  // OpenVDB's, for the leaf alignment
+            const int to_leaf = 8 - (((index % 8) + 8) % 8);
             const int n = std::min({most, to_leaf, d[2] - z});
             f.copy_slab(c, z, z + n, buf.data());
             write_all(kOutFd, buf.data(), slice * std::size_t(n) * sizeof(float));
