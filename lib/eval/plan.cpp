@@ -2,6 +2,7 @@
 #include <prefilter/prefilter.h>
 #include <resample/resample.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 #include <util/progress.h>
 
 #include <algorithm>
@@ -29,7 +30,7 @@ struct Trial {
 class SampleCache {
 public:
     explicit SampleCache(const PlanSource& src)
-        : src_(src), cap_(std::min<std::uint64_t>(1ULL << 30, available_memory_bytes() / 8)) {}
+        : src_(src), cap_(std::min<std::uint64_t>(1ULL << 30, memory_budget() / 8)) {}
 
     std::shared_ptr<const Volume> get(const LatticeSpec& spec) {
         const std::string key = std::string(to_string(spec.kind)) + " " + spec.size_string() + " " +

@@ -1,6 +1,7 @@
 #include <prefilter/bcc_dft.h>
 #include <resample/lowpass.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 #include <util/progress.h>
 
 #include <fftw3.h>
@@ -22,10 +23,7 @@ namespace {
 const double kPi = 3.14159265358979323846;
 
 void require_memory(double bytes, const LatticeSpec& s) {
-    if (bytes > double(available_memory_bytes()))
-        throw Error("low-pass " + s.size_string() + ": expected " + std::to_string(long(bytes / (1 << 20))) +
-                    " MiB of working memory (doubles), given " + std::to_string(long(available_memory_bytes() >> 20)) +
-                    " MiB available");
+    bcc::require_memory(bytes, "low-pass " + s.size_string(), "its working copy in doubles");
 }
 
 struct FftwFree {

@@ -2,6 +2,7 @@
 #include <resample/resample.h>
 #include <resample/separable.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 #include <util/progress.h>
 #include <util/random.h>
 
@@ -104,9 +105,9 @@ LatticeSpec size_for_ratio(LatticeKind kind, const Box& box, double target_sampl
     }
     if (target_samples > double(max_samples_in_memory())) {
         char msg[160];
-        std::snprintf(msg, sizeof msg, "lattice size: %.4g target samples, but at most %.4g fit in available memory",
-                      target_samples, double(max_samples_in_memory()));
-        throw UsageError(msg);
+        std::snprintf(msg, sizeof msg, "lattice size: %.4g target samples, but at most %.4g fit: ", target_samples,
+                      double(max_samples_in_memory()));
+        throw UsageError(msg + memory_budget_text());
     }
     const Vec3 L{box.hi[0] - box.lo[0], box.hi[1] - box.lo[1], box.hi[2] - box.lo[2]};
     // Count as a function of the common step h (doubled-grid step for BCC), then bisect.
