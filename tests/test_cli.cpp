@@ -306,7 +306,7 @@ TEST_CASE("cli: resample --total-samples sizes any source the way --samples-rati
         {"--function ml --lattice cc --size 8 --total-samples 512", "expected exactly one of --size, --samples-ratio or --total-samples"},
         {t / "s.vdb --lattice cc --samples-ratio 0.5 --total-samples 512", "expected exactly one of"},
         {"--function ml --lattice cc --total-samples 4", "--total-samples: expected N >= 8, given 4"},
-        {"--function ml --lattice cc --total-samples 1e30", "available memory"},
+        {"--function ml --lattice cc --total-samples 1e30", "--max-memory is"},
         {"--function ml --lattice cc --samples-ratio 0.5", "for --function or --pattern give --size or --total-samples"},
     };
     for (const Case& c : cases) {
