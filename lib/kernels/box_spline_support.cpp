@@ -10,22 +10,20 @@ namespace {
 
 using Offset = std::array<std::int8_t, 3>;
 
-// A stencil's points for each focus order (key) and base parity pi. Point j (BCC
-// coordinates m[order[i]] = stencil[j][i]) is P0 + delta, P0 = M base. Slot j lies on
-// coset pi ^ (j & 1) (odd slots have odd coordinate sums) at index floor(P0/2) + d,
-// d = floor((delta + pi)/2), stored as d - lo, lo the smallest d of any slot.
-template <std::size_t N>
+// A stencil's points for each frame key and base parity pi. Point j is P0 + delta (P0 the
+// frame's base lattice point); slot j lies on coset pi ^ (j & 1) (odd slots are on the
+// other coset) at index floor(P0/2) + d, d = floor((delta + pi)/2), stored as d - lo, lo
+// the smallest d of any slot.
+template <std::size_t N, int K>
 struct Stencil {
-    Point3 delta[8][N] = {};
-    Point3 d[8][2][N] = {};
+    Point3 delta[K][N] = {};
+    Point3 d[K][2][N] = {};
     int lo = 0, hi = 0;
 
-    constexpr explicit Stencil(const std::array<Offset, N>& s) {
-        for (int key = 0; key < 8; ++key)
+    constexpr explicit Stencil(const std::array<std::array<Point3, N>, K>& deltas) {
+        for (int key = 0; key < K; ++key)
             for (std::size_t j = 0; j < N; ++j) {
-                Point3 m{};
-                for (int i = 0; i < 3; ++i) m[kFocusOrder[key][i]] = s[j][i];
-                delta[key][j] = bcc_to_grid(m);
+                delta[key][j] = deltas[key][j];
                 for (int pi = 0; pi < 2; ++pi)
                     for (int i = 0; i < 3; ++i) {
                         d[key][pi][j][i] = (delta[key][j][i] + pi) >> 1;
@@ -40,24 +38,37 @@ struct Stencil {
     }
 };
 
+// The box splines of the BCC frame (Focus): BCC coordinates m[order[i]] = s[j][i], delta = M m.
+template <std::size_t N>
+constexpr std::array<std::array<Point3, N>, 8> bcc_frame(const std::array<Offset, N>& s) {
+    std::array<std::array<Point3, N>, 8> deltas{};
+    for (int key = 0; key < 8; ++key)
+        for (std::size_t j = 0; j < N; ++j) {
+            Point3 m{};
+            for (int i = 0; i < 3; ++i) m[kFocusOrder[key][i]] = s[j][i];
+            deltas[key][j] = bcc_to_grid(m);
+        }
+    return deltas;
+}
+
 constexpr std::array<Offset, 4> kLinearStencil = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}}};
-constexpr Stencil<4> kLinear(kLinearStencil);
-constexpr Stencil<32> kQuintic(kQuinticStencil);
+constexpr Stencil<4, 8> kLinear(bcc_frame(kLinearStencil));
+constexpr Stencil<32, 8> kQuintic(bcc_frame(kQuinticStencil));
 
 // Element offsets of a stencil for one pair of coset strides, rebuilt only when the
 // strides change, so that a volume's evaluations pay one comparison.
-template <std::size_t N>
+template <std::size_t N, int K>
 struct Offsets {
     int nx[2] = {-1, -1}, ny[2] = {-1, -1};
-    std::ptrdiff_t off[8][2][N] = {};  // constant-initialised: no TLS guard
+    std::ptrdiff_t off[K][2][N] = {};  // constant-initialised: no TLS guard
 
-    const std::ptrdiff_t* get(const Stencil<N>& st, const CosetView* cs, int key, int pi) {
+    const std::ptrdiff_t* get(const Stencil<N, K>& st, const CosetView* cs, int key, int pi) {
         if (nx[0] != cs[0].n[0] || ny[0] != cs[0].n[1] || nx[1] != cs[1].n[0] || ny[1] != cs[1].n[1]) {
             for (int c = 0; c < 2; ++c) {
                 nx[c] = cs[c].n[0];
                 ny[c] = cs[c].n[1];
             }
-            for (int k = 0; k < 8; ++k)
+            for (int k = 0; k < K; ++k)
                 for (int p = 0; p < 2; ++p)
                     for (std::size_t j = 0; j < N; ++j) {
                         const Point3& d = st.d[k][p][j];
@@ -79,7 +90,7 @@ bool inside(const CosetView& v, const Point3& b, int lo, int hi) {
 // lookups a point. Kept out of line so that the common path stays small.
 // The span of the table is the stencil's own (a template argument), so a wider stencil
 // gets a wider table instead of overrunning a fixed one.
-template <std::size_t N, const Stencil<N>& st>
+template <std::size_t N, int K, const Stencil<N, K>& st>
 [[gnu::noinline]] void gather_clamped(const CosetView& even, const CosetView& odd, const Point3& b, const Point3* d,
                                       float* v) {
     constexpr int kSpan = st.hi - st.lo + 1;
@@ -98,18 +109,17 @@ template <std::size_t N, const Stencil<N>& st>
     }
 }
 
-// v[j] = the sample at stencil point j, clamp-to-edge; inside both cosets, direct loads
-// at precomputed offsets.
-template <std::size_t N, const Stencil<N>& st>
-void gather(Offsets<N>& table, const CosetView* cs, const Focus& fo, float* v) {
-    const Point3 p0 = bcc_to_grid(fo.base);
+// v[j] = the sample at stencil point j of frame `key` at base point p0, clamp-to-edge; inside
+// both cosets, direct loads at precomputed offsets.
+template <std::size_t N, int K, const Stencil<N, K>& st>
+void gather(Offsets<N, K>& table, const CosetView* cs, const Point3& p0, int key, float* v) {
     const int pi = p0[0] & 1;
     const Point3 b{(p0[0] - pi) >> 1, (p0[1] - pi) >> 1, (p0[2] - pi) >> 1};
     const CosetView& even = cs[pi];
     const CosetView& odd = cs[pi ^ 1];
     if (!inside(even, b, st.lo, st.hi) || !inside(odd, b, st.lo, st.hi))
-        return gather_clamped<N, st>(even, odd, b, st.d[fo.key][pi], v);
-    const std::ptrdiff_t* off = table.get(st, cs, fo.key, pi);
+        return gather_clamped<N, K, st>(even, odd, b, st.d[key][pi], v);
+    const std::ptrdiff_t* off = table.get(st, cs, key, pi);
     const auto origin = [&](const CosetView& cv) {
         return cv.data + ((std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo));
     };
@@ -121,25 +131,28 @@ void gather(Offsets<N>& table, const CosetView* cs, const Focus& fo, float* v) {
     }
 }
 
-template <std::size_t N>
-std::array<Point3, N> support(const Stencil<N>& st, const Focus& fo) {
-    const Point3 p0 = bcc_to_grid(fo.base);
+template <std::size_t N, int K>
+std::array<Point3, N> support(const Stencil<N, K>& st, const Point3& p0, int key) {
     std::array<Point3, N> pts;
     for (std::size_t j = 0; j < N; ++j) {
-        const Point3& d = st.delta[fo.key][j];
+        const Point3& d = st.delta[key][j];
         pts[j] = {p0[0] + d[0], p0[1] + d[1], p0[2] + d[2]};
     }
     return pts;
 }
 
-thread_local Offsets<4> linear_offsets;
-thread_local Offsets<32> quintic_offsets;
+thread_local Offsets<4, 8> linear_offsets;
+thread_local Offsets<32, 8> quintic_offsets;
 
 }  // namespace
 
-std::array<Point3, 4> linear_support(const Focus& fo) { return support(kLinear, fo); }
-std::array<Point3, 32> quintic_support(const Focus& fo) { return support(kQuintic, fo); }
-void linear_gather(const CosetView* cs, const Focus& fo, float* v) { gather<4, kLinear>(linear_offsets, cs, fo, v); }
-void quintic_gather(const CosetView* cs, const Focus& fo, float* v) { gather<32, kQuintic>(quintic_offsets, cs, fo, v); }
+std::array<Point3, 4> linear_support(const Focus& fo) { return support(kLinear, bcc_to_grid(fo.base), fo.key); }
+std::array<Point3, 32> quintic_support(const Focus& fo) { return support(kQuintic, bcc_to_grid(fo.base), fo.key); }
+void linear_gather(const CosetView* cs, const Focus& fo, float* v) {
+    gather<4, 8, kLinear>(linear_offsets, cs, bcc_to_grid(fo.base), fo.key, v);
+}
+void quintic_gather(const CosetView* cs, const Focus& fo, float* v) {
+    gather<32, 8, kQuintic>(quintic_offsets, cs, bcc_to_grid(fo.base), fo.key, v);
+}
 
 }  // namespace bcc
