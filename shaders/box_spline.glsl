@@ -44,3 +44,33 @@ vec3 box_fold(vec3 x) {
     if (x.x < x.y) x.xy = x.yx;
     return x;
 }
+
+// The quartic's frame (CPU: CubeFocus in box_spline.h): the unit cube of the doubled grid
+// holding p, reflected so that its lattice corners are (0,0,0) and (1,1,1) from `origin`,
+// then sorted: p = origin + x ex + y ey + z ez with x >= y >= z in [0,1].
+struct CubeFocus {
+    ivec3 origin;
+    ivec3 ex, ey, ez;  // signed unit vectors of the sorted, reflected axes
+    float x, y, z;
+};
+
+CubeFocus cube_focus(vec3 p) {
+    vec3 fl = floor(p);
+    ivec3 g = ivec3(fl);
+    // The lattice corner has every coordinate of g.x's parity: flip the others' axes.
+    ivec3 flip = (g ^ g.x) & 1;
+    vec3 t = p - fl;
+    vec3 u = vec3(flip.x == 1 ? 1.0 - t.x : t.x, flip.y == 1 ? 1.0 - t.y : t.y, flip.z == 1 ? 1.0 - t.z : t.z);
+    ivec3 order = FOCUS_ORDER[int(u.x < u.y) | int(u.y < u.z) << 1 | int(u.x < u.z) << 2];
+    ivec3 sgn = 1 - 2 * flip;
+    const ivec3 E[3] = ivec3[3](ivec3(1, 0, 0), ivec3(0, 1, 0), ivec3(0, 0, 1));
+    CubeFocus f;
+    f.origin = g + flip;
+    f.ex = sgn[order.x] * E[order.x];
+    f.ey = sgn[order.y] * E[order.y];
+    f.ez = sgn[order.z] * E[order.z];
+    f.x = u[order.x];
+    f.y = u[order.y];
+    f.z = u[order.z];
+    return f;
+}

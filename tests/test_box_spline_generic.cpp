@@ -1,6 +1,6 @@
 // The generic box-spline evaluator (de Boor-Höllig recurrence) against the closed forms:
-// written independently of bsp_linear and bsp_quintic, it checks both, at random points
-// and exactly on their knot planes.
+// written independently of bsp_linear, bsp_quintic and bsp_quartic, it checks all three,
+// at random points and exactly on their knot planes.
 #include "test_helpers.h"
 
 #include <kernels/box_spline.h>
@@ -90,4 +90,17 @@ TEST_CASE("generic box spline equals bsp_linear and bsp_quintic to 1e-12, on kno
     CHECK(worst_difference(quintic, bsp_quintic, 6000, 4.5, 7) < 1e-12);
     // The paper's printed R2 is not the box spline: the reference sees it.
     CHECK(worst_difference(quintic, bsp_quintic_printed_r2, 6000, 4.5, 7) > 1e-4);
+}
+
+TEST_CASE("generic box spline equals bsp_quartic to 1e-12, on knot planes too", "[kernels][box-spline]") {
+    const GenericBoxSpline quartic(kDiagonals + kCube);
+    CHECK(quartic.degree() == 4);
+    CHECK(worst_difference(quartic, bsp_quartic, 40000, 3.5, 11) < 1e-12);
+    // Lattice points, where every knot plane family meets.
+    double worst = 0;
+    test::for_lattice_points_near(LatticeKind::BCC, {0, 0, 0}, 4, [&](int u, int v, int w) {
+        const Vec3 x{double(u), double(v), double(w)};
+        worst = std::max(worst, std::fabs(quartic(x) - bsp_quartic(x)));
+    });
+    CHECK(worst < 1e-15);
 }

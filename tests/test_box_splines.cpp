@@ -1,10 +1,14 @@
 // The BCC box splines: Algorithm 1 (with the corrected R2) against an independent
 // reference, its symmetry, support and smoothness across every region boundary, and the
-// pp-form against the B-form.
+// pp-form against the B-form; the quartic's stencil, frames and prefilter facts (its kernel
+// against the generic evaluator: test_box_spline_generic.cpp).
+#include "cli_helpers.h"
 #include "test_helpers.h"
 
+#include <io/vdb_file.h>
 #include <kernels/box_spline.h>
 #include <kernels/kernel.h>
+#include <prefilter/prefilter.h>
 
 #include <catch2/catch.hpp>
 
@@ -427,6 +431,8 @@ TEST_CASE("box splines reproduce linear functions", "[kernels][box-spline]") {
             REQUIRE(bcc_linear_b(data.cs, p) == Approx(expect).margin(tol));
             REQUIRE(bcc_quintic_pp(data.cs, p) == Approx(expect).margin(tol));
             REQUIRE(bcc_quintic_b(data.cs, p) == Approx(expect).margin(tol));
+            REQUIRE(bcc_quartic_pp(data.cs, p) == Approx(expect).margin(tol));
+            REQUIRE(bcc_quartic_b(data.cs, p) == Approx(expect).margin(tol));
         }
     }
 }
@@ -448,12 +454,21 @@ TEST_CASE("box splines clamp to each coset's edge and never read outside it", "[
             float qv[32];
             quintic_gather(cs, fo, qv);
             for (int j = 0; j < 32; ++j) REQUIRE(qv[j] == bcc_fetch(cs, qpts[j][0], qpts[j][1], qpts[j][2]));
+            const CubeFocus cf = cube_focus(p);
+            const auto rpts = quartic_support(cf);
+            float rv[30];
+            quartic_gather(cs, cf, rv);
+            for (int j = 0; j < 30; ++j) REQUIRE(rv[j] == bcc_fetch(cs, rpts[j][0], rpts[j][1], rpts[j][2]));
             const double lin = direct_sum(bsp_linear, 2, cs, p), quin = direct_sum(bsp_quintic, 4, cs, p);
+            const double quar = direct_sum(bsp_quartic, 3, cs, p);
             REQUIRE(std::isfinite(quin));
+            REQUIRE(std::isfinite(quar));
             REQUIRE(bcc_linear_pp(cs, p) == Approx(lin).margin(1e-12));
             REQUIRE(bcc_linear_b(cs, p) == Approx(lin).margin(1e-12));
             REQUIRE(bcc_quintic_pp(cs, p) == Approx(quin).margin(1e-12));
             REQUIRE(bcc_quintic_b(cs, p) == Approx(quin).margin(1e-12));
+            REQUIRE(bcc_quartic_pp(cs, p) == Approx(quar).margin(1e-12));
+            REQUIRE(bcc_quartic_b(cs, p) == Approx(quar).margin(1e-12));
         }
     }
 }
@@ -475,6 +490,128 @@ TEST_CASE("box spline evaluation speed: pp-form against B-form", "[.bench]") {
         return double(pts.size()) / best;
     };
     const double lb = rate(bcc_linear_b), lp = rate(bcc_linear_pp), qb = rate(bcc_quintic_b), qp = rate(bcc_quintic_pp);
+    const double rb = rate(bcc_quartic_b), rp = rate(bcc_quartic_pp);
     std::printf("bcc-linear   B %.3g eval/s  pp %.3g eval/s  pp/B %.2f\n", lb, lp, lp / lb);
     std::printf("bcc-quintic  B %.3g eval/s  pp %.3g eval/s  pp/B %.2f\n", qb, qp, qp / qb);
+    std::printf("bcc-quartic  B %.3g eval/s  pp %.3g eval/s  pp/B %.2f\n", rb, rp, rp / rb);
+}
+
+// --- The quartic (Kim 2013): bsp_linear averaged over the cube [-1,1]^3.
+
+TEST_CASE("bsp_quartic is 3/8 at 0, 1/16 at the 8 nearest, 1/48 at the 6 second-nearest points, 0 elsewhere",
+          "[kernels][box-spline][prefilter]") {
+    // The sampled kernel the prefilter inverts: its spectrum 3/8 - 8/16 + 6/48 vanishes at the
+    // coset-alternating frequency, so exact generalized interpolation is impossible.
+    int n0 = 0, n1 = 0, n2 = 0, others = 0;
+    double sum = 0;
+    for_bcc_points_near({0, 0, 0}, 6, [&](const Point3& q) {
+        const double w = bsp_quartic({double(q[0]), double(q[1]), double(q[2])});
+        sum += w;
+        const int r2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2];
+        if (r2 == 0) {
+            ++n0;
+            CHECK(w == Approx(3.0 / 8).margin(1e-15));
+        } else if (r2 == 3) {
+            ++n1;
+            CHECK(w == Approx(1.0 / 16).margin(1e-15));
+        } else if (r2 == 4) {
+            ++n2;
+            CHECK(w == Approx(1.0 / 48).margin(1e-15));
+        } else {
+            ++others;
+            CHECK(w == 0.0);
+        }
+    });
+    CHECK((n0 == 1 && n1 == 8 && n2 == 6));
+    CHECK(others > 200);
+    CHECK(sum == Approx(1.0).margin(1e-15));
+}
+
+TEST_CASE("quartic: exactly the 30 stencil points weighted, a partition of unity on each coset", "[kernels][box-spline]") {
+    std::mt19937 rng(67);
+    for (int t = 0; t < 20000; ++t) {
+        const Vec3 p = random_point(rng, -20, 20);
+        const CubeFocus fo = cube_focus(p);
+        CAPTURE(p[0], p[1], p[2]);
+        // The frame: p = origin + x ex + y ey + z ez, x >= y >= z in [0,1], origin a lattice point.
+        REQUIRE((fo.x >= fo.y && fo.y >= fo.z && fo.z >= 0 && fo.x <= 1));
+        REQUIRE(((fo.origin[0] ^ fo.origin[1]) & 1) == 0);
+        REQUIRE(((fo.origin[0] ^ fo.origin[2]) & 1) == 0);
+        std::set<Point3> nonzero;
+        double sum[2] = {0, 0};
+        for_bcc_points_near(p, 3, [&](const Point3& q) {
+            const double w = bsp_quartic({q[0] - p[0], q[1] - p[1], q[2] - p[2]});
+            sum[q[0] & 1] += w;
+            if (w != 0) nonzero.insert(q);
+        });
+        const auto pts = quartic_support(fo);
+        REQUIRE(nonzero == std::set<Point3>(pts.begin(), pts.end()));
+        REQUIRE(nonzero.size() == 30);
+        for (int j = 0; j < 30; ++j) REQUIRE((pts[j][0] & 1) == ((fo.origin[0] + j) & 1));  // slot parity = coset
+        // Each coset's weights sum to 1/2: the coset-alternating pattern reconstructs as a
+        // constant (the translates are linearly dependent, as the spectrum's zero says).
+        REQUIRE(sum[0] == Approx(0.5).margin(1e-12));
+        REQUIRE(sum[1] == Approx(0.5).margin(1e-12));
+    }
+}
+
+TEST_CASE("quartic: pp-form equals B-form in every cube frame, on ties and on knot planes", "[kernels][box-spline]") {
+    const BccData data = random_bcc({10, 10, 10}, 2, 71);
+    const CosetView* cs = data.cs;
+    const auto check = [&](const Vec3& p) {
+        INFO(p[0] << " " << p[1] << " " << p[2]);
+        REQUIRE(bcc_quartic_pp(cs, p) == Approx(bcc_quartic_b(cs, p)).margin(1e-12));
+    };
+    std::mt19937 rng(73);
+    for (int t = 0; t < kPoints; ++t) check(random_point(rng, -8, 26));
+    // Every frame: each cube parity (which corners are lattice points) and each order of the
+    // reflected fractions, ties included.
+    std::uniform_real_distribution<double> u(0, 1);
+    std::uniform_int_distribution<int> cell(0, 8);
+    std::set<int> keys;
+    const double ties[][3] = {{0.7, 0.7, 0.2}, {0.7, 0.2, 0.2}, {0.5, 0.5, 0.5}, {0.6, 0.3, 0.0},
+                              {0.6, 0.0, 0.0}, {0.0, 0.0, 0.0}, {1 - 1e-15, 0.5, 1e-15}, {1.0 / 3, 0.25, 0.0}};
+    for (int t = 0; t < 40000; ++t) {
+        Vec3 p;
+        const bool tie = t % 4 == 0;
+        for (int a = 0; a < 3; ++a) p[a] = cell(rng) + (tie ? ties[t / 4 % 8][(a + t / 32) % 3] : u(rng));
+        keys.insert(cube_focus(p).key);
+        check(p);
+    }
+    CHECK(keys.size() == 24);  // 6 orders x 4 reflections
+    // Lattice points, and the knot planes x_a in Z, x_a +- x_b in 2Z.
+    for_bcc_points_near({8, 8, 8}, 8, [&](const Point3& q) { check({double(q[0]), double(q[1]), double(q[2])}); });
+    for (int t = 0; t < 6000; ++t) {
+        Vec3 p = random_point(rng, 0, 16);
+        const int a = t % 3, b = (a + 1) % 3;
+        if (t % 3 == 0)
+            p[a] = std::round(p[a]);
+        else if (t % 3 == 1)
+            p[b] = 2 * std::round(0.5 * (p[a] + p[b])) - p[a];
+        else
+            p[b] = p[a] - 2 * std::round(0.5 * (p[a] - p[b]));
+        check(p);
+    }
+}
+
+TEST_CASE("prefilter bcc-quartic: refused at epsilon 0, the registry's default epsilon otherwise", "[prefilter][cli]") {
+    const Kernel& k = find_kernel("bcc-quartic");
+    CHECK(default_epsilon(k) == 0.01);
+    PrefilterOptions none;
+    const SpectrumStats s = spectrum_stats(k, {4, 4, 4}, none);
+    CHECK_FALSE(s.admissible);
+    CHECK(s.min_g < 1e-15);
+    test::TempDir t;
+    REQUIRE(test::bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "b.vdb").code == 0);
+    const test::Run refused = test::bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quartic --epsilon 0 -o " + t / "q.vdb");
+    CHECK(refused.code == 1);
+    CHECK_THAT(refused.err, Catch::Contains("bcc-quartic: G has a zero at frequency (6,0,0)") &&
+                                Catch::Contains("expected a kernel with nonzero spectrum, or --epsilon > 0"));
+    CHECK(test::lines(refused.err) == 1);
+    CHECK(!t.has("q.vdb"));
+    const test::Run r = test::bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quartic -q -o " + t / "q.vdb");
+    REQUIRE(r.code == 0);
+    const Volume q = read_vdb(t / "q.vdb");
+    CHECK(q.meta.at("bccvol:coefficients") == "bcc-quartic");
+    CHECK(q.meta.at("bccvol:epsilon") == "0.01");
 }

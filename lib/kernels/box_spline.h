@@ -1,6 +1,7 @@
 #pragma once
 // The linear and quintic box splines on the BCC lattice (Finkbeiner et al. 2010, §3.2;
-// DESIGN.md §4), in doubled-grid units (primary spacing 2).
+// DESIGN.md §4) and the 7-direction quartic (Kim 2013), in doubled-grid units (primary
+// spacing 2).
 //
 // In BCC coordinates p' = M^-1 p = ((x+y)/2, (x+z)/2, (y+z)/2), M = [xi1 xi2 xi3], the
 // lattice is Z^3 and the directions become e1, e2, e3, -(1,1,1): the knot planes are
@@ -23,12 +24,19 @@ double bsp_quintic(const Vec3& x);
 // The same with the paper's printed R2 (= B+T3): discontinuous across x+y=2; kept only
 // so that the continuity test can show it fails.
 double bsp_quintic_printed_r2(const Vec3& x);
+// The quartic: directions (-1,1,1), (1,-1,1), (1,1,-1), (-1,-1,-1), (2,0,0), (0,2,0),
+// (0,0,2), i.e. bsp_linear averaged over the cube [-1,1]^3; degree 4, C2, lattice sum 1.
+// Support: |x_a| <= 3 and |x_a| + |x_b| <= 4 (L-inf half-width 3). Not interpolating:
+// 3/8 at the origin, 1/16 at the 8 nearest and 1/48 at the 6 second-nearest points.
+double bsp_quartic(const Vec3& x);
 
 // Reconstructions at p (doubled grid) from BCC data in cs[0] (primary), cs[1] (secondary).
 double bcc_linear_b(const CosetView* cs, const Vec3& p);    // sum of D_i bsp_linear(P_i - p), 4 points
 double bcc_linear_pp(const CosetView* cs, const Vec3& p);   // barycentric on the tetrahedron of focus
 double bcc_quintic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_quintic(P_i - p), 32 points
 double bcc_quintic_pp(const CosetView* cs, const Vec3& p);  // the tetrahedron's polynomial, 32 fetches
+double bcc_quartic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_quartic(P_i - p), 30 points
+double bcc_quartic_pp(const CosetView* cs, const Vec3& p);  // per coset, tail masses times differences
 
 using Point3 = std::array<int, 3>;
 
@@ -98,14 +106,75 @@ constexpr int quintic_slot(int i, int j, int k) {
     return -1;
 }
 
+// The quartic's knot planes are those of the linear box spline and the axis planes x_a in Z,
+// so its pieces are the tetrahedra of the doubled grid's unit cubes: the cube holding p
+// has lattice points at two opposite corners; reflected so that they are (0,0,0) and
+// (1,1,1) and sorted, p is at x >= y >= z in [0,1]^3 from `origin` (one of the two). key =
+// sort key (as Focus::key) | reflection (axes 1, 2 flipped) << 3; the local axis order[i]
+// is flipped where sign[order[i]] is -1.
+struct CubeFocus {
+    Point3 origin;
+    Point3 order;
+    Point3 sign;
+    int key;
+    double x, y, z;
+};
+
+inline CubeFocus cube_focus(const Vec3& p) {
+    CubeFocus fo;
+    double u[3];
+    int g[3];
+    for (int i = 0; i < 3; ++i) g[i] = floor_int(p[i]);
+    fo.origin[0] = g[0];
+    fo.sign[0] = 1;
+    u[0] = p[0] - g[0];
+    for (int i = 1; i < 3; ++i) {
+        // The lattice corner has every coordinate of g[0]'s parity.
+        const int flip = (g[i] ^ g[0]) & 1;
+        const double t = p[i] - g[i];
+        fo.origin[i] = g[i] + flip;
+        fo.sign[i] = 1 - 2 * flip;
+        u[i] = flip ? 1.0 - t : t;
+    }
+    const int sort = int(u[0] < u[1]) | int(u[1] < u[2]) << 1 | int(u[0] < u[2]) << 2;
+    fo.key = sort | (fo.sign[1] < 0) << 3 | (fo.sign[2] < 0) << 4;
+    fo.order = kFocusOrder[sort];
+    fo.x = u[fo.order[0]];
+    fo.y = u[fo.order[1]];
+    fo.z = u[fo.order[2]];
+    return fo;
+}
+
+// The quartic's 30 support points for x >= y >= z in [0,1]^3, doubled-grid offsets from the
+// origin in the sorted frame. Even slots: the origin's coset, the 2x2x2 block of coset cells
+// {0,2}^3 and its first neighbours (-2,0,0), (0,-2,0), (0,0,-2), (2,-2,0), (2,0,-2),
+// (0,2,-2), (2,2,-2). The map m -> (1,1,1) - (m2, m1, m0) (the symmetry (x,y,z) -> (1-z,
+// 1-y, 1-x) of the tetrahedron) takes them to the other coset: slot 2k+1 is slot 2k's image.
+inline constexpr std::array<std::array<std::int8_t, 3>, 15> kQuarticEven = {{
+    {0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0, 2}, {-2, 0, 0}, {0, -2, 0}, {0, 0, -2}, {2, 2, 0},
+    {2, 0, 2}, {0, 2, 2}, {2, -2, 0}, {2, 0, -2}, {0, 2, -2}, {2, 2, 2}, {2, 2, -2},
+}};
+
+inline constexpr std::array<std::array<std::int8_t, 3>, 30> kQuarticStencil = [] {
+    std::array<std::array<std::int8_t, 3>, 30> s{};
+    for (int k = 0; k < 15; ++k) {
+        const auto& m = kQuarticEven[k];
+        s[2 * k] = m;
+        s[2 * k + 1] = {std::int8_t(1 - m[2]), std::int8_t(1 - m[1]), std::int8_t(1 - m[0])};
+    }
+    return s;
+}();
+
 // Support points (doubled grid) in evaluation order: linear P1..P4 of Eq. (12) (BCC
 // offsets 0, e_max, e_max+e_mid, (1,1,1)); quintic in kQuinticStencil order, mapped out
-// of the sorted frame by the focus order.
+// of the sorted frame by the focus order; quartic in kQuarticStencil order from the origin.
 std::array<Point3, 4> linear_support(const Focus& fo);
 std::array<Point3, 32> quintic_support(const Focus& fo);
+std::array<Point3, 30> quartic_support(const CubeFocus& fo);
 // v[j] = the sample at support point j (bcc_fetch, clamp-to-edge); direct loads when the whole
 // stencil is inside both cosets.
 void linear_gather(const CosetView* cs, const Focus& fo, float* v);
 void quintic_gather(const CosetView* cs, const Focus& fo, float* v);
+void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v);
 
 }  // namespace bcc

@@ -51,9 +51,24 @@ constexpr std::array<std::array<Point3, N>, 8> bcc_frame(const std::array<Offset
     return deltas;
 }
 
+// The quartic's cube frame (CubeFocus): delta[order[i]] = sign[order[i]] s[j][i], for every
+// sort key (bits 0-2) and reflection of axes 1 and 2 (bits 3, 4).
+template <std::size_t N>
+constexpr std::array<std::array<Point3, N>, 32> cube_frame(const std::array<Offset, N>& s) {
+    std::array<std::array<Point3, N>, 32> deltas{};
+    for (int key = 0; key < 32; ++key) {
+        const Point3& order = kFocusOrder[key & 7];
+        const int sign[3] = {1, key >> 3 & 1 ? -1 : 1, key >> 4 & 1 ? -1 : 1};
+        for (std::size_t j = 0; j < N; ++j)
+            for (int i = 0; i < 3; ++i) deltas[key][j][order[i]] = sign[order[i]] * s[j][i];
+    }
+    return deltas;
+}
+
 constexpr std::array<Offset, 4> kLinearStencil = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}}};
 constexpr Stencil<4, 8> kLinear(bcc_frame(kLinearStencil));
 constexpr Stencil<32, 8> kQuintic(bcc_frame(kQuinticStencil));
+constexpr Stencil<30, 32> kQuartic(cube_frame(kQuarticStencil));
 
 // Element offsets of a stencil for one pair of coset strides, rebuilt only when the
 // strides change, so that a volume's evaluations pay one comparison.
@@ -143,16 +158,21 @@ std::array<Point3, N> support(const Stencil<N, K>& st, const Point3& p0, int key
 
 thread_local Offsets<4, 8> linear_offsets;
 thread_local Offsets<32, 8> quintic_offsets;
+thread_local Offsets<30, 32> quartic_offsets;
 
 }  // namespace
 
 std::array<Point3, 4> linear_support(const Focus& fo) { return support(kLinear, bcc_to_grid(fo.base), fo.key); }
 std::array<Point3, 32> quintic_support(const Focus& fo) { return support(kQuintic, bcc_to_grid(fo.base), fo.key); }
+std::array<Point3, 30> quartic_support(const CubeFocus& fo) { return support(kQuartic, fo.origin, fo.key); }
 void linear_gather(const CosetView* cs, const Focus& fo, float* v) {
     gather<4, 8, kLinear>(linear_offsets, cs, bcc_to_grid(fo.base), fo.key, v);
 }
 void quintic_gather(const CosetView* cs, const Focus& fo, float* v) {
     gather<32, 8, kQuintic>(quintic_offsets, cs, bcc_to_grid(fo.base), fo.key, v);
+}
+void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v) {
+    gather<30, 32, kQuartic>(quartic_offsets, cs, fo.origin, fo.key, v);
 }
 
 }  // namespace bcc
