@@ -535,6 +535,12 @@ TEST_CASE("quartic: exactly the 30 stencil points weighted, a partition of unity
         CAPTURE(p[0], p[1], p[2]);
         // The frame: p = origin + x ex + y ey + z ez, x >= y >= z in [0,1], origin a lattice point.
         REQUIRE((fo.x >= fo.y && fo.y >= fo.z && fo.z >= 0 && fo.x <= 1));
+        const double local[3] = {fo.x, fo.y, fo.z};
+        for (int i = 0; i < 3; ++i) {
+            const int a = fo.order[i];
+            REQUIRE(std::abs(fo.sign[a]) == 1);
+            REQUIRE(fo.origin[a] + fo.sign[a] * local[i] == Approx(p[a]).margin(1e-13));
+        }
         REQUIRE(((fo.origin[0] ^ fo.origin[1]) & 1) == 0);
         REQUIRE(((fo.origin[0] ^ fo.origin[2]) & 1) == 0);
         std::set<Point3> nonzero;
@@ -614,4 +620,51 @@ TEST_CASE("prefilter bcc-quartic: refused at epsilon 0, the registry's default e
     const Volume q = read_vdb(t / "q.vdb");
     CHECK(q.meta.at("bccvol:coefficients") == "bcc-quartic");
     CHECK(q.meta.at("bccvol:epsilon") == "0.01");
+}
+
+TEST_CASE("box splines: every knot family the registry names is one, and no other is", "[kernels][box-spline]") {
+    // Along a plane's normal each side is one polynomial (test_helpers.h, derivatives_along):
+    // a family is a knot family where some derivative of order continuity+1 .. degree jumps
+    // across it (the quartic's pieces meet on the axis planes in C3: only the 4th jumps).
+    // The registry-wide C^k test walks the named planes only; this one also walks the family
+    // not named, which must be smooth, so a row that drops or adds a family fails.
+    const std::vector<test::KnotPlane> all = test::knot_planes(kAxisKnots | kDiagonalKnots);
+    int box_splines = 0;
+    for (const Kernel& k : kernels()) {
+        if (k.family != Family::BoxSpline) continue;
+        ++box_splines;
+        for (unsigned family : {unsigned(kAxisKnots), unsigned(kDiagonalKnots)}) {
+            INFO(k.name << ", " << knots_string(family) << " planes");
+            const std::vector<test::KnotPlane> planes = test::knot_planes(family);
+            const double h = 0.02;  // rounding in the 5th derivative stays far below 1e-4
+            std::mt19937 rng(79);
+            std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
+            double worst_low = 0, largest_jump = 0;
+            int probed = 0;
+            for (int t = 0; t < 20000 && probed < 400; ++t) {
+                const test::KnotPlane& kp = planes[t % planes.size()];
+                const Vec3 x0 = test::onto_nearest_plane(kp, {u(rng), u(rng), u(rng)});
+                // Clear of every other plane of both families, so each side is one piece.
+                const test::KnotPlane* own = nullptr;
+                for (const test::KnotPlane& a : all)
+                    if (a.normal == kp.normal) own = &a;
+                if (test::distance_to_other_planes(all, x0, *own) < (k.degree + 1.5) * h) continue;
+                const auto right = test::derivatives_along(k.value, x0, kp.normal, h, k.degree);
+                const auto left = test::derivatives_along(k.value, x0, kp.normal, -h, k.degree);
+                if (k.value(x0) == 0 && right[1] == 0 && left[1] == 0) continue;  // outside the support
+                ++probed;
+                for (int j = 0; j <= k.degree; ++j)
+                    (j <= k.continuity ? worst_low : largest_jump) =
+                        std::max(j <= k.continuity ? worst_low : largest_jump, std::fabs(right[j] - left[j]));
+            }
+            CAPTURE(largest_jump);
+            CHECK(probed >= 100);
+            CHECK(worst_low < 1e-6);
+            if (k.knots & family)
+                CHECK(largest_jump > 1e-2);
+            else
+                CHECK(largest_jump < 1e-4);
+        }
+    }
+    CHECK(box_splines >= 3);
 }
