@@ -89,15 +89,19 @@ inline constexpr std::array<std::array<std::int8_t, 3>, 16> kQuinticEven = {{
     {1, 0, 1},   {1, 1, 0},   {1, 1, 2},   {1, 2, 1}, {2, 0, 0},  {2, 1, 1}, {2, 2, 0},  {2, 2, 2},
 }};
 
-inline constexpr std::array<std::array<std::int8_t, 3>, 32> kQuinticStencil = [] {
-    std::array<std::array<std::int8_t, 3>, 32> s{};
-    for (int k = 0; k < 16; ++k) {
-        const auto& m = kQuinticEven[k];
+// Slot 2k: even[k]; slot 2k+1: its image (1,1,1) - (m2, m1, m0), on the other coset.
+template <std::size_t M>
+constexpr std::array<std::array<std::int8_t, 3>, 2 * M> with_images(const std::array<std::array<std::int8_t, 3>, M>& even) {
+    std::array<std::array<std::int8_t, 3>, 2 * M> s{};
+    for (std::size_t k = 0; k < M; ++k) {
+        const auto& m = even[k];
         s[2 * k] = m;
         s[2 * k + 1] = {std::int8_t(1 - m[2]), std::int8_t(1 - m[1]), std::int8_t(1 - m[0])};
     }
     return s;
-}();
+}
+
+inline constexpr auto kQuinticStencil = with_images(kQuinticEven);
 
 // Index of m in kQuinticStencil, -1 when absent.
 constexpr int quintic_slot(int i, int j, int k) {
@@ -155,15 +159,7 @@ inline constexpr std::array<std::array<std::int8_t, 3>, 15> kQuarticEven = {{
     {2, 0, 2}, {0, 2, 2}, {2, -2, 0}, {2, 0, -2}, {0, 2, -2}, {2, 2, 2}, {2, 2, -2},
 }};
 
-inline constexpr std::array<std::array<std::int8_t, 3>, 30> kQuarticStencil = [] {
-    std::array<std::array<std::int8_t, 3>, 30> s{};
-    for (int k = 0; k < 15; ++k) {
-        const auto& m = kQuarticEven[k];
-        s[2 * k] = m;
-        s[2 * k + 1] = {std::int8_t(1 - m[2]), std::int8_t(1 - m[1]), std::int8_t(1 - m[0])};
-    }
-    return s;
-}();
+inline constexpr auto kQuarticStencil = with_images(kQuarticEven);
 
 // Support points (doubled grid) in evaluation order: linear P1..P4 of Eq. (12) (BCC
 // offsets 0, e_max, e_max+e_mid, (1,1,1)); quintic in kQuinticStencil order, mapped out
