@@ -113,9 +113,9 @@ constexpr int quintic_slot(int i, int j, int k) {
 // The quartic's knot planes are those of the linear box spline and the axis planes x_a in Z,
 // so its pieces are the tetrahedra of the doubled grid's unit cubes: the cube holding p
 // has lattice points at two opposite corners; reflected so that they are (0,0,0) and
-// (1,1,1) and sorted, p is at x >= y >= z in [0,1]^3 from `origin` (one of the two). key =
-// sort key (as Focus::key) | reflection (axes 1, 2 flipped) << 3; the local axis order[i]
-// is flipped where sign[order[i]] is -1.
+// (1,1,1) and sorted, p is at x >= y >= z in [0,1]^3 from `origin` (one of the two):
+// p[order[i]] = origin[order[i]] + sign[order[i]] (x, y, z)[i]. key = sort key (as
+// Focus::key) | axis 1 flipped << 3 | axis 2 flipped << 4 (axis 0 never is).
 struct CubeFocus {
     Point3 origin;
     Point3 order;

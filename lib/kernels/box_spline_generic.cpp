@@ -11,6 +11,7 @@ namespace {
 
 using Wide = __int128;
 constexpr int kFixedBits = 60;  // the point's fixed-point grid: 2^-60
+constexpr Wide kOne = Wide(1) << kFixedBits;  // scale by multiplying: << of a negative value is UB
 
 using Dir = GenericBoxSpline::Direction;
 
@@ -90,7 +91,7 @@ double GenericBoxSpline::eval(unsigned mask, int state, const Point& p, std::vec
         if (std::fabs(p.y[a] - s.centre[a]) > s.half_box[a] + 1e-9) return m = 0.0;
     if (popcount(mask) == 3) {
         // Inside the half-open parallelepiped, at the perturbed point: lambda = adj y / det.
-        const Wide d = Wide(s.det < 0 ? -s.det : s.det) << kFixedBits;
+        const Wide d = Wide(s.det < 0 ? -s.det : s.det) * kOne;
         for (int i = 0; i < 3; ++i) {
             Wide l = Wide(s.adj[i][0]) * p.fixed[0] + Wide(s.adj[i][1]) * p.fixed[1] + Wide(s.adj[i][2]) * p.fixed[2];
             if (s.det < 0) l = -l;
@@ -111,7 +112,7 @@ double GenericBoxSpline::eval(unsigned mask, int state, const Point& p, std::vec
         Point q = p;
         for (int a = 0; a < 3; ++a) {
             q.y[a] -= dirs_[i][a];
-            q.fixed[a] -= Wide(dirs_[i][a]) << kFixedBits;
+            q.fixed[a] -= Wide(dirs_[i][a]) * kOne;
         }
         sum += t[i] * eval(rest, state + pow3_[i], p, memo) + (1.0 - t[i]) * eval(rest, state + 2 * pow3_[i], q, memo);
     }
@@ -125,7 +126,7 @@ double GenericBoxSpline::operator()(const Vec3& x) const {
         if (std::fabs(x[a]) > 1e6) return 0.0;  // beyond any support (directions are at most 1000 long)
         p.y[a] = x[a] + centre_[a];
         // The centre is a multiple of 1/2: exact in fixed point; x is rounded to 2^-60 once.
-        p.fixed[a] = Wide(std::ldexp(x[a], kFixedBits)) + (Wide(std::llround(2 * centre_[a])) << (kFixedBits - 1));
+        p.fixed[a] = Wide(std::ldexp(x[a], kFixedBits)) + Wide(std::llround(2 * centre_[a])) * (kOne / 2);
     }
     std::vector<double> memo(std::size_t(pow3_.back()), std::numeric_limits<double>::quiet_NaN());
     return scale_ * eval(unsigned(subsets_.size() - 1), 0, p, memo);
