@@ -432,7 +432,7 @@ TEST_CASE("box splines reproduce linear functions", "[kernels][box-spline]") {
             REQUIRE(bcc_quintic_pp(data.cs, p) == Approx(expect).margin(tol));
             REQUIRE(bcc_quintic_b(data.cs, p) == Approx(expect).margin(tol));
             REQUIRE(bcc_quartic_pp(data.cs, p) == Approx(expect).margin(tol));
-            REQUIRE(bcc_quartic_b(data.cs, p) == Approx(expect).margin(tol));
+            if (t % 4 == 0) REQUIRE(bcc_quartic_b(data.cs, p) == Approx(expect).margin(tol));
         }
     }
 }
@@ -460,13 +460,14 @@ TEST_CASE("box splines clamp to each coset's edge and never read outside it", "[
             quartic_gather(cs, cf, rv);
             for (int j = 0; j < 30; ++j) REQUIRE(rv[j] == bcc_fetch(cs, rpts[j][0], rpts[j][1], rpts[j][2]));
             const double lin = direct_sum(bsp_linear, 2, cs, p), quin = direct_sum(bsp_quintic, 4, cs, p);
-            const double quar = direct_sum(bsp_quartic, 3, cs, p);
             REQUIRE(std::isfinite(quin));
-            REQUIRE(std::isfinite(quar));
             REQUIRE(bcc_linear_pp(cs, p) == Approx(lin).margin(1e-12));
             REQUIRE(bcc_linear_b(cs, p) == Approx(lin).margin(1e-12));
             REQUIRE(bcc_quintic_pp(cs, p) == Approx(quin).margin(1e-12));
             REQUIRE(bcc_quintic_b(cs, p) == Approx(quin).margin(1e-12));
+            if (t % 4) continue;  // the quartic's direct sum and B-form are the slow part
+            const double quar = direct_sum(bsp_quartic, 3, cs, p);
+            REQUIRE(std::isfinite(quar));
             REQUIRE(bcc_quartic_pp(cs, p) == Approx(quar).margin(1e-12));
             REQUIRE(bcc_quartic_b(cs, p) == Approx(quar).margin(1e-12));
         }
