@@ -149,7 +149,12 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     CHECK_THAT(r.out, !Catch::Contains("fastest frame:"));
     r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame --json -q");
     CHECK(r.code == 0);
-    CHECK(lines(r.out) == 12);
+    // One row per kernel on samples + one per non-interpolating kernel prefiltered.
+    int rows = 0;
+    std::istringstream registry(bccvol(t, "kernels --json").out);
+    for (std::string k; std::getline(registry, k);) rows += k.find("\"interpolating\": true") != std::string::npos ? 1 : 2;
+    CHECK(rows >= 12);
+    CHECK(lines(r.out) == rows);
     CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
     r = bccvol(t, "plan --target-error -1");
     CHECK(r.code == 2);

@@ -13,8 +13,10 @@ TEST_CASE("plan finds, per kernel, a lattice meeting the target and ranks them",
     o.eval_samples = 4000;
     o.max_samples = 3e5;
     const PlanResult p = plan(find_function("ml"), o);
-    // 8 kernels on samples + the 4 non-interpolating ones prefiltered.
-    REQUIRE(p.rows.size() == 12);
+    // Every kernel on samples + the non-interpolating ones prefiltered.
+    std::size_t rows = 0;
+    for (const Kernel& k : kernels()) rows += k.interpolating ? 1 : 2;
+    REQUIRE(p.rows.size() == rows);
     REQUIRE(p.fewest >= 0);
     int reached = 0;
     for (const PlanRow& r : p.rows) {

@@ -20,9 +20,11 @@ if [ -n "$py" ]; then
 else
   echo "test_stability: python3-matplotlib missing, chart not checked"
 fi
-python3 - "$out" <<'PY'
-import csv, json, sys
+python3 - "$out" "$build" <<'PY'
+import csv, json, subprocess, sys
 out = sys.argv[1]
+registry = [json.loads(l) for l in subprocess.run([sys.argv[2] + "/bccvol", "kernels", "--json"], check=True,
+                                                   capture_output=True, text=True).stdout.splitlines()]
 runs = [json.loads(l) for l in open(out + "/stability.jsonl")]
 by = {}
 for r in runs:
@@ -81,7 +83,7 @@ for r in br:
 
 # 4. float32: nonzero and tiny
 fl = by["float32"]
-assert [r["kernel"] for r in fl] == ["cc-tricubic", "bcc-quintic", "bcc-trilinear", "bcc-tricubic"], fl
+assert [r["kernel"] for r in fl] == [k["name"] for k in registry if not k["interpolating"]], fl
 for r in fl:
     assert 0 < r["max_diff"] < 1e-5, r
     assert r["l2_difference"] != 0 and abs(r["l2_difference"]) < 1e-4 * r["l2_double"], r
