@@ -430,7 +430,9 @@ TEST_CASE("quasi metadata: the kernel and the method, the FFT entries go, and ev
         INFO(k->name);
         Volume v = random_volume(LatticeKind::BCC, "6x6x12", 1, 2);
         v.meta["bccvol:source"] = "function:ml";
-        prefilter(v, *k, PrefilterOptions{});  // FFT first (a --force'd input holds its entries)
+        PrefilterOptions fft;  // FFT first (a --force'd input holds its entries)
+        fft.epsilon = default_epsilon(*k);
+        prefilter(v, *k, fft);
         CHECK(v.meta.at("bccvol:prefilter_method") == "fft");
         REQUIRE(v.meta.count("bccvol:epsilon"));
         const QuasiFilter& f = quasi_prefilter(v, *k, "");
