@@ -93,6 +93,7 @@ add_dependencies(bccvol-tests bccvol bccvol-float32-loss bccvol-bench-quasi bccv
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   PROPERTIES SKIP_REGULAR_EXPRESSION "skipped on --gl")
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
+add_test(NAME scripts.table4b COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4b.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME build.test_names COMMAND ${CMAKE_SOURCE_DIR}/tests/test_names.sh $<TARGET_FILE:bccvol-tests>)
 add_test(NAME build.configure_clean COMMAND ${CMAKE_SOURCE_DIR}/tests/test_configure_clean.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})

@@ -133,6 +133,7 @@ def main():
         ("Table 3: frame rates of every kernel", "table3.md"),
         ("Table 4: numerical error", "table4.md"),
         ("Table 4 with 7.5% finer lattices (hypothesis run)", "table4-box0.925.md"),
+        ("Table 4b: the kernels beyond the paper, every kind of coefficients", "table4b.md"),
         ("Figures 7 and 8: renderings and angular error", "figures/figures.md"),
         ("Figure 10: the CT experiment", "figure10/figure10.md"),
         ("Stability where methods fail", "stability.md"),

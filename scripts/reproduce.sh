@@ -78,6 +78,7 @@ steps() {
   run_step render-accuracy  "$py" "$here/render_accuracy.py" --build "$build" --out "$out" --samples "$samples"
   run_step table4           "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --quiet
   run_step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
+  run_step table4b          "$here/table4b.sh" --build "$build" --out "$out" --samples "$samples" --quiet
   run_step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
   run_step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
   run_step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet

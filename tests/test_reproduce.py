@@ -50,6 +50,12 @@ for r in csv.DictReader(open(os.path.join(res, "table1.csv"))):
     if r["registry"] != "n.a.":
         assert r["registry"] == r["shader (measured)"], r
     checked += 1
+# Table 4b: every cell a number from its run (tests/test_table4b.py checks the rows).
+t4b = list(csv.DictReader(open(os.path.join(res, "table4b.csv"))))
+assert {r["kernel"] for r in t4b} == {k["name"] for k in registry}, "Table 4b lacks a registry kernel"
+for r in t4b:
+    number(r["ours"])
+    checked += 1
 runs = lib.read_jsonl(os.path.join(res, "table4.jsonl"))
 # every kernel on the samples and each one that needs a prefilter prefiltered, at 2 pads
 expected = 2 * (len(registry) + sum(not k["interpolating"] for k in registry))

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Table 4b: Table 4's measurement (Marschner-Lobb, CC 40^3 and BCC 31x31x62, N = 100000
+# points, pad 0 and 4) for the kernels the paper lacks, beside the paper's kernels from
+# the same run, each with every kind of coefficients the registry allows: the samples as
+# they are; the exact prefilter (bccvol prefilter's defaults, so the registry's
+# default_epsilon where the kernel's spectrum has a zero) where the kernel does not
+# interpolate; quasi-interpolation (prefilter --method quasi) with each of its quasi_filters.
+# Everything comes from `bccvol kernels --json`: a kernel or filter added there appears here
+# unchanged. Written to results/table4b.{md,csv,jsonl} (format_table4b.py).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+build="$root/build"
+out="$root/results"
+samples=100000
+seed=1
+quiet=0
+cc=40
+bcc=31x31x62
+usage() { echo "usage: $0 [--build DIR] [--out DIR] [--samples N] [--seed S] [--quick] [--quiet]"; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build) build=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --samples) samples=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    # Small lattices and few points (the ctest check): the same rows, not the paper's sizes.
+    --quick) cc=16; bcc=12x12x24; samples=3000; shift ;;
+    --quiet|-q) quiet=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "table4b.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+. "$here/common.sh"
+load_lattices
+vols="$out/volumes"
+mkdir -p "$vols"
+
+all=$(kernels --lattice-order bcc,cc)
+prefiltered=$(kernels --lattice-order bcc,cc --where interpolating=false)
+quasi_rows=$(kernels --lattice-order bcc,cc --where quasi_filters!= name quasi_filters)
+jsonl="$out/table4b.jsonl.tmp"
+: > "$jsonl"
+# run KERNEL VOLUME INFO METHOD [eval options]: one line {"method", "info" (INFO, the
+# coefficient file's bccvol info --json: how its coefficients were made), "run" (eval --json)}.
+run() {
+  local k=$1 vol=$2 info=$3 method=$4; shift 4
+  echo "{\"method\": \"$method\", \"info\": $info, \"run\": $("$bccvol" eval "$vol" --kernel "$k" \
+    --function ml --samples "$samples" --seed "$seed" "$@" --json)}" >> "$jsonl"
+}
+for pad in 0 4; do
+  step "resample ML onto CC $cc and BCC $bcc (pad $pad)"
+  ccv="$vols/t4b-ml-cc$cc-pad$pad.vdb"
+  bccv="$vols/t4b-ml-bcc$bcc-pad$pad.vdb"
+  "$bccvol" resample --function ml --lattice cc --size $cc --pad $pad -o "$ccv" -q
+  "$bccvol" resample --function ml --lattice bcc --size $bcc --pad $pad -o "$bccv" -q
+  ccinfo=$("$bccvol" info "$ccv" --json)
+  bccinfo=$("$bccvol" info "$bccv" --json)
+  for k in $all; do
+    step "eval $k on the samples (pad $pad, $samples points)"
+    # --force: the samples as they are, whether the kernel interpolates or not.
+    run $k "$(by_lattice $k "$ccv" "$bccv")" "$(by_lattice $k "$ccinfo" "$bccinfo")" samples --force
+  done
+  for k in $prefiltered; do
+    vol=$(by_lattice $k "$ccv" "$bccv")
+    pre="$vols/$(basename "$vol" .vdb)-$k.vdb"
+    step "prefilter for $k (defaults), then eval (pad $pad)"
+    "$bccvol" prefilter "$vol" --kernel $k -q -o "$pre"
+    run $k "$pre" "$("$bccvol" info "$pre" --json)" fft
+  done
+  while read -r k fs; do
+    [ -n "$k" ] || continue
+    vol=$(by_lattice $k "$ccv" "$bccv")
+    for f in ${fs//,/ }; do
+      pre="$vols/$(basename "$vol" .vdb)-$k-quasi-$f.vdb"
+      step "quasi-interpolate for $k (filter $f), then eval (pad $pad)"
+      "$bccvol" prefilter "$vol" --kernel $k --method quasi --filter $f -q -o "$pre"
+      run $k "$pre" "$("$bccvol" info "$pre" --json)" "quasi:$f"
+    done
+  done <<< "$quasi_rows"
+done
+mv "$jsonl" "$out/table4b.jsonl"
+python3 "$here/format_table4b.py" --paper "$here/paper/table4.csv" --runs "$out/table4b.jsonl" --out "$out" \
+  --bccvol "$bccvol"
