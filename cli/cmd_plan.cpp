@@ -79,7 +79,10 @@ std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const
     return out;
 }
 
-std::string label(const PlanRow& r) { return std::string(r.kernel->name) + (r.prefiltered ? " (prefiltered)" : ""); }
+std::string label(const PlanRow& r) {
+    if (r.quasi) return std::string(r.kernel->name) + " (quasi " + r.quasi->name + ")";
+    return std::string(r.kernel->name) + (r.prefiltered ? " (prefiltered)" : "");
+}
 std::string lattice_label(const PlanRow& r) { return std::string(to_string(r.spec.kind)) + " " + r.spec.size_string(); }
 
 // The samples at the target error, or why there is no such number.
@@ -93,7 +96,8 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
                   bool fastest_frame, const std::string& renderer) {
     const PlanRow& r = p.rows[i];
     Report j;
-    j.add("kernel", r.kernel->name).add("prefiltered", r.prefiltered).add("reached", r.reached);
+    j.add("kernel", r.kernel->name).add("prefiltered", r.prefiltered).add("method", method_string(r));
+    j.add("reached", r.reached);
     j.add("lattice", to_string(r.spec.kind)).add("size", r.spec.size_string());
     j.add("samples", (unsigned long long)r.spec.sample_count()).add("metric", to_string(o.metric));
     j.add("error", r.error).add("target", o.target).add("ns_per_eval", r.ns_per_eval);
@@ -124,12 +128,15 @@ const char* const kHowFunction =
     "fall with resolution); ties in samples go to the lower error.";
 const char* const kHowScan =
     "how: every candidate lattice is the scan reconstructed there (with the resample kernel, from the\n"
-    "scan's coefficients for it, made once), prefiltered where the row says so, and measured against the\n"
-    "scan at its own grid points inside the box less the margin (eval --reference). For each kernel the\n"
-    "sample count was doubled from 4096 until the error met the target, then bisected four times between\n"
-    "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the\n"
-    "doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
+    "scan's coefficients for it, made once), prefiltered or quasi-interpolated where the row says so, and\n"
+    "measured against the scan at its own grid points inside the box less the margin (eval --reference).\n"
+    "For each kernel the sample count was doubled from 4096 until the error met the target, then bisected\n"
+    "four times between the last miss and the first hit (the error is taken to fall with resolution); the\n"
+    "lattices of the doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
 const char* const kHowCommon =
+    "candidates: every kernel on the samples; prefiltered (the exact prefilter, default epsilon) where it\n"
+    "does not interpolate; quasi-interpolated (prefilter --method quasi, its default filter) where it has a\n"
+    "quasi filter.\n"
     "'at target' is the sample count at exactly the target error, interpolated log-log (PSNR: linear in\n"
     "dB) between the last miss and the first hit; BCC/CC compares those counts. Speed is the measured CPU\n"
     "cost of one reconstruction on that lattice (200000 points, best of 3); the frame is bccvol render's\n"

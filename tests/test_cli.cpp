@@ -162,6 +162,12 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     CHECK(r.code == 0);
     CHECK(lines(r.out) == bcc::test::plan_candidate_count());  // one JSON line per candidate
     CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
+    // Each candidate says how its coefficients were made; a kernel with a quasi filter has a
+    // quasi-interpolated one, named by the method string its file would carry.
+    for (const Kernel& k : kernels())
+        if (*k.quasi_filters)
+            CHECK_THAT(r.out, Catch::Contains("{\"kernel\": \"" + std::string(k.name) + "\", \"prefiltered\": false, "
+                                              "\"method\": \"quasi:" + quasi_filters_of(k).front()->name + "\""));
     r = bccvol(t, "plan --target-error -1");
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Catch::Contains("expected a positive number"));

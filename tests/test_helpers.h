@@ -35,11 +35,11 @@ inline void fill(Volume& v, const std::function<double(const Vec3&)>& f) {
                 }
 }
 
-// The candidates bccvol plan tries (lib/eval/plan.cpp): every kernel on the samples, and
-// each non-interpolating one prefiltered too.
+// The candidates bccvol plan tries (lib/eval/plan.cpp): every kernel on the samples, each
+// non-interpolating one prefiltered too, and each with a quasi filter quasi-interpolated.
 inline int plan_candidate_count() {
     int n = 0;
-    for (const Kernel& k : kernels()) n += k.interpolating ? 1 : 2;
+    for (const Kernel& k : kernels()) n += (k.interpolating ? 1 : 2) + (*k.quasi_filters ? 1 : 0);
     return n;
 }
 

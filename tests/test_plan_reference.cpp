@@ -60,7 +60,8 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
             if (t.error <= o.target) CHECK(t.samples >= r.spec.sample_count());
         // Its error is what eval --reference measures on the candidate, made again.
         const Volume v = candidate_volume(src, r);
-        CHECK(v.coefficients() == (r.prefiltered ? std::string(r.kernel->name) : std::string("samples")));
+        CHECK(v.coefficients() == (r.prefiltered || r.quasi ? std::string(r.kernel->name) : std::string("samples")));
+        if (r.quasi) CHECK(v.meta.at("bccvol:prefilter_method") == method_string(r));
         const double again = eval_reference(v, *r.kernel, make_reference(scan, "scan"), scan_points()).rmse;
         CHECK(again == Approx(r.error).epsilon(1e-12));
         // The count at the target lies between the bracketing miss and the hit.
@@ -77,7 +78,10 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
         const PlanRow &b = p.rows[e.bcc], &c = p.rows[e.cc];
         CHECK(b.kernel->lattice == LatticeKind::BCC);
         CHECK(std::string(c.kernel->name) == b.kernel->cc_counterpart);
-        CHECK(c.prefiltered == (b.prefiltered && !c.kernel->interpolating));
+        // Made coefficients against made coefficients: a quasi row against the counterpart's
+        // quasi row where it has one, else its prefiltered row.
+        if (c.quasi) CHECK(b.quasi);
+        else CHECK(c.prefiltered == ((b.prefiltered || b.quasi) && !c.kernel->interpolating));
         if (std::isfinite(e.ratio)) CHECK(e.ratio == Approx(b.samples_at_target / c.samples_at_target));
     }
     REQUIRE(p.best.bcc >= 0);

@@ -1,5 +1,6 @@
 #include <eval/plan.h>
 #include <prefilter/prefilter.h>
+#include <prefilter/quasi.h>
 #include <resample/resample.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
@@ -51,22 +52,47 @@ private:
     std::map<std::string, std::shared_ptr<const Volume>> map_;
 };
 
-void prefilter_for(Volume& v, const Kernel& k) {
+// How a candidate's coefficients are made from the samples.
+struct Variant {
+    bool prefiltered = false;
+    const QuasiFilter* quasi = nullptr;
+    bool samples() const { return !prefiltered && !quasi; }
+};
+
+void coefficients_for(Volume& v, const Kernel& k, const Variant& how) {
+    if (how.quasi) {
+        quasi_prefilter(v, k, how.quasi->name);
+        return;
+    }
     PrefilterOptions po;
     po.epsilon = default_epsilon(k);
     prefilter(v, k, po);
 }
 
+// The candidates of a kernel: its samples, the exact prefilter unless it interpolates (its
+// prefilter would be the identity), and its default quasi filter where the registry names one.
+std::vector<Variant> variants(const Kernel& k) {
+    std::vector<Variant> out{{}};
+    if (!k.interpolating) out.push_back({true, nullptr});
+    if (const auto qs = quasi_filters_of(k); !qs.empty()) out.push_back({false, qs.front()});
+    return out;
+}
+
+std::string variant_label(const Variant& how) {
+    if (how.quasi) return std::string(" (quasi ") + how.quasi->name + ")";
+    return how.prefiltered ? " (prefiltered)" : "";
+}
+
 bool progress_shown(const PlanOptions& opt) { return !opt.quiet && Progress::stderr_is_terminal(); }
 
-Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, bool prefiltered, double samples,
+Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, const Variant& how, double samples,
               const PlanOptions& opt) {
     Trial t;
     t.spec = size_for_ratio(k.lattice, src.box(), samples, opt.pad);
     t.volume = cache.get(t.spec);
-    if (prefiltered) {
+    if (!how.samples()) {
         auto v = std::make_shared<Volume>(*t.volume);
-        prefilter_for(*v, k);
+        coefficients_for(*v, k, how);
         t.volume = std::move(v);
     }
     t.error = src.error(*t.volume, k, opt.metric);
@@ -99,10 +125,11 @@ bool better(double a, double b, ErrorMetric m) {
 
 // Doubling the sample count until the target is met, then bisecting (in log samples)
 // between the last miss and the first hit: the error is taken to fall with resolution.
-PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, bool prefiltered, const PlanOptions& opt) {
+PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const Variant& how, const PlanOptions& opt) {
     PlanRow row;
     row.kernel = &k;
-    row.prefiltered = prefiltered;
+    row.prefiltered = how.prefiltered;
+    row.quasi = how.quasi;
     auto tried = [&](const Trial& t) {
         ++row.lattices_tried;
         row.trials.push_back({t.spec.sample_count(), t.error});
@@ -111,7 +138,7 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, bool 
     double lo = 0, hi = 0;
     Trial best;
     for (double n = std::min(4096.0, opt.max_samples);;) {
-        Trial t = measure(src, cache, k, prefiltered, n, opt);
+        Trial t = measure(src, cache, k, how, n, opt);
         const bool hit = tried(t);
         best = std::move(t);
         if (hit) {
@@ -130,7 +157,7 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, bool 
     row.reached = hi > 0;
     for (int it = 0; row.reached && it < opt.bisections && lo > 0; ++it) {
         const double mid = std::sqrt(lo * hi);
-        Trial t = measure(src, cache, k, prefiltered, mid, opt);
+        Trial t = measure(src, cache, k, how, mid, opt);
         if (tried(t)) {
             hi = mid;
             best = std::move(t);
@@ -174,6 +201,14 @@ double ratio_of(const PlanResult& res, int bcc, int cc) {
     return res.rows[bcc].samples_at_target / res.rows[cc].samples_at_target;  // NaN propagates
 }
 
+// The row of kernel c made as asked (quasi: any of its quasi rows), -1 when none.
+int row_of(const PlanResult& res, const Kernel& c, bool prefiltered, bool quasi) {
+    for (int j = 0; j < int(res.rows.size()); ++j)
+        if (res.rows[j].kernel == &c && res.rows[j].prefiltered == prefiltered && bool(res.rows[j].quasi) == quasi)
+            return j;
+    return -1;
+}
+
 // The BCC/CC comparisons at equal error, pairs by the registry's cc_counterpart.
 void compare_lattices(PlanResult& res) {
     const int n = int(res.rows.size());
@@ -181,10 +216,9 @@ void compare_lattices(PlanResult& res) {
         const PlanRow& b = res.rows[i];
         if (b.kernel->lattice != LatticeKind::BCC || !*b.kernel->cc_counterpart) continue;
         const Kernel& c = find_kernel(b.kernel->cc_counterpart);
-        const bool pre = b.prefiltered && !c.interpolating;
-        for (int j = 0; j < n; ++j)
-            if (res.rows[j].kernel == &c && res.rows[j].prefiltered == pre)
-                res.pairs.push_back({i, j, ratio_of(res, i, j)});
+        int j = b.quasi ? row_of(res, c, false, true) : -1;
+        if (j < 0) j = row_of(res, c, (b.prefiltered || b.quasi) && !c.interpolating, false);
+        if (j >= 0) res.pairs.push_back({i, j, ratio_of(res, i, j)});
     }
     for (int i = 0; i < n; ++i) {
         const PlanRow& r = res.rows[i];
@@ -208,8 +242,14 @@ double samples_at_error(double n0, double e0, double n1, double e1, double targe
 
 Volume candidate_volume(const PlanSource& src, const PlanRow& row) {
     Volume v = src.samples(row.spec);
-    if (row.prefiltered) prefilter_for(v, *row.kernel);
+    const Variant how{row.prefiltered, row.quasi};
+    if (!how.samples()) coefficients_for(v, *row.kernel, how);
     return v;
+}
+
+std::string method_string(const PlanRow& row) {
+    if (row.quasi) return method_string(*row.quasi);
+    return row.prefiltered ? "fft" : "samples";
 }
 
 Volume candidate_volume(const Function& f, const PlanRow& row) {
@@ -225,10 +265,9 @@ PlanResult plan(const PlanSource& src, const PlanOptions& opt) {
     PlanResult res;
     SampleCache cache(src);
     for (const Kernel& k : kernels())
-        for (bool pre : {false, true}) {
-            if (pre && k.interpolating) continue;  // its prefilter is the identity
-            if (progress_shown(opt)) std::fprintf(stderr, "plan: %s%s\n", k.name, pre ? " (prefiltered)" : "");
-            res.rows.push_back(search(src, cache, k, pre, opt));
+        for (const Variant& how : variants(k)) {
+            if (progress_shown(opt)) std::fprintf(stderr, "plan: %s%s\n", k.name, variant_label(how).c_str());
+            res.rows.push_back(search(src, cache, k, how, opt));
         }
     rank(res, opt);
     compare_lattices(res);

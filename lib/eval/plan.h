@@ -1,11 +1,12 @@
 #pragma once
 // The cheapest setting for a scene: for every kernel (prefiltered where that is an
-// option), the smallest isotropic lattice whose error against the source — an analytic
+// option, and quasi-interpolated where its registry row names a quasi filter), the smallest isotropic lattice whose error against the source — an analytic
 // function or a scan (plan_source.h) — meets a target, then the candidate with the fewest
 // samples, the one that reconstructs fastest, and the BCC/CC sample ratio at the target
 // error. Everything is measured in-process: resample, prefilter, eval.
 #include <eval/error_metric.h>
 #include <eval/plan_source.h>
+#include <prefilter/quasi_filter.h>
 
 #include <cstdint>
 #include <string>
@@ -32,7 +33,10 @@ struct PlanTrial {
 
 struct PlanRow {
     const Kernel* kernel = nullptr;
-    bool prefiltered = false;
+    bool prefiltered = false;  // the exact (FFT) prefilter, default epsilon
+    // Quasi-interpolated with this filter (the kernel's default quasi filter) instead; then
+    // prefiltered is false. nullptr: the samples, or the exact prefilter.
+    const QuasiFilter* quasi = nullptr;
     bool reached = false;
     LatticeSpec spec;     // the smallest lattice tried that meets the target (or the largest tried)
     double error = 0;     // its error in the chosen metric
@@ -47,7 +51,9 @@ struct PlanRow {
 
 // A BCC candidate and the CC candidate it is compared with: the BCC kernel's
 // cc_counterpart, prefiltered when both can be (an interpolating kernel's samples are its
-// coefficients). ratio = BCC samples_at_target / CC samples_at_target.
+// coefficients). A quasi-interpolated BCC candidate is compared with the counterpart's
+// quasi-interpolated one where it has one, else with its prefiltered one (made
+// coefficients against made coefficients). ratio = BCC samples_at_target / CC samples_at_target.
 struct EqualError {
     int bcc = -1, cc = -1;  // indices into rows
     double ratio = 0;       // NaN when either did not bracket the target
@@ -64,11 +70,14 @@ struct PlanResult {
 };
 
 PlanResult plan(const PlanSource& src, const PlanOptions& opt);
+// "samples" | "fft" | "quasi:<filter>": how the row's coefficients are made (the
+// bccvol:prefilter_method of its volume when it has one).
+std::string method_string(const PlanRow& row);
 // The analytic planner: FunctionSource(f, opt.eval_samples, opt.seed).
 PlanResult plan(const Function& f, const PlanOptions& opt);
 
 // The volume a row stands for: the source on its lattice, prefiltered (default epsilon)
-// when the row says so. For timing a candidate further (e.g. a rendered frame).
+// or quasi-interpolated when the row says so. For timing a candidate further (e.g. a rendered frame).
 Volume candidate_volume(const PlanSource& src, const PlanRow& row);
 Volume candidate_volume(const Function& f, const PlanRow& row);
 
