@@ -38,6 +38,17 @@ class Out:
                          key.get("lambda", ""), key.get("coefficients", ""), metric, "%.9g" % value])
 
 
+def trait_text(expect):
+    """'bcc-a, bcc-b reproduce the oscillation; bcc-c a constant', from the registry's traits."""
+    said = {"oscillates": "reproduce the oscillation", "constant": "a constant"}
+    parts = []
+    for trait in ("oscillates", "constant"):
+        ks = [k for k, t in expect.items() if t == trait]
+        if ks:
+            parts.append("%s %s" % (", ".join(ks), said[trait]))
+    return "; ".join(parts)
+
+
 def alternating(runs, o, expect):
     """expect: kernel -> "oscillates" or "constant", the registry's alternating trait."""
     pts = next(r for r in runs if r["section"] == "alternating-points")
@@ -67,12 +78,12 @@ def alternating(runs, o, expect):
     o.line("## 1. The alternating example (paper §2)", "",
            "BCC %s, primary coset 1, secondary 0 (`bccvol resample --pattern coset-alternating`); the "
            "reconstruction at %s points (`bccvol eval --at`). Amplitude: mean at the primary points minus "
-           "mean at the secondary points. Box splines (and nearest neighbour) should reproduce the "
-           "oscillation, BCC B-splines a constant, prefiltered or not." % (pts["size"], ", ".join(
-               "%d %s" % (classes.count(g), g) for g in groups)), "")
+           "mean at the secondary points. Each kernel should do what its registry trait `alternating` "
+           "says, prefiltered or not: %s." % (pts["size"], ", ".join(
+               "%d %s" % (classes.count(g), g) for g in groups), trait_text(expect)), "")
     o.table(["kernel", "coefficients"] + ["at %s points" % g for g in groups] + ["amplitude", "seen", "as expected"], rows)
-    verdict = ("**Verdict: %s** - box splines reproduce the oscillation, BCC B-splines a constant "
-               "(%d of %d reconstructions as expected)." % ("holds" if ok == len(alt) else "does NOT hold", ok, len(alt)))
+    verdict = ("**Verdict: %s** - %s (%d of %d reconstructions as expected)."
+               % ("holds" if ok == len(alt) else "does NOT hold", trait_text(expect), ok, len(alt)))
     o.line(verdict, "")
     return ok == len(alt), verdict
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Stability where methods fail (Finkbeiner et al. 2010, §2, §4.2 and §6's regularizer):
 #  1. the coset-alternating BCC example, every BCC kernel on the samples and (where it
-#     needs one) prefiltered: box splines reproduce the oscillation, BCC B-splines (samples
-#     or prefiltered) a constant, as each kernel's alternating trait in the registry says;
-#  2. epsilon (the kernels with a default epsilon: the BCC B-splines) and lambda (every
+#     needs one) prefiltered: each reproduces the oscillation or a constant as its
+#     alternating trait in the registry says (the paper's: box splines oscillate, BCC
+#     B-splines give a constant; the quartic box spline, whose spectrum vanishes there, too);
+#  2. epsilon (the kernels with a default epsilon, e.g. the BCC B-splines) and lambda (every
 #     prefiltered kernel) against white noise on Marschner-Lobb: L2 error against the clean
 #     function, and the prefilter's noise gain;
 #  3. the periodic prefilter's boundary error: eval --profile at pad 0 and 4 against a

@@ -26,16 +26,15 @@ def families(registry):
     reconstruct each coset as a CC lattice (their alternating response is a constant), while
     the paper's sample claim is about the BCC lattice's own kernels against CC's."""
     by_name = {k["name"]: k for k in registry}
-    pairs, labels = [], set()
+    pairs = []
     for b in registry:
         if b["lattice"] != "bcc" or b["family"] == "two-coset-bspline" or not b["cc_counterpart"]:
             continue
         c = by_name[b["cc_counterpart"]]
         words = [DEGREE.get(k["degree"], "degree %d" % k["degree"]) for k in (c, b)]
-        label = words[0] if words[0] == words[1] else "/".join(words)
-        if label in labels:  # two BCC kernels of the same degrees: the name tells them apart
-            label += " (%s)" % b["name"]
-        labels.add(label)
+        # The BCC kernel's name always: several share their degrees (linear: the box spline,
+        # the cosine-weighted B-spline, the DC-spline).
+        label = "%s (%s)" % (words[0] if words[0] == words[1] else "/".join(words), b["name"])
         pairs.append((label, c, b))
     return ([(label, c, b, False) for label, c, b in pairs]
             + [(label + " prefiltered", c, b, True) for label, c, b in pairs
