@@ -3,7 +3,9 @@
 
 - accuracy.png: L1 and L2 error against sample count, one line per lattice/kernel (sweep.jsonl)
 - speed_accuracy_cpu.png: L2 error against CPU ns per evaluation, one point per kernel and
-  form, Pareto front drawn (table4.jsonl for the error, bench.json for the speed)
+  form, Pareto front drawn (table4.jsonl for the error, bench.json for the speed), and one
+  more per quasi-interpolation filter where table4b.jsonl has its runs (same cost, other
+  coefficients)
 - speed_accuracy_render.png: L2 error against render ms/frame per Table 3 row (table3.csv,
   render_accuracy.jsonl)
 - scaling.png: resample, prefilter, eval and render time against sample count, log-log, with
@@ -100,7 +102,13 @@ def speed_accuracy_plot(pts, lattice, xlabel, title, out, name):
     save(fig, out, name)
 
 
-def speed_accuracy_cpu(t4, bench, out):
+def quasi_errors(t4b, pad):
+    """{(kernel, method): L2} of Table 4b's quasi-interpolated runs at the pad."""
+    return {(r["run"]["kernel"], r["method"]): r["run"]["l2_mean"] for r in t4b or []
+            if r["method"].startswith("quasi:") and int(r["run"]["pad"]) == pad}
+
+
+def speed_accuracy_cpu(t4, bench, t4b, out):
     err = best_errors(t4, pad=4)
     kernel_lattice = {r["kernel"]: r["lattice"] for r in t4}
     # The error does not depend on the form (pp == B to 1e-12); the speed does.
@@ -110,6 +118,13 @@ def speed_accuracy_cpu(t4, bench, out):
         print("charts: no kernel has both an error and a speed; speed-accuracy chart skipped", file=sys.stderr)
         return
     lattice = {key.replace("/", " "): kernel_lattice[key.split("/")[0]] for key in bench if "/" in key and key.split("/")[0] in err}
+    # Quasi-interpolated coefficients cost the same per evaluation as the kernel's others.
+    for (k, method), e in quasi_errors(t4b, 4).items():
+        for form in ("pp", "b"):
+            if k + "/" + form in bench and k in kernel_lattice:
+                label = "%s %s %s" % (k, form, method)
+                pts.append((1e9 / bench[k + "/" + form], e, label))
+                lattice[label] = kernel_lattice[k]
     speed_accuracy_plot(pts, lattice, "CPU time per evaluation [ns] (one thread, bccvol-bench)",
                         "Speed against accuracy, CPU (CC 40^3 / BCC 31x31x62)", out, "speed_accuracy_cpu")
 
@@ -199,11 +214,12 @@ def read_json(path):
         return json.load(f)
 
 
-# name: (its input files and how each is read, the chart, the script that writes the inputs)
+# name: (its input files and how each is read, the chart, the script that writes the inputs);
+# a name ending in '?' is optional: the chart gets None when it is missing.
 CHARTS = {
     "accuracy": ([("sweep.jsonl", lib.read_jsonl)], accuracy_chart, "scripts/sweep_accuracy.py"),
-    "speed_accuracy_cpu": ([("table4.jsonl", lib.read_jsonl), ("bench.json", read_json)], speed_accuracy_cpu,
-                           "scripts/table4.sh and bccvol-bench --json-out"),
+    "speed_accuracy_cpu": ([("table4.jsonl", lib.read_jsonl), ("bench.json", read_json), ("table4b.jsonl?", lib.read_jsonl)],
+                           speed_accuracy_cpu, "scripts/table4.sh and bccvol-bench --json-out"),
     "speed_accuracy_render": ([("table3.csv", read_csv), ("render_accuracy.jsonl", lib.read_jsonl)],
                               speed_accuracy_render, "scripts/table3.sh and scripts/render_accuracy.py"),
     "scaling": ([("scaling.jsonl", lib.read_jsonl)], scaling_chart, "scripts/scaling.py"),
@@ -224,13 +240,13 @@ def main():
     for name, (inputs, chart, source) in CHARTS.items():
         if a.only not in (None, name):
             continue
-        paths = [os.path.join(a.results, f) for f, _ in inputs]
-        missing = [f for (f, _), p in zip(inputs, paths) if not os.path.exists(p)]
+        paths = [os.path.join(a.results, f.rstrip("?")) for f, _ in inputs]
+        missing = [f for (f, _), p in zip(inputs, paths) if not f.endswith("?") and not os.path.exists(p)]
         if missing:
             print("charts: %s missing in %s; %s chart skipped (run %s)" % (" and ".join(missing), a.results, name, source),
                   file=sys.stderr)
             continue
-        chart(*[read(p) for (_, read), p in zip(inputs, paths)], a.results)
+        chart(*[read(p) if os.path.exists(p) else None for (_, read), p in zip(inputs, paths)], a.results)
     return 0
 
 
