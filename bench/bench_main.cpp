@@ -1,12 +1,14 @@
 // bccvol-bench: evaluations per second of every kernel and form, in one run, so that the
-// ratios (pp-form vs B-form, box spline vs CC B-spline) compare like with like on a
-// shared, noisy machine. Forms of a kernel are timed alternately, best of several rounds.
+// ratios (pp-form vs B-form, block path vs one point at a time, box spline vs CC B-spline)
+// compare like with like on a shared, noisy machine. Forms of a kernel are timed
+// alternately, best of several rounds, in the thread's CPU time (a shared machine's other
+// jobs stretch the wall clock, not this).
 #include <eval/error_stats.h>
 #include <functions/function.h>
 #include <kernels/reconstructor.h>
 #include <resample/resample.h>
 
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -19,12 +21,29 @@ using namespace bcc;
 
 namespace {
 
+double cpu_seconds() {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// One point at a time: the scalar evaluator through its function pointer.
 double time_evals(const Reconstructor& rec, const std::vector<Vec3>& pts, double* sink) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     double s = 0;
     for (const Vec3& p : pts) s += rec(p);
     *sink += s;
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return cpu_seconds() - t0;
+}
+
+// The block path, as eval and resample call it (world points in, values out).
+double time_block(const Reconstructor& rec, const std::vector<Vec3>& pts, std::vector<double>& out, double* sink) {
+    const double t0 = cpu_seconds();
+    rec(pts.data(), pts.size(), out.data());
+    double s = 0;
+    for (double v : out) s += v;
+    *sink += s;
+    return cpu_seconds() - t0;
 }
 
 }  // namespace
@@ -56,20 +75,26 @@ int main(int argc, char** argv) {
 
     std::map<std::string, double> eps;  // "kernel/form" -> evaluations per second (1 thread)
     double sink = 0;
-    if (!json) std::printf("single thread, %zu points, best of %d rounds, ML on CC 40^3 / BCC 31x31x62\n", n, rounds);
+    std::vector<double> out(n);
+    if (!json)
+        std::printf("single thread (CPU time), %zu points, best of %d rounds, ML on CC 40^3 / BCC 31x31x62\n", n,
+                    rounds);
     for (const Kernel& k : kernels()) {
         const Volume& v = k.lattice == LatticeKind::CC ? cc : bcc;
         const Reconstructor pp(v, k, Form::PP), b(v, k, Form::B);
-        double best_pp = 1e300, best_b = 1e300;
+        double best_pp = 1e300, best_block = 1e300, best_b = 1e300;
         for (int r = 0; r < rounds; ++r) {
             best_pp = std::min(best_pp, time_evals(pp, pts, &sink));
+            best_block = std::min(best_block, time_block(pp, pts, out, &sink));
             best_b = std::min(best_b, time_evals(b, pts, &sink));
         }
         eps[std::string(k.name) + "/pp"] = n / best_pp;
+        eps[std::string(k.name) + "/pp-block"] = n / best_block;
         eps[std::string(k.name) + "/b"] = n / best_b;
         if (!json)
-            std::printf("  %-14s pp %10.3g evals/s (%6.1f ns)   b %10.3g evals/s (%7.1f ns)   pp/b %5.2fx\n", k.name,
-                        n / best_pp, 1e9 * best_pp / n, n / best_b, 1e9 * best_b / n, best_b / best_pp);
+            std::printf("  %-14s pp %7.1f ns   pp block %7.1f ns (%s)   b %8.1f ns   block/pp %5.2fx   pp/b %5.2fx\n",
+                        k.name, 1e9 * best_pp / n, 1e9 * best_block / n, k.pp_block ? "own " : "loop",
+                        1e9 * best_b / n, best_pp / best_block, best_b / best_pp);
     }
 
     // The eval command itself: 1e5 points, the costliest pp-form per point, all threads.
@@ -88,6 +113,7 @@ int main(int argc, char** argv) {
     for (const Kernel& k : kernels()) {
         const std::string n = k.name;
         ratios.push_back({n + " pp/b", eps[n + "/pp"] / eps[n + "/b"]});
+        ratios.push_back({n + " pp block / pp", eps[n + "/pp-block"] / eps[n + "/pp"]});
         if (*k.cc_counterpart)
             ratios.push_back({n + " pp / " + k.cc_counterpart + " pp", eps[n + "/pp"] / eps[std::string(k.cc_counterpart) + "/pp"]});
     }

@@ -4,12 +4,15 @@
 #include "test_helpers.h"
 
 #include <kernels/kernel.h>
+#include <kernels/reconstructor.h>
 #include <util/error.h>
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <iterator>
 #include <vector>
 
 using namespace bcc;
@@ -82,6 +85,66 @@ TEST_CASE("pp-form == B-form == direct convolution sum to 1e-12 (random data, cl
         CHECK(worst_b < 1e-12);
         CHECK(worst_direct < 1e-12);
     }
+}
+
+TEST_CASE("every kernel's block path == its scalar path to 1e-12, both forms (edges, padding, every block length)",
+          "[kernels][block]") {
+    // Points inside, on the lattice's own planes (integer coordinates: the floor ties), just
+    // beyond the data and far outside (clamped), cut into blocks of every length from 0 to
+    // past two internal blocks, so that block tails and block boundaries are exercised.
+    const std::size_t lengths[] = {0, 1, 2, 3, 5, 7, 31, 63, 64, 65, 127, 128, 129, 200, 1000};
+    for (const Kernel& k : kernels())
+        for (int pad : {0, 2}) {
+            const Volume v = k.lattice == LatticeKind::CC ? random_volume(LatticeKind::CC, "14", pad, 31)
+                                                          : random_volume(LatticeKind::BCC, "7x7x14", pad, 31);
+            const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
+            std::mt19937 rng(37);
+            std::vector<double> x, y, z;
+            for (int t = 0; t < 20000; ++t) {
+                Vec3 p = random_position(rng, v.spec);
+                if (t % 5 == 1)
+                    for (double& c : p) c = c * 1.3 - 2.0 - pad;
+                if (t % 5 == 2)
+                    for (double& c : p) c = std::round(c);
+                if (t % 5 == 3) p[t % 3] = std::round(p[t % 3]);
+                if (t % 50 == 4)
+                    for (double& c : p) c = c * 4.0 - 40.0;
+                x.push_back(p[0]);
+                y.push_back(p[1]);
+                z.push_back(p[2]);
+            }
+            for (Form f : {Form::PP, Form::B}) {
+                INFO(k.name << " pad " << pad << " form " << to_string(f));
+                const BlockEvaluator block = block_evaluator(k, f);
+                const EvalFn scalar = evaluator(k, f);
+                std::vector<double> out(x.size() + 1);
+                double worst = 0;
+                bool overran = false;
+                std::size_t j0 = 0;
+                for (int b = 0; j0 < x.size(); ++b) {
+                    const std::size_t n = std::min(lengths[b % std::size(lengths)], x.size() - j0);
+                    out[j0 + n] = 12345.0;  // sentinel: a block writes exactly n values
+                    block(cs, &x[j0], &y[j0], &z[j0], n, &out[j0]);
+                    overran |= out[j0 + n] != 12345.0;
+                    j0 += n;
+                }
+                for (std::size_t j = 0; j < x.size(); ++j)
+                    worst = std::max(worst, std::fabs(out[j] - scalar(cs, {x[j], y[j], z[j]})));
+                CHECK(!overran);
+                CHECK(worst < 1e-12);
+            }
+            // The world-position adapter the callers use: blocks == one point at a time.
+            const Reconstructor rec(v, k, Form::PP);
+            std::vector<Vec3> w(x.size());
+            for (std::size_t j = 0; j < w.size(); ++j)
+                w[j] = v.spec.world({x[j], y[j], z[j]});
+            std::vector<double> out(w.size());
+            rec(w.data(), w.size(), out.data());
+            double worst = 0;
+            for (std::size_t j = 0; j < w.size(); ++j) worst = std::max(worst, std::fabs(out[j] - rec(w[j])));
+            INFO(k.name << " pad " << pad << " Reconstructor");
+            CHECK(worst < 1e-12);
+        }
 }
 
 TEST_CASE("interpolating kernels return the samples at lattice points", "[kernels]") {

@@ -243,15 +243,22 @@ TEST_CASE("the float volume path interpolates through the registry's pp-form", "
                         ext.at(s, i, j, kk) = c.at(s, wrap(i + p, d[0]) - p, wrap(j + p, d[1]) - p, wrap(kk + p, d[2]) - p);
         CosetView cs[2];
         for (int s = 0; s < spec.coset_count(); ++s) cs[s] = ext.view(s);
-        double worst = 0;
+        // Every stored sample at once, through the block path the callers use.
+        std::vector<double> qx, qy, qz, want;
         for (int s = 0; s < spec.coset_count(); ++s)
             for (int kk = -p; kk < d[2] - p; ++kk)
                 for (int j = -p; j < d[1] - p; ++j)
                     for (int i = -p; i < d[0] - p; ++i) {
                         const int m = k.lattice == LatticeKind::BCC ? 2 : 1;
-                        const Vec3 q{double(m * i + s), double(m * j + s), double(m * kk + s)};
-                        worst = std::max(worst, std::fabs(k.pp(cs, q) - f.at(s, i, j, kk)));
+                        qx.push_back(m * i + s);
+                        qy.push_back(m * j + s);
+                        qz.push_back(m * kk + s);
+                        want.push_back(f.at(s, i, j, kk));
                     }
+        std::vector<double> got(want.size());
+        block_evaluator(k, Form::PP)(cs, qx.data(), qy.data(), qz.data(), want.size(), got.data());
+        double worst = 0;
+        for (std::size_t j = 0; j < want.size(); ++j) worst = std::max(worst, std::fabs(got[j] - want[j]));
         // Float coefficients: their rounding, amplified at most by the condition number.
         CHECK(worst < 2e-7 * st.condition);
     }

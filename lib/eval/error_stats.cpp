@@ -74,7 +74,7 @@ std::vector<double> reconstruct_cpu(const Volume& v, const Kernel& k, Form form,
     std::vector<double> recon(x.size());
     const auto t0 = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-        for (std::size_t j = r.begin(); j != r.end(); ++j) recon[j] = rec(x[j]);
+        rec(x.data() + r.begin(), r.size(), recon.data() + r.begin());  // the block path
     });
     if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return recon;

@@ -3,6 +3,8 @@
 // BCC B-splines (the same tensor B-spline on each coset, averaged).
 #include <lattice/volume.h>
 
+#include <cstddef>
+
 namespace bcc {
 double bcc_nearest(const CosetView* cs, const Vec3& p);
 double bcc_nearest_value(const Vec3& x);
@@ -12,4 +14,7 @@ double bcc_trilinear_value(const Vec3& x);
 double bcc_tricubic_pp(const CosetView* cs, const Vec3& p);
 double bcc_tricubic_b(const CosetView* cs, const Vec3& p);
 double bcc_tricubic_value(const Vec3& x);
+// The pp-forms at blocks of points (BlockFn, kernel.h).
+void bcc_trilinear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n, double* out);
+void bcc_tricubic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n, double* out);
 }  // namespace bcc

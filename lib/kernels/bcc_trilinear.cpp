@@ -5,4 +5,8 @@ namespace bcc {
 double bcc_trilinear_pp(const CosetView* cs, const Vec3& p) { return bcc_tensor<Linear1D, tensor_pp<Linear1D>>(cs, p); }
 double bcc_trilinear_b(const CosetView* cs, const Vec3& p) { return bcc_tensor<Linear1D, tensor_b<Linear1D>>(cs, p); }
 double bcc_trilinear_value(const Vec3& x) { return bcc_tensor_value<Linear1D>(x); }
+void bcc_trilinear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                            double* out) {
+    bcc_tensor_block<Linear1D>(cs, x, y, z, n, out);
+}
 }  // namespace bcc

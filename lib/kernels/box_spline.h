@@ -11,6 +11,8 @@
 #include <lattice/volume.h>
 
 #include <array>
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 
 namespace bcc {
@@ -37,6 +39,15 @@ double bcc_quintic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_qu
 double bcc_quintic_pp(const CosetView* cs, const Vec3& p);  // the tetrahedron's polynomial, 32 fetches
 double bcc_quartic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_quartic(P_i - p), 30 points
 double bcc_quartic_pp(const CosetView* cs, const Vec3& p);  // per coset, tail masses times differences
+// The pp-forms at blocks of points (BlockFn, kernel.h): the focus of every point of a block in
+// one loop across points, then the gathers, then the polynomial in one loop across points
+// (the same arithmetic as the scalar form, so the compiler's vector lanes are points).
+void bcc_linear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         double* out);
+void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          double* out);
+void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          double* out);
 
 using Point3 = std::array<int, 3>;
 
@@ -149,6 +160,70 @@ inline CubeFocus cube_focus(const Vec3& p) {
     return fo;
 }
 
+// Block paths: at most kBoxBlock points at a time, every per-point quantity an array over
+// the block's points (structure of arrays), so that the loops over points vectorise.
+inline constexpr std::size_t kBoxBlock = 64;
+
+// Focus of a block of points, as focus(): base grid point P0 = M base, the frame key and
+// a >= b >= c. The sorted values are picked by max / median / min, which select the same
+// doubles as the scalar form's key order, without its table lookups.
+struct FocusBlock {
+    int p0[3][kBoxBlock];
+    int key[kBoxBlock];
+    double a[kBoxBlock], b[kBoxBlock], c[kBoxBlock];
+};
+
+inline double median3(double u, double v, double w) { return std::max(std::min(u, v), std::min(std::max(u, v), w)); }
+
+inline void focus_block(const double* x, const double* y, const double* z, std::size_t n, FocusBlock& fb) {
+    for (std::size_t j = 0; j < n; ++j) {
+        const double q[3] = {0.5 * (x[j] + y[j]), 0.5 * (x[j] + z[j]), 0.5 * (y[j] + z[j])};
+        int m[3];
+        double f[3];
+        for (int i = 0; i < 3; ++i) {
+            m[i] = floor_int(q[i]);
+            f[i] = q[i] - m[i];
+        }
+        fb.key[j] = int(f[0] < f[1]) | int(f[1] < f[2]) << 1 | int(f[0] < f[2]) << 2;
+        fb.p0[0][j] = m[0] + m[1] - m[2];
+        fb.p0[1][j] = m[0] - m[1] + m[2];
+        fb.p0[2][j] = -m[0] + m[1] + m[2];
+        fb.a[j] = std::max(std::max(f[0], f[1]), f[2]);
+        fb.b[j] = median3(f[0], f[1], f[2]);
+        fb.c[j] = std::min(std::min(f[0], f[1]), f[2]);
+    }
+}
+
+// cube_focus() of a block of points: the lattice corner (origin), the key and x >= y >= z.
+struct CubeFocusBlock {
+    int origin[3][kBoxBlock];
+    int key[kBoxBlock];
+    double x[kBoxBlock], y[kBoxBlock], z[kBoxBlock];
+};
+
+inline void cube_focus_block(const double* px, const double* py, const double* pz, std::size_t n,
+                             CubeFocusBlock& fb) {
+    for (std::size_t j = 0; j < n; ++j) {
+        const double p[3] = {px[j], py[j], pz[j]};
+        int g[3];
+        double u[3];
+        for (int i = 0; i < 3; ++i) g[i] = floor_int(p[i]);
+        fb.origin[0][j] = g[0];
+        u[0] = p[0] - g[0];
+        int flip[3] = {0, 0, 0};
+        for (int i = 1; i < 3; ++i) {
+            flip[i] = (g[i] ^ g[0]) & 1;
+            const double t = p[i] - g[i];
+            fb.origin[i][j] = g[i] + flip[i];
+            u[i] = flip[i] ? 1.0 - t : t;
+        }
+        fb.key[j] = (int(u[0] < u[1]) | int(u[1] < u[2]) << 1 | int(u[0] < u[2]) << 2) | flip[1] << 3 | flip[2] << 4;
+        fb.x[j] = std::max(std::max(u[0], u[1]), u[2]);
+        fb.y[j] = median3(u[0], u[1], u[2]);
+        fb.z[j] = std::min(std::min(u[0], u[1]), u[2]);
+    }
+}
+
 // The quartic's 30 support points for x >= y >= z in [0,1]^3, doubled-grid offsets from the
 // origin in the sorted frame. Even slots: the origin's coset, the 2x2x2 block of coset cells
 // {0,2}^3 and its first neighbours (-2,0,0), (0,-2,0), (0,0,-2), (2,-2,0), (2,0,-2),
@@ -172,5 +247,10 @@ std::array<Point3, 30> quartic_support(const CubeFocus& fo);
 void linear_gather(const CosetView* cs, const Focus& fo, float* v);
 void quintic_gather(const CosetView* cs, const Focus& fo, float* v);
 void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v);
+// The same for the n <= kBoxBlock points of a block: v[s * kBoxBlock + j] = sample at slot s
+// of point j, the frame given by base grid point (p0[0][j], p0[1][j], p0[2][j]) and key[j].
+void linear_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
+void quintic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
+void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
 
 }  // namespace bcc

@@ -34,4 +34,19 @@ double bcc_linear_pp(const CosetView* cs, const Vec3& p) {
     return d0 + fo.a * (d1 - d0) + fo.b * (d2 - d1) + fo.c * (d3 - d2);
 }
 
+void bcc_linear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         double* out) {
+    FocusBlock fb;
+    alignas(64) float v[4 * kBoxBlock];
+    for (std::size_t j0 = 0; j0 < n; j0 += kBoxBlock) {
+        const std::size_t m = std::min(kBoxBlock, n - j0);
+        focus_block(x + j0, y + j0, z + j0, m, fb);
+        linear_gather_block(cs, fb.p0, fb.key, m, v);
+        for (std::size_t j = 0; j < m; ++j) {
+            const double d0 = v[j], d1 = v[kBoxBlock + j], d2 = v[2 * kBoxBlock + j], d3 = v[3 * kBoxBlock + j];
+            out[j0 + j] = d0 + fb.a[j] * (d1 - d0) + fb.b[j] * (d2 - d1) + fb.c[j] * (d3 - d2);
+        }
+    }
+}
+
 }  // namespace bcc

@@ -16,34 +16,36 @@ namespace {
 using namespace quartic;
 using Lanes = double __attribute__((vector_size(16)));
 
-// The sample of even cell (I,J,K) (doubled-grid offsets in the sorted frame) and its image.
+// The slot of even cell (I,J,K) (doubled-grid offsets in the sorted frame); its image is the next.
 template <int I, int J, int K>
-Lanes cell(const float* v) {
+constexpr int cell() {
     constexpr int s = [] {
         for (int k = 0; k < 15; ++k)
             if (kQuarticEven[k][0] == I && kQuarticEven[k][1] == J && kQuarticEven[k][2] == K) return 2 * k;
         return -1;
     }();
     static_assert(s >= 0, "cell outside the quartic stencil");
-    return Lanes{double(v[s]), double(v[s + 1])};
+    return s;
 }
 
-// 8 f_c at x >= y >= z (per lane), v in kQuarticStencil order.
-Lanes coset_sum(const float* v, Lanes x, Lanes y, Lanes z) {
-    const Lanes c0 = cell<0, 0, 0>(v);
-    const Lanes cx = cell<2, 0, 0>(v), cy = cell<0, 2, 0>(v), cz = cell<0, 0, 2>(v);
+// 8 f_c at x >= y >= z (per lane); at(s) is the lane's sample of the even cell at slot s
+// (the scalar form: both lanes of a vector; the block form: one lane over the block's points).
+template <class T, class At>
+[[gnu::always_inline]] inline T coset_sum(const At& at, T x, T y, T z) {
+    const T c0 = at(cell<0, 0, 0>());
+    const T cx = at(cell<2, 0, 0>()), cy = at(cell<0, 2, 0>()), cz = at(cell<0, 0, 2>());
     // One face: the cell beyond it minus the centre.
-    const Lanes px = cx - c0, py = cy - c0, pz = cz - c0;
-    const Lanes mx = cell<-2, 0, 0>(v) - c0, my = cell<0, -2, 0>(v) - c0, mz = cell<0, 0, -2>(v) - c0;
+    const T px = cx - c0, py = cy - c0, pz = cz - c0;
+    const T mx = at(cell<-2, 0, 0>()) - c0, my = at(cell<0, -2, 0>()) - c0, mz = at(cell<0, 0, -2>()) - c0;
     // Two faces, + on the larger coordinate: mixed second differences.
-    const Lanes cxy = cell<2, 2, 0>(v), cxz = cell<2, 0, 2>(v), cyz = cell<0, 2, 2>(v);
-    const Lanes ppxy = cxy - cx - py, ppxz = cxz - cx - pz, ppyz = cyz - cy - pz;
-    const Lanes pmxy = cell<2, -2, 0>(v) - cx - my;
-    const Lanes cxmz = cell<2, 0, -2>(v), cymz = cell<0, 2, -2>(v);
-    const Lanes pmxz = cxmz - cx - mz, pmyz = cymz - cy - mz;
+    const T cxy = at(cell<2, 2, 0>()), cxz = at(cell<2, 0, 2>()), cyz = at(cell<0, 2, 2>());
+    const T ppxy = cxy - cx - py, ppxz = cxz - cx - pz, ppyz = cyz - cy - pz;
+    const T pmxy = at(cell<2, -2, 0>()) - cx - my;
+    const T cxmz = at(cell<2, 0, -2>()), cymz = at(cell<0, 2, -2>());
+    const T pmxz = cxmz - cx - mz, pmyz = cymz - cy - mz;
     // Three faces: mixed third differences (the xy-difference at z = +- minus ppxy at z = 0).
-    const Lanes ppp = cell<2, 2, 2>(v) - cyz - (cxz - cz) - ppxy;
-    const Lanes ppm = cell<2, 2, -2>(v) - cymz - (cxmz - cell<0, 0, -2>(v)) - ppxy;
+    const T ppp = at(cell<2, 2, 2>()) - cyz - (cxz - cz) - ppxy;
+    const T ppm = at(cell<2, 2, -2>()) - cymz - (cxmz - at(cell<0, 0, -2>())) - ppxy;
 
     return 4.0 * c0 + px * tail1_near(x) + py * tail1_near(y) + pz * tail1_near(z) + mx * tail1_far(x) +
            my * tail1_far(y) + mz * tail1_far(z) + ppxy * tail2_same(x, y) + ppxz * tail2_same(x, z) +
@@ -57,8 +59,27 @@ double bcc_quartic_pp(const CosetView* cs, const Vec3& p) {
     const CubeFocus fo = cube_focus(p);
     float v[30];
     quartic_gather(cs, fo, v);
-    const Lanes r = coset_sum(v, Lanes{fo.x, 1.0 - fo.z}, Lanes{fo.y, 1.0 - fo.y}, Lanes{fo.z, 1.0 - fo.x});
+    const Lanes r = coset_sum([&v](int s) { return Lanes{double(v[s]), double(v[s + 1])}; }, Lanes{fo.x, 1.0 - fo.z},
+                              Lanes{fo.y, 1.0 - fo.y}, Lanes{fo.z, 1.0 - fo.x});
     return 0.125 * (r[0] + r[1]);
+}
+
+void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          double* out) {
+    CubeFocusBlock fb;
+    alignas(64) float v[30 * kBoxBlock];
+    for (std::size_t j0 = 0; j0 < n; j0 += kBoxBlock) {
+        const std::size_t m = std::min(kBoxBlock, n - j0);
+        cube_focus_block(x + j0, y + j0, z + j0, m, fb);
+        quartic_gather_block(cs, fb.origin, fb.key, m, v);
+        for (std::size_t j = 0; j < m; ++j) {
+            const float* w = v + j;  // slot s of point j at w[s * kBoxBlock]
+            const double u = fb.x[j], t = fb.y[j], r = fb.z[j];
+            const double r0 = coset_sum([w](int s) { return double(w[s * kBoxBlock]); }, u, t, r);
+            const double r1 = coset_sum([w](int s) { return double(w[(s + 1) * kBoxBlock]); }, 1.0 - r, 1.0 - t, 1.0 - u);
+            out[j0 + j] = 0.125 * (r0 + r1);
+        }
+    }
 }
 
 }  // namespace bcc

@@ -19,64 +19,71 @@ namespace {
 
 // Two lanes: the backward face crossings at (a,b,c) with the data, and the same at the
 // symmetric point (1-c, 1-b, 1-a) with the data at the image points (the partner slot,
-// s ^ 1), which are the forward crossings at (a,b,c).
+// s ^ 1), which are the forward crossings at (a,b,c). The scalar form runs them as the two
+// lanes of one vector; the block form runs each over the block's points, which are then
+// the vector lanes. Both do the same operations in the same order.
 using Lanes = double __attribute__((vector_size(16)));
 
 template <int I, int J, int K>
-double at(const float* v) {
+constexpr int slot() {
     constexpr int s = quintic_slot(I, J, K);
     static_assert(s >= 0, "point outside the quintic stencil");
-    return double(v[s]);
+    return s;
 }
 
-template <int I, int J, int K>
-Lanes pair(const float* v) {
-    constexpr int s = quintic_slot(I, J, K);
-    static_assert(s >= 0, "point outside the quintic stencil");
-    return Lanes{double(v[s]), double(v[s ^ 1])};
-}
-
-// Second difference along axis A at (I,J,K).
-template <int A, int I, int J, int K>
-Lanes dd(const float* v) {
+// Second difference along axis A at (I,J,K); p(s) is the lane's sample at slot s.
+template <int A, int I, int J, int K, class P>
+[[gnu::always_inline]] inline auto dd(const P& p) {
     constexpr int di = A == 0, dj = A == 1, dk = A == 2;
-    return pair<I - di, J - dj, K - dk>(v) - 2.0 * pair<I, J, K>(v) + pair<I + di, J + dj, K + dk>(v);
+    return p(slot<I - di, J - dj, K - dk>()) - 2.0 * p(slot<I, J, K>()) + p(slot<I + di, J + dj, K + dk>());
 }
 
 // integral_0^L (L-t) t G(u - t, w - t) dt for G bilinear with corner values g00, g10
 // (u=1), g01 (w=1), g11: past a backward crossing the hat is L-t and the polynomial
 // changes by t G.
-Lanes beyond(Lanes g00, Lanes g10, Lanes g01, Lanes g11, Lanes u, Lanes w, Lanes len) {
-    const Lanes gu = g10 - g00, gw = g01 - g00, guw = g11 - g10 - g01 + g00;
-    const Lanes g = g00 + gu * u + (gw + guw * u) * w;
-    const Lanes slope = gu + gw + guw * (u + w);
+template <class T>
+[[gnu::always_inline]] inline T beyond(T g00, T g10, T g01, T g11, T u, T w, T len) {
+    const T gu = g10 - g00, gw = g01 - g00, guw = g11 - g10 - g01 + g00;
+    const T g = g00 + gu * u + (gw + guw * u) * w;
+    const T slope = gu + gw + guw * (u + w);
     return len * len * len * (g * (1.0 / 6.0) - len * (slope * (1.0 / 12.0) - len * guw * (1.0 / 20.0)));
+}
+
+// Crossings of z=0, y=0, x=0 at s = -c, -b, -a. Face-local coordinates where the
+// segment meets the face: (x, y), (x, z+1), (y+1, z+1).
+template <class T, class P>
+[[gnu::always_inline]] inline T crossings(const P& p, T fa, T fb, T fc) {
+    T r = beyond(dd<2, 0, 0, 0>(p), dd<2, 1, 0, 0>(p), dd<2, 0, 1, 0>(p), dd<2, 1, 1, 0>(p), fa - fc, fb - fc,
+                 1.0 - fc);
+    r += beyond(dd<1, 0, 0, -1>(p), dd<1, 1, 0, -1>(p), dd<1, 0, 0, 0>(p), dd<1, 1, 0, 0>(p), fa - fb, fc - fb + 1.0,
+                1.0 - fb);
+    r += beyond(dd<0, 0, -1, -1>(p), dd<0, 0, 0, -1>(p), dd<0, 0, -1, 0>(p), dd<0, 0, 0, 0>(p), fb - fa + 1.0,
+                fc - fa + 1.0, 1.0 - fa);
+    return r;
+}
+
+// Central cube: T0 in monomial form; integral of hat(s) T0(f + s(1,1,1)) ds is
+// T0(f) + (1/12) d^2/ds^2 T0 (the hat's moments are 1, 0, 1/6, 0). at(s): the sample at slot s.
+template <class At>
+[[gnu::always_inline]] inline double central(const At& at, double a, double b, double c) {
+    const double t000 = at(slot<0, 0, 0>());
+    const double t100 = at(slot<1, 0, 0>()) - t000, t010 = at(slot<0, 1, 0>()) - t000,
+                 t001 = at(slot<0, 0, 1>()) - t000;
+    const double t110 = at(slot<1, 1, 0>()) - at(slot<1, 0, 0>()) - at(slot<0, 1, 0>()) + t000;
+    const double t101 = at(slot<1, 0, 1>()) - at(slot<1, 0, 0>()) - at(slot<0, 0, 1>()) + t000;
+    const double t011 = at(slot<0, 1, 1>()) - at(slot<0, 1, 0>()) - at(slot<0, 0, 1>()) + t000;
+    const double t111 = at(slot<1, 1, 1>()) - at(slot<1, 1, 0>()) - at(slot<1, 0, 1>()) - at(slot<0, 1, 1>()) +
+                        at(slot<1, 0, 0>()) + at(slot<0, 1, 0>()) + at(slot<0, 0, 1>()) - t000;
+    return t000 + a * (t100 + b * (t110 + c * t111) + c * t101) + b * (t010 + c * t011) + c * t001 +
+           (1.0 / 6.0) * (t110 + t101 + t011 + t111 * (a + b + c));
 }
 
 // v in kQuinticStencil order; a >= b >= c.
 double tetrahedron_polynomial(const float* v, double a, double b, double c) {
-    // Central cube: T0 in monomial form; integral of hat(s) T0(f + s(1,1,1)) ds is
-    // T0(f) + (1/12) d^2/ds^2 T0 (the hat's moments are 1, 0, 1/6, 0).
-    const double t000 = at<0, 0, 0>(v);
-    const double t100 = at<1, 0, 0>(v) - t000, t010 = at<0, 1, 0>(v) - t000, t001 = at<0, 0, 1>(v) - t000;
-    const double t110 = at<1, 1, 0>(v) - at<1, 0, 0>(v) - at<0, 1, 0>(v) + t000;
-    const double t101 = at<1, 0, 1>(v) - at<1, 0, 0>(v) - at<0, 0, 1>(v) + t000;
-    const double t011 = at<0, 1, 1>(v) - at<0, 1, 0>(v) - at<0, 0, 1>(v) + t000;
-    const double t111 = at<1, 1, 1>(v) - at<1, 1, 0>(v) - at<1, 0, 1>(v) - at<0, 1, 1>(v) + at<1, 0, 0>(v) +
-                        at<0, 1, 0>(v) + at<0, 0, 1>(v) - t000;
-    const double central = t000 + a * (t100 + b * (t110 + c * t111) + c * t101) + b * (t010 + c * t011) +
-                           c * t001 + (1.0 / 6.0) * (t110 + t101 + t011 + t111 * (a + b + c));
-
-    // Crossings of z=0, y=0, x=0 at s = -c, -b, -a. Face-local coordinates where the
-    // segment meets the face: (x, y), (x, z+1), (y+1, z+1).
+    const double cen = central([v](int s) { return double(v[s]); }, a, b, c);
     const Lanes fa{a, 1.0 - c}, fb{b, 1.0 - b}, fc{c, 1.0 - a};
-    Lanes r = beyond(dd<2, 0, 0, 0>(v), dd<2, 1, 0, 0>(v), dd<2, 0, 1, 0>(v), dd<2, 1, 1, 0>(v), fa - fc, fb - fc,
-                     1.0 - fc);
-    r += beyond(dd<1, 0, 0, -1>(v), dd<1, 1, 0, -1>(v), dd<1, 0, 0, 0>(v), dd<1, 1, 0, 0>(v), fa - fb, fc - fb + 1.0,
-                1.0 - fb);
-    r += beyond(dd<0, 0, -1, -1>(v), dd<0, 0, 0, -1>(v), dd<0, 0, -1, 0>(v), dd<0, 0, 0, 0>(v), fb - fa + 1.0,
-                fc - fa + 1.0, 1.0 - fa);
-    return central + r[0] + r[1];
+    const Lanes r = crossings([v](int s) { return Lanes{double(v[s]), double(v[s ^ 1])}; }, fa, fb, fc);
+    return cen + r[0] + r[1];
 }
 
 }  // namespace
@@ -86,6 +93,25 @@ double bcc_quintic_pp(const CosetView* cs, const Vec3& p) {
     float v[32];
     quintic_gather(cs, fo, v);
     return tetrahedron_polynomial(v, fo.a, fo.b, fo.c);
+}
+
+void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          double* out) {
+    FocusBlock fb;
+    alignas(64) float v[32 * kBoxBlock];
+    for (std::size_t j0 = 0; j0 < n; j0 += kBoxBlock) {
+        const std::size_t m = std::min(kBoxBlock, n - j0);
+        focus_block(x + j0, y + j0, z + j0, m, fb);
+        quintic_gather_block(cs, fb.p0, fb.key, m, v);
+        for (std::size_t j = 0; j < m; ++j) {
+            const float* w = v + j;  // slot s of point j at w[s * kBoxBlock]
+            const double a = fb.a[j], b = fb.b[j], c = fb.c[j];
+            const double cen = central([w](int s) { return double(w[s * kBoxBlock]); }, a, b, c);
+            const double r0 = crossings([w](int s) { return double(w[s * kBoxBlock]); }, a, b, c);
+            const double r1 = crossings([w](int s) { return double(w[(s ^ 1) * kBoxBlock]); }, 1.0 - c, 1.0 - b, 1.0 - a);
+            out[j0 + j] = cen + r0 + r1;
+        }
+    }
 }
 
 }  // namespace bcc

@@ -78,6 +78,11 @@ struct Offsets {
     std::ptrdiff_t off[K][2][N] = {};  // constant-initialised: no TLS guard
 
     const std::ptrdiff_t* get(const Stencil<N, K>& st, const CosetView* cs, int key, int pi) {
+        refresh(st, cs);
+        return off[key][pi];
+    }
+
+    void refresh(const Stencil<N, K>& st, const CosetView* cs) {
         if (nx[0] != cs[0].n[0] || ny[0] != cs[0].n[1] || nx[1] != cs[1].n[0] || ny[1] != cs[1].n[1]) {
             for (int c = 0; c < 2; ++c) {
                 nx[c] = cs[c].n[0];
@@ -91,7 +96,6 @@ struct Offsets {
                         off[k][p][j] = (std::ptrdiff_t(d[2] + st.lo) * ny[c] + (d[1] + st.lo)) * nx[c] + (d[0] + st.lo);
                     }
         }
-        return off[key][pi];
     }
 };
 
@@ -146,6 +150,36 @@ void gather(Offsets<N, K>& table, const CosetView* cs, const Point3& p0, int key
     }
 }
 
+// gather() for the points of a block, into v[s * kBoxBlock + j]: the stride check and the
+// thread-local table once a block; near an edge, the clamped path of the scalar gather.
+template <std::size_t N, int K, const Stencil<N, K>& st>
+void gather_block(Offsets<N, K>& table, const CosetView* cs, const int (*p0)[kBoxBlock], const int* key,
+                  std::size_t n, float* v) {
+    table.refresh(st, cs);
+    for (std::size_t j = 0; j < n; ++j) {
+        const int pi = p0[0][j] & 1;
+        const Point3 b{(p0[0][j] - pi) >> 1, (p0[1][j] - pi) >> 1, (p0[2][j] - pi) >> 1};
+        const CosetView& even = cs[pi];
+        const CosetView& odd = cs[pi ^ 1];
+        if (!inside(even, b, st.lo, st.hi) || !inside(odd, b, st.lo, st.hi)) {
+            float w[N];
+            gather_clamped<N, K, st>(even, odd, b, st.d[key[j]][pi], w);
+            for (std::size_t s = 0; s < N; ++s) v[s * kBoxBlock + j] = w[s];
+            continue;
+        }
+        const std::ptrdiff_t* off = table.off[key[j]][pi];
+        const auto origin = [&](const CosetView& cv) {
+            return cv.data + ((std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo));
+        };
+        const float* e = origin(even);
+        const float* o = origin(odd);
+        for (std::size_t s = 0; s < N; s += 2) {
+            v[s * kBoxBlock + j] = e[off[s]];
+            v[(s + 1) * kBoxBlock + j] = o[off[s + 1]];
+        }
+    }
+}
+
 template <std::size_t N, int K>
 std::array<Point3, N> support(const Stencil<N, K>& st, const Point3& p0, int key) {
     std::array<Point3, N> pts;
@@ -173,6 +207,16 @@ void quintic_gather(const CosetView* cs, const Focus& fo, float* v) {
 }
 void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v) {
     gather<30, 32, kQuartic>(quartic_offsets, cs, fo.origin, fo.key, v);
+}
+
+void linear_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v) {
+    gather_block<4, 8, kLinear>(linear_offsets, cs, p0, key, n, v);
+}
+void quintic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v) {
+    gather_block<32, 8, kQuintic>(quintic_offsets, cs, p0, key, n, v);
+}
+void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v) {
+    gather_block<30, 32, kQuartic>(quartic_offsets, cs, p0, key, n, v);
 }
 
 }  // namespace bcc

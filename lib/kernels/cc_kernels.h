@@ -2,6 +2,8 @@
 // CC kernels: nearest, trilinear and tricubic (uniform cubic B-spline) on one grid.
 #include <lattice/volume.h>
 
+#include <cstddef>
+
 namespace bcc {
 double cc_nearest(const CosetView* cs, const Vec3& p);
 double cc_nearest_value(const Vec3& x);
@@ -11,4 +13,7 @@ double cc_trilinear_value(const Vec3& x);
 double cc_tricubic_pp(const CosetView* cs, const Vec3& p);
 double cc_tricubic_b(const CosetView* cs, const Vec3& p);
 double cc_tricubic_value(const Vec3& x);
+// The pp-forms at blocks of points (BlockFn, kernel.h).
+void cc_trilinear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n, double* out);
+void cc_tricubic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n, double* out);
 }  // namespace bcc

@@ -5,4 +5,8 @@ namespace bcc {
 double cc_trilinear_pp(const CosetView* cs, const Vec3& p) { return tensor_pp<Linear1D>(cs[0], p); }
 double cc_trilinear_b(const CosetView* cs, const Vec3& p) { return tensor_b<Linear1D>(cs[0], p); }
 double cc_trilinear_value(const Vec3& x) { return tensor_value<Linear1D>(x); }
+void cc_trilinear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                           double* out) {
+    tensor_pp_block<Linear1D>(cs[0], x, y, z, n, out);
+}
 }  // namespace bcc

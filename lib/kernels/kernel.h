@@ -6,6 +6,7 @@
 // units) and views of the cosets, and run in double precision.
 #include <lattice/volume.h>
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,12 @@ Form parse_form(const std::string& s);  // "pp" | "b"
 
 // Reconstruction at continuous lattice coordinate p from the samples (coefficients) in cs.
 using EvalFn = double (*)(const CosetView* cs, const Vec3& p);
+// The same at n points given as structure of arrays (lattice coordinates x[j], y[j], z[j]):
+// out[j] = what EvalFn gives at (x[j], y[j], z[j]), to 1e-12. Any n >= 0; the arrays may not
+// overlap out. One call pays the indirect call, the lookup of the coset strides and the
+// kernel's setup once for the block, and lets the inner loops run across points.
+using BlockFn = void (*)(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         double* out);
 // Kernel value at an offset (lattice coordinates) from a lattice point: the kernel
 // itself, for property tests (partition of unity, continuity, symmetry) and the prefilter.
 using KernelFn = double (*)(const Vec3& offset);
@@ -77,6 +84,9 @@ struct Kernel {
     // (lib/resample/separable.cpp); nullptr for every other kernel.
     const TensorProfile* tensor = nullptr;
     EvalFn pp = nullptr;        // piecewise-polynomial form (one sort / separable weights)
+    // pp-form at a block of points; nullptr: the generic loop over `pp` (block_evaluator), so a
+    // new kernel gets the block path without writing one.
+    BlockFn pp_block = nullptr;
     EvalFn bform = nullptr;     // B-form: the kernel evaluated at each neighbour, summed
     KernelFn value = nullptr;   // the kernel at an offset
     const char* glsl = nullptr;  // GLSL function name, and shaders/<glsl>.glsl
@@ -88,6 +98,19 @@ const Kernel& find_kernel(const std::string& name);
 std::string kernel_names();
 
 EvalFn evaluator(const Kernel& k, Form f);
+
+// A kernel form's block path: the row's own block evaluator where it has one (pp_block for
+// the pp-form), otherwise `scalar` called point by point. Callers use it and never ask which.
+struct BlockEvaluator {
+    BlockFn block = nullptr;
+    EvalFn scalar = nullptr;
+    void operator()(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                    double* out) const {
+        if (block) return block(cs, x, y, z, n, out);
+        for (std::size_t j = 0; j < n; ++j) out[j] = scalar(cs, {x[j], y[j], z[j]});
+    }
+};
+BlockEvaluator block_evaluator(const Kernel& k, Form f);
 // Throws Error when the kernel's lattice is not the volume's.
 void check_lattice(const Kernel& k, const LatticeSpec& spec, const std::string& what);
 

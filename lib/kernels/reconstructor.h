@@ -1,12 +1,21 @@
 #pragma once
 // A volume and a kernel form bound together, evaluated at world positions. The coset
-// views and the world→lattice map are built once, outside the hot loop.
+// views and the world→lattice map are built once, outside the hot loop. Callers with many
+// points use the block call (docs/DESIGN.md §4): one indirect call per kBlock points, the
+// kernel's block path behind it.
 #include <kernels/kernel.h>
+
+#include <algorithm>
+#include <cstddef>
 
 namespace bcc {
 
 struct Reconstructor {
-    Reconstructor(const Volume& v, const Kernel& k, Form f) : fn(evaluator(k, f)) {
+    // Points per call of the block evaluator: the lattice coordinates of one block live on
+    // the stack (3 x 512 bytes), and a block is long enough to amortise the call.
+    static constexpr std::size_t kBlock = 64;
+
+    Reconstructor(const Volume& v, const Kernel& k, Form f) : fn(evaluator(k, f)), block(block_evaluator(k, f)) {
         check_lattice(k, v.spec, "the volume");
         for (int c = 0; c < v.spec.coset_count(); ++c) cs[c] = v.view(c);
         const Vec3 h = v.spec.step();
@@ -19,7 +28,19 @@ struct Reconstructor {
         return fn(cs, {(x[0] - lo[0]) * inv_step[0], (x[1] - lo[1]) * inv_step[1], (x[2] - lo[2]) * inv_step[2]});
     }
 
+    // out[j] = (*this)(x[j]) for j < n, through the block path.
+    void operator()(const Vec3* x, std::size_t n, double* out) const {
+        double q[3][kBlock];
+        for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
+            const std::size_t m = std::min(kBlock, n - j0);
+            for (std::size_t j = 0; j < m; ++j)
+                for (int a = 0; a < 3; ++a) q[a][j] = (x[j0 + j][a] - lo[a]) * inv_step[a];
+            block(cs, q[0], q[1], q[2], m, out + j0);
+        }
+    }
+
     EvalFn fn;
+    BlockEvaluator block;
     CosetView cs[2];
     Vec3 lo, inv_step;
 };

@@ -59,12 +59,14 @@ const std::vector<Kernel>& kernels() {
          .description = "trilinear B-spline", .support_radius = 1.0, .degree = 1, .continuity = 0,
          .interpolating = true, .points = 8, .fetch_nn = 8, .fetch_lin = 1, .knots = kAxisKnots,
          .tensor = &linear_profile,
-         .pp = cc_trilinear_pp, .bform = cc_trilinear_b, .value = cc_trilinear_value, .glsl = "cc_trilinear"},
+         .pp = cc_trilinear_pp, .pp_block = cc_trilinear_pp_block,
+         .bform = cc_trilinear_b, .value = cc_trilinear_value, .glsl = "cc_trilinear"},
         {.name = "cc-tricubic", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
          .description = "tricubic B-spline", .support_radius = 2.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 64, .fetch_nn = 64, .fetch_lin = 8, .knots = kAxisKnots,
          .mirror_boundary = true, .tensor = &cubic_profile,
-         .pp = cc_tricubic_pp, .bform = cc_tricubic_b, .value = cc_tricubic_value, .glsl = "cc_tricubic"},
+         .pp = cc_tricubic_pp, .pp_block = cc_tricubic_pp_block,
+         .bform = cc_tricubic_b, .value = cc_tricubic_value, .glsl = "cc_tricubic"},
         {.name = "bcc-nearest", .lattice = LatticeKind::BCC, .family = Family::Nearest,
          .description = "nearest neighbour (Voronoi cell)", .support_radius = 1.0, .degree = 0, .continuity = -1,
          .interpolating = true, .points = 1, .fetch_nn = 1, .fetch_lin = 0, .knots = kNoKnots,
@@ -74,28 +76,33 @@ const std::vector<Kernel>& kernels() {
          .description = "linear box spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
          .interpolating = true, .points = 4, .fetch_nn = 4, .fetch_lin = 0, .knots = kDiagonalKnots,
          .alternating = Alternating::Oscillates, .cc_counterpart = "cc-trilinear",
-         .pp = bcc_linear_pp, .bform = bcc_linear_b, .value = bsp_linear, .glsl = "bcc_linear"},
+         .pp = bcc_linear_pp, .pp_block = bcc_linear_pp_block,
+         .bform = bcc_linear_b, .value = bsp_linear, .glsl = "bcc_linear"},
         {.name = "bcc-quintic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "quintic box spline", .support_radius = 4.0, .degree = 5, .continuity = 2,
          .interpolating = false, .points = 32, .fetch_nn = 32, .fetch_lin = 0, .knots = kDiagonalKnots,
          .quasi_filters = "n8,n6", .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
-         .pp = bcc_quintic_pp, .bform = bcc_quintic_b, .value = bsp_quintic, .glsl = "bcc_quintic"},
+         .pp = bcc_quintic_pp, .pp_block = bcc_quintic_pp_block,
+         .bform = bcc_quintic_b, .value = bsp_quintic, .glsl = "bcc_quintic"},
         {.name = "bcc-quartic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "7-direction quartic box spline", .support_radius = 3.0, .degree = 4, .continuity = 2,
          .interpolating = false, .points = 30, .fetch_nn = 30, .fetch_lin = 0, .knots = kAxisKnots | kDiagonalKnots,
          .default_epsilon = 0.01, .quasi_filters = "n8,n6", .alternating = Alternating::Constant,
          .cc_counterpart = "cc-tricubic",
-         .pp = bcc_quartic_pp, .bform = bcc_quartic_b, .value = bsp_quartic, .glsl = "bcc_quartic"},
+         .pp = bcc_quartic_pp, .pp_block = bcc_quartic_pp_block,
+         .bform = bcc_quartic_b, .value = bsp_quartic, .glsl = "bcc_quartic"},
         {.name = "bcc-trilinear", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "trilinear BCC B-spline (two cosets)", .support_radius = 2.0, .degree = 1, .continuity = 0,
          .interpolating = false, .points = 16, .fetch_nn = 16, .fetch_lin = 2, .knots = kAxisKnots,
          .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-trilinear",
-         .pp = bcc_trilinear_pp, .bform = bcc_trilinear_b, .value = bcc_trilinear_value, .glsl = "bcc_trilinear"},
+         .pp = bcc_trilinear_pp, .pp_block = bcc_trilinear_pp_block,
+         .bform = bcc_trilinear_b, .value = bcc_trilinear_value, .glsl = "bcc_trilinear"},
         {.name = "bcc-tricubic", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "tricubic BCC B-spline (two cosets)", .support_radius = 4.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
          .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-tricubic",
-         .pp = bcc_tricubic_pp, .bform = bcc_tricubic_b, .value = bcc_tricubic_value, .glsl = "bcc_tricubic"},
+         .pp = bcc_tricubic_pp, .pp_block = bcc_tricubic_pp_block,
+         .bform = bcc_tricubic_b, .value = bcc_tricubic_value, .glsl = "bcc_tricubic"},
         {.name = "bcc-cwlb", .lattice = LatticeKind::BCC, .family = Family::CosineWeighted,
          .description = "cosine-weighted trilinear B-spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
          .interpolating = true, .points = 16, .fetch_nn = 16, .fetch_lin = 2, .knots = kAxisKnots,
@@ -128,6 +135,10 @@ const Kernel& find_kernel(const std::string& name) {
 }
 
 EvalFn evaluator(const Kernel& k, Form f) { return f == Form::PP ? k.pp : k.bform; }
+
+BlockEvaluator block_evaluator(const Kernel& k, Form f) {
+    return {f == Form::PP ? k.pp_block : nullptr, evaluator(k, f)};
+}
 
 void check_lattice(const Kernel& k, const LatticeSpec& spec, const std::string& what) {
     if (k.lattice != spec.kind)

@@ -5,7 +5,9 @@
 // at each neighbour, as a direct convolution sum would.
 #include <lattice/volume.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace bcc {
 
@@ -67,6 +69,50 @@ double tensor_pp(const CosetView& v, const Vec3& q) {
     return sum;
 }
 
+// tensor_pp at a block of points (x, y, z: coordinates in v's index space). The same weights and the same order of
+// summation as tensor_pp, so the same doubles; what the block saves is the call, and the
+// clamp of every fetch: the clamped index offsets are found once per axis and point.
+template <class K>
+void tensor_pp_block(const CosetView& v, const double* x, const double* y, const double* z, std::size_t n,
+                     double* out) {
+    constexpr std::size_t B = 64;
+    constexpr int T = K::taps;
+    int i0[3][B];
+    double w[3][T][B];
+    const double* q[3] = {x, y, z};
+    const std::ptrdiff_t stride[3] = {1, v.n[0], std::ptrdiff_t(v.n[0]) * v.n[1]};
+    for (std::size_t j0 = 0; j0 < n; j0 += B) {
+        const std::size_t m = std::min(B, n - j0);
+        for (int a = 0; a < 3; ++a)
+            for (std::size_t j = 0; j < m; ++j) {
+                // floor as an int: the same double as std::floor for |q| < 2^31, without the call.
+                const double qa = q[a][j0 + j];
+                const int i = int(qa) - (qa < double(int(qa)));
+                i0[a][j] = i + K::first_offset;
+                double wt[T];
+                K::weights(qa - i, wt);
+                for (int t = 0; t < T; ++t) w[a][t][j] = wt[t];
+            }
+        for (std::size_t j = 0; j < m; ++j) {
+            std::ptrdiff_t off[3][T];
+            for (int a = 0; a < 3; ++a)
+                for (int t = 0; t < T; ++t) off[a][t] = (std::clamp(i0[a][j] + t, v.lo, v.hi[a]) - v.lo) * stride[a];
+            double sum = 0.0;
+            for (int k = 0; k < T; ++k) {
+                double sj = 0.0;
+                for (int jj = 0; jj < T; ++jj) {
+                    const float* row = v.data + off[2][k] + off[1][jj];
+                    double si = 0.0;
+                    for (int i = 0; i < T; ++i) si += w[0][i][j] * double(row[off[0][i]]);
+                    sj += w[1][jj][j] * si;
+                }
+                sum += w[2][k][j] * sj;
+            }
+            out[j0 + j] = sum;
+        }
+    }
+}
+
 template <class K>
 double tensor_b(const CosetView& v, const Vec3& q) {
     int i0[3];
@@ -91,6 +137,27 @@ double bcc_tensor(const CosetView* cs, const Vec3& p) {
     const Vec3 q0{0.5 * p[0], 0.5 * p[1], 0.5 * p[2]};
     const Vec3 q1{0.5 * (p[0] - 1.0), 0.5 * (p[1] - 1.0), 0.5 * (p[2] - 1.0)};
     return 0.5 * (Eval(cs[0], q0) + Eval(cs[1], q1));
+}
+
+// bcc_tensor at a block of points: each coset's tensor_pp_block in its own index coordinates,
+// averaged as the scalar form does.
+template <class K>
+void bcc_tensor_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                      double* out) {
+    constexpr std::size_t B = 64;
+    double q[3][B];
+    const double* p[3] = {x, y, z};
+    for (std::size_t j0 = 0; j0 < n; j0 += B) {
+        const std::size_t m = std::min(B, n - j0);
+        double t0[B];
+        for (int a = 0; a < 3; ++a)
+            for (std::size_t j = 0; j < m; ++j) q[a][j] = 0.5 * p[a][j0 + j];
+        tensor_pp_block<K>(cs[0], q[0], q[1], q[2], m, t0);
+        for (int a = 0; a < 3; ++a)
+            for (std::size_t j = 0; j < m; ++j) q[a][j] = 0.5 * (p[a][j0 + j] - 1.0);
+        tensor_pp_block<K>(cs[1], q[0], q[1], q[2], m, out + j0);
+        for (std::size_t j = 0; j < m; ++j) out[j0 + j] = 0.5 * (t0[j] + out[j0 + j]);
+    }
 }
 
 // Kernel attached to one lattice point, in doubled-grid units (weight 1/2: two cosets).

@@ -13,26 +13,32 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace bcc {
 
 namespace {
 
-// Fills every stored sample of `out` (all cosets, padding included) with value(world),
-// slices in parallel.
+// Fills every stored sample of `out` (all cosets, padding included) with the values that
+// values(world, n, v) gives along each row of samples, slices in parallel: a row at a time so
+// that a reconstruction takes the block path (docs/DESIGN.md §4).
 template <class F>
-void fill(Volume& out, const char* label, bool quiet, const F& value) {
+void fill_rows(Volume& out, const char* label, bool quiet, const F& values) {
     const auto d = out.spec.stored_dims();
     const int p = out.spec.pad;
     const int cosets = out.spec.coset_count();
     Progress progress(label, std::uint64_t(cosets) * d[2], quiet);
     tbb::parallel_for(tbb::blocked_range<int>(0, cosets * d[2]), [&](const tbb::blocked_range<int>& r) {
+        std::vector<Vec3> world(d[0]);
+        std::vector<double> v(d[0]);
         for (int s = r.begin(); s != r.end(); ++s) {
             const int c = s / d[2];
             const int k = s % d[2] - p;
-            for (int j = -p; j < d[1] - p; ++j)
-                for (int i = -p; i < d[0] - p; ++i)
-                    out.at(c, i, j, k) = float(value(out.spec.sample_world(c, i, j, k)));
+            for (int j = -p; j < d[1] - p; ++j) {
+                for (int i = -p; i < d[0] - p; ++i) world[i + p] = out.spec.sample_world(c, i, j, k);
+                values(world.data(), world.size(), v.data());
+                for (int i = -p; i < d[0] - p; ++i) out.at(c, i, j, k) = float(v[i + p]);
+            }
             progress.add(1);
         }
     });
@@ -42,7 +48,9 @@ void fill(Volume& out, const char* label, bool quiet, const F& value) {
 
 Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet) {
     Volume out(target);
-    fill(out, "resample", quiet, f.value);
+    fill_rows(out, "resample", quiet, [&](const Vec3* w, std::size_t n, double* v) {
+        for (std::size_t i = 0; i < n; ++i) v[i] = f.value(w[i]);
+    });
     out.meta["bccvol:source"] = std::string("function:") + f.name;
     return out;
 }
@@ -71,7 +79,7 @@ Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& ta
 Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
     const Reconstructor rec(src, k, Form::PP);
     Volume out(target);
-    fill(out, "resample", quiet, rec);
+    fill_rows(out, "resample", quiet, rec);
     describe(out, src, k);
     return out;
 }
