@@ -163,6 +163,13 @@ inline CubeFocus cube_focus(const Vec3& p) {
 // Block paths: at most kBoxBlock points at a time, every per-point quantity an array over
 // the block's points (structure of arrays), so that the loops over points vectorise.
 inline constexpr std::size_t kBoxBlock = 64;
+// The block loops across points vectorise; on x86-64 GCC builds them twice (baseline and
+// AVX2, no FMA, so the same doubles) and picks one at load time.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BCC_BLOCK_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define BCC_BLOCK_CLONES
+#endif
 
 // Focus of a block of points, as focus(): base grid point P0 = M base, the frame key and
 // a >= b >= c. The sorted values are picked by max / median / min, which select the same
@@ -176,21 +183,18 @@ struct FocusBlock {
 inline double median3(double u, double v, double w) { return std::max(std::min(u, v), std::min(std::max(u, v), w)); }
 
 inline void focus_block(const double* x, const double* y, const double* z, std::size_t n, FocusBlock& fb) {
+    // Written out per axis, without branches or local arrays, so that it vectorises.
     for (std::size_t j = 0; j < n; ++j) {
-        const double q[3] = {0.5 * (x[j] + y[j]), 0.5 * (x[j] + z[j]), 0.5 * (y[j] + z[j])};
-        int m[3];
-        double f[3];
-        for (int i = 0; i < 3; ++i) {
-            m[i] = floor_int(q[i]);
-            f[i] = q[i] - m[i];
-        }
-        fb.key[j] = int(f[0] < f[1]) | int(f[1] < f[2]) << 1 | int(f[0] < f[2]) << 2;
-        fb.p0[0][j] = m[0] + m[1] - m[2];
-        fb.p0[1][j] = m[0] - m[1] + m[2];
-        fb.p0[2][j] = -m[0] + m[1] + m[2];
-        fb.a[j] = std::max(std::max(f[0], f[1]), f[2]);
-        fb.b[j] = median3(f[0], f[1], f[2]);
-        fb.c[j] = std::min(std::min(f[0], f[1]), f[2]);
+        const double q0 = 0.5 * (x[j] + y[j]), q1 = 0.5 * (x[j] + z[j]), q2 = 0.5 * (y[j] + z[j]);
+        const int m0 = floor_int(q0), m1 = floor_int(q1), m2 = floor_int(q2);
+        const double f0 = q0 - m0, f1 = q1 - m1, f2 = q2 - m2;
+        fb.key[j] = int(f0 < f1) | int(f1 < f2) << 1 | int(f0 < f2) << 2;
+        fb.p0[0][j] = m0 + m1 - m2;
+        fb.p0[1][j] = m0 - m1 + m2;
+        fb.p0[2][j] = -m0 + m1 + m2;
+        fb.a[j] = std::max(std::max(f0, f1), f2);
+        fb.b[j] = median3(f0, f1, f2);
+        fb.c[j] = std::min(std::min(f0, f1), f2);
     }
 }
 
@@ -203,24 +207,21 @@ struct CubeFocusBlock {
 
 inline void cube_focus_block(const double* px, const double* py, const double* pz, std::size_t n,
                              CubeFocusBlock& fb) {
+    // Branch-free (the reflection is a select: flip * (1 - t) + (1 - flip) * t is exactly
+    // one of the two), so that it vectorises.
     for (std::size_t j = 0; j < n; ++j) {
-        const double p[3] = {px[j], py[j], pz[j]};
-        int g[3];
-        double u[3];
-        for (int i = 0; i < 3; ++i) g[i] = floor_int(p[i]);
-        fb.origin[0][j] = g[0];
-        u[0] = p[0] - g[0];
-        int flip[3] = {0, 0, 0};
-        for (int i = 1; i < 3; ++i) {
-            flip[i] = (g[i] ^ g[0]) & 1;
-            const double t = p[i] - g[i];
-            fb.origin[i][j] = g[i] + flip[i];
-            u[i] = flip[i] ? 1.0 - t : t;
-        }
-        fb.key[j] = (int(u[0] < u[1]) | int(u[1] < u[2]) << 1 | int(u[0] < u[2]) << 2) | flip[1] << 3 | flip[2] << 4;
-        fb.x[j] = std::max(std::max(u[0], u[1]), u[2]);
-        fb.y[j] = median3(u[0], u[1], u[2]);
-        fb.z[j] = std::min(std::min(u[0], u[1]), u[2]);
+        const int g0 = floor_int(px[j]), g1 = floor_int(py[j]), g2 = floor_int(pz[j]);
+        const int flip1 = (g1 ^ g0) & 1, flip2 = (g2 ^ g0) & 1;
+        const double t1 = py[j] - g1, t2 = pz[j] - g2, s1 = flip1, s2 = flip2;
+        const double u0 = px[j] - g0;
+        const double u1 = s1 * (1.0 - t1) + (1.0 - s1) * t1, u2 = s2 * (1.0 - t2) + (1.0 - s2) * t2;
+        fb.origin[0][j] = g0;
+        fb.origin[1][j] = g1 + flip1;
+        fb.origin[2][j] = g2 + flip2;
+        fb.key[j] = int(u0 < u1) | int(u1 < u2) << 1 | int(u0 < u2) << 2 | flip1 << 3 | flip2 << 4;
+        fb.x[j] = std::max(std::max(u0, u1), u2);
+        fb.y[j] = median3(u0, u1, u2);
+        fb.z[j] = std::min(std::min(u0, u1), u2);
     }
 }
 

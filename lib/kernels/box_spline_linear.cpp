@@ -34,6 +34,7 @@ double bcc_linear_pp(const CosetView* cs, const Vec3& p) {
     return d0 + fo.a * (d1 - d0) + fo.b * (d2 - d1) + fo.c * (d3 - d2);
 }
 
+BCC_BLOCK_CLONES
 void bcc_linear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                          double* out) {
     FocusBlock fb;

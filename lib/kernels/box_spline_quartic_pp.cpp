@@ -64,6 +64,9 @@ double bcc_quartic_pp(const CosetView* cs, const Vec3& p) {
     return 0.125 * (r[0] + r[1]);
 }
 
+// One build for baseline x86-64 and one for AVX2, chosen at load time: four points a vector
+// instead of two. Without FMA, so both give the scalar form's doubles.
+BCC_BLOCK_CLONES
 void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                           double* out) {
     CubeFocusBlock fb;

@@ -95,6 +95,9 @@ double bcc_quintic_pp(const CosetView* cs, const Vec3& p) {
     return tetrahedron_polynomial(v, fo.a, fo.b, fo.c);
 }
 
+// One build for baseline x86-64 and one for AVX2, chosen at load time: four points a vector
+// instead of two. Without FMA, so both give the scalar form's doubles.
+BCC_BLOCK_CLONES
 void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                           double* out) {
     FocusBlock fb;

@@ -150,32 +150,47 @@ void gather(Offsets<N, K>& table, const CosetView* cs, const Point3& p0, int key
     }
 }
 
-// gather() for the points of a block, into v[s * kBoxBlock + j]: the stride check and the
-// thread-local table once a block; near an edge, the clamped path of the scalar gather.
+// gather() for the points of a block, into v[s * kBoxBlock + j]: the stride check, the
+// thread-local table and the bounds are found once a block; near an edge, the clamped path
+// of the scalar gather.
 template <std::size_t N, int K, const Stencil<N, K>& st>
 void gather_block(Offsets<N, K>& table, const CosetView* cs, const int (*p0)[kBoxBlock], const int* key,
                   std::size_t n, float* v) {
     table.refresh(st, cs);
+    // b is inside both cosets (inside()) iff every b[i] is in [lo_b, hi_b[i]]: one unsigned
+    // comparison an axis.
+    // A volume too small for any whole stencil takes the clamped path everywhere.
+    const int lo_b = std::max(cs[0].lo, cs[1].lo) - st.lo;
+    unsigned span[3];
+    bool none_inside = false;
+    for (int i = 0; i < 3; ++i) {
+        const int hi_b = std::min(cs[0].hi[i], cs[1].hi[i]) - st.hi;
+        none_inside |= hi_b < lo_b;
+        span[i] = unsigned(hi_b - lo_b);
+    }
+    const std::ptrdiff_t (*off)[2][N] = table.off;
     for (std::size_t j = 0; j < n; ++j) {
         const int pi = p0[0][j] & 1;
         const Point3 b{(p0[0][j] - pi) >> 1, (p0[1][j] - pi) >> 1, (p0[2][j] - pi) >> 1};
         const CosetView& even = cs[pi];
         const CosetView& odd = cs[pi ^ 1];
-        if (!inside(even, b, st.lo, st.hi) || !inside(odd, b, st.lo, st.hi)) {
+        if (none_inside || unsigned(b[0] - lo_b) > span[0] || unsigned(b[1] - lo_b) > span[1] || unsigned(b[2] - lo_b) > span[2]) {
             float w[N];
             gather_clamped<N, K, st>(even, odd, b, st.d[key[j]][pi], w);
             for (std::size_t s = 0; s < N; ++s) v[s * kBoxBlock + j] = w[s];
             continue;
         }
-        const std::ptrdiff_t* off = table.off[key[j]][pi];
+        const std::ptrdiff_t* o = off[key[j]][pi];
         const auto origin = [&](const CosetView& cv) {
             return cv.data + ((std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo));
         };
         const float* e = origin(even);
-        const float* o = origin(odd);
+        const float* d = origin(odd);
+        float* vj = v + j;
+#pragma GCC unroll 32
         for (std::size_t s = 0; s < N; s += 2) {
-            v[s * kBoxBlock + j] = e[off[s]];
-            v[(s + 1) * kBoxBlock + j] = o[off[s + 1]];
+            vj[s * kBoxBlock] = e[o[s]];
+            vj[(s + 1) * kBoxBlock] = d[o[s + 1]];
         }
     }
 }

@@ -30,6 +30,10 @@ struct Reconstructor {
 
     // out[j] = (*this)(x[j]) for j < n, through the block path.
     void operator()(const Vec3* x, std::size_t n, double* out) const {
+        if (!block.block) {  // the generic loop: no need to split the points into arrays first
+            for (std::size_t j = 0; j < n; ++j) out[j] = (*this)(x[j]);
+            return;
+        }
         double q[3][kBlock];
         for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
             const std::size_t m = std::min(kBlock, n - j0);
