@@ -171,10 +171,12 @@ def main():
         b = json.load(open(bench))
         speeds = []
         for k in sorted({key.split("/")[0] for key in b if "/" in key}):
-            pp, bf = b.get(k + "/pp"), b.get(k + "/b")
-            speeds.append([k, "%.3g" % pp, "%.3g" % bf, "%.2f" % (pp / bf)])
+            pp, bf, blk = b.get(k + "/pp"), b.get(k + "/b"), b.get(k + "/pp-block")
+            speeds.append([k, "%.3g" % pp, "%.3g" % bf, "%.2f" % (pp / bf),
+                           "%.3g" % blk if blk else "-", "%.2f" % (blk / pp) if blk else "-"])
         md += ["## CPU evaluation speed (bccvol-bench, one thread)", ""]
-        md += lib.md_table(["kernel", "pp-form evals/s", "B-form evals/s", "pp / B"], speeds)
+        md += lib.md_table(["kernel", "pp-form evals/s", "B-form evals/s", "pp / B", "pp block evals/s",
+                            "block / pp"], speeds)
         md += ["", "Paper (GPU, Table 2): linear 4.1x, quintic about 50x. On a CPU the B-form's branches are "
                "predictable (the support is visited in the sorted stencil's order), so the gap is smaller.", ""]
 
