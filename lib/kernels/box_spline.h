@@ -8,6 +8,7 @@
 // p'_i in Z and p'_i - p'_j in Z, so both splines are one polynomial on each Kuhn
 // tetrahedron. One sort of the fractional parts of p' (the "focus") names that
 // tetrahedron and, for all neighbours at once, which piece of the kernel applies.
+#include <kernels/kernel.h>  // BlockFn, BCC_BLOCK_CLONES
 #include <lattice/volume.h>
 
 #include <array>
@@ -163,13 +164,7 @@ inline CubeFocus cube_focus(const Vec3& p) {
 // Block paths: at most kBoxBlock points at a time, every per-point quantity an array over
 // the block's points (structure of arrays), so that the loops over points vectorise.
 inline constexpr std::size_t kBoxBlock = 64;
-// The block loops across points vectorise; on x86-64 GCC builds them twice (baseline and
-// AVX2, no FMA, so the same doubles) and picks one at load time.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define BCC_BLOCK_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define BCC_BLOCK_CLONES
-#endif
+
 
 // Focus of a block of points, as focus(): base grid point P0 = M base, the frame key and
 // a >= b >= c. The sorted values are picked by max / median / min, which select the same

@@ -26,6 +26,14 @@ using EvalFn = double (*)(const CosetView* cs, const Vec3& p);
 // kernel's setup once for the block, and lets the inner loops run across points.
 using BlockFn = void (*)(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                          double* out);
+// A block evaluator's loops run across points and vectorise; on x86-64 GCC builds each
+// one marked with this twice (baseline and AVX2, which doubles the lanes; no FMA, so both
+// compute the same doubles) and picks one at load time.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define BCC_BLOCK_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define BCC_BLOCK_CLONES
+#endif
 // Kernel value at an offset (lattice coordinates) from a lattice point: the kernel
 // itself, for property tests (partition of unity, continuity, symmetry) and the prefilter.
 using KernelFn = double (*)(const Vec3& offset);
