@@ -8,9 +8,12 @@
 // p'_i in Z and p'_i - p'_j in Z, so both splines are one polynomial on each Kuhn
 // tetrahedron. One sort of the fractional parts of p' (the "focus") names that
 // tetrahedron and, for all neighbours at once, which piece of the kernel applies.
+#include <kernels/kernel.h>  // BlockFn, BCC_BLOCK_CLONES
 #include <lattice/volume.h>
 
 #include <array>
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 
 namespace bcc {
@@ -37,6 +40,15 @@ double bcc_quintic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_qu
 double bcc_quintic_pp(const CosetView* cs, const Vec3& p);  // the tetrahedron's polynomial, 32 fetches
 double bcc_quartic_b(const CosetView* cs, const Vec3& p);   // sum of D_i bsp_quartic(P_i - p), 30 points
 double bcc_quartic_pp(const CosetView* cs, const Vec3& p);  // per coset, tail masses times differences
+// The pp-forms at blocks of points (BlockFn, kernel.h): the focus of every point of a block in
+// one loop across points, then the gathers, then the polynomial in one loop across points
+// (the same arithmetic as the scalar form, so the compiler's vector lanes are points).
+void bcc_linear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         double* out);
+void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          double* out);
+void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          double* out);
 
 using Point3 = std::array<int, 3>;
 
@@ -149,6 +161,65 @@ inline CubeFocus cube_focus(const Vec3& p) {
     return fo;
 }
 
+// Block paths: at most kBoxBlock points at a time, every per-point quantity an array over
+// the block's points (structure of arrays), so that the loops over points vectorise.
+inline constexpr std::size_t kBoxBlock = 64;
+
+
+// Focus of a block of points, as focus(): base grid point P0 = M base, the frame key and
+// a >= b >= c. The sorted values are picked by max / median / min, which select the same
+// doubles as the scalar form's key order, without its table lookups.
+struct FocusBlock {
+    int p0[3][kBoxBlock];
+    int key[kBoxBlock];
+    double a[kBoxBlock], b[kBoxBlock], c[kBoxBlock];
+};
+
+inline double median3(double u, double v, double w) { return std::max(std::min(u, v), std::min(std::max(u, v), w)); }
+
+inline void focus_block(const double* x, const double* y, const double* z, std::size_t n, FocusBlock& fb) {
+    // Written out per axis, without branches or local arrays, so that it vectorises.
+    for (std::size_t j = 0; j < n; ++j) {
+        const double q0 = 0.5 * (x[j] + y[j]), q1 = 0.5 * (x[j] + z[j]), q2 = 0.5 * (y[j] + z[j]);
+        const int m0 = floor_int(q0), m1 = floor_int(q1), m2 = floor_int(q2);
+        const double f0 = q0 - m0, f1 = q1 - m1, f2 = q2 - m2;
+        fb.key[j] = int(f0 < f1) | int(f1 < f2) << 1 | int(f0 < f2) << 2;
+        fb.p0[0][j] = m0 + m1 - m2;
+        fb.p0[1][j] = m0 - m1 + m2;
+        fb.p0[2][j] = -m0 + m1 + m2;
+        fb.a[j] = std::max(std::max(f0, f1), f2);
+        fb.b[j] = median3(f0, f1, f2);
+        fb.c[j] = std::min(std::min(f0, f1), f2);
+    }
+}
+
+// cube_focus() of a block of points: the lattice corner (origin), the key and x >= y >= z.
+struct CubeFocusBlock {
+    int origin[3][kBoxBlock];
+    int key[kBoxBlock];
+    double x[kBoxBlock], y[kBoxBlock], z[kBoxBlock];
+};
+
+inline void cube_focus_block(const double* px, const double* py, const double* pz, std::size_t n,
+                             CubeFocusBlock& fb) {
+    // Branch-free (the reflection is a select: flip * (1 - t) + (1 - flip) * t is exactly
+    // one of the two), so that it vectorises.
+    for (std::size_t j = 0; j < n; ++j) {
+        const int g0 = floor_int(px[j]), g1 = floor_int(py[j]), g2 = floor_int(pz[j]);
+        const int flip1 = (g1 ^ g0) & 1, flip2 = (g2 ^ g0) & 1;
+        const double t1 = py[j] - g1, t2 = pz[j] - g2, s1 = flip1, s2 = flip2;
+        const double u0 = px[j] - g0;
+        const double u1 = s1 * (1.0 - t1) + (1.0 - s1) * t1, u2 = s2 * (1.0 - t2) + (1.0 - s2) * t2;
+        fb.origin[0][j] = g0;
+        fb.origin[1][j] = g1 + flip1;
+        fb.origin[2][j] = g2 + flip2;
+        fb.key[j] = int(u0 < u1) | int(u1 < u2) << 1 | int(u0 < u2) << 2 | flip1 << 3 | flip2 << 4;
+        fb.x[j] = std::max(std::max(u0, u1), u2);
+        fb.y[j] = median3(u0, u1, u2);
+        fb.z[j] = std::min(std::min(u0, u1), u2);
+    }
+}
+
 // The quartic's 30 support points for x >= y >= z in [0,1]^3, doubled-grid offsets from the
 // origin in the sorted frame. Even slots: the origin's coset, the 2x2x2 block of coset cells
 // {0,2}^3 and its first neighbours (-2,0,0), (0,-2,0), (0,0,-2), (2,-2,0), (2,0,-2),
@@ -172,5 +243,10 @@ std::array<Point3, 30> quartic_support(const CubeFocus& fo);
 void linear_gather(const CosetView* cs, const Focus& fo, float* v);
 void quintic_gather(const CosetView* cs, const Focus& fo, float* v);
 void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v);
+// The same for the n <= kBoxBlock points of a block: v[s * kBoxBlock + j] = sample at slot s
+// of point j, the frame given by base grid point (p0[0][j], p0[1][j], p0[2][j]) and key[j].
+void linear_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
+void quintic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
+void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
 
 }  // namespace bcc
