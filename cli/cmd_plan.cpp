@@ -245,7 +245,7 @@ void run(const PlanArgs& a) {
     if (ro.margin && !(*ro.margin >= 0)) throw UsageError("--margin: expected a world distance >= 0");
     // No lattice beyond the scan's own sample count unless asked: that stores more than the scan.
     if (!a.max_opt->count()) o.max_samples = std::max(4096.0, double(scan.spec.sample_count()));
-    const ScanSource src(scan, a.reference, k, ro, a.quiet);
+    const ScanSource src(scan, a.reference, k, ro);
     run_plan(a, src, o);
 }
 

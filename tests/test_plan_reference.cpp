@@ -5,6 +5,8 @@
 #include <eval/plan.h>
 #include <prefilter/prefilter.h>
 #include <resample/resample.h>
+#include <resample/nyquist_zone.h>
+#include <resample/resample_volume.h>
 #include <util/error.h>
 
 #include <catch2/catch.hpp>
@@ -33,7 +35,7 @@ ReferenceOptions scan_points() {
 TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, measured against the scan",
           "[eval][plan][reference]") {
     const Volume scan = synthetic_scan();
-    const ScanSource src(scan, "scan", find_kernel("cc-tricubic"), scan_points(), true);
+    const ScanSource src(scan, "scan", find_kernel("cc-tricubic"), scan_points());
     PlanOptions o;
     o.metric = ErrorMetric::RMSE;
     o.target = 0.04;
@@ -41,7 +43,7 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
     const PlanResult p = plan(src, o);
     REQUIRE(int(p.rows.size()) == test::plan_candidate_count());
     REQUIRE(p.fewest >= 0);
-    int reached = 0;
+    int reached = 0, coarser_rows = 0, lowpassed = 0;
     for (const PlanRow& r : p.rows) {
         INFO(r.kernel->name << (r.prefiltered ? " prefiltered" : ""));
         REQUIRE(!r.trials.empty());
@@ -63,6 +65,16 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
         CHECK(v.coefficients() == (r.prefiltered ? std::string(r.kernel->name) : std::string("samples")));
         const double again = eval_reference(v, *r.kernel, make_reference(scan, "scan"), scan_points()).rmse;
         CHECK(again == Approx(r.error).epsilon(1e-12));
+        // The candidate's samples are what `bccvol resample SCAN --kernel cc-tricubic` makes
+        // (the default filter: a low-pass onto a coarser lattice; then the prefilter).
+        const Volume made = src.samples(r.spec);
+        const Volume resampled = resample_volume(scan, find_kernel("cc-tricubic"), r.spec, ResampleOptions{});
+        const bool coarser = sample_density(r.spec) < sample_density(scan.spec) * (1 - 1e-9);
+        lowpassed += coarser && made.meta.at("bccvol:filter").rfind("lowpass ", 0) == 0;
+        coarser_rows += coarser;
+        if (!coarser) CHECK(made.meta.at("bccvol:filter") == "point");
+        CHECK(made.meta.at("bccvol:reconstruction").rfind("prefiltered for cc-tricubic", 0) == 0);
+        for (int c = 0; c < made.spec.coset_count(); ++c) REQUIRE(made.coset[c] == resampled.coset[c]);
         // The count at the target lies between the bracketing miss and the hit.
         if (std::isfinite(r.samples_at_target)) {
             CHECK(r.samples_at_target <= double(r.spec.sample_count()) * (1 + 1e-12));
@@ -70,6 +82,8 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
         }
     }
     CHECK(reached >= 6);
+    CHECK(coarser_rows > 0);
+    CHECK(lowpassed == coarser_rows);
     // The pairs follow the registry's counterpart, and the ratio is the quotient of the
     // counts at the target.
     REQUIRE(!p.pairs.empty());
@@ -92,7 +106,7 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
 
 TEST_CASE("plan --reference: PSNR is higher-is-better", "[eval][plan][reference]") {
     const Volume scan = synthetic_scan();
-    const ScanSource src(scan, "scan", find_kernel("cc-trilinear"), scan_points(), true);
+    const ScanSource src(scan, "scan", find_kernel("cc-trilinear"), scan_points());
     PlanOptions o;
     o.metric = ErrorMetric::PSNR;
     o.target = 27;  // dB over the scan's range: an RMSE of about 0.045
@@ -113,7 +127,7 @@ TEST_CASE("plan --reference: PSNR is higher-is-better", "[eval][plan][reference]
     // A function has no peak; a constant scan neither.
     CHECK_THROWS_AS(plan(find_function("ml"), o), UsageError);
     Volume flat(scan.spec);
-    CHECK_THROWS_WITH(plan(ScanSource(flat, "flat", find_kernel("cc-trilinear"), scan_points(), true), o),
+    CHECK_THROWS_WITH(plan(ScanSource(flat, "flat", find_kernel("cc-trilinear"), scan_points()), o),
                       Catch::Contains("constant"));
 }
 

@@ -1,11 +1,10 @@
 #include <eval/plan_source.h>
-#include <prefilter/prefilter.h>
 #include <resample/resample.h>
+#include <resample/resample_volume.h>
 #include <util/error.h>
 #include <util/progress.h>
 
 #include <cmath>
-#include <cstdio>
 
 namespace bcc {
 
@@ -26,30 +25,19 @@ void FunctionSource::check_metric(ErrorMetric m) const {
 }
 
 ScanSource::ScanSource(const Volume& scan, const std::string& name, const Kernel& resample_kernel,
-                       ReferenceOptions eval, bool quiet)
+                       ReferenceOptions eval)
     : scan_(scan), name_(name), kernel_(resample_kernel), eval_(std::move(eval)), ref_(make_reference(scan, name)) {
     check_lattice(kernel_, scan.spec, "the scan '" + name + "' (reconstructed onto every candidate)");
-    if (kernel_.interpolating) {
-        coefficients_ = std::shared_ptr<const Volume>(&scan_, [](const Volume*) {});
-        return;
-    }
-    if (!quiet && Progress::stderr_is_terminal())
-        std::fprintf(stderr, "plan: prefiltering the scan for %s (once, for every candidate)\n", kernel_.name);
-    auto c = std::make_shared<Volume>(scan_);
-    PrefilterOptions po;
-    po.epsilon = default_epsilon(kernel_);
-    if (kernel_.mirror_boundary && po.epsilon == 0) po.boundary = Boundary::Mirror;
-    prefilter(*c, kernel_, po);
-    coefficients_ = std::move(c);
 }
 
 Volume ScanSource::samples(const LatticeSpec& spec) const {
-    // MERGE(h/scan-resample): the one call to switch to the new resample API, i.e.
-    // resample_volume(*coefficients_, kernel_, spec, ResampleOptions{/* filter = default */}),
-    // so that candidates are made as `bccvol resample` makes them (low-pass when coarser).
-    Volume v = resample_volume(*coefficients_, kernel_, spec, true);
-    v.meta["bccvol:coefficients"] = "samples";
-    return v;
+    // As `bccvol resample SCAN --kernel K` makes it: the default filter (a low-pass onto a
+    // coarser lattice), then the prefilter the kernel needs, per candidate, since the
+    // low-pass depends on the candidate's zone.
+    ResampleOptions o;
+    o.quiet = true;
+    o.source_name = name_;
+    return resample_volume(scan_, kernel_, spec, o);
 }
 
 void ScanSource::check_metric(ErrorMetric m) const {

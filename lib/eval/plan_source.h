@@ -7,7 +7,6 @@
 #include <functions/function.h>
 
 #include <cstdint>
-#include <memory>
 #include <string>
 
 namespace bcc {
@@ -44,13 +43,11 @@ private:
 class ScanSource final : public PlanSource {
 public:
     // `scan`: a CC volume of samples (check_reference), which must outlive this. Each
-    // candidate lattice reconstructs it with `resample_kernel`; a kernel that does not
-    // interpolate reconstructs the scan's coefficients for it, made once here (default
-    // epsilon; the recursive mirror-boundary filter where the kernel has one, so that the
-    // scan's faces, cut through the object, do not wrap around). `eval` gives the margin,
-    // the mask and the points of each evaluation (eval_reference).
-    ScanSource(const Volume& scan, const std::string& name, const Kernel& resample_kernel, ReferenceOptions eval,
-               bool quiet);
+    // candidate lattice is made from it as `bccvol resample` makes it (resample_volume with
+    // `resample_kernel` and the default options: a low-pass to the candidate's Nyquist zone
+    // when it is coarser, the prefilter the kernel needs). `eval` gives the margin, the
+    // mask and the points of each evaluation (eval_reference).
+    ScanSource(const Volume& scan, const std::string& name, const Kernel& resample_kernel, ReferenceOptions eval);
     Box box() const override { return scan_.spec.box; }
     std::string describe() const override { return "scan '" + name_ + "'"; }
     Volume samples(const LatticeSpec& spec) const override;
@@ -64,7 +61,6 @@ private:
     const Kernel& kernel_;
     ReferenceOptions eval_;
     Reference ref_;
-    std::shared_ptr<const Volume> coefficients_;  // the scan itself when the kernel interpolates
 };
 
 }  // namespace bcc
