@@ -266,3 +266,59 @@ TEST_CASE("low-pass of the coset-alternating pattern: the BCC zone's vertex freq
             for (float x : v.coset[c]) REQUIRE(x == Approx(kept ? 1.0 - c : 0.5).margin(1e-6));
     }
 }
+
+TEST_CASE("low-pass of a CC source: the half-sample extension (DCT-II) where FFTW is faster, mixed with DCT-I", "[lowpass]") {
+    // The choice: the smaller largest prime factor of n (DCT-II) and n - 1 (DCT-I).
+    CHECK(lowpass_half_sample(256));   // 255 = 3*5*17
+    CHECK(lowpass_half_sample(108));   // 107 prime
+    CHECK(lowpass_half_sample(24));    // 23 prime
+    CHECK_FALSE(lowpass_half_sample(33));  // 32
+    CHECK_FALSE(lowpass_half_sample(129)); // 128
+    CHECK(lowpass_half_sample(1));
+    // Source CC 24x33x24 over [0,1]^3 (x and z half-sample, y whole-sample): the DCT basis
+    // function of frequency k_a on axis a is cos(pi k_a u_a), u_a = (i + 1/2) / n_a or
+    // i / (n_a - 1), of angular frequency pi k_a / (n_a h_a) or pi k_a / ((n_a - 1) h_a).
+    // Target CC 13^3 (step 1/12): the cube |xi_a| <= 12 pi; on x, k = 12 is 11.5 pi (in),
+    // 13 is 12.46 pi (out), so a DCT-I reading of the x axis would misplace both.
+    const Box unit{{0, 0, 0}, {1, 1, 1}};
+    const LatticeSpec target = parse_lattice_size(LatticeKind::CC, "13", unit, 0);
+    const NyquistZone z = nyquist_zone(target);
+    Volume v(parse_lattice_size(LatticeKind::CC, "24x33x24", unit, 0));
+    const auto d = v.spec.stored_dims();
+    const Vec3 h = v.spec.step();
+    std::array<bool, 3> half;
+    for (int a = 0; a < 3; ++a) half[a] = lowpass_half_sample(d[a]);
+    REQUIRE(half == std::array<bool, 3>{true, false, true});
+    auto frequency = [&](const std::array<int, 3>& k) {
+        Vec3 xi;
+        for (int a = 0; a < 3; ++a) xi[a] = kPi * k[a] / ((half[a] ? d[a] : d[a] - 1) * h[a]);
+        return xi;
+    };
+    auto basis = [&](const std::array<int, 3>& k, const std::array<int, 3>& i) {
+        double w = 1;
+        for (int a = 0; a < 3; ++a) w *= std::cos(kPi * k[a] * (half[a] ? (i[a] + 0.5) / d[a] : double(i[a]) / (d[a] - 1)));
+        return w;
+    };
+    for (const auto& [in, out] : {std::pair<std::array<int, 3>, std::array<int, 3>>{{12, 12, 12}, {13, 1, 0}},
+                                  {{3, 0, 1}, {20, 30, 23}},
+                                  {{0, 12, 0}, {0, 13, 12}}}) {
+        INFO("in (" << in[0] << "," << in[1] << "," << in[2] << "), out (" << out[0] << "," << out[1] << "," << out[2] << ")");
+        REQUIRE(z.contains(frequency(in)));
+        REQUIRE_FALSE(z.contains(frequency(out)));
+        for (int k = 0; k < d[2]; ++k)
+            for (int j = 0; j < d[1]; ++j)
+                for (int i = 0; i < d[0]; ++i) v.at(0, i, j, k) = float(0.3 + basis(in, {i, j, k}) + basis(out, {i, j, k}));
+        CHECK(lowpass(v, z, true).removed > 0);
+        double worst = 0, mean = 0, expected_mean = 0;
+        for (int k = 0; k < d[2]; ++k)
+            for (int j = 0; j < d[1]; ++j)
+                for (int i = 0; i < d[0]; ++i) {
+                    const double expected = 0.3 + basis(in, {i, j, k});
+                    worst = std::max(worst, std::fabs(v.at(0, i, j, k) - expected));
+                    mean += v.at(0, i, j, k);
+                    expected_mean += expected;
+                }
+        CHECK(worst < 2e-6);
+        CHECK(mean / v.coset[0].size() == Approx(expected_mean / v.coset[0].size()).margin(1e-6));
+    }
+}

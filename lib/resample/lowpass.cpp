@@ -30,10 +30,9 @@ struct FftwFree {
     void operator()(double* p) const { fftw_free(p); }
 };
 
-// One REDFT00 plan per call: the transform is its own inverse (up to scale), so forward
-// and back share it. Planning goes under a lock (and FFTW's own, made thread-safe here)
-// because FFTW's planner is not reentrant; ESTIMATE leaves the data untouched.
-fftw_plan dct1_plan(const std::array<int, 3>& d, double* data) {
+// Planning goes under a lock (and FFTW's own, made thread-safe here) because FFTW's
+// planner is not reentrant; ESTIMATE leaves the data untouched.
+fftw_plan dct_plan(const std::array<int, 3>& d, double* data, const std::array<fftw_r2r_kind, 3>& kind) {
     static std::mutex mutex;
     static const int threads = [] {
         const int ok = fftw_init_threads();
@@ -44,10 +43,19 @@ fftw_plan dct1_plan(const std::array<int, 3>& d, double* data) {
     const long n = long(d[0]) * d[1] * d[2];
     const long hw = std::max(1u, std::thread::hardware_concurrency());
     if (threads) fftw_plan_with_nthreads(int(std::clamp(n / 32768, 1L, hw)));
-    fftw_plan p = fftw_plan_r2r_3d(d[2], d[1], d[0], data, data, FFTW_REDFT00, FFTW_REDFT00, FFTW_REDFT00, FFTW_ESTIMATE);
+    fftw_plan p = fftw_plan_r2r_3d(d[2], d[1], d[0], data, data, kind[2], kind[1], kind[0], FFTW_ESTIMATE);
     if (!p) throw std::bad_alloc();
     return p;
 }
+
+int largest_prime_factor(int n) {
+    int f = 1;
+    for (int p = 2; p * p <= n; ++p)
+        while (n % p == 0) f = p, n /= p;
+    return n > 1 ? std::max(f, n) : f;
+}
+
+using Plan = std::unique_ptr<std::remove_pointer_t<fftw_plan>, void (*)(fftw_plan)>;
 
 LowpassStats lowpass_cc(Volume& v, const NyquistZone& zone, bool quiet) {
     const auto d = v.spec.stored_dims();
@@ -56,24 +64,33 @@ LowpassStats lowpass_cc(Volume& v, const NyquistZone& zone, bool quiet) {
     std::unique_ptr<double, FftwFree> buf(static_cast<double*>(fftw_malloc(n * sizeof(double))));
     if (!buf) throw std::bad_alloc();
     double* g = buf.get();
-    const fftw_plan plan = dct1_plan(d, g);
-    std::unique_ptr<std::remove_pointer_t<fftw_plan>, void (*)(fftw_plan)> own(plan, fftw_destroy_plan);
+    // Per axis the DCT of its even extension (lowpass.h): DCT-I (REDFT00, its own inverse)
+    // or DCT-II there and DCT-III back (REDFT10, REDFT01).
+    std::array<fftw_r2r_kind, 3> forward, backward;
+    for (int a = 0; a < 3; ++a) {
+        const bool half = lowpass_half_sample(d[a]);
+        forward[a] = half ? FFTW_REDFT10 : FFTW_REDFT00;
+        backward[a] = half ? FFTW_REDFT01 : FFTW_REDFT00;
+    }
+    const Plan there(dct_plan(d, g, forward), fftw_destroy_plan);
+    const Plan back(backward == forward ? nullptr : dct_plan(d, g, backward), fftw_destroy_plan);
     Progress progress("low-pass", 4, quiet);
     const float* f = v.coset[0].data();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t s = r.begin(); s != r.end(); ++s) g[s] = f[s];
     });
-    fftw_execute(plan);
+    fftw_execute(there.get());
     progress.add(1);
-    // DCT-I frequency k_a of n_a samples: xi_a = pi k_a / ((n_a - 1) h_a), k_a = 0..n_a-1,
-    // up to the source's own Nyquist frequency. REDFT00 there and back scales by
-    // 2(n_a - 1) per axis.
+    // Frequency k_a of n_a samples, k_a = 0..n_a-1, up to the source's own Nyquist
+    // frequency: DCT-I xi_a = pi k_a / ((n_a - 1) h_a), there and back scaling by
+    // 2(n_a - 1); DCT-II/III xi_a = pi k_a / (n_a h_a), scaling by 2 n_a.
     const Vec3 h = v.spec.step();
     double scale = 1;
     Vec3 dxi;
     for (int a = 0; a < 3; ++a) {
-        scale *= 2.0 * (d[a] - 1);
-        dxi[a] = kPi / ((d[a] - 1) * h[a]);
+        const int period = lowpass_half_sample(d[a]) ? d[a] : d[a] - 1;
+        scale *= 2.0 * period;
+        dxi[a] = kPi / (period * h[a]);
     }
     tbb::combinable<std::uint64_t> removed(0);
     tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
@@ -91,7 +108,7 @@ LowpassStats lowpass_cc(Volume& v, const NyquistZone& zone, bool quiet) {
         }
     });
     progress.add(1);
-    fftw_execute(plan);
+    fftw_execute(back ? back.get() : there.get());
     progress.add(1);
     float* out = v.coset[0].data();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -172,6 +189,12 @@ LowpassStats lowpass_bcc(Volume& v, const NyquistZone& zone, bool quiet) {
 }
 
 }  // namespace
+
+bool lowpass_half_sample(int n) {
+    // FFTW computes REDFT00 of n through a real DFT of n - 1 and REDFT10/01 through one of
+    // n; a large prime factor costs (Rader, Bluestein) a multiple of a smooth size.
+    return n < 2 || largest_prime_factor(n) < largest_prime_factor(n - 1);
+}
 
 LowpassStats lowpass(Volume& v, const NyquistZone& zone, bool quiet) {
     return v.spec.kind == LatticeKind::CC ? lowpass_cc(v, zone, quiet) : lowpass_bcc(v, zone, quiet);
