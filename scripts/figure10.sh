@@ -4,6 +4,12 @@
 # the prefiltered quintic box spline and the prefiltered tricubic BCC B-spline on the
 # BCC volume against the prefiltered tricubic CC B-spline on the CC one, same view and
 # iso-value. The dense scan rendered with cc-tricubic is the reference.
+# Two rows per image: `point` (pinned: --filter point --force, the raw samples' cubic
+# reconstruction point-sampled, so the images do not move) and `lowpass` (resample's
+# default: the low-pass to the target's zone and the cc-tricubic prefilter). Beside each
+# image its error against the dense scan (eval --reference: RMSE, PSNR, default margin),
+# and, for the lowpass volumes, the BCC/CC sample ratio at equal RMSE: the BCC volume made
+# again at 0.6, 0.8 and 1.25 times the ratio, interpolated log-log to the CC RMSE.
 #
 # usage: scripts/figure10.sh [--ct FILE.nrrd] [--ratio R] [--iso V] [--build DIR] [--out DIR]
 #                            [--quick] [--quiet]
@@ -42,13 +48,29 @@ mkdir -p "$dir"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-step "resample $(basename "$ct") to BCC and CC with $ratio of its samples"
-"$b" resample "$ct" --kernel cc-tricubic --filter point --force --lattice bcc --samples-ratio "$ratio" -q -o "$work/bcc.vdb"
-"$b" resample "$ct" --kernel cc-tricubic --filter point --force --lattice cc --samples-ratio "$ratio" -q -o "$work/cc.vdb"
-step "prefilter for bcc-quintic, bcc-tricubic, cc-tricubic"
-"$b" prefilter "$work/bcc.vdb" --kernel bcc-quintic -q -o "$work/bcc-quintic.vdb"
-"$b" prefilter "$work/bcc.vdb" --kernel bcc-tricubic -q -o "$work/bcc-tricubic.vdb"
-"$b" prefilter "$work/cc.vdb" --kernel cc-tricubic -q -o "$work/cc-tricubic.vdb"
+load_lattices
+for k in bcc-quintic bcc-tricubic cc-tricubic; do by_lattice "$k" x x >/dev/null; done
+
+# make_volumes NAME LATTICE RATIO FILTER: the volume NAME.vdb and its prefiltered copies
+# NAME-KERNEL.vdb for the kernels of its lattice in the figure.
+make_volumes() {
+  local name=$1 lattice=$2 r=$3 filter=$4 extra=()
+  [ "$filter" = point ] && extra=(--force)
+  "$b" resample "$ct" --kernel cc-tricubic --filter "$filter" "${extra[@]}" --lattice "$lattice" --samples-ratio "$r" -q -o "$work/$name.vdb"
+  local k
+  for k in bcc-quintic bcc-tricubic cc-tricubic; do
+    [ "$(by_lattice "$k" cc bcc)" = "$lattice" ] || continue
+    "$b" prefilter "$work/$name.vdb" --kernel "$k" -q -o "$work/$name-$k.vdb"
+  done
+}
+# error_of NAME-KERNEL KERNEL: "rmse psnr" of that volume against the dense scan.
+error_of() { "$b" eval "$work/$1.vdb" --kernel "$2" --reference "$ct" --json | python3 "$here/json_get.py" rmse psnr; }
+
+for filter in point lowpass; do
+  step "resample $(basename "$ct") to BCC and CC with $ratio of its samples, --filter $filter; prefilter"
+  make_volumes "bcc-$filter" bcc "$ratio" "$filter"
+  make_volumes "cc-$filter" cc "$ratio" "$filter"
+done
 "$b" prefilter "$ct" --kernel cc-tricubic -q -o "$work/dense-cc-tricubic.vdb"
 
 view=(--azimuth 90 --elevation 15 --size "$size" --iso "$iso" -q)
@@ -57,22 +79,56 @@ view=(--azimuth 90 --elevation 15 --size "$size" --iso "$iso" -q)
   echo
   echo "Source: $("$b" info "$ct" | sed -n 2p | sed 's/^ *lattice *//'). The paper used the carp CT (BCC 129x129x258"
   echo "≈ 4293k against CC 164^3 ≈ 4411k); here both versions have about $ratio of the scan's samples."
+  echo "RMSE and PSNR: \`bccvol eval VOLUME --kernel K --reference SCAN\` (default margin, every scan point inside it)."
   echo
-  echo "| image | lattice | samples | kernel (prefiltered) | render ms |"
-  echo "|---|---|---|---|---|"
+  echo "| image | filter | lattice | samples | kernel (prefiltered) | RMSE | PSNR dB | render ms |"
+  echo "|---|---|---|---|---|---|---|---|"
 } > "$dir/figure10.md.tmp"
-for item in "bcc-quintic:bcc-quintic" "bcc-tricubic:bcc-tricubic" "cc-tricubic:cc-tricubic" "dense-cc-tricubic:cc-tricubic"; do
-  name=${item%%:*}
-  kernel=${item##*:}
-  step "render $name"
+rows="bcc-point-bcc-quintic:bcc-quintic:point bcc-point-bcc-tricubic:bcc-tricubic:point cc-point-cc-tricubic:cc-tricubic:point
+bcc-lowpass-bcc-quintic:bcc-quintic:lowpass bcc-lowpass-bcc-tricubic:bcc-tricubic:lowpass cc-lowpass-cc-tricubic:cc-tricubic:lowpass
+dense-cc-tricubic:cc-tricubic:reference"
+for item in $rows; do
+  IFS=: read -r name kernel filter <<< "$item"
+  # The point images keep their old names.
+  case $filter in point) image=$kernel ;; lowpass) image=lowpass-$kernel ;; *) image=$name ;; esac
+  step "render $image"
   t0=$(date +%s%N)
-  "$b" render "$work/$name.vdb" --kernel "$kernel" "${view[@]}" -o "$dir/$name.png"
+  "$b" render "$work/$name.vdb" --kernel "$kernel" "${view[@]}" -o "$dir/$image.png"
   ms=$(( ($(date +%s%N) - t0) / 1000000 ))
   lat=$("$b" info "$work/$name.vdb" --json | python3 "$here/json_get.py" lattice size samples)
   set -- $lat
-  echo "| ![$name]($name.png) | $1 $2 | $3 | $kernel | $ms |" >> "$dir/figure10.md.tmp"
+  if [ "$filter" = reference ]; then
+    rmse="(reference)"; psnr=""
+  else
+    set -- $lat $(error_of "$name" "$kernel")
+    rmse=$(printf '%.3f' "$4"); psnr=$(printf '%.2f' "$5")
+  fi
+  echo "| ![$image]($image.png) | $filter | $1 $2 | $3 | $kernel | $rmse | $psnr | $ms |" >> "$dir/figure10.md.tmp"
 done
-echo >> "$dir/figure10.md.tmp"
-echo "The last row is the dense scan itself (reference). Render time is the whole command on this machine's GL renderer." >> "$dir/figure10.md.tmp"
+
+step "the BCC/CC sample ratio at equal RMSE (lowpass, the default)"
+curve="$work/curve.txt"
+: > "$curve"
+for f in 0.6 0.8 1.25; do
+  r=$(awk -v a="$ratio" -v f="$f" 'BEGIN { printf "%.6g", a * f }')
+  make_volumes "bcc-x$f" bcc "$r" lowpass
+done
+for k in bcc-quintic bcc-tricubic; do
+  for name in bcc-x0.6 bcc-x0.8 bcc-lowpass bcc-x1.25; do
+    n=$("$b" info "$work/$name.vdb" --json | python3 "$here/json_get.py" samples)
+    echo "$k $n $(error_of "$name-$k" "$k" | cut -d' ' -f1)" >> "$curve"
+  done
+done
+n=$("$b" info "$work/cc-lowpass.vdb" --json | python3 "$here/json_get.py" samples)
+echo "cc-tricubic $n $(error_of cc-lowpass-cc-tricubic cc-tricubic | cut -d' ' -f1)" >> "$curve"
+{
+  echo
+  echo "The last row is the dense scan itself (reference). Render time is the whole command on this machine's GL renderer."
+  echo
+  echo "**BCC/CC sample ratio at equal RMSE** (lowpass volumes, each kernel prefiltered): the BCC volume"
+  echo "made at 0.6, 0.8, 1 and 1.25 times the ratio, its RMSE interpolated log-log to the CC one's."
+  echo
+  python3 "$here/equal_error.py" --against cc-tricubic < "$curve"
+} >> "$dir/figure10.md.tmp"
 mv "$dir/figure10.md.tmp" "$dir/figure10.md"
 step "wrote $dir/figure10.md and the images"

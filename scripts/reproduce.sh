@@ -80,6 +80,8 @@ steps() {
   run_step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
   run_step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
   run_step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
+  run_step figure-9         "$here/figure9.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
+  run_step scan-filters     "$py" "$here/scan_filters.py" --build "$build" --out "$out" --ct "$ct" "${q[@]}" --quiet
   run_step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet
   run_step sweep            "$py" "$here/sweep_accuracy.py" --build "$build" --out "$out" --sizes "$sizes" --samples "$samples" --quiet
   run_step scaling          "$py" "$here/scaling.py" --build "$build" --out "$out" "${q[@]}"

@@ -54,4 +54,24 @@ runs = lib.read_jsonl(os.path.join(res, "table4.jsonl"))
 # every kernel on the samples and each one that needs a prefilter prefiltered, at 2 pads
 expected = 2 * (len(registry) + sum(not k["interpolating"] for k in registry))
 assert len(runs) == expected, (len(runs), expected)
+# The scan: point against lowpass for every kernel at both ratios, errors from runs.
+scan_rows = list(csv.DictReader(open(os.path.join(res, "scan_filters.csv"))))
+assert sorted((r["kernel"], r["ratio"]) for r in scan_rows) == sorted(
+    (k["name"], ratio) for k in registry for ratio in ("0.7", "0.5")), scan_rows
+for r in scan_rows:
+    for key in ("rmse_point", "rmse_lowpass", "l2_point", "l2_lowpass"):
+        assert float(r[key]) > 0, r
+    assert abs(float(r["l2_point"]) - float(r["rmse_point"]) ** 2) <= 1e-4 * float(r["l2_point"]), r
+    checked += 1
+# Figures 9 and 10: every image but the reference has its RMSE and PSNR beside it.
+for name, images in (("figure9/figure9.md", 3), ("figure10/figure10.md", 6)):
+    rows = [l for l in open(os.path.join(res, name)) if l.startswith("| ") and "![" in l]
+    measured = [l for l in rows if "(reference)" not in l]
+    assert len(measured) == images and len(rows) == images + 1, (name, rows)
+    for l in measured:
+        cells = [c.strip() for c in l.strip().strip("|").split("|")]
+        numbers = [c for c in cells if re.fullmatch(r"-?[0-9.]+", c)]
+        assert len(numbers) >= 3, (name, l)  # samples or RMSE, PSNR, ms
+        checked += 1
+assert "BCC/CC" in open(os.path.join(res, "figure10", "figure10.md")).read()
 print("test_reproduce: %d table cells checked, %d report links exist" % (checked, len(links)))
