@@ -96,6 +96,7 @@ add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<
 add_test(NAME build.test_names COMMAND ${CMAKE_SOURCE_DIR}/tests/test_names.sh $<TARGET_FILE:bccvol-tests>)
 add_test(NAME build.configure_clean COMMAND ${CMAKE_SOURCE_DIR}/tests/test_configure_clean.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
+add_test(NAME scripts.equal_error COMMAND ${CMAKE_SOURCE_DIR}/tests/test_equal_error.py)
 add_test(NAME docs.design_refs COMMAND ${CMAKE_SOURCE_DIR}/tests/test_design_refs.sh ${CMAKE_SOURCE_DIR})
 # Interop (issue 10): files bccvol writes, read by vdb_print, teem-unu and exrheader; Teem's
 # NRRDs read by bccvol. Skipped (77) only when the tool is missing (make deps installs it) or,

@@ -123,8 +123,9 @@ const char* const kHowFunction =
     "target, then bisected four times between the last miss and the first hit (the error is taken to\n"
     "fall with resolution); ties in samples go to the lower error.";
 const char* const kHowScan =
-    "how: every candidate lattice is the scan reconstructed there (with the resample kernel, from the\n"
-    "scan's coefficients for it, made once), prefiltered where the row says so, and measured against the\n"
+    "how: every candidate lattice is made from the scan as bccvol resample makes it (the resample kernel;\n"
+    "a low-pass to the lattice's Nyquist zone when it is coarser than the scan, then the kernel's\n"
+    "prefilter), prefiltered where the row says so, and measured against the\n"
     "scan at its own grid points inside the box less the margin (eval --reference). For each kernel the\n"
     "sample count was doubled from 4096 until the error met the target, then bisected four times between\n"
     "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the\n"
