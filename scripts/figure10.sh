@@ -79,7 +79,10 @@ view=(--azimuth 90 --elevation 15 --size "$size" --iso "$iso" -q)
   echo
   echo "Source: $("$b" info "$ct" | sed -n 2p | sed 's/^ *lattice *//'). The paper used the carp CT (BCC 129x129x258"
   echo "≈ 4293k against CC 164^3 ≈ 4411k); here both versions have about $ratio of the scan's samples."
-  echo "RMSE and PSNR: \`bccvol eval VOLUME --kernel K --reference SCAN\` (default margin, every scan point inside it)."
+  echo "Rows \`point\`: the pinned images (\`--filter point --force\`: the raw samples' approximating cubic"
+  echo "reconstruction, point-sampled); rows \`lowpass\`: resample's default (low-pass to the target's zone, the"
+  echo "cc-tricubic prefilter). RMSE and PSNR: \`bccvol eval VOLUME --kernel K --reference SCAN\` (default margin,"
+  echo "every scan point inside it)."
   echo
   echo "| image | filter | lattice | samples | kernel (prefiltered) | RMSE | PSNR dB | render ms |"
   echo "|---|---|---|---|---|---|---|---|"
@@ -103,7 +106,8 @@ for item in $rows; do
     set -- $lat $(error_of "$name" "$kernel")
     rmse=$(printf '%.3f' "$4"); psnr=$(printf '%.2f' "$5")
   fi
-  echo "| ![$image]($image.png) | $filter | $1 $2 | $3 | $kernel | $rmse | $psnr | $ms |" >> "$dir/figure10.md.tmp"
+  label=$filter; [ "$filter" = point ] && label="point, --force"; [ "$filter" = lowpass ] && label="lowpass (default)"
+  echo "| ![$image]($image.png) | $label | $1 $2 | $3 | $kernel | $rmse | $psnr | $ms |" >> "$dir/figure10.md.tmp"
 done
 
 step "the BCC/CC sample ratio at equal RMSE (lowpass, the default)"
