@@ -278,10 +278,12 @@ TEST_CASE("low-pass of a CC source: the half-sample extension (DCT-II) where FFT
     // Source CC 24x33x24 over [0,1]^3 (x and z half-sample, y whole-sample): the DCT basis
     // function of frequency k_a on axis a is cos(pi k_a u_a), u_a = (i + 1/2) / n_a or
     // i / (n_a - 1), of angular frequency pi k_a / (n_a h_a) or pi k_a / ((n_a - 1) h_a).
-    // Target CC 13^3 (step 1/12): the cube |xi_a| <= 12 pi; on x, k = 12 is 11.5 pi (in),
-    // 13 is 12.46 pi (out), so a DCT-I reading of the x axis would misplace both.
+    // Target CC 13^3 over [0,1.04]^3 (step 0.0867): the cube |xi_a| <= 11.54 pi. On x and z,
+    // k = 12 is 11.5 pi (in) and 13 is 12.46 pi (out); read as DCT-I, k = 12 would be 12 pi
+    // and removed. On y, k = 11 is in and 12 out.
     const Box unit{{0, 0, 0}, {1, 1, 1}};
-    const LatticeSpec target = parse_lattice_size(LatticeKind::CC, "13", unit, 0);
+    const LatticeSpec target = parse_lattice_size(LatticeKind::CC, "13", Box{{0, 0, 0}, {1.04, 1.04, 1.04}}, 0);
+    REQUIRE_FALSE(nyquist_zone(target).contains({12 * kPi, 0, 0}));
     const NyquistZone z = nyquist_zone(target);
     Volume v(parse_lattice_size(LatticeKind::CC, "24x33x24", unit, 0));
     const auto d = v.spec.stored_dims();
@@ -299,9 +301,9 @@ TEST_CASE("low-pass of a CC source: the half-sample extension (DCT-II) where FFT
         for (int a = 0; a < 3; ++a) w *= std::cos(kPi * k[a] * (half[a] ? (i[a] + 0.5) / d[a] : double(i[a]) / (d[a] - 1)));
         return w;
     };
-    for (const auto& [in, out] : {std::pair<std::array<int, 3>, std::array<int, 3>>{{12, 12, 12}, {13, 1, 0}},
+    for (const auto& [in, out] : {std::pair<std::array<int, 3>, std::array<int, 3>>{{12, 11, 12}, {13, 1, 0}},
                                   {{3, 0, 1}, {20, 30, 23}},
-                                  {{0, 12, 0}, {0, 13, 12}}}) {
+                                  {{0, 11, 0}, {0, 12, 12}}}) {
         INFO("in (" << in[0] << "," << in[1] << "," << in[2] << "), out (" << out[0] << "," << out[1] << "," << out[2] << ")");
         REQUIRE(z.contains(frequency(in)));
         REQUIRE_FALSE(z.contains(frequency(out)));
