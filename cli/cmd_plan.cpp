@@ -127,12 +127,19 @@ const char* const kHowFunction =
     "target, then bisected four times between the last miss and the first hit (the error is taken to\n"
     "fall with resolution); ties in samples go to the lower error.";
 const char* const kHowScan =
-    "how: every candidate lattice is the scan reconstructed there (with the resample kernel, from the\n"
-    "scan's coefficients for it, made once), prefiltered or quasi-interpolated where the row says so, and\n"
-    "measured against the scan at its own grid points inside the box less the margin (eval --reference).\n"
-    "For each kernel the sample count was doubled from 4096 until the error met the target, then bisected\n"
-    "four times between the last miss and the first hit (the error is taken to fall with resolution); the\n"
-    "lattices of the doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
+    "how: every candidate lattice is made from the scan as bccvol resample makes it (the resample kernel;
+"
+    "a low-pass to the lattice's Nyquist zone when it is coarser than the scan, then the kernel's
+"
+    "prefilter), prefiltered or quasi-interpolated where the row says so, and measured against the
+"
+    "scan at its own grid points inside the box less the margin (eval --reference). For each kernel the
+"
+    "sample count was doubled from 4096 until the error met the target, then bisected four times between
+"
+    "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the
+"
+    "doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
 const char* const kHowCommon =
     "candidates: every kernel on the samples; prefiltered (the exact prefilter, default epsilon) where it\n"
     "does not interpolate; quasi-interpolated (prefilter --method quasi, its default filter) where it has a\n"
@@ -252,7 +259,7 @@ void run(const PlanArgs& a) {
     if (ro.margin && !(*ro.margin >= 0)) throw UsageError("--margin: expected a world distance >= 0");
     // No lattice beyond the scan's own sample count unless asked: that stores more than the scan.
     if (!a.max_opt->count()) o.max_samples = std::max(4096.0, double(scan.spec.sample_count()));
-    const ScanSource src(scan, a.reference, k, ro, a.quiet);
+    const ScanSource src(scan, a.reference, k, ro);
     run_plan(a, src, o);
 }
 
