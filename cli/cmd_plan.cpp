@@ -127,18 +127,12 @@ const char* const kHowFunction =
     "target, then bisected four times between the last miss and the first hit (the error is taken to\n"
     "fall with resolution); ties in samples go to the lower error.";
 const char* const kHowScan =
-    "how: every candidate lattice is made from the scan as bccvol resample makes it (the resample kernel;
-"
-    "a low-pass to the lattice's Nyquist zone when it is coarser than the scan, then the kernel's
-"
-    "prefilter), prefiltered or quasi-interpolated where the row says so, and measured against the
-"
-    "scan at its own grid points inside the box less the margin (eval --reference). For each kernel the
-"
-    "sample count was doubled from 4096 until the error met the target, then bisected four times between
-"
-    "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the
-"
+    "how: every candidate lattice is made from the scan as bccvol resample makes it (the resample kernel;\n"
+    "a low-pass to the lattice's Nyquist zone when it is coarser than the scan, then the kernel's\n"
+    "prefilter), prefiltered or quasi-interpolated where the row says so, and measured against the\n"
+    "scan at its own grid points inside the box less the margin (eval --reference). For each kernel the\n"
+    "sample count was doubled from 4096 until the error met the target, then bisected four times between\n"
+    "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the\n"
     "doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
 const char* const kHowCommon =
     "candidates: every kernel on the samples; prefiltered (the exact prefilter, default epsilon) where it\n"
