@@ -1,6 +1,6 @@
 // Quartic box spline (Kim 2013; CPU: box_spline_quartic.cpp for the kernel and the B-form,
 // box_spline_quartic_pp.cpp for the pp-form, box_spline_quartic_tails.h for the derivation):
-// 30 NN fetches.
+// 30 NN fetches, or 16 LIN fetches.
 #include "box_spline.glsl"
 
 // The 30 support points for x >= y >= z in [0,1]^3, doubled-grid offsets from the origin in
@@ -37,34 +37,36 @@ float tail3_opposite(float x, float y, float z) {
     return d * d * d * (2.0 * x - y - z) * (1.0 / 24.0);
 }
 
-#ifdef FORM_B
-// 8 x the weight of even slot k at x >= y >= z: the coefficient of that cell's sample in
-// the per-coset sum once its tensor differences are expanded.
-float quartic_even_weight(int k, float x, float y, float z) {
-    if (k == 0)
-        return 4.0 - tail1_near(x) - tail1_near(y) - tail1_near(z) - tail1_far(x) - tail1_far(y) - tail1_far(z) +
-               tail2_same(x, y) + tail2_same(x, z) + tail2_same(y, z) + tail2_opposite(x, y) + tail2_opposite(x, z) +
-               tail2_opposite(y, z) - tail3_same(x, y, z) - tail3_opposite(x, y, z);
-    if (k == 1)
-        return tail1_near(x) - tail2_same(x, y) - tail2_same(x, z) - tail2_opposite(x, y) - tail2_opposite(x, z) +
-               tail3_same(x, y, z) + tail3_opposite(x, y, z);
-    if (k == 2)
-        return tail1_near(y) - tail2_same(x, y) - tail2_same(y, z) - tail2_opposite(y, z) + tail3_same(x, y, z) +
-               tail3_opposite(x, y, z);
-    if (k == 3) return tail1_near(z) - tail2_same(x, z) - tail2_same(y, z) + tail3_same(x, y, z);
-    if (k == 4) return tail1_far(x);
-    if (k == 5) return tail1_far(y) - tail2_opposite(x, y);
-    if (k == 6) return tail1_far(z) - tail2_opposite(x, z) - tail2_opposite(y, z) + tail3_opposite(x, y, z);
-    if (k == 7) return tail2_same(x, y) - tail3_same(x, y, z) - tail3_opposite(x, y, z);
-    if (k == 8) return tail2_same(x, z) - tail3_same(x, y, z);
-    if (k == 9) return tail2_same(y, z) - tail3_same(x, y, z);
-    if (k == 10) return tail2_opposite(x, y);
-    if (k == 11) return tail2_opposite(x, z) - tail3_opposite(x, y, z);
-    if (k == 12) return tail2_opposite(y, z) - tail3_opposite(x, y, z);
-    if (k == 13) return tail3_same(x, y, z);
-    return tail3_opposite(x, y, z);
+#if defined(FORM_B) || defined(FETCH_LIN)
+// 8 x the weights of the even slots at x >= y >= z: the coefficient of each cell's sample in
+// the per-coset sum once its tensor differences are expanded. The tails once, then sums of
+// them without branches: an if-chain on the slot, inlined at each of the B-form's 30 x 30
+// stencil compares, made llvmpipe's compiler run for minutes in gigabytes.
+void quartic_even_weights(float x, float y, float z, out float w[15]) {
+    float nx = tail1_near(x), ny = tail1_near(y), nz = tail1_near(z);
+    float fx = tail1_far(x), fy = tail1_far(y), fz = tail1_far(z);
+    float sxy = tail2_same(x, y), sxz = tail2_same(x, z), syz = tail2_same(y, z);
+    float oxy = tail2_opposite(x, y), oxz = tail2_opposite(x, z), oyz = tail2_opposite(y, z);
+    float s3 = tail3_same(x, y, z), o3 = tail3_opposite(x, y, z);
+    w[0] = 4.0 - nx - ny - nz - fx - fy - fz + sxy + sxz + syz + oxy + oxz + oyz - s3 - o3;
+    w[1] = nx - sxy - sxz - oxy - oxz + s3 + o3;
+    w[2] = ny - sxy - syz - oyz + s3 + o3;
+    w[3] = nz - sxz - syz + s3;
+    w[4] = fx;
+    w[5] = fy - oxy;
+    w[6] = fz - oxz - oyz + o3;
+    w[7] = sxy - s3 - o3;
+    w[8] = sxz - s3;
+    w[9] = syz - s3;
+    w[10] = oxy;
+    w[11] = oxz - o3;
+    w[12] = oyz - o3;
+    w[13] = s3;
+    w[14] = o3;
 }
+#endif
 
+#ifdef FORM_B
 // The kernel: the weight of the lattice point at the origin in p's cube frame.
 float bsp_quartic(vec3 p) {
     CubeFocus f = cube_focus(p);
@@ -72,11 +74,15 @@ float bsp_quartic(vec3 p) {
     ivec3 o = f.origin;
     ivec3 m = -ivec3(o.x * f.ex.x + o.y * f.ex.y + o.z * f.ex.z, o.x * f.ey.x + o.y * f.ey.y + o.z * f.ey.z,
                      o.x * f.ez.x + o.y * f.ez.y + o.z * f.ez.z);
+    int slot = -1;
     for (int s = 0; s < 30; ++s)
-        if (QUARTIC_STENCIL[s] == m)
-            return 0.125 * ((s & 1) == 1 ? quartic_even_weight(s >> 1, 1.0 - f.z, 1.0 - f.y, 1.0 - f.x)
-                                         : quartic_even_weight(s >> 1, f.x, f.y, f.z));
-    return 0.0;
+        if (QUARTIC_STENCIL[s] == m) slot = s;
+    if (slot < 0) return 0.0;
+    // Odd slots are the even ones of the point reflection (1,1,1) - (z, y, x).
+    bool odd = (slot & 1) == 1;
+    float w[15];
+    quartic_even_weights(odd ? 1.0 - f.z : f.x, odd ? 1.0 - f.y : f.y, odd ? 1.0 - f.x : f.z, w);
+    return 0.125 * w[slot >> 1];
 }
 
 float bcc_quartic(vec3 p) {
@@ -87,6 +93,38 @@ float bcc_quartic(vec3 p) {
         sum += bcc_fetch(g) * bsp_quartic(vec3(g) - p);
     }
     return sum;
+}
+
+#elif defined(FETCH_LIN)
+// Each coset's 15 points as 7 pairs one coset step apart along an axis (even slots 2i and
+// 2j; the odd slots 2i+1, 2j+1 pair alike, being their point reflection) and one single
+// point, slot 8 / 9: 15 is odd, so 8 fetches per coset is the least that pairs reach. The
+// weights are >= 0 (tests/test_kernel_traits.cpp); the single point is a LIN fetch at
+// its texel's centre.
+const ivec2 QUARTIC_PAIRS[7] = ivec2[7](ivec2(0, 6), ivec2(1, 11), ivec2(2, 12), ivec2(3, 9), ivec2(5, 10),
+                                        ivec2(7, 14), ivec2(8, 13));
+
+float bcc_quartic(vec3 p) {
+    CubeFocus f = cube_focus(p);
+    float we[15], wo[15];
+    quartic_even_weights(f.x, f.y, f.z, we);
+    quartic_even_weights(1.0 - f.z, 1.0 - f.y, 1.0 - f.x, wo);
+    bool origin_odd = (f.origin.x & 1) == 1;
+    vec3 qa, qb;
+    float wa, wb;
+    ivec3 ga = quartic_point(f, QUARTIC_STENCIL[8]), gb = quartic_point(f, QUARTIC_STENCIL[9]);
+    lin_pair(ga, ga, we[4], 0.0, qa, wa);
+    lin_pair(gb, gb, wo[4], 0.0, qb, wb);
+    float sum = lin_two_cosets(origin_odd, qa, wa, qb, wb);
+    for (int k = 0; k < 7; ++k) {
+        ivec2 s = 2 * QUARTIC_PAIRS[k];
+        lin_pair(quartic_point(f, QUARTIC_STENCIL[s.x]), quartic_point(f, QUARTIC_STENCIL[s.y]), we[s.x >> 1],
+                 we[s.y >> 1], qa, wa);
+        lin_pair(quartic_point(f, QUARTIC_STENCIL[s.x + 1]), quartic_point(f, QUARTIC_STENCIL[s.y + 1]),
+                 wo[s.x >> 1], wo[s.y >> 1], qb, wb);
+        sum += lin_two_cosets(origin_odd, qa, wa, qb, wb);
+    }
+    return 0.125 * sum;
 }
 
 #else

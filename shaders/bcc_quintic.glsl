@@ -1,5 +1,5 @@
 // Quintic box spline (§3.2.2; CPU: box_spline_quintic.cpp for Algorithm 1 and the B-form,
-// box_spline_quintic_pp.cpp for the pp-form): 32 NN fetches.
+// box_spline_quintic_pp.cpp for the pp-form): 32 NN fetches, or 16 LIN fetches.
 #include "box_spline.glsl"
 
 // The 32 support points for a focus: BCC coordinates relative to its base in the sorted
@@ -19,7 +19,7 @@ ivec3 quintic_point(Focus f, int s) {
     return f.base + m.x * f.xa + m.y * f.xb + m.z * f.xc;
 }
 
-#ifdef FORM_B
+#if defined(FORM_B) || defined(FETCH_LIN)
 // The pieces of Eqs. (7)-(10) times 960 (mu = 1/960, nu = 2/960, eta = 4/960), on the
 // fundamental domain x >= y >= z >= 0.
 float cube(float t) { return t * t * t; }
@@ -56,13 +56,44 @@ float bsp_quintic(vec3 p) {
         r = piece_b(x, y, z);
     return r * (1.0 / 960.0);
 }
+#endif
 
+#ifdef FORM_B
 float bcc_quintic(vec3 p) {
     Focus f = box_focus(p);
     float sum = 0.0;
     for (int s = 0; s < 32; ++s) {
         ivec3 g = quintic_point(f, s);
         sum += bcc_fetch(g) * bsp_quintic(vec3(g) - p);
+    }
+    return sum;
+}
+
+#elif defined(FETCH_LIN)
+// The 32 stencil points as 16 pairs one coset step apart along an axis (stencil offsets
+// differing by (1,1,0), (1,0,1) or (0,1,1): xi_i + xi_j = 2 e_k), a perfect matching of each
+// coset's 16 points; pairs 0-7 on the base's coset (even offset sums), 8-15 on the other.
+// The weights are the kernel's values (B-form), >= 0; one LIN fetch per pair.
+const ivec2 QUINTIC_PAIRS[16] = ivec2[16](ivec2(0, 3), ivec2(1, 4), ivec2(2, 7), ivec2(5, 11), ivec2(6, 12),
+                                          ivec2(8, 13), ivec2(9, 14), ivec2(10, 15), ivec2(16, 18), ivec2(17, 20),
+                                          ivec2(19, 24), ivec2(21, 26), ivec2(22, 23), ivec2(25, 27),
+                                          ivec2(28, 30), ivec2(29, 31));
+
+void quintic_pair(Focus f, vec3 p, int k, out vec3 q, out float w) {
+    ivec3 g1 = quintic_point(f, QUINTIC_PAIRS[k].x), g2 = quintic_point(f, QUINTIC_PAIRS[k].y);
+    lin_pair(g1, g2, bsp_quintic(vec3(g1) - p), bsp_quintic(vec3(g2) - p), q, w);
+}
+
+float bcc_quintic(vec3 p) {
+    Focus f = box_focus(p);
+    bool base_odd = (f.base.x & 1) == 1;
+    float sum = 0.0;
+    for (int k = 0; k < 8; ++k) {
+        vec3 qa, qb;
+        float wa, wb;
+        quintic_pair(f, p, k, qa, wa);
+        quintic_pair(f, p, k + 8, qb, wb);
+        sum += lin_two_cosets(base_odd, qa, wa, qb, wb);
     }
     return sum;
 }

@@ -3,7 +3,7 @@
 // lattice is Z^3 and both splines are one polynomial per Kuhn tetrahedron: sorting the
 // fractional parts of p' (the focus) names the tetrahedron and, for every support point
 // at once, which piece of the kernel applies.
-#include "storage_bcc_interleaved.glsl"
+#include "storage_bcc_box.glsl"
 
 // The columns of M (Eq. 1): xi_1, xi_2, xi_3.
 const ivec3 XI[3] = ivec3[3](ivec3(1, 1, -1), ivec3(1, -1, 1), ivec3(-1, 1, 1));

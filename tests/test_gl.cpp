@@ -148,13 +148,17 @@ TEST_CASE("gl: backend and fetch names, and variants that do not exist are usage
     CHECK_THROWS_WITH(parse_gl_backend("glx"), Catch::Contains("expected auto, egl or osmesa"));
     CHECK(parse_fetch("lin") == Fetch::LIN);
     CHECK_THROWS_WITH(parse_fetch("cubic"), Catch::Contains("expected nn or lin"));
-    CHECK_THROWS_WITH(check_variant({find_kernel("bcc-quintic"), Form::PP, Fetch::LIN}), Catch::Contains("n.a."));
+    CHECK_THROWS_WITH(check_variant({find_kernel("bcc-nearest"), Form::PP, Fetch::LIN}), Catch::Contains("n.a."));
     CHECK_THROWS_AS(check_variant({find_kernel("cc-tricubic"), Form::B, Fetch::LIN}), UsageError);
     CHECK_NOTHROW(check_variant({find_kernel("bcc-tricubic"), Form::PP, Fetch::LIN}));
-    CHECK(texture_layout(find_kernel("cc-tricubic")) == TextureLayout::Cc);
-    CHECK(texture_layout(find_kernel("bcc-tricubic")) == TextureLayout::BccCosets);
-    CHECK(texture_layout(find_kernel("bcc-quintic")) == TextureLayout::BccInterleaved);
-    CHECK(texture_layout(find_kernel("bcc-nearest")) == TextureLayout::BccInterleaved);
+    CHECK(texture_layout(find_kernel("cc-tricubic"), Fetch::LIN) == TextureLayout::Cc);
+    CHECK(texture_layout(find_kernel("bcc-tricubic"), Fetch::NN) == TextureLayout::BccCosets);
+    CHECK(texture_layout(find_kernel("bcc-tricubic"), Fetch::LIN) == TextureLayout::BccCosets);
+    // The box splines read the paper's interleaved texture with NN fetches, the coset
+    // textures with LIN fetches.
+    CHECK(texture_layout(find_kernel("bcc-quintic"), Fetch::NN) == TextureLayout::BccInterleaved);
+    CHECK(texture_layout(find_kernel("bcc-quintic"), Fetch::LIN) == TextureLayout::BccCosets);
+    CHECK(texture_layout(find_kernel("bcc-nearest"), Fetch::NN) == TextureLayout::BccInterleaved);
 }
 
 TEST_CASE("gl: every kernel file is embedded and named as the registry says", "[gl]") {
@@ -254,7 +258,7 @@ TEST_CASE("gl: bccvol eval --backend gl and bccvol info --gl", "[gl][cli]") {
     const std::string vol = t.path + "/b.vdb";
     REQUIRE(bccvol("resample --function ml --lattice bcc --size 8x8x16 --pad 2 -o " + vol + " -q", out) == 0);
     // Usage errors come before any context is made.
-    CHECK(bccvol("eval " + vol + " --kernel bcc-quintic --backend gl --fetch lin", out) == 2);
+    CHECK(bccvol("eval " + vol + " --kernel bcc-nearest --backend gl --fetch lin", out) == 2);
     CHECK_THAT(out, Catch::Contains("n.a."));
     CHECK(bccvol("eval " + vol + " --kernel bcc-linear --fetch lin", out) == 2);
     CHECK_THAT(out, Catch::Contains("expected --backend gl"));
@@ -268,6 +272,10 @@ TEST_CASE("gl: bccvol eval --backend gl and bccvol info --gl", "[gl][cli]") {
         CHECK_THAT(out, Catch::Contains("\"gl_path\": \"osmesa\""));
         for (const char* fetch : {"nn", "lin"}) {
             CHECK(bccvol("eval " + vol + " --kernel bcc-tricubic --backend gl --fetch " + fetch + " --json --force", out) ==
+                  0);
+            CHECK_THAT(out, Catch::Contains(std::string("\"fetch\": \"") + fetch + "\""));
+            // A box spline too: LIN on the coset textures, NN on the interleaved one.
+            CHECK(bccvol("eval " + vol + " --kernel bcc-linear --backend gl --fetch " + fetch + " --json --force", out) ==
                   0);
             CHECK_THAT(out, Catch::Contains("\"backend\": \"gl\"") && Catch::Contains("\"l1_mean\"") &&
                                 Catch::Contains(std::string("\"fetch\": \"") + fetch + "\"") &&

@@ -11,7 +11,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -76,6 +78,36 @@ TEST_CASE("fetch counts agree with the paper's Table 1 wherever the paper lists 
     }
     CHECK(rows >= 12);
     CHECK_THROWS_WITH(find_kernel("bcc-cubic"), Catch::Contains("expected one of") && Catch::Contains(kernels()[0].name));
+}
+
+// A LIN fetch stands for w_a f(a) + w_b f(b) only where w_a, w_b >= 0 (t = w_b / (w_a +
+// w_b) must lie in [0, 1]); the shaders merge the weights of the lattice points a kernel
+// covers, so every kernel with LIN fetches must be non-negative wherever it is evaluated:
+// every merged pair, on every polynomial piece. Random offsets over the support's cube,
+// and offsets on the knot planes' grid, where pieces meet and round-off is largest.
+TEST_CASE("a kernel with LIN fetches is non-negative everywhere on its support", "[kernels][traits]") {
+    std::mt19937 rng(17);
+    int checked = 0;
+    for (const Kernel& k : kernels()) {
+        if (k.fetch_lin == 0) continue;
+        INFO(k.name);
+        ++checked;
+        const double r = k.support_radius;
+        std::uniform_real_distribution<double> u(-r, r);
+        double lowest = 0, top = 0;
+        for (int i = 0; i < 200000; ++i) {
+            const double v = k.value({u(rng), u(rng), u(rng)});
+            lowest = std::min(lowest, v);
+            top = std::max(top, v);
+        }
+        const int n = int(8 * r);  // steps of 1/8: every knot plane is on this grid
+        for (int x = -n; x <= n; ++x)
+            for (int y = -n; y <= n; ++y)
+                for (int z = -n; z <= n; ++z) lowest = std::min(lowest, k.value({x / 8.0, y / 8.0, z / 8.0}));
+        CHECK(top > 0);
+        CHECK(lowest >= -1e-12 * top);
+    }
+    CHECK(checked >= 3);
 }
 
 TEST_CASE("the default epsilon is nonzero exactly where the spectrum has a zero", "[kernels][traits][prefilter]") {

@@ -17,7 +17,8 @@ void check_variant(const KernelVariant& v) {
         throw UsageError("kernel '" + std::string(v.kernel.name) +
                          "' has no LIN-fetch form (Table 1: n.a.); expected --fetch nn");
     if (v.form == Form::B)
-        throw UsageError("--fetch lin computes the separable weights (pp-form); expected --form pp with --fetch lin");
+        throw UsageError("--fetch lin is a variant of its own (the weights merged per fetch), run as --form pp; "
+                         "expected --form pp with --fetch lin");
 }
 
 std::string variant_defines(const KernelVariant& v) {

@@ -19,7 +19,8 @@ struct KernelVariant {
 };
 
 // UsageError where the variant does not exist: LIN where Table 1 has n.a., or LIN with the
-// B-form (a LIN fetch computes the separable weights: it is pp-form).
+// B-form (LIN is one variant, named pp: it merges the weights that the pp-form computes, or,
+// for the box splines, the kernel's values, into fewer fetches).
 void check_variant(const KernelVariant& v);
 std::string variant_defines(const KernelVariant& v);
 std::string kernel_shader_file(const Kernel& k);  // "<glsl>.glsl"

@@ -17,7 +17,7 @@ GlProgram variant_program(const KernelVariant& v, const ShaderLibrary& lib) {
 
 VolumeTextures variant_textures(const Volume& vol, const KernelVariant& v) {
     check_lattice(v.kernel, vol.spec, "the volume");
-    return VolumeTextures(vol, texture_layout(v.kernel), v.fetch);
+    return VolumeTextures(vol, texture_layout(v.kernel, v.fetch), v.fetch);
 }
 
 }  // namespace

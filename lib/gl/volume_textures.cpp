@@ -8,9 +8,11 @@
 
 namespace bcc {
 
-TextureLayout texture_layout(const Kernel& k) {
+TextureLayout texture_layout(const Kernel& k, Fetch fetch) {
     if (k.lattice == LatticeKind::CC) return TextureLayout::Cc;
-    return k.fetch_lin > 0 ? TextureLayout::BccCosets : TextureLayout::BccInterleaved;
+    if (fetch == Fetch::LIN) return TextureLayout::BccCosets;
+    const bool whole_lattice = k.family == Family::BoxSpline || k.family == Family::Nearest;
+    return whole_lattice ? TextureLayout::BccInterleaved : TextureLayout::BccCosets;
 }
 
 GlTexture r32f_texture_3d(const std::array<int, 3>& n, const float* data, Fetch fetch) {

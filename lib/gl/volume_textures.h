@@ -1,8 +1,10 @@
 #pragma once
 // A volume in R32F 3D textures, laid out as the paper stores each kernel's data (§4.1):
-// CC in one texture; BCC for the box splines (and nearest) in one interleaved texture
-// (Fig. 6); BCC for the B-splines in two CC textures, one per coset, so that they can use
-// LIN fetches. NEAREST filtering for NN fetches, LINEAR for LIN, CLAMP_TO_EDGE.
+// CC in one texture; BCC for the box splines (and nearest) with NN fetches in one
+// interleaved texture (Fig. 6); BCC in two CC textures, one per coset, for the kernels
+// built per coset (B-splines, cosine-weighted, DC) and for every LIN fetch, where a linear
+// fetch must blend samples of one coset only. NEAREST filtering for NN fetches, LINEAR for
+// LIN, CLAMP_TO_EDGE.
 #include <gl/kernel_variant.h>
 #include <gl/objects.h>
 #include <lattice/volume.h>
@@ -13,8 +15,8 @@
 namespace bcc {
 
 enum class TextureLayout { Cc, BccCosets, BccInterleaved };
-// The BCC kernels with LIN fetches are exactly those that are a CC B-spline per coset.
-TextureLayout texture_layout(const Kernel& k);
+// By lattice, family and fetch mode: the layout the kernel's shader reads in that mode.
+TextureLayout texture_layout(const Kernel& k, Fetch fetch);
 
 // One R32F 3D texture, CLAMP_TO_EDGE, NEAREST for NN and LINEAR for LIN; Error where a side
 // exceeds GL_MAX_3D_TEXTURE_SIZE. The volume's textures and the ray caster's brick grid.

@@ -38,7 +38,7 @@ GlProgram raycast_program(const KernelVariant& v, const Scene& s, const ShaderLi
 
 VolumeTextures raycast_textures(const Volume& vol, const KernelVariant& v) {
     check_lattice(v.kernel, vol.spec, "the volume");
-    return VolumeTextures(vol, texture_layout(v.kernel), v.fetch);
+    return VolumeTextures(vol, texture_layout(v.kernel, v.fetch), v.fetch);
 }
 
 GlTexture transfer_texture(const Scene& s) {
