@@ -39,9 +39,7 @@ float tail3_opposite(float x, float y, float z) {
 
 #if defined(FORM_B) || defined(FETCH_LIN)
 // 8 x the weights of the even slots at x >= y >= z: the coefficient of each cell's sample in
-// the per-coset sum once its tensor differences are expanded. The tails once, then sums of
-// them without branches: an if-chain on the slot, inlined at each of the B-form's 30 x 30
-// stencil compares, made llvmpipe's compiler run for minutes in gigabytes.
+// the per-coset sum once its tensor differences are expanded; the tails once, then sums.
 void quartic_even_weights(float x, float y, float z, out float w[15]) {
     float nx = tail1_near(x), ny = tail1_near(y), nz = tail1_near(z);
     float fx = tail1_far(x), fy = tail1_far(y), fz = tail1_far(z);
@@ -85,12 +83,17 @@ float bsp_quartic(vec3 p) {
     return 0.125 * w[slot >> 1];
 }
 
+// Two slots per iteration, on purpose: Mesa's loop unrolling forces out any loop that indexes
+// an array by its counter when the array's size is the trip count, and the 30-step loop over
+// the 30 slots, unrolled with bsp_quartic (itself a 30-step search) inlined in it at each of
+// the ray caster's eight reconstruction sites, made a 32x32 llvmpipe render run past 15
+// minutes at 2.8 GB; this way it compiles in seconds.
 float bcc_quartic(vec3 p) {
     CubeFocus f = cube_focus(p);
     float sum = 0.0;
-    for (int s = 0; s < 30; ++s) {
-        ivec3 g = quartic_point(f, QUARTIC_STENCIL[s]);
-        sum += bcc_fetch(g) * bsp_quartic(vec3(g) - p);
+    for (int k = 0; k < 15; ++k) {
+        ivec3 ge = quartic_point(f, QUARTIC_STENCIL[2 * k]), go = quartic_point(f, QUARTIC_STENCIL[2 * k + 1]);
+        sum += bcc_fetch(ge) * bsp_quartic(vec3(ge) - p) + bcc_fetch(go) * bsp_quartic(vec3(go) - p);
     }
     return sum;
 }

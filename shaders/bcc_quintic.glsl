@@ -59,12 +59,15 @@ float bsp_quintic(vec3 p) {
 #endif
 
 #ifdef FORM_B
+// Two points per iteration, as in bcc_quartic.glsl: a 32-step loop over the 32-entry
+// stencil is one Mesa always unrolls, bsp_quintic inlined 32 times at each reconstruction
+// site of the ray caster.
 float bcc_quintic(vec3 p) {
     Focus f = box_focus(p);
     float sum = 0.0;
-    for (int s = 0; s < 32; ++s) {
-        ivec3 g = quintic_point(f, s);
-        sum += bcc_fetch(g) * bsp_quintic(vec3(g) - p);
+    for (int k = 0; k < 16; ++k) {
+        ivec3 g = quintic_point(f, 2 * k), h = quintic_point(f, 2 * k + 1);
+        sum += bcc_fetch(g) * bsp_quintic(vec3(g) - p) + bcc_fetch(h) * bsp_quintic(vec3(h) - p);
     }
     return sum;
 }
