@@ -19,7 +19,7 @@ ivec3 quintic_point(Focus f, int s) {
     return f.base + m.x * f.xa + m.y * f.xb + m.z * f.xc;
 }
 
-#if defined(FORM_B) || defined(FETCH_LIN)
+#ifdef FORM_B
 // The pieces of Eqs. (7)-(10) times 960 (mu = 1/960, nu = 2/960, eta = 4/960), on the
 // fundamental domain x >= y >= z >= 0.
 float cube(float t) { return t * t * t; }
@@ -73,29 +73,76 @@ float bcc_quintic(vec3 p) {
 }
 
 #elif defined(FETCH_LIN)
+// The pp-form below is linear in the gathered values; its weights per value (the kernel at
+// each stencil point, but without the B-form's 32 kernel evaluations) are its transpose:
+// the central cube's trilinear polynomial and the six beyond-face terms, distributed to the
+// points through the same differences. W is indexed like the pp-form's v.
+#define WAT(i, j, k) W[(i) + 1 + 4 * ((j) + 1) + 16 * ((k) + 1)]
+#define ADD_DD0(i, j, k, x) WAT((i) - 1, j, k) += (x); WAT(i, j, k) -= 2.0 * (x); WAT((i) + 1, j, k) += (x)
+#define ADD_DD1(i, j, k, x) WAT(i, (j) - 1, k) += (x); WAT(i, j, k) -= 2.0 * (x); WAT(i, (j) + 1, k) += (x)
+#define ADD_DD2(i, j, k, x) WAT(i, j, (k) - 1) += (x); WAT(i, j, k) -= 2.0 * (x); WAT(i, j, (k) + 1) += (x)
+
+// quintic_beyond's result as weights of its corner values g00, g10, g01, g11.
+vec4 quintic_beyond_weights(float u, float w, float len, float dir) {
+    float l3 = len * len * len, s = len * dir * (1.0 / 12.0), q = len * len * (1.0 / 20.0);
+    return l3 * vec4((1.0 - u) * (1.0 - w) * (1.0 / 6.0) + s * (u + w - 2.0) + q,
+                     u * (1.0 - w) * (1.0 / 6.0) + s * (1.0 - u - w) - q,
+                     (1.0 - u) * w * (1.0 / 6.0) + s * (1.0 - u - w) - q, u * w * (1.0 / 6.0) + s * (u + w) + q);
+}
+
 // The 32 stencil points as 16 pairs one coset step apart along an axis (stencil offsets
 // differing by (1,1,0), (1,0,1) or (0,1,1): xi_i + xi_j = 2 e_k), a perfect matching of each
-// coset's 16 points; pairs 0-7 on the base's coset (even offset sums), 8-15 on the other.
-// The weights are the kernel's values (B-form), >= 0; one LIN fetch per pair.
-const ivec2 QUINTIC_PAIRS[16] = ivec2[16](ivec2(0, 3), ivec2(1, 4), ivec2(2, 7), ivec2(5, 11), ivec2(6, 12),
-                                          ivec2(8, 13), ivec2(9, 14), ivec2(10, 15), ivec2(16, 18), ivec2(17, 20),
-                                          ivec2(19, 24), ivec2(21, 26), ivec2(22, 23), ivec2(25, 27),
-                                          ivec2(28, 30), ivec2(29, 31));
+// coset's 16 points: (x, y) on the base's coset (even offset sums), (z, w) on the other.
+// One LIN fetch per pair; the weights are >= 0 (tests/test_kernel_traits.cpp).
+const ivec4 QUINTIC_PAIRS[8] = ivec4[8](ivec4(0, 3, 16, 18), ivec4(1, 4, 17, 20), ivec4(2, 7, 19, 24),
+                                        ivec4(5, 11, 21, 26), ivec4(6, 12, 22, 23), ivec4(8, 13, 25, 27),
+                                        ivec4(9, 14, 28, 30), ivec4(10, 15, 29, 31));
 
-void quintic_pair(Focus f, vec3 p, int k, out vec3 q, out float w) {
-    ivec3 g1 = quintic_point(f, QUINTIC_PAIRS[k].x), g2 = quintic_point(f, QUINTIC_PAIRS[k].y);
-    lin_pair(g1, g2, bsp_quintic(vec3(g1) - p), bsp_quintic(vec3(g2) - p), q, w);
+float quintic_weight(float W[64], int s) {
+    ivec3 m = QUINTIC_STENCIL[s];
+    return WAT(m.x, m.y, m.z);
 }
 
 float bcc_quintic(vec3 p) {
     Focus f = box_focus(p);
+    float a = f.a, b = f.b, c = f.c;
+    float W[64];
+    for (int i = 0; i < 64; ++i) W[i] = 0.0;
+    // The central cube: the coefficients of its monomials t_ijk, then Moebius-inverted to its
+    // corners.
+    float c100 = a, c010 = b, c001 = c;
+    float c110 = a * b + 1.0 / 6.0, c101 = a * c + 1.0 / 6.0, c011 = b * c + 1.0 / 6.0;
+    float c111 = a * b * c + (a + b + c) * (1.0 / 6.0);
+    WAT(1, 1, 1) = c111;
+    WAT(1, 1, 0) = c110 - c111;
+    WAT(1, 0, 1) = c101 - c111;
+    WAT(0, 1, 1) = c011 - c111;
+    WAT(1, 0, 0) = c100 - c110 - c101 + c111;
+    WAT(0, 1, 0) = c010 - c110 - c011 + c111;
+    WAT(0, 0, 1) = c001 - c101 - c011 + c111;
+    WAT(0, 0, 0) = 1.0 - c100 - c010 - c001 + c110 + c101 + c011 - c111;
+    float ac = a - c, bc = b - c, ab = a - b, cb = c - b + 1.0, ba = b - a + 1.0, ca = c - a + 1.0;
+    vec4 k = quintic_beyond_weights(ac, bc, 1.0 - c, -1.0);
+    ADD_DD2(0, 0, 0, k.x); ADD_DD2(1, 0, 0, k.y); ADD_DD2(0, 1, 0, k.z); ADD_DD2(1, 1, 0, k.w);
+    k = quintic_beyond_weights(ab, cb, 1.0 - b, -1.0);
+    ADD_DD1(0, 0, -1, k.x); ADD_DD1(1, 0, -1, k.y); ADD_DD1(0, 0, 0, k.z); ADD_DD1(1, 0, 0, k.w);
+    k = quintic_beyond_weights(ba, ca, 1.0 - a, -1.0);
+    ADD_DD0(0, -1, -1, k.x); ADD_DD0(0, 0, -1, k.y); ADD_DD0(0, -1, 0, k.z); ADD_DD0(0, 0, 0, k.w);
+    k = quintic_beyond_weights(ba, ca, a, 1.0);
+    ADD_DD0(1, 0, 0, k.x); ADD_DD0(1, 1, 0, k.y); ADD_DD0(1, 0, 1, k.z); ADD_DD0(1, 1, 1, k.w);
+    k = quintic_beyond_weights(ab, cb, b, 1.0);
+    ADD_DD1(1, 1, 0, k.x); ADD_DD1(2, 1, 0, k.y); ADD_DD1(1, 1, 1, k.z); ADD_DD1(2, 1, 1, k.w);
+    k = quintic_beyond_weights(ac, bc, c, 1.0);
+    ADD_DD2(1, 1, 1, k.x); ADD_DD2(2, 1, 1, k.y); ADD_DD2(1, 2, 1, k.z); ADD_DD2(2, 2, 1, k.w);
     bool base_odd = (f.base.x & 1) == 1;
     float sum = 0.0;
-    for (int k = 0; k < 8; ++k) {
+    // 8 steps over the 8 pairs of pairs: Mesa unrolls this loop, so every W index is a constant.
+    for (int i = 0; i < 8; ++i) {
+        ivec4 s = QUINTIC_PAIRS[i];
         vec3 qa, qb;
         float wa, wb;
-        quintic_pair(f, p, k, qa, wa);
-        quintic_pair(f, p, k + 8, qb, wb);
+        lin_pair(quintic_point(f, s.x), quintic_point(f, s.y), quintic_weight(W, s.x), quintic_weight(W, s.y), qa, wa);
+        lin_pair(quintic_point(f, s.z), quintic_point(f, s.w), quintic_weight(W, s.z), quintic_weight(W, s.w), qb, wb);
         sum += lin_two_cosets(base_odd, qa, wa, qb, wb);
     }
     return sum;
