@@ -19,6 +19,7 @@ find_package(PNG REQUIRED)
 find_package(CLI11 QUIET CONFIG)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)  # the single-precision prefilter
 pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR)
 find_package(Threads REQUIRED)
 # NIfTI input through Debian's nifticlib (libnifti2-dev: libnifti2, which reads NIfTI-1 and -2,
@@ -45,10 +46,12 @@ add_library(bccvol_lib STATIC ${BCCVOL_LIB_SOURCES})
 set_target_properties(bccvol_lib PROPERTIES OUTPUT_NAME bccvol)
 target_include_directories(bccvol_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(bccvol_lib PUBLIC OpenVDB::openvdb TBB::tbb ZLIB::ZLIB PNG::PNG
-  PkgConfig::FFTW3 PkgConfig::OPENEXR Threads::Threads)
-# Threaded FFTW plans for the prefilter (Debian's libfftw3-dev ships libfftw3_threads).
+  PkgConfig::FFTW3 PkgConfig::FFTW3F PkgConfig::OPENEXR Threads::Threads)
+# Threaded FFTW plans for the prefilter, double and single (Debian's libfftw3-dev ships
+# libfftw3_threads and libfftw3f_threads).
 find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
-target_link_libraries(bccvol_lib PUBLIC ${FFTW3_THREADS_LIBRARY})
+find_library(FFTW3F_THREADS_LIBRARY fftw3f_threads REQUIRED)
+target_link_libraries(bccvol_lib PUBLIC ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY})
 target_link_libraries(bccvol_lib PRIVATE bccvol_nifti)  # only lib/io/nifti.cpp includes nifticlib
 
 # The guarded VDB reader's child (docs/DESIGN.md §3): OpenVDB parses untrusted files in this

@@ -1,7 +1,10 @@
-// bccvol-bench-prefilter: prefilter wall time as a ratio to one FFTW r2c + c2r round trip
-// of the same number of samples, and peak memory as a multiple of the input's float size,
-// on a CC and a BCC volume of (nearly) the same sample count. Run by hand; results in
-// bench/bench_prefilter.md.
+// bccvol-bench-prefilter: prefilter wall time, in double and in single precision, as a ratio
+// to one double FFTW r2c + c2r round trip of the same number of samples; peak memory as a
+// multiple of the input's float size; the single result's relative difference from the
+// double one; on a CC and a BCC volume of (nearly) the same sample count. Then what single
+// precision changes in Table 4 per kernel (the prefilter_precision trait). Run by
+// scripts/bench.sh (make bench); notes in bench/bench_prefilter.md.
+#include <eval/precision_loss.h>
 #include <functions/function.h>
 #include <prefilter/prefilter.h>
 #include <resample/resample.h>
@@ -45,11 +48,12 @@ double status_bytes(const char* key) {
 struct Result {
     double prefilter_s = 1e300, stats_s = 1e300, fft_s = 1e300, peak_bytes = 0, input_bytes = 0;
     std::uint64_t stored = 0;
+    double max_rel = 0, rms_rel = 0;  // difference(): single vs double coefficients
 };
 
-// In a fresh process (fork), so that the peak is this case's alone. Prefilter and the
-// round trip are timed alternately, best of `rounds`, which keeps the ratio fair on a
-// shared machine.
+// Prefilter and the round trip are timed alternately, best of `rounds`, which keeps the
+// ratio fair on a shared machine. The round trip is double, whatever o.precision: the
+// one yardstick for both.
 Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o, int rounds) {
     const double rss0 = status_bytes("VmRSS");
     Volume v = resample_function(find_function("ml"), spec, true);
@@ -78,12 +82,38 @@ Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o
     return r;
 }
 
-Result bench_in_child(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o, int rounds) {
+// The single coefficients against the double ones on the same volume: max |c_s - c_d| and
+// the RMS of c_s - c_d, relative to the double coefficients' max |c| and RMS.
+Result difference(const LatticeSpec& spec, const Kernel& k, PrefilterOptions o) {
+    const Volume f = resample_function(find_function("ml"), spec, true);
+    Volume d = f, s = f;
+    o.precision = Precision::Double;
+    prefilter(d, k, o);
+    o.precision = Precision::Single;
+    prefilter(s, k, o);
+    double max_diff = 0, max_c = 0, sum_diff2 = 0, sum_c2 = 0;
+    for (int c = 0; c < spec.coset_count(); ++c)
+        for (std::size_t i = 0; i < d.coset[c].size(); ++i) {
+            const double cd = d.coset[c][i], e = double(s.coset[c][i]) - cd;
+            max_diff = std::max(max_diff, std::fabs(e));
+            max_c = std::max(max_c, std::fabs(cd));
+            sum_diff2 += e * e;
+            sum_c2 += cd * cd;
+        }
+    Result r;
+    r.max_rel = max_diff / max_c;
+    r.rms_rel = std::sqrt(sum_diff2 / sum_c2);
+    return r;
+}
+
+// In a fresh process (fork), so that the peak is this case's alone.
+template <class Fn>
+Result in_child(const char* what, Fn&& fn) {
     int fd[2];
     if (pipe(fd) != 0) std::abort();
     const pid_t pid = fork();
     if (pid == 0) {
-        const Result r = bench(spec, k, o, rounds);
+        const Result r = fn();
         const bool ok = write(fd[1], &r, sizeof r) == ssize_t(sizeof r);
         _exit(ok ? 0 : 1);
     }
@@ -94,17 +124,17 @@ Result bench_in_child(const LatticeSpec& spec, const Kernel& k, const PrefilterO
     close(fd[0]);
     close(fd[1]);
     if (!ok || status != 0) {
-        std::fprintf(stderr, "bccvol-bench-prefilter: %s case failed\n", k.name);
+        std::fprintf(stderr, "bccvol-bench-prefilter: %s case failed\n", what);
         std::exit(1);
     }
     return r;
 }
 
 void print(const std::string& what, const Kernel& k, const PrefilterOptions& o, const Result& r) {
-    std::printf("%-24s %-12s eps %-4g %7.3f s  (stats pass %5.3f s)  FFT round trip %6.3f s  ratio %4.2fx\n",
-                what.c_str(), k.name, o.epsilon, r.prefilter_s, r.stats_s, r.fft_s, r.prefilter_s / r.fft_s);
-    std::printf("%-24s peak %4.0f MiB = %4.2fx the input's %3.0f MiB as float (%.1f B/sample)\n", "",
-                r.peak_bytes / 1048576, r.peak_bytes / r.input_bytes, r.input_bytes / 1048576,
+    std::printf("%-22s %-13s %-6s eps %-4g %6.3f s (stats %5.3f s), round trip %6.3f s: %4.2fx;"
+                " peak %4.0f MiB = %4.2fx the float input (%.1f B/sample)\n",
+                what.c_str(), k.name, to_string(o.precision), o.epsilon, r.prefilter_s, r.stats_s, r.fft_s,
+                r.prefilter_s / r.fft_s, r.peak_bytes / 1048576, r.peak_bytes / r.input_bytes,
                 r.peak_bytes / double(r.stored));
 }
 
@@ -113,6 +143,7 @@ void print(const std::string& what, const Kernel& k, const PrefilterOptions& o, 
 int main(int argc, char** argv) {
     std::string cc = "256", bcc = "203x203x406";
     int rounds = 3;
+    bool table4 = true;
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--cc") && i + 1 < argc)
             cc = argv[++i];
@@ -120,39 +151,72 @@ int main(int argc, char** argv) {
             bcc = argv[++i];
         else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc)
             rounds = std::max(1, std::atoi(argv[++i]));
+        else if (!std::strcmp(argv[i], "--no-table4"))
+            table4 = false;
         else {
-            std::fprintf(stderr, "usage: bccvol-bench-prefilter [--cc N] [--bcc NXxNYxNZ] [--rounds R]\n");
+            std::fprintf(stderr, "usage: bccvol-bench-prefilter [--cc N] [--bcc NXxNYxNZ] [--rounds R] [--no-table4]\n");
             return 2;
         }
     }
     const LatticeSpec cs = parse_lattice_size(LatticeKind::CC, cc, Box{}, 0);
     const LatticeSpec bs = parse_lattice_size(LatticeKind::BCC, bcc, Box{}, 0);
-    std::printf("ML, CC %s (%llu samples) and BCC %s (%llu samples), best of %d, %u hardware threads\n",
-                cs.size_string().c_str(), (unsigned long long)cs.sample_count(), bs.size_string().c_str(),
-                (unsigned long long)bs.sample_count(), rounds, std::thread::hardware_concurrency());
+    std::printf("prefilter: ML, CC %s (%llu samples, %.0f MiB as float) and BCC %s (%llu samples, %.0f MiB), best of "
+                "%d, %u hardware threads; round trip = one double FFTW r2c + c2r of the same sample count\n",
+                cs.size_string().c_str(), (unsigned long long)cs.sample_count(), cs.stored_count() * 4.0 / 1048576,
+                bs.size_string().c_str(), (unsigned long long)bs.sample_count(), bs.stored_count() * 4.0 / 1048576,
+                rounds, std::thread::hardware_concurrency());
 
-    // Every kernel a prefilter serves, on its lattice; mirror too where the kernel has it.
-    double per_sample = 0;
+    // Every kernel a prefilter serves, on its lattice, in both precisions; mirror too where
+    // the kernel has it. Each case in its own process.
+    double per_sample[2] = {0, 0};  // BCC, by precision
     for (const Kernel& k : kernels()) {
         if (k.interpolating) continue;
-        const bool bcc = k.lattice == LatticeKind::BCC;
-        const LatticeSpec& spec = bcc ? bs : cs;
+        const bool on_bcc = k.lattice == LatticeKind::BCC;
+        const LatticeSpec& spec = on_bcc ? bs : cs;
         for (Boundary b : {Boundary::Periodic, Boundary::Mirror}) {
             if (b == Boundary::Mirror && !k.mirror_boundary) continue;
             PrefilterOptions o;
             o.epsilon = b == Boundary::Mirror ? 0.0 : default_epsilon(k);
             o.boundary = b;
-            const Result r = bench_in_child(spec, k, o, rounds);
-            print(std::string(bcc ? "BCC " : "CC ") + spec.size_string() + (bcc ? "" : std::string(" ") + to_string(b)),
-                  k, o, r);
-            if (bcc) per_sample = std::max(per_sample, r.peak_bytes / double(r.stored));
+            const std::string what =
+                std::string(on_bcc ? "BCC " : "CC ") + spec.size_string() + (on_bcc ? "" : std::string(" ") + to_string(b));
+            double time[2] = {0, 0};
+            for (Precision p : {Precision::Double, Precision::Single}) {
+                o.precision = p;
+                const Result r = in_child(k.name, [&] { return bench(spec, k, o, rounds); });
+                print(what, k, o, r);
+                time[int(p)] = r.prefilter_s;
+                if (on_bcc) per_sample[int(p)] = std::max(per_sample[int(p)], r.peak_bytes / double(r.stored));
+            }
+            const Result d = in_child(k.name, [&] { return difference(spec, k, o); });
+            std::printf("%-22s %-13s single / double time %.2fx; coefficients differ by %.2e (max) %.2e (RMS), "
+                        "relative to max |c|, RMS c\n",
+                        "", k.name, time[1] / time[0], d.max_rel, d.rms_rel);
         }
     }
     // Largest nx x nx x 2nx BCC volume whose measured per-sample peak fits in 24 GiB.
     const double budget = 24.0 * 1024 * 1024 * 1024;
-    const double samples = budget / per_sample;
-    int n = int(std::cbrt(samples / 2));
-    std::printf("24 GiB at %.1f B/sample: %.3g BCC samples, e.g. %dx%dx%d (%.3g samples)\n", per_sample, samples, n, n,
-                2 * n, 2.0 * n * n * n);
+    for (Precision p : {Precision::Double, Precision::Single}) {
+        const double samples = budget / per_sample[int(p)];
+        const int n = int(std::cbrt(samples / 2));
+        std::printf("24 GiB at %.1f B/sample (%s): %.3g BCC samples, e.g. %dx%dx%d (%.3g samples)\n",
+                    per_sample[int(p)], to_string(p), samples, n, n, 2 * n, 2.0 * n * n * n);
+    }
+    if (!table4) return 0;
+    // What single precision changes in the paper's Table 4: the registry's trait.
+    std::printf("Table 4 (ML, CC 40^3 / BCC 31x31x62, 100000 points), single vs double prefilter, max relative "
+                "difference over mu_1, sqrt(sigma_1), mu_2, sqrt(sigma_2) (bound %g):\n",
+                kTable4PrecisionBound);
+    for (const Kernel& k : kernels()) {
+        if (k.interpolating) continue;
+        double worst = 0;
+        std::printf("  %-13s", k.name);
+        for (const PrecisionLoss& l : table4_precision_loss(k)) {
+            std::printf("  pad %d: %.2e", l.pad, l.max_relative);
+            worst = std::max(worst, l.max_relative);
+        }
+        std::printf("  -> %s (registry: %s)\n", worst <= kTable4PrecisionBound ? "single" : "double",
+                    to_string(k.prefilter_precision));
+    }
     return 0;
 }

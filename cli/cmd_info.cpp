@@ -101,9 +101,14 @@ Report volume_report(const std::string& file, const Volume& v) {
            (s.kind == LatticeKind::BCC ? " (doubled grid)" : ""));
     r.line("  value range   [{min:%.9g}, {max:%.9g}] inside, [{min_with_pad:%.9g}, {max_with_pad:%.9g}] with pad");
     if (all.nonfinite) r.line("  non-finite    {nonfinite} samples");
-    const auto method = v.meta.find("bccvol:prefilter_method");  // fft | quasi:<filter> (docs/DESIGN.md §3)
+    // fft | quasi:<filter>, and the FFT's precision: "(fft, single precision)" (docs/DESIGN.md §3)
+    const auto method = v.meta.find("bccvol:prefilter_method");
+    const auto precision = v.meta.find("bccvol:prefilter_precision");
     if (method == v.meta.end()) r.line("  coefficients  {coefficients}");
-    else r.text("text_method", method->second).line("  coefficients  {coefficients} ({text_method})");
+    else
+        r.text("text_method", method->second +
+                                  (precision == v.meta.end() ? "" : ", " + precision->second + " precision"))
+            .line("  coefficients  {coefficients} ({text_method})");
     r.line("  source        {text_source}");
     // How resample made the samples from a volume (absent for functions and older files).
     for (const char* key : {"filter", "reconstruction"}) {

@@ -22,7 +22,7 @@ void add_kernels(CLI::App& app) {
                 o.add("continuity", k.continuity).add("interpolating", k.interpolating).add("points", k.points);
                 o.add("fetch_nn", k.fetch_nn).add("fetch_lin", k.fetch_lin).add("knots", knots_string(k.knots));
                 o.add("default_epsilon", k.default_epsilon).add("mirror_boundary", k.mirror_boundary);
-                o.add("quasi_filters", k.quasi_filters);
+                o.add("prefilter_precision", to_string(k.prefilter_precision)).add("quasi_filters", k.quasi_filters);
                 o.add("alternating", to_string(k.alternating)).add("cc_counterpart", k.cc_counterpart);
                 o.add("glsl", k.glsl);
                 std::printf("%s\n", o.str().c_str());

@@ -1,5 +1,5 @@
 // bccvol prefilter IN --kernel K [--method fft] [--epsilon E] [--lambda L] [--boundary periodic|mirror]
-//                  [--force] [--report [--json]] [--quiet] -o OUT.vdb
+//                  [--precision double|single] [--force] [--report [--json]] [--quiet] -o OUT.vdb
 // bccvol prefilter IN --kernel K --method quasi [--filter NAME] [--force] [--report [--json]] -o OUT.vdb
 #include "commands.h"
 #include "open_volume.h"
@@ -20,7 +20,7 @@ namespace {
 
 struct PrefilterArgs {
     VolumeInput input{VolumeUse::Prefilter};
-    std::string kernel, boundary = "periodic", output, method = "fft", filter;
+    std::string kernel, boundary = "periodic", output, method = "fft", filter, precision;
     double epsilon = 0, lambda = 0;
     bool epsilon_given = false, lambda_given = false, boundary_given = false;
     bool report = false, json = false, quiet = false;
@@ -29,7 +29,8 @@ struct PrefilterArgs {
 Report spectrum_report(const Kernel& k, const Volume& v, const PrefilterOptions& o, const SpectrumStats& s) {
     Report r;
     r.add("kernel", k.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
-    r.add("pad", v.spec.pad).add("method", to_string(Method::Fft)).add("boundary", to_string(o.boundary)).add("epsilon", o.epsilon).add("lambda", o.lambda);
+    r.add("pad", v.spec.pad).add("method", to_string(Method::Fft)).add("precision", to_string(o.precision));
+    r.add("boundary", to_string(o.boundary)).add("epsilon", o.epsilon).add("lambda", o.lambda);
     r.add("min_G", s.min_g).add("min_G_at", frequency_string(s.min_g_at)).add("max_G", s.max_g).add("G0", s.g0);
     r.add("min_G_eff", s.min_eff).add("condition", s.condition).add("noise_gain", s.noise_gain);
     r.add("admissible", s.admissible).text("min_G_eff_at", frequency_string(s.min_eff_at));
@@ -60,13 +61,15 @@ PrefilterOptions options(const PrefilterArgs& a, const Kernel& k) {
     o.filter = a.filter.c_str();  // a outlives o
     if (o.method == Method::Quasi) {
         for (auto [given, name] : {std::pair{a.epsilon_given, "--epsilon"}, std::pair{a.lambda_given, "--lambda"},
-                                   std::pair{a.boundary_given, "--boundary"}})
+                                   std::pair{a.boundary_given, "--boundary"},
+                                   std::pair{!a.precision.empty(), "--precision"}})
             if (given)
                 throw UsageError(std::string(name) + " goes with --method fft; --method quasi is a fixed local filter");
     } else {
         o.epsilon = a.epsilon_given ? a.epsilon : default_epsilon(k);
         o.lambda = a.lambda;
         o.boundary = parse_boundary(a.boundary);
+        o.precision = a.precision.empty() ? default_precision(k) : parse_precision(a.precision);
     }
     o.quiet = a.quiet;
     validate(k, o);
@@ -96,6 +99,7 @@ void run(const PrefilterArgs& a) {
         if (a.output.empty()) return;
         v.meta["bccvol:coefficients"] = "samples";
         v.meta.erase("bccvol:prefilter_method");
+        v.meta.erase("bccvol:prefilter_precision");
         write_output(v, a.output);
         return;
     }
@@ -103,8 +107,8 @@ void run(const PrefilterArgs& a) {
     const SpectrumStats s = prefilter(v, k, o);
     write_output(v, a.output);
     if (!a.quiet)
-        std::fprintf(stderr, "wrote %s: %s coefficients, min |G| %.3g, condition %.3g, noise gain %.3g\n",
-                     a.output.c_str(), k.name, s.min_g, s.condition, s.noise_gain);
+        std::fprintf(stderr, "wrote %s: %s coefficients (%s precision), min |G| %.3g, condition %.3g, noise gain %.3g\n",
+                     a.output.c_str(), k.name, to_string(o.precision), s.min_g, s.condition, s.noise_gain);
 }
 
 }  // namespace
@@ -128,6 +132,9 @@ void add_prefilter(CLI::App& app) {
     auto* lambda = s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")->capture_default_str();
     auto* boundary =
         s->add_option("--boundary", a->boundary, "periodic (FFT), or mirror (recursive, cc-tricubic)")->capture_default_str();
+    s->add_option("--precision", a->precision,
+                  "double or single: the FFT's real type (default: the kernel's prefilter_precision in `bccvol "
+                  "kernels --json`, single where it keeps every Table 4 entry within 1e-5 of double)");
     s->add_flag("--report", a->report,
                 "print min|G|, max|G|, condition and white-noise gain (quasi: the filter and its gain); write nothing");
     s->add_flag("--json", a->json, "with --report: one JSON object on stdout");

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # make bench: kernel evaluation speed (ratios in one run), the peak memory of a 256^3
-# CC -> BCC resample, resampling against Teem, and rendered frames with and without
-# empty-space skipping; written to results/bench.txt.
+# CC -> BCC resample, the prefilter in double and single precision (time against an FFT
+# round trip, memory, Table 4), resampling against Teem, and rendered frames with and
+# without empty-space skipping; written to results/bench.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -16,7 +17,9 @@ while [ $# -gt 0 ]; do
   esac
 done
 . "$here/common.sh"
-[ -x "$build/bccvol-bench" ] || { echo "bench.sh: expected $build/bccvol-bench (build the bccvol-bench target)" >&2; exit 1; }
+for b in bccvol-bench bccvol-bench-prefilter; do
+  [ -x "$build/$b" ] || { echo "bench.sh: expected $build/$b (build the $b target)" >&2; exit 1; }
+done
 mkdir -p "$out"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -29,6 +32,19 @@ trap 'rm -rf "$tmp"' EXIT
   python3 "$here/peak_rss.py" "$bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --filter point --force --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
   python3 "$here/peak_rss.py" "$bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc-lowpass.vdb" -q
   "$bccvol" info "$tmp/bcc.vdb" | sed -n 2,4p
+  echo
+  "$build/bccvol-bench-prefilter"
+  echo
+  # The CLI reads VDB files in a child (docs/DESIGN.md §3): count bccvol plus its reader.
+  echo "prefilter peak memory through the CLI, BCC 203x203x406 (VDB in and out):"
+  "$bccvol" resample --function ml --lattice bcc --size 203x203x406 -o "$tmp/bcc203.vdb" -q
+  input=$(( $("$bccvol" info "$tmp/bcc203.vdb" --json | python3 "$here/json_get.py" stored) * 4 ))
+  for k in $(kernels --where interpolating=false --where lattice=bcc); do
+    for p in double single; do
+      python3 "$here/peak_rss.py" --tree --of "$input" "$bccvol" prefilter "$tmp/bcc203.vdb" --kernel "$k" --precision $p -q -o "$tmp/pre.vdb"
+    done
+  done
+  rm -f "$tmp/bcc203.vdb" "$tmp/pre.vdb"
   echo
   "$here/bench_resample_teem.sh" --build "$build"
   echo

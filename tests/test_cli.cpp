@@ -420,7 +420,10 @@ TEST_CASE("cli: prefilter --method quasi end to end: the library's coefficients,
     // The FFT path records its method too.
     REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic -q -o " + t / "f.vdb").code == 0);
     CHECK(read_vdb(t / "f.vdb").meta.at("bccvol:prefilter_method") == "fft");
-    CHECK_THAT(bccvol(t, "info " + t / "f.vdb").out, Catch::Contains("coefficients  bcc-quintic (fft)"));
+    // info names the FFT's precision too (the kernel's default here).
+    CHECK_THAT(bccvol(t, "info " + t / "f.vdb").out,
+               Catch::Contains(std::string("coefficients  bcc-quintic (fft, ") +
+                               to_string(find_kernel("bcc-quintic").prefilter_precision) + " precision)"));
     // --report: the filter and its noise gain, nothing written.
     r = bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic --method quasi --report --json");
     CHECK(r.code == 0);

@@ -3,6 +3,7 @@
 // its evaluators contradict. Nothing here names a kernel.
 #include "test_helpers.h"
 
+#include <eval/precision_loss.h>
 #include <kernels/kernel.h>
 #include <kernels/reconstructor.h>
 #include <prefilter/prefilter.h>
@@ -138,4 +139,26 @@ TEST_CASE("a mirror-boundary kernel samples to the cubic B-spline the recursive 
         CHECK(worst < 1e-15);
     }
     CHECK(mirror >= 1);
+}
+
+TEST_CASE("the prefilter precision is single exactly where every Table 4 entry stays within 1e-5 of double",
+          "[kernels][traits][prefilter][precision]") {
+    for (const Kernel& k : kernels()) {
+        INFO(k.name);
+        if (k.interpolating) {
+            CHECK(k.prefilter_precision == Precision::Double);  // no prefilter: the neutral value
+            continue;
+        }
+        double worst = 0;
+        for (const PrecisionLoss& l : table4_precision_loss(k)) {
+            INFO("pad " << l.pad << ": max relative difference " << l.max_relative);
+            CHECK(l.max_relative > 0);  // the single path really differs
+            worst = std::max(worst, l.max_relative);
+        }
+        INFO("worst " << worst);
+        CHECK((worst <= kTable4PrecisionBound) == (k.prefilter_precision == Precision::Single));
+    }
+    CHECK_THROWS_WITH(parse_precision("half"), "unknown precision 'half' (expected double or single)");
+    CHECK(parse_precision(to_string(Precision::Single)) == Precision::Single);
+    CHECK(parse_precision(to_string(Precision::Double)) == Precision::Double);
 }

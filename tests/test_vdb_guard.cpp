@@ -634,11 +634,15 @@ TEST_CASE("cli: --max-memory is one global option, before or after the command",
     CHECK(b.err == a.err);
     CHECK(!t.has("a.vdb"));
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 64 -q -o " + (t / "a.vdb") + " --max-memory 16M").code == 0);
-    // The prefilter's working copy counts too: 64^3 volume fits in 3 MiB, its copy does not.
-    const bcc::test::Run p = bccvol(t, "prefilter " + (t / "a.vdb") + " --kernel cc-tricubic -o " + (t / "p.vdb") + " --max-memory 3M");
+    // The prefilter's working copy counts too: 64^3 volume fits in 3 MiB, its double copy
+    // does not (12.2 B a sample); the single one (8.2 B) does.
+    const bcc::test::Run p = bccvol(t, "prefilter " + (t / "a.vdb") + " --kernel cc-tricubic --precision double -o " +
+                                           (t / "p.vdb") + " --max-memory 3M");
     CHECK(p.code == 1);
     CHECK_THAT(p.err, Catch::Contains("prefilter 64x64x64: needs") && Catch::Contains("--max-memory is 3.0 MiB"));
     CHECK(!t.has("p.vdb"));
+    CHECK(bccvol(t, "prefilter " + (t / "a.vdb") + " --kernel cc-tricubic --precision single -q -o " + (t / "p.vdb") +
+                        " --max-memory 3M").code == 0);
     for (const char* bad : {"0", "-5G", "nan", "lots", "1e400"}) {
         const bcc::test::Run r = bccvol(t, std::string("info --max-memory ") + bad + " " + (t / "a.vdb"));
         INFO(bad);

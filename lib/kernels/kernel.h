@@ -50,6 +50,11 @@ std::string knots_string(unsigned knots);  // "axis", "diagonal", "axis+diagonal
 enum class Alternating { NotApplicable, Oscillates, Constant };
 const char* to_string(Alternating a);  // "n/a" | "oscillates" | "constant"
 
+// The real type the FFT prefilter computes in (docs/DESIGN.md §5).
+enum class Precision { Double, Single };
+const char* to_string(Precision p);             // "double" | "single"
+Precision parse_precision(const std::string& s);  // else UsageError
+
 struct Kernel {
     const char* name = nullptr;
     LatticeKind lattice = LatticeKind::CC;
@@ -67,6 +72,11 @@ struct Kernel {
     // nonzero exactly where G vanishes somewhere, so that the default prefilter works.
     double default_epsilon = 0;
     bool mirror_boundary = false;  // has the recursive causal/anti-causal (mirror) prefilter
+    // The FFT prefilter's default precision: Single where every Table 4 entry (the paper's
+    // lattices, pad 0 and 4, ML) of the single-precision prefilter is within 1e-5 relative
+    // of the double one, else Double (tests/test_kernel_traits.cpp measures it). Double
+    // for the interpolating kernels, which have no prefilter.
+    Precision prefilter_precision = Precision::Double;
     // Quasi-interpolation (prefilter --method quasi): the short discrete filters, by name in
     // lib/prefilter/quasi_filter.cpp, that give this kernel approximation order 4, comma
     // separated, the default first ("n8,n6"); "" = none.

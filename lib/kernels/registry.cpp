@@ -36,6 +36,14 @@ std::string knots_string(unsigned knots) {
     return s.empty() ? "none" : s;
 }
 
+const char* to_string(Precision p) { return p == Precision::Single ? "single" : "double"; }
+
+Precision parse_precision(const std::string& s) {
+    if (s == "double") return Precision::Double;
+    if (s == "single") return Precision::Single;
+    throw UsageError("unknown precision '" + s + "' (expected double or single)");
+}
+
 const char* to_string(Alternating a) {
     switch (a) {
         case Alternating::NotApplicable: return "n/a";
@@ -63,7 +71,7 @@ const std::vector<Kernel>& kernels() {
         {.name = "cc-tricubic", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
          .description = "tricubic B-spline", .support_radius = 2.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 64, .fetch_nn = 64, .fetch_lin = 8, .knots = kAxisKnots,
-         .mirror_boundary = true, .tensor = &cubic_profile,
+         .mirror_boundary = true, .prefilter_precision = Precision::Single, .tensor = &cubic_profile,
          .pp = cc_tricubic_pp, .bform = cc_tricubic_b, .value = cc_tricubic_value, .glsl = "cc_tricubic"},
         {.name = "bcc-nearest", .lattice = LatticeKind::BCC, .family = Family::Nearest,
          .description = "nearest neighbour (Voronoi cell)", .support_radius = 1.0, .degree = 0, .continuity = -1,
@@ -78,23 +86,27 @@ const std::vector<Kernel>& kernels() {
         {.name = "bcc-quintic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "quintic box spline", .support_radius = 4.0, .degree = 5, .continuity = 2,
          .interpolating = false, .points = 32, .fetch_nn = 32, .fetch_lin = 0, .knots = kDiagonalKnots,
-         .quasi_filters = "n8,n6", .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
+         .prefilter_precision = Precision::Single, .quasi_filters = "n8,n6", .alternating = Alternating::Oscillates,
+         .cc_counterpart = "cc-tricubic",
          .pp = bcc_quintic_pp, .bform = bcc_quintic_b, .value = bsp_quintic, .glsl = "bcc_quintic"},
         {.name = "bcc-quartic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "7-direction quartic box spline", .support_radius = 3.0, .degree = 4, .continuity = 2,
          .interpolating = false, .points = 30, .fetch_nn = 30, .fetch_lin = 0, .knots = kAxisKnots | kDiagonalKnots,
-         .default_epsilon = 0.01, .quasi_filters = "n8,n6", .alternating = Alternating::Constant,
+         .default_epsilon = 0.01, .prefilter_precision = Precision::Single, .quasi_filters = "n8,n6",
+         .alternating = Alternating::Constant,
          .cc_counterpart = "cc-tricubic",
          .pp = bcc_quartic_pp, .bform = bcc_quartic_b, .value = bsp_quartic, .glsl = "bcc_quartic"},
         {.name = "bcc-trilinear", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "trilinear BCC B-spline (two cosets)", .support_radius = 2.0, .degree = 1, .continuity = 0,
          .interpolating = false, .points = 16, .fetch_nn = 16, .fetch_lin = 2, .knots = kAxisKnots,
-         .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-trilinear",
+         .default_epsilon = 0.01, .prefilter_precision = Precision::Single, .alternating = Alternating::Constant,
+         .cc_counterpart = "cc-trilinear",
          .pp = bcc_trilinear_pp, .bform = bcc_trilinear_b, .value = bcc_trilinear_value, .glsl = "bcc_trilinear"},
         {.name = "bcc-tricubic", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "tricubic BCC B-spline (two cosets)", .support_radius = 4.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
-         .default_epsilon = 0.01, .alternating = Alternating::Constant, .cc_counterpart = "cc-tricubic",
+         .default_epsilon = 0.01, .prefilter_precision = Precision::Single, .alternating = Alternating::Constant,
+         .cc_counterpart = "cc-tricubic",
          .pp = bcc_tricubic_pp, .bform = bcc_tricubic_b, .value = bcc_tricubic_value, .glsl = "bcc_tricubic"},
         {.name = "bcc-cwlb", .lattice = LatticeKind::BCC, .family = Family::CosineWeighted,
          .description = "cosine-weighted trilinear B-spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
@@ -104,7 +116,8 @@ const std::vector<Kernel>& kernels() {
         {.name = "bcc-cwcb", .lattice = LatticeKind::BCC, .family = Family::CosineWeighted,
          .description = "cosine-weighted tricubic B-spline", .support_radius = 4.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
-         .alternating = Alternating::Oscillates, .cc_counterpart = "cc-tricubic",
+         .prefilter_precision = Precision::Single, .alternating = Alternating::Oscillates,
+         .cc_counterpart = "cc-tricubic",
          .pp = bcc_cwcb_pp, .bform = bcc_cwcb_b, .value = bcc_cwcb_value, .glsl = "bcc_cwcb"},
         {.name = "bcc-dc", .lattice = LatticeKind::BCC, .family = Family::DcSpline,
          .description = "DC-spline (trilinear on the doubled grid)", .support_radius = 2.0, .degree = 1, .continuity = 0,

@@ -17,16 +17,23 @@
 
 namespace bcc {
 
+// Templates over the grids' real type (double or float: real_grid.h), instantiated for both.
 // After bcc_forward, spectrum_row(ky,kz)[kx] of c0 is F(k) and of c1 is F(k + Mx e_x).
-void bcc_forward(RealGrid& c0, RealGrid& c1);
+template <class T>
+void bcc_forward(RealGridT<T>& c0, RealGridT<T>& c1);
 // The inverse of bcc_forward, normalized: the samples come back.
-void bcc_inverse(RealGrid& c0, RealGrid& c1);
+template <class T>
+void bcc_inverse(RealGridT<T>& c0, RealGridT<T>& c1);
 
 // Filters a BCC signal in the frequency domain in one pass over the spectrum: transform,
 // fn(ky, kz, a, b, n) on each row with a[kx] = F(k) and b[kx] = F(k + Mx e_x), kx < n,
 // transform back (normalized). Progress advances once per transform and once
 // for the spectrum pass (5 in all).
-using BccRowFilter = std::function<void(int ky, int kz, Complex* a, Complex* b, int n)>;
-void bcc_filter(RealGrid& c0, RealGrid& c1, const BccRowFilter& fn, Progress& progress);
+template <class T>
+using BccRowFilterT = std::function<void(int ky, int kz, std::complex<T>* a, std::complex<T>* b, int n)>;
+using BccRowFilter = BccRowFilterT<double>;
+template <class T>
+void bcc_filter(RealGridT<T>& c0, RealGridT<T>& c1, const typename NonDeduced<BccRowFilterT<T>>::type& fn,
+                Progress& progress);
 
 }  // namespace bcc

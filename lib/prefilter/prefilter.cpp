@@ -98,8 +98,12 @@ std::string num(double x, const char* fmt = "%.6g") {
     return b;
 }
 
-// The filter itself, once the options and the spectrum have been checked.
-void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, std::vector<RealGrid>& cosets) {
+// The filter itself, once the options and the spectrum have been checked, in the grids'
+// precision. G and the inverse filter are double; each complex value is scaled by the
+// inverse rounded to T.
+template <class T>
+void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, std::vector<RealGridT<T>>& cosets) {
+    using C = std::complex<T>;
     if (o.boundary == Boundary::Mirror) {
         Progress progress("prefilter", 1, o.quiet);
         cubic_bspline_prefilter_mirror(cosets[0]);
@@ -110,26 +114,51 @@ void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, 
     const Inverse inv = inverse_for(spec, o);
     if (k.lattice == LatticeKind::CC) {
         Progress progress("prefilter", 3, o.quiet);
-        cc_filter(cosets[0], [&](int ky, int kz, Complex* a, int n) {
+        cc_filter(cosets[0], [&](int ky, int kz, C* a, int n) {
             const KernelSpectrum::Row row = spec.row(ky, kz);
-            for (int kx = 0; kx < n; ++kx) a[kx] *= inv(row(kx));
+            for (int kx = 0; kx < n; ++kx) a[kx] *= T(inv(row(kx)));
         }, progress);
         return;
     }
     Progress progress("prefilter", 5, o.quiet);
     const int mx = cosets[0].dims()[0];
-    bcc_filter(cosets[0], cosets[1], [&](int ky, int kz, Complex* a, Complex* b, int n) {
+    bcc_filter(cosets[0], cosets[1], [&](int ky, int kz, C* a, C* b, int n) {
         const KernelSpectrum::Row row = spec.row(ky, kz);
         for (int kx = 0; kx < n; ++kx) {
-            a[kx] *= inv(row(kx));
-            b[kx] *= inv(row(kx + mx));
+            a[kx] *= T(inv(row(kx)));
+            b[kx] *= T(inv(row(kx + mx)));
         }
     }, progress);
+}
+
+template <class T>
+SpectrumStats prefilter_grids(const Kernel& k, std::vector<RealGridT<T>>& cosets, const PrefilterOptions& o) {
+    const int expected = k.lattice == LatticeKind::BCC ? 2 : 1;
+    if (int(cosets.size()) != expected)
+        throw Error(std::string("prefilter: kernel '") + k.name + "' expects " + std::to_string(expected) +
+                    " coset(s), given " + std::to_string(cosets.size()));
+    const SpectrumStats st = spectrum_stats(k, cosets[0].dims(), o);
+    require_admissible(k, st, o);
+    apply(k, st, o, cosets);
+    return st;
+}
+
+template <class T>
+void prefilter_volume(Volume& v, const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o) {
+    std::vector<RealGridT<T>> g = load_cosets<T>(v);
+    apply(k, st, o, g);
+    store_cosets(g, v);
 }
 
 }  // namespace
 
 double default_epsilon(const Kernel& k) { return k.default_epsilon; }
+
+Precision default_precision(const Kernel& k) { return k.prefilter_precision; }
+
+// The float volume (4 B a sample, held) and the working copy (8 or 4 B), FFTW's padded rows
+// and the allocator's slack included.
+double prefilter_bytes_per_sample(Precision p) { return p == Precision::Single ? 8.2 : 12.2; }
 
 // The kernels that have a recursive (mirror-boundary) prefilter, for the refusal below.
 static std::string mirror_kernels() {
@@ -219,30 +248,32 @@ void require_admissible(const Kernel& k, const SpectrumStats& s, const Prefilter
 }
 
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o) {
-    const int expected = k.lattice == LatticeKind::BCC ? 2 : 1;
-    if (int(cosets.size()) != expected)
-        throw Error(std::string("prefilter: kernel '") + k.name + "' expects " + std::to_string(expected) +
-                    " coset(s), given " + std::to_string(cosets.size()));
-    const SpectrumStats st = spectrum_stats(k, cosets[0].dims(), o);
-    require_admissible(k, st, o);
-    apply(k, st, o, cosets);
-    return st;
+    return prefilter_grids(k, cosets, o);
+}
+
+SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const PrefilterOptions& o) {
+    return prefilter_grids(k, cosets, o);
 }
 
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     check_lattice(k, v.spec, "the volume");
-    // Fail on the options and the spectrum before the doubles are allocated.
+    // Fail on the options and the spectrum before the working copy is allocated.
     const SpectrumStats st = spectrum_stats(k, v.spec.stored_dims(), o);
     require_admissible(k, st, o);
-    // The peak is the float volume (4 B a sample, held) and its double working copy (8 B,
-    // FFTW rows padded): refuse before allocating it rather than die half-way (§11).
-    require_memory(12.2 * double(v.spec.stored_count()), "prefilter " + v.spec.size_string(),
-                   "12.2 B a sample: the float volume and its double working copy");
-    std::vector<RealGrid> g = load_cosets(v);
-    apply(k, st, o, g);
-    store_cosets(g, v);
+    // The peak is the float volume (held) and its working copy: refuse before allocating
+    // it rather than die half-way (§11).
+    const bool single = o.precision == Precision::Single;
+    const double per_sample = prefilter_bytes_per_sample(o.precision);
+    require_memory(per_sample * double(v.spec.stored_count()), "prefilter " + v.spec.size_string(),
+                   num(per_sample, "%.1f") + " B a sample: the float volume and its " + to_string(o.precision) +
+                       " working copy");
+    if (single)
+        prefilter_volume<float>(v, k, st, o);
+    else
+        prefilter_volume<double>(v, k, st, o);
     v.meta["bccvol:coefficients"] = k.name;
     v.meta["bccvol:prefilter_method"] = to_string(Method::Fft);
+    v.meta["bccvol:prefilter_precision"] = to_string(o.precision);
     v.meta["bccvol:epsilon"] = num(o.epsilon, "%.17g");
     v.meta["bccvol:lambda"] = num(o.lambda, "%.17g");
     v.meta["bccvol:boundary"] = to_string(o.boundary);
@@ -253,15 +284,16 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     return st;
 }
 
-std::vector<RealGrid> load_cosets(const Volume& v) {
+template <class T>
+std::vector<RealGridT<T>> load_cosets(const Volume& v) {
     const auto d = v.spec.stored_dims();
-    std::vector<RealGrid> g;
+    std::vector<RealGridT<T>> g;
     for (int c = 0; c < v.spec.coset_count(); ++c) {
         g.emplace_back(d);
         tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
             for (int s = r.begin(); s != r.end(); ++s) {
                 const float* src = v.coset[c].data() + std::size_t(s) * d[0];
-                double* dst = g[c].row(s % d[1], s / d[1]);
+                T* dst = g[c].row(s % d[1], s / d[1]);
                 for (int i = 0; i < d[0]; ++i) dst[i] = src[i];
             }
         });
@@ -269,16 +301,22 @@ std::vector<RealGrid> load_cosets(const Volume& v) {
     return g;
 }
 
-void store_cosets(const std::vector<RealGrid>& g, Volume& v) {
+template <class T>
+void store_cosets(const std::vector<RealGridT<T>>& g, Volume& v) {
     const auto d = v.spec.stored_dims();
     for (int c = 0; c < v.spec.coset_count(); ++c)
         tbb::parallel_for(tbb::blocked_range<int>(0, d[1] * d[2]), [&](const tbb::blocked_range<int>& r) {
             for (int s = r.begin(); s != r.end(); ++s) {
-                const double* src = g[c].row(s % d[1], s / d[1]);
+                const T* src = g[c].row(s % d[1], s / d[1]);
                 float* dst = v.coset[c].data() + std::size_t(s) * d[0];
                 for (int i = 0; i < d[0]; ++i) dst[i] = float(src[i]);
             }
         });
 }
+
+template std::vector<RealGrid> load_cosets<double>(const Volume&);
+template std::vector<RealGridF> load_cosets<float>(const Volume&);
+template void store_cosets<double>(const std::vector<RealGrid>&, Volume&);
+template void store_cosets<float>(const std::vector<RealGridF>&, Volume&);
 
 }  // namespace bcc

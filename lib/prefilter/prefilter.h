@@ -3,7 +3,8 @@
 // coefficients c with sum_k c_k K(x_j - k) = f_j at every stored sample, padding included,
 // so that reconstructing c with K interpolates f. Periodic boundaries over the stored array
 // (C = F / G with the lattice's DFT; with --pad the wrap-around error lands in the pad), or,
-// for the cubic B-spline, mirror boundaries by the recursive filter. Double precision.
+// for the cubic B-spline, mirror boundaries by the recursive filter. In double or single
+// precision (PrefilterOptions::precision; the kernel's default is its registry trait).
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 #include <prefilter/real_grid.h>
@@ -35,12 +36,17 @@ struct PrefilterOptions {
     bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
     Method method = Method::Fft;
     const char* filter = "";  // quasi: one of the kernel's quasi_filters (quasi_filter.h); "" = its default
+    // fft: the real type of the working copy and the transforms (the Volume overload; the
+    // core below computes in the type of the grids it is given).
+    Precision precision = Precision::Double;
 };
 
 // The registry's default epsilon: 0.01 (Csébfalvi et al.'s and the paper's 1%) for the
 // kernels whose spectrum vanishes at the coset-alternating frequency, 0 for the others
 // (tests/test_kernels.cpp checks the field against the spectrum).
 double default_epsilon(const Kernel& k);
+// The registry's prefilter_precision: the precision the prefilter uses when the user gives none.
+Precision default_precision(const Kernel& k);
 
 // UsageError for negative or non-finite stabilizers, and for mirror boundaries with a
 // kernel that has no recursive filter (Kernel::mirror_boundary) or with stabilizers (the
@@ -73,21 +79,30 @@ SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, co
 // Throws the one-line bcc::Error naming min |G| and the frequency where it occurs.
 void require_admissible(const Kernel& k, const SpectrumStats& s, const PrefilterOptions& o);
 
-// The double-precision core: cosets[c] holds coset c's stored samples (x fastest, padding
-// included) and is overwritten by its coefficients. Throws before any work when the
-// options are invalid or the spectrum has a zero that nothing stabilizes. The FFT method
-// only (this, spectrum_stats and the Volume overload refuse Method::Quasi: quasi.h).
+// The core, in the grids' precision (double or float; o.precision is not read): cosets[c]
+// holds coset c's stored samples (x fastest, padding included) and is overwritten by its
+// coefficients. Throws before any work when the options are invalid or the spectrum has a
+// zero that nothing stabilizes. The FFT method only (this, spectrum_stats and the Volume
+// overload refuse Method::Quasi: quasi.h). G and the stabilized inverse are computed in
+// double either way; only the transforms and the working copy are in the grids' type.
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o);
+SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const PrefilterOptions& o);
 
-// The float volume in place, through the double core; records bccvol:coefficients (the
-// kernel's name), bccvol:prefilter_method (fft), bccvol:epsilon, bccvol:lambda,
-// bccvol:boundary, bccvol:min_G, bccvol:max_G, bccvol:condition and bccvol:noise_gain, and
-// keeps every other entry.
+// The float volume in place, through the core in o.precision; records bccvol:coefficients
+// (the kernel's name), bccvol:prefilter_method (fft), bccvol:prefilter_precision (double |
+// single), bccvol:epsilon, bccvol:lambda, bccvol:boundary, bccvol:min_G, bccvol:max_G,
+// bccvol:condition and bccvol:noise_gain, and keeps every other entry.
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o);
 
-// A volume's cosets (x fastest, padding included) as the double grids the core works on,
-// and back (rounded to float).
-std::vector<RealGrid> load_cosets(const Volume& v);
-void store_cosets(const std::vector<RealGrid>& g, Volume& v);
+// Bytes a sample the Volume overload holds at its peak in precision p (the float volume
+// plus the working copy, FFTW rows padded), which it checks against the memory budget.
+double prefilter_bytes_per_sample(Precision p);
+
+// A volume's cosets (x fastest, padding included) as the grids the core works on (double
+// unless asked for float), and back (rounded to float).
+template <class T = double>
+std::vector<RealGridT<T>> load_cosets(const Volume& v);
+template <class T>
+void store_cosets(const std::vector<RealGridT<T>>& g, Volume& v);
 
 }  // namespace bcc

@@ -17,13 +17,56 @@ namespace bcc {
 
 namespace {
 
+// The only place the two FFTW libraries differ: fftw_* for double, fftwf_* for float.
+// Each has its own planner state, so each gets its own lock and plan cache below.
+template <class T>
+struct Fftw;
+
+template <>
+struct Fftw<double> {
+    using Plan = fftw_plan;
+    using Cplx = fftw_complex;
+    static void* malloc(std::size_t n) { return fftw_malloc(n); }
+    static constexpr void (*free)(void*) = fftw_free;
+    static int init_threads() { return fftw_init_threads(); }
+    static void plan_with_nthreads(int n) { fftw_plan_with_nthreads(n); }
+    static Plan r2c(const std::array<int, 3>& d, double* in, Cplx* out) {
+        return fftw_plan_dft_r2c_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    }
+    static Plan c2r(const std::array<int, 3>& d, Cplx* in, double* out) {
+        return fftw_plan_dft_c2r_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    }
+    static void exec_r2c(Plan p, double* in, Cplx* out) { fftw_execute_dft_r2c(p, in, out); }
+    static void exec_c2r(Plan p, Cplx* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
+};
+
+template <>
+struct Fftw<float> {
+    using Plan = fftwf_plan;
+    using Cplx = fftwf_complex;
+    static void* malloc(std::size_t n) { return fftwf_malloc(n); }
+    static constexpr void (*free)(void*) = fftwf_free;
+    static int init_threads() { return fftwf_init_threads(); }
+    static void plan_with_nthreads(int n) { fftwf_plan_with_nthreads(n); }
+    static Plan r2c(const std::array<int, 3>& d, float* in, Cplx* out) {
+        return fftwf_plan_dft_r2c_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    }
+    static Plan c2r(const std::array<int, 3>& d, Cplx* in, float* out) {
+        return fftwf_plan_dft_c2r_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    }
+    static void exec_r2c(Plan p, float* in, Cplx* out) { fftwf_execute_dft_r2c(p, in, out); }
+    static void exec_c2r(Plan p, Cplx* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
+};
+
 // FFTW's planner is not thread-safe and planning costs more than small transforms, so
 // plans are made once per (size, direction) under one lock and executed on any grid of
 // that size: fftw_malloc gives every grid the alignment the plan was made for.
-fftw_plan plan_for(const std::array<int, 3>& d, bool forward, double* data) {
+template <class T>
+typename Fftw<T>::Plan plan_for(const std::array<int, 3>& d, bool forward, T* data) {
+    using F = Fftw<T>;
     static std::mutex mutex;
-    static std::map<std::tuple<int, int, int, bool>, fftw_plan> plans;
-    static const int threads = fftw_init_threads();
+    static std::map<std::tuple<int, int, int, bool>, typename F::Plan> plans;
+    static const int threads = F::init_threads();
     std::lock_guard<std::mutex> lock(mutex);
     auto key = std::make_tuple(d[0], d[1], d[2], forward);
     auto it = plans.find(key);
@@ -31,11 +74,10 @@ fftw_plan plan_for(const std::array<int, 3>& d, bool forward, double* data) {
     // Threads only pay off on large grids (tests and tiny volumes stay on one).
     const long n = long(d[0]) * d[1] * d[2];
     const long hw = std::max(1u, std::thread::hardware_concurrency());
-    if (threads) fftw_plan_with_nthreads(int(std::clamp(n / 32768, 1L, hw)));
+    if (threads) F::plan_with_nthreads(int(std::clamp(n / 32768, 1L, hw)));
     // FFTW's dims are slowest first; ESTIMATE planning leaves the data untouched.
-    auto* spec = reinterpret_cast<fftw_complex*>(data);
-    fftw_plan p = forward ? fftw_plan_dft_r2c_3d(d[2], d[1], d[0], data, spec, FFTW_ESTIMATE)
-                          : fftw_plan_dft_c2r_3d(d[2], d[1], d[0], spec, data, FFTW_ESTIMATE);
+    auto* spec = reinterpret_cast<typename F::Cplx*>(data);
+    typename F::Plan p = forward ? F::r2c(d, data, spec) : F::c2r(d, spec, data);
     if (!p) throw std::bad_alloc();
     plans.emplace(key, p);
     return p;
@@ -43,21 +85,24 @@ fftw_plan plan_for(const std::array<int, 3>& d, bool forward, double* data) {
 
 }  // namespace
 
-RealGrid::RealGrid(const std::array<int, 3>& dims) : dims_(dims), data_(nullptr, fftw_free) {
+template <class T>
+RealGridT<T>::RealGridT(const std::array<int, 3>& dims) : dims_(dims), data_(nullptr, Fftw<T>::free) {
     const std::size_t n = std::size_t(2 * half_x()) * dims_[1] * dims_[2];
-    data_.reset(static_cast<double*>(fftw_malloc(n * sizeof(double))));
+    data_.reset(static_cast<T*>(Fftw<T>::malloc(n * sizeof(T))));
     if (!data_) throw std::bad_alloc();
-    std::memset(data_.get(), 0, n * sizeof(double));
+    std::memset(data_.get(), 0, n * sizeof(T));
 }
 
-void RealGrid::forward() {
-    auto* spec = reinterpret_cast<fftw_complex*>(data_.get());
-    fftw_execute_dft_r2c(plan_for(dims_, true, data_.get()), data_.get(), spec);
+template <class T>
+void RealGridT<T>::forward() {
+    auto* spec = reinterpret_cast<typename Fftw<T>::Cplx*>(data_.get());
+    Fftw<T>::exec_r2c(plan_for<T>(dims_, true, data_.get()), data_.get(), spec);
 }
 
-void RealGrid::inverse() {
-    auto* spec = reinterpret_cast<fftw_complex*>(data_.get());
-    fftw_execute_dft_c2r(plan_for(dims_, false, data_.get()), spec, data_.get());
+template <class T>
+void RealGridT<T>::inverse() {
+    auto* spec = reinterpret_cast<typename Fftw<T>::Cplx*>(data_.get());
+    Fftw<T>::exec_c2r(plan_for<T>(dims_, false, data_.get()), spec, data_.get());
 }
 
 void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<void(int, int)>& fn) {
@@ -67,13 +112,14 @@ void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<v
     });
 }
 
-void cc_filter(RealGrid& g, const CcRowFilter& fn, Progress& progress) {
+template <class T>
+void cc_filter(RealGridT<T>& g, const typename NonDeduced<CcRowFilterT<T>>::type& fn, Progress& progress) {
     g.forward();
     progress.add(1);
-    const double scale = 1.0 / double(g.size());
+    const T scale = T(1.0 / double(g.size()));
     const int n = g.half_x();
     for_each_spectrum_row(g.dims(), [&](int ky, int kz) {
-        Complex* a = g.spectrum_row(ky, kz);
+        std::complex<T>* a = g.spectrum_row(ky, kz);
         fn(ky, kz, a, n);
         for (int kx = 0; kx < n; ++kx) a[kx] *= scale;
     });
@@ -81,5 +127,10 @@ void cc_filter(RealGrid& g, const CcRowFilter& fn, Progress& progress) {
     g.inverse();
     progress.add(1);
 }
+
+template class RealGridT<double>;
+template class RealGridT<float>;
+template void cc_filter<double>(RealGrid&, const CcRowFilterT<double>&, Progress&);
+template void cc_filter<float>(RealGridF&, const CcRowFilterT<float>&, Progress&);
 
 }  // namespace bcc

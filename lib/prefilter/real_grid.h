@@ -1,33 +1,42 @@
 #pragma once
 // A real 3D array in FFTW's in-place r2c layout, with its forward and inverse transforms:
 // the one buffer the prefilter works in, so the spectrum overwrites the samples and no
-// second copy is ever held (docs/DESIGN.md §5).
+// second copy is ever held (docs/DESIGN.md §5). One template over the real type: double
+// (fftw_*) and float (fftwf_*, half the memory and bandwidth) share every line but the
+// FFTW calls.
 #include <array>
 #include <complex>
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <type_traits>
 
 namespace bcc {
 
 using Complex = std::complex<double>;
 
-class RealGrid {
+template <class T>
+class RealGridT {
+    static_assert(std::is_same_v<T, double> || std::is_same_v<T, float>, "FFTW grids are double or float");
+
 public:
+    using Real = T;
+    using Cplx = std::complex<T>;
+
     // Zeroed; throws std::bad_alloc when it does not fit.
-    explicit RealGrid(const std::array<int, 3>& dims);
+    explicit RealGridT(const std::array<int, 3>& dims);
 
     const std::array<int, 3>& dims() const { return dims_; }
     std::size_t size() const { return std::size_t(dims_[0]) * dims_[1] * dims_[2]; }
     // Complex values per spectrum row (FFTW's half spectrum keeps kx = 0..nx/2).
     int half_x() const { return dims_[0] / 2 + 1; }
 
-    double& operator()(int i, int j, int k) { return data_.get()[offset(j, k) + i]; }
-    double operator()(int i, int j, int k) const { return data_.get()[offset(j, k) + i]; }
-    double* row(int j, int k) { return data_.get() + offset(j, k); }
-    const double* row(int j, int k) const { return data_.get() + offset(j, k); }
+    T& operator()(int i, int j, int k) { return data_.get()[offset(j, k) + i]; }
+    T operator()(int i, int j, int k) const { return data_.get()[offset(j, k) + i]; }
+    T* row(int j, int k) { return data_.get() + offset(j, k); }
+    const T* row(int j, int k) const { return data_.get() + offset(j, k); }
     // Spectrum row (ky, kz), half_x() values; meaningful between forward() and inverse().
-    Complex* spectrum_row(int ky, int kz) { return reinterpret_cast<Complex*>(row(ky, kz)); }
+    Cplx* spectrum_row(int ky, int kz) { return reinterpret_cast<Cplx*>(row(ky, kz)); }
 
     void forward();  // r2c in place: F(k) = sum_n f(n) exp(-2 pi i k.n / dims)
     void inverse();  // c2r in place, unnormalized: leaves size() times the samples
@@ -36,7 +45,17 @@ private:
     std::size_t offset(int j, int k) const { return (std::size_t(k) * dims_[1] + j) * std::size_t(2 * half_x()); }
 
     std::array<int, 3> dims_;
-    std::unique_ptr<double, void (*)(void*)> data_;
+    std::unique_ptr<T, void (*)(void*)> data_;
+};
+
+using RealGrid = RealGridT<double>;
+using RealGridF = RealGridT<float>;
+
+// Keeps a template parameter out of deduction, so that a lambda binds to the std::function
+// parameters below once T is known from the grid.
+template <class U>
+struct NonDeduced {
+    using type = U;
 };
 
 class Progress;
@@ -47,7 +66,10 @@ void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<v
 // Filters a CC signal in the frequency domain: transform, fn(ky, kz, a, n) on each row with
 // a[kx] = F(k), kx < n, transform back (normalized). Progress advances once per
 // transform and once for the spectrum pass (3 in all).
-using CcRowFilter = std::function<void(int ky, int kz, Complex* a, int n)>;
-void cc_filter(RealGrid& g, const CcRowFilter& fn, Progress& progress);
+template <class T>
+using CcRowFilterT = std::function<void(int ky, int kz, std::complex<T>* a, int n)>;
+using CcRowFilter = CcRowFilterT<double>;
+template <class T>
+void cc_filter(RealGridT<T>& g, const typename NonDeduced<CcRowFilterT<T>>::type& fn, Progress& progress);
 
 }  // namespace bcc

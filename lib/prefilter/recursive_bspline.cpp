@@ -18,7 +18,8 @@ const int kHorizon = int(std::ceil(std::log(1e-17) / std::log(std::fabs(kPole)))
 
 // Filters `width` adjacent lines at once: element i of line l is at x[l + i * step], so the
 // inner loops run over contiguous memory for the y and z axes.
-void filter_lines(double* x, int n, std::ptrdiff_t step, int width) {
+template <class T>
+void filter_lines(T* x, int n, std::ptrdiff_t step, int width) {
     const double z = kPole;
     if (n < 2) return;
     auto at = [&](int i) { return x + i * step; };
@@ -49,7 +50,8 @@ void filter_lines(double* x, int n, std::ptrdiff_t step, int width) {
 
 }  // namespace
 
-void cubic_bspline_prefilter_mirror(RealGrid& g) {
+template <class T>
+void cubic_bspline_prefilter_mirror(RealGridT<T>& g) {
     const auto d = g.dims();
     const std::ptrdiff_t pitch = 2 * g.half_x(), slice = pitch * d[1];
     // x: each row alone; y: the rows of a slice together; z: one row of every slice together.
@@ -63,5 +65,8 @@ void cubic_bspline_prefilter_mirror(RealGrid& g) {
         for (int j = r.begin(); j != r.end(); ++j) filter_lines(g.row(j, 0), d[2], slice, d[0]);
     });
 }
+
+template void cubic_bspline_prefilter_mirror<double>(RealGrid&);
+template void cubic_bspline_prefilter_mirror<float>(RealGridF&);
 
 }  // namespace bcc

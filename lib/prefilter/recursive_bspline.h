@@ -7,7 +7,9 @@
 
 namespace bcc {
 
-// In place on the samples of g (the spatial layout, not a spectrum), in double precision.
-void cubic_bspline_prefilter_mirror(RealGrid& g);
+// In place on the samples of g (the spatial layout, not a spectrum); the recursions compute
+// in double and store in the grid's type (double or float, both instantiated).
+template <class T>
+void cubic_bspline_prefilter_mirror(RealGridT<T>& g);
 
 }  // namespace bcc
