@@ -144,6 +144,7 @@ int main(int argc, char** argv) {
     std::string cc = "256", bcc = "203x203x406";
     int rounds = 3;
     bool table4 = true;
+    std::string only;  // --kernel: that kernel alone
     for (int i = 1; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--cc") && i + 1 < argc)
             cc = argv[++i];
@@ -153,8 +154,10 @@ int main(int argc, char** argv) {
             rounds = std::max(1, std::atoi(argv[++i]));
         else if (!std::strcmp(argv[i], "--no-table4"))
             table4 = false;
+        else if (!std::strcmp(argv[i], "--kernel") && i + 1 < argc)
+            only = find_kernel(argv[++i]).name;
         else {
-            std::fprintf(stderr, "usage: bccvol-bench-prefilter [--cc N] [--bcc NXxNYxNZ] [--rounds R] [--no-table4]\n");
+            std::fprintf(stderr, "usage: bccvol-bench-prefilter [--cc N] [--bcc NXxNYxNZ] [--rounds R] [--kernel K] [--no-table4]\n");
             return 2;
         }
     }
@@ -170,7 +173,7 @@ int main(int argc, char** argv) {
     // the kernel has it. Each case in its own process.
     double per_sample[2] = {0, 0};  // BCC, by precision
     for (const Kernel& k : kernels()) {
-        if (k.interpolating) continue;
+        if (k.interpolating || (!only.empty() && only != k.name)) continue;
         const bool on_bcc = k.lattice == LatticeKind::BCC;
         const LatticeSpec& spec = on_bcc ? bs : cs;
         for (Boundary b : {Boundary::Periodic, Boundary::Mirror}) {
@@ -197,6 +200,7 @@ int main(int argc, char** argv) {
     // Largest nx x nx x 2nx BCC volume whose measured per-sample peak fits in 24 GiB.
     const double budget = 24.0 * 1024 * 1024 * 1024;
     for (Precision p : {Precision::Double, Precision::Single}) {
+        if (per_sample[int(p)] == 0) continue;  // no BCC case ran
         const double samples = budget / per_sample[int(p)];
         const int n = int(std::cbrt(samples / 2));
         std::printf("24 GiB at %.1f B/sample (%s): %.3g BCC samples, e.g. %dx%dx%d (%.3g samples)\n",
@@ -208,7 +212,7 @@ int main(int argc, char** argv) {
                 "difference over mu_1, sqrt(sigma_1), mu_2, sqrt(sigma_2) (bound %g):\n",
                 kTable4PrecisionBound);
     for (const Kernel& k : kernels()) {
-        if (k.interpolating) continue;
+        if (k.interpolating || (!only.empty() && only != k.name)) continue;
         double worst = 0;
         std::printf("  %-13s", k.name);
         for (const PrecisionLoss& l : table4_precision_loss(k)) {

@@ -115,21 +115,22 @@ TEST_CASE("the Volume path prefilters in the precision asked for and records it"
         std::map<std::string, std::string> rest = vs.meta;
         rest["bccvol:prefilter_precision"] = "double";
         CHECK(rest == vd.meta);
-        // The float core's coefficients, rounded to float once more, are what the volume holds.
+        // The Volume path transforms the volume's own arrays (out of place); the core, padded
+        // copies (in place): FFTW may order the arithmetic differently, nothing more.
         std::vector<RealGridF> g = load_cosets<float>(f);
         prefilter(k, g, o);
-        Volume direct = f;
-        store_cosets(g, direct);
-        double diff = 0, peak = 0;
-        for (int c = 0; c < spec.coset_count(); ++c) {
-            CHECK(direct.coset[c] == vs.coset[c]);
+        Volume core = f;
+        store_cosets(g, core);
+        double diff = 0, core_diff = 0, peak = 0;
+        for (int c = 0; c < spec.coset_count(); ++c)
             for (std::size_t i = 0; i < vs.coset[c].size(); ++i) {
                 diff = std::max(diff, double(std::fabs(vs.coset[c][i] - vd.coset[c][i])));
+                core_diff = std::max(core_diff, double(std::fabs(vs.coset[c][i] - core.coset[c][i])));
                 peak = std::max(peak, double(std::fabs(vd.coset[c][i])));
             }
-        }
         CHECK(diff > 0);
         CHECK(diff < kUlps * kU * sd.condition * peak);
+        CHECK(core_diff < kUlps * kU * sd.condition * peak);
     }
     CHECK(prefilter_bytes_per_sample(Precision::Single) < prefilter_bytes_per_sample(Precision::Double));
 }

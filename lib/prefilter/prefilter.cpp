@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
 
 namespace bcc {
 
@@ -145,7 +146,18 @@ SpectrumStats prefilter_grids(const Kernel& k, std::vector<RealGridT<T>>& cosets
 
 template <class T>
 void prefilter_volume(Volume& v, const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o) {
-    std::vector<RealGridT<T>> g = load_cosets<T>(v);
+    std::vector<RealGridT<T>> g;
+    if constexpr (std::is_same_v<T, float>) {
+        // The FFTs read the float volume and write the coefficients back into it: no copy
+        // in or out, only the spectra are allocated. (The mirror filter works in place on
+        // padded rows, so it takes the copy below.)
+        if (o.boundary == Boundary::Periodic) {
+            for (int c = 0; c < v.spec.coset_count(); ++c) g.emplace_back(v.spec.stored_dims(), v.coset[c].data());
+            apply(k, st, o, g);
+            return;
+        }
+    }
+    g = load_cosets<T>(v);
     apply(k, st, o, g);
     store_cosets(g, v);
 }

@@ -30,11 +30,12 @@ struct Fftw<double> {
     static constexpr void (*free)(void*) = fftw_free;
     static int init_threads() { return fftw_init_threads(); }
     static void plan_with_nthreads(int n) { fftw_plan_with_nthreads(n); }
-    static Plan r2c(const std::array<int, 3>& d, double* in, Cplx* out) {
-        return fftw_plan_dft_r2c_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    static int alignment_of(double* p) { return fftw_alignment_of(p); }
+    static Plan r2c(const std::array<int, 3>& d, double* in, Cplx* out, unsigned flags) {
+        return fftw_plan_dft_r2c_3d(d[2], d[1], d[0], in, out, flags);
     }
-    static Plan c2r(const std::array<int, 3>& d, Cplx* in, double* out) {
-        return fftw_plan_dft_c2r_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    static Plan c2r(const std::array<int, 3>& d, Cplx* in, double* out, unsigned flags) {
+        return fftw_plan_dft_c2r_3d(d[2], d[1], d[0], in, out, flags);
     }
     static void exec_r2c(Plan p, double* in, Cplx* out) { fftw_execute_dft_r2c(p, in, out); }
     static void exec_c2r(Plan p, Cplx* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
@@ -48,36 +49,42 @@ struct Fftw<float> {
     static constexpr void (*free)(void*) = fftwf_free;
     static int init_threads() { return fftwf_init_threads(); }
     static void plan_with_nthreads(int n) { fftwf_plan_with_nthreads(n); }
-    static Plan r2c(const std::array<int, 3>& d, float* in, Cplx* out) {
-        return fftwf_plan_dft_r2c_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    static int alignment_of(float* p) { return fftwf_alignment_of(p); }
+    static Plan r2c(const std::array<int, 3>& d, float* in, Cplx* out, unsigned flags) {
+        return fftwf_plan_dft_r2c_3d(d[2], d[1], d[0], in, out, flags);
     }
-    static Plan c2r(const std::array<int, 3>& d, Cplx* in, float* out) {
-        return fftwf_plan_dft_c2r_3d(d[2], d[1], d[0], in, out, FFTW_ESTIMATE);
+    static Plan c2r(const std::array<int, 3>& d, Cplx* in, float* out, unsigned flags) {
+        return fftwf_plan_dft_c2r_3d(d[2], d[1], d[0], in, out, flags);
     }
     static void exec_r2c(Plan p, float* in, Cplx* out) { fftwf_execute_dft_r2c(p, in, out); }
     static void exec_c2r(Plan p, Cplx* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
 };
 
 // FFTW's planner is not thread-safe and planning costs more than small transforms, so
-// plans are made once per (size, direction) under one lock and executed on any grid of
-// that size: fftw_malloc gives every grid the alignment the plan was made for.
+// plans are made once per (size, direction, layout) under one lock and executed on any grid
+// of that size: fftw_malloc gives every spectrum the alignment the plan was made for, and
+// external samples (in place = false) are keyed by their own alignment, which FFTW's
+// new-array execute requires to match the plan's.
 template <class T>
-typename Fftw<T>::Plan plan_for(const std::array<int, 3>& d, bool forward, T* data) {
+typename Fftw<T>::Plan plan_for(const std::array<int, 3>& d, bool forward, T* samples, T* spectrum) {
     using F = Fftw<T>;
     static std::mutex mutex;
-    static std::map<std::tuple<int, int, int, bool>, typename F::Plan> plans;
+    static std::map<std::tuple<int, int, int, bool, bool, int>, typename F::Plan> plans;
     static const int threads = F::init_threads();
     std::lock_guard<std::mutex> lock(mutex);
-    auto key = std::make_tuple(d[0], d[1], d[2], forward);
+    const bool in_place = samples == spectrum;
+    auto key = std::make_tuple(d[0], d[1], d[2], forward, in_place, F::alignment_of(samples));
     auto it = plans.find(key);
     if (it != plans.end()) return it->second;
     // Threads only pay off on large grids (tests and tiny volumes stay on one).
     const long n = long(d[0]) * d[1] * d[2];
     const long hw = std::max(1u, std::thread::hardware_concurrency());
     if (threads) F::plan_with_nthreads(int(std::clamp(n / 32768, 1L, hw)));
-    // FFTW's dims are slowest first; ESTIMATE planning leaves the data untouched.
-    auto* spec = reinterpret_cast<typename F::Cplx*>(data);
-    typename F::Plan p = forward ? F::r2c(d, data, spec) : F::c2r(d, spec, data);
+    // FFTW's dims are slowest first; ESTIMATE planning leaves the data untouched. The
+    // samples are not needed after the forward transform, so FFTW may overwrite them.
+    auto* spec = reinterpret_cast<typename F::Cplx*>(spectrum);
+    typename F::Plan p = forward ? F::r2c(d, samples, spec, FFTW_ESTIMATE | FFTW_DESTROY_INPUT)
+                                 : F::c2r(d, spec, samples, FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
     if (!p) throw std::bad_alloc();
     plans.emplace(key, p);
     return p;
@@ -94,15 +101,25 @@ RealGridT<T>::RealGridT(const std::array<int, 3>& dims) : dims_(dims), data_(nul
 }
 
 template <class T>
+RealGridT<T>::RealGridT(const std::array<int, 3>& dims, T* samples)
+    : dims_(dims), data_(nullptr, Fftw<T>::free), samples_(samples) {
+    const std::size_t n = std::size_t(2 * half_x()) * dims_[1] * dims_[2];
+    data_.reset(static_cast<T*>(Fftw<T>::malloc(n * sizeof(T))));
+    if (!data_) throw std::bad_alloc();
+}
+
+template <class T>
 void RealGridT<T>::forward() {
+    T* x = samples_ ? samples_ : data_.get();
     auto* spec = reinterpret_cast<typename Fftw<T>::Cplx*>(data_.get());
-    Fftw<T>::exec_r2c(plan_for<T>(dims_, true, data_.get()), data_.get(), spec);
+    Fftw<T>::exec_r2c(plan_for<T>(dims_, true, x, data_.get()), x, spec);
 }
 
 template <class T>
 void RealGridT<T>::inverse() {
+    T* x = samples_ ? samples_ : data_.get();
     auto* spec = reinterpret_cast<typename Fftw<T>::Cplx*>(data_.get());
-    Fftw<T>::exec_c2r(plan_for<T>(dims_, false, data_.get()), spec, data_.get());
+    Fftw<T>::exec_c2r(plan_for<T>(dims_, false, x, data_.get()), spec, x);
 }
 
 void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<void(int, int)>& fn) {

@@ -25,11 +25,18 @@ public:
 
     // Zeroed; throws std::bad_alloc when it does not fit.
     explicit RealGridT(const std::array<int, 3>& dims);
+    // A grid whose samples live outside it, in `samples` (dims, x fastest, no padding, held
+    // by the caller): forward() reads them (and may overwrite them), inverse() writes them;
+    // the grid's own buffer holds the spectrum only, so the samples are never copied.
+    // row() and operator() are not the samples then. Not zeroed.
+    RealGridT(const std::array<int, 3>& dims, T* samples);
 
     const std::array<int, 3>& dims() const { return dims_; }
     std::size_t size() const { return std::size_t(dims_[0]) * dims_[1] * dims_[2]; }
     // Complex values per spectrum row (FFTW's half spectrum keeps kx = 0..nx/2).
     int half_x() const { return dims_[0] / 2 + 1; }
+
+    bool external() const { return samples_ != nullptr; }
 
     T& operator()(int i, int j, int k) { return data_.get()[offset(j, k) + i]; }
     T operator()(int i, int j, int k) const { return data_.get()[offset(j, k) + i]; }
@@ -38,14 +45,15 @@ public:
     // Spectrum row (ky, kz), half_x() values; meaningful between forward() and inverse().
     Cplx* spectrum_row(int ky, int kz) { return reinterpret_cast<Cplx*>(row(ky, kz)); }
 
-    void forward();  // r2c in place: F(k) = sum_n f(n) exp(-2 pi i k.n / dims)
-    void inverse();  // c2r in place, unnormalized: leaves size() times the samples
+    void forward();  // r2c: F(k) = sum_n f(n) exp(-2 pi i k.n / dims)
+    void inverse();  // c2r, unnormalized: leaves size() times the samples
 
 private:
     std::size_t offset(int j, int k) const { return (std::size_t(k) * dims_[1] + j) * std::size_t(2 * half_x()); }
 
     std::array<int, 3> dims_;
     std::unique_ptr<T, void (*)(void*)> data_;
+    T* samples_ = nullptr;  // external samples, or nullptr: in place in data_
 };
 
 using RealGrid = RealGridT<double>;
