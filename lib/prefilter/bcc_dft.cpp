@@ -28,11 +28,23 @@ void check_pair(const RealGridT<T>& c0, const RealGridT<T>& c1) {
     if (c0.dims() != c1.dims()) throw Error("BCC DFT: expected two cosets of equal dimensions");
 }
 
+// x y, and conj(x) y, written out: std::complex's operator* checks for NaN and calls a
+// library routine (Annex G), which keeps these loops scalar and costs more than the
+// arithmetic; the values here are finite.
+template <class T>
+std::complex<T> mul(const std::complex<T>& x, const std::complex<T>& y) {
+    return {x.real() * y.real() - x.imag() * y.imag(), x.real() * y.imag() + x.imag() * y.real()};
+}
+template <class T>
+std::complex<T> conj_mul(const std::complex<T>& x, const std::complex<T>& y) {
+    return {x.real() * y.real() + x.imag() * y.imag(), x.real() * y.imag() - x.imag() * y.real()};
+}
+
 template <class T>
 void combine_row(const Twiddle<T>& tw, int ky, int kz, std::complex<T>* a, std::complex<T>* b, int n) {
-    const std::complex<T> wyz = tw.t[1][ky] * tw.t[2][kz];
+    const std::complex<T> wyz = mul(tw.t[1][ky], tw.t[2][kz]);
     for (int kx = 0; kx < n; ++kx) {
-        const std::complex<T> f0 = a[kx], wf1 = tw.t[0][kx] * wyz * b[kx];
+        const std::complex<T> f0 = a[kx], wf1 = mul(mul(tw.t[0][kx], wyz), b[kx]);
         a[kx] = f0 + wf1;
         b[kx] = f0 - wf1;
     }
@@ -41,12 +53,12 @@ void combine_row(const Twiddle<T>& tw, int ky, int kz, std::complex<T>* a, std::
 // The inverse of combine_row with the c2r normalization 1/|M| folded in.
 template <class T>
 void split_row(const Twiddle<T>& tw, int ky, int kz, std::complex<T>* a, std::complex<T>* b, int n, double scale) {
-    const std::complex<T> wyz = std::conj(tw.t[1][ky] * tw.t[2][kz]);
+    const std::complex<T> wyz = mul(tw.t[1][ky], tw.t[2][kz]);
     const T s = T(0.5 * scale);
     for (int kx = 0; kx < n; ++kx) {
         const std::complex<T> fa = a[kx], fb = b[kx];
         a[kx] = s * (fa + fb);
-        b[kx] = s * std::conj(tw.t[0][kx]) * wyz * (fa - fb);
+        b[kx] = s * conj_mul(mul(tw.t[0][kx], wyz), fa - fb);
     }
 }
 

@@ -54,19 +54,23 @@ Inverse inverse_for(const KernelSpectrum& s, const PrefilterOptions& o) { return
 double orbit_weight(int f, int n) { return (f == 0 || 2 * f == n) ? 1.0 : 2.0; }
 
 // Visits one frequency of every orbit of the axis reflections (G is even in each xi_a) as
-// fn(fx, fy, fz, G, weight), the weight counting the orbit. BCC: each coset frequency k
-// stands for xi = k and xi = k + Mx e_x; a reflection maps that pair onto the pair of the
-// reflected k (the two swapped), so the weights hold for both.
-template <class Fn>
-void for_each_frequency(const KernelSpectrum& s, LatticeKind kind, const std::array<int, 3>& n, Fn&& fn) {
+// fn(local, fx, fy, fz, G, weight), the weight counting the orbit, local the thread's
+// element of `locals` (looked up once a row: a lookup per frequency cost as much as the
+// rest of the pass). BCC: each coset frequency k stands for xi = k and xi = k + Mx e_x; a
+// reflection maps that pair onto the pair of the reflected k (the two swapped), so the
+// weights hold for both.
+template <class Local, class Fn>
+void for_each_frequency(const KernelSpectrum& s, LatticeKind kind, const std::array<int, 3>& n,
+                        tbb::combinable<Local>& locals, Fn&& fn) {
     const std::array<int, 3> half{n[0] / 2 + 1, n[1] / 2 + 1, n[2] / 2 + 1};
     for_each_spectrum_row(half, [&](int ky, int kz) {
+        Local& local = locals.local();
         const KernelSpectrum::Row row = s.row(ky, kz);
         const double wyz = orbit_weight(ky, n[1]) * orbit_weight(kz, n[2]);
         for (int kx = 0; kx < half[0]; ++kx) {
             const double w = wyz * orbit_weight(kx, n[0]);
-            fn(kx, ky, kz, row(kx), w);
-            if (kind == LatticeKind::BCC) fn(kx + n[0], ky, kz, row(kx + n[0]), w);
+            fn(local, kx, ky, kz, row(kx), w);
+            if (kind == LatticeKind::BCC) fn(local, kx + n[0], ky, kz, row(kx + n[0]), w);
         }
     });
 }
@@ -222,8 +226,7 @@ SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, co
     const KernelSpectrum spec(k, st.period);
     const Inverse inv = inverse_for(spec, o);
     tbb::combinable<Accumulator> acc;
-    for_each_frequency(spec, k.lattice, freqs, [&](int fx, int fy, int fz, double g, double w) {
-        Accumulator& a = acc.local();
+    for_each_frequency(spec, k.lattice, freqs, acc, [&](Accumulator& a, int fx, int fy, int fz, double g, double w) {
         const double ag = std::fabs(g), ae = std::fabs(inv.g_e(g));
         const double gain = ae / (ae * ae + o.lambda);
         take_min(ag, {fx, fy, fz}, a.min_g, a.min_g_at);
