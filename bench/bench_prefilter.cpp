@@ -49,7 +49,24 @@ struct Result {
     double prefilter_s = 1e300, stats_s = 1e300, fft_s = 1e300, peak_bytes = 0, input_bytes = 0;
     std::uint64_t stored = 0;
     double max_rel = 0, rms_rel = 0;  // difference(): single vs double coefficients
+    double transforms_s = 1e300;      // the prefilter's own FFTs alone, in its precision
 };
+
+// The transforms a periodic prefilter runs, alone, in precision T: forward and inverse of
+// each coset grid (BCC: two of the coset dims; CC: one). What the prefilter cannot beat.
+template <class T>
+double time_transforms(const LatticeSpec& spec, std::vector<RealGridT<T>>& g) {
+    if (g.empty())
+        for (int c = 0; c < spec.coset_count(); ++c) {
+            g.emplace_back(spec.stored_dims());
+            g.back().forward();  // plans
+            g.back().inverse();
+        }
+    const auto t0 = Clock::now();
+    for (auto& x : g) x.forward();
+    for (auto& x : g) x.inverse();
+    return seconds_since(t0);
+}
 
 // Prefilter and the round trip are timed alternately, best of `rounds`, which keeps the
 // ratio fair on a shared machine. The round trip is double, whatever o.precision: the
@@ -67,7 +84,13 @@ Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o
     RealGrid g(spec.kind == LatticeKind::CC ? spec.stored_dims() : spec.size);
     g.forward();  // plans
     g.inverse();
+    std::vector<RealGrid> own_d;
+    std::vector<RealGridF> own_s;
+    const bool fft = o.boundary == Boundary::Periodic;
     for (int i = 0; i < rounds; ++i) {
+        if (fft)
+            r.transforms_s = std::min(r.transforms_s, o.precision == Precision::Single ? time_transforms(spec, own_s)
+                                                                                       : time_transforms(spec, own_d));
         t0 = Clock::now();
         prefilter(v, k, o);
         r.prefilter_s = std::min(r.prefilter_s, seconds_since(t0));
@@ -136,6 +159,9 @@ void print(const std::string& what, const Kernel& k, const PrefilterOptions& o, 
                 what.c_str(), k.name, to_string(o.precision), o.epsilon, r.prefilter_s, r.stats_s, r.fft_s,
                 r.prefilter_s / r.fft_s, r.peak_bytes / 1048576, r.peak_bytes / r.input_bytes,
                 r.peak_bytes / double(r.stored));
+    if (r.transforms_s < 1e300)
+        std::printf("%-22s %-13s %-6s its own transforms alone %6.3f s: %4.2fx the round trip\n", "", k.name,
+                    to_string(o.precision), r.transforms_s, r.transforms_s / r.fft_s);
 }
 
 }  // namespace
