@@ -135,6 +135,43 @@ TEST_CASE("the Volume path prefilters in the precision asked for and records it"
     CHECK(prefilter_bytes_per_sample(Precision::Single) < prefilter_bytes_per_sample(Precision::Double));
 }
 
+TEST_CASE("a grid of external samples transforms them in place of its own rows", "[prefilter][precision]") {
+    // forward() reads the caller's unpadded array, inverse() writes it back: the round trip
+    // returns size() times the samples, as the in-place grid does, and the two spectra agree.
+    const std::array<int, 3> d{7, 6, 5};
+    const std::vector<RealGridF> own = random_cosets<float>(1, d, 3);
+    std::vector<float> samples(std::size_t(d[0]) * d[1] * d[2]);
+    for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+            for (int i = 0; i < d[0]; ++i) samples[(std::size_t(k) * d[1] + j) * d[0] + i] = own[0](i, j, k);
+    const std::vector<float> original = samples;
+    RealGridF ext(d, samples.data()), in_place(d);
+    CHECK(ext.external());
+    CHECK(!in_place.external());
+    for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+            for (int i = 0; i < d[0]; ++i) in_place(i, j, k) = own[0](i, j, k);
+    ext.forward();
+    in_place.forward();
+    double spec_diff = 0;
+    for (int k = 0; k < d[2]; ++k)
+        for (int j = 0; j < d[1]; ++j)
+            for (int i = 0; i < ext.half_x(); ++i)
+                spec_diff = std::max(spec_diff, double(std::abs(ext.spectrum_row(j, k)[i] - in_place.spectrum_row(j, k)[i])));
+    CHECK(spec_diff < 1e-5);
+    ext.inverse();
+    double worst = 0;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+        worst = std::max(worst, std::fabs(samples[i] / double(ext.size()) - original[i]));
+    CHECK(worst < 1e-6);
+    PrefilterOptions mirror;
+    mirror.boundary = Boundary::Mirror;
+    std::vector<RealGridF> g;
+    g.emplace_back(d, samples.data());
+    const Kernel& k = *std::find_if(kernels().begin(), kernels().end(), [](const Kernel& x) { return x.mirror_boundary; });
+    CHECK_THROWS_WITH(prefilter(k, g, mirror), Catch::Contains("expected a grid that holds its samples"));
+}
+
 TEST_CASE("cli: prefilter --precision: recorded, shown by info, the trait by default", "[cli][prefilter][precision]") {
     TempDir t;
     REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 10x10x20 --pad 2 -q -o " + t / "bcc.vdb").code == 0);

@@ -1,4 +1,5 @@
 #include <prefilter/recursive_bspline.h>
+#include <util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -52,6 +53,8 @@ void filter_lines(T* x, int n, std::ptrdiff_t step, int width) {
 
 template <class T>
 void cubic_bspline_prefilter_mirror(RealGridT<T>& g) {
+    // The recursions run on the grid's own rows; a grid of external samples has none.
+    if (g.external()) throw Error("mirror prefilter: expected a grid that holds its samples, given external ones");
     const auto d = g.dims();
     const std::ptrdiff_t pitch = 2 * g.half_x(), slice = pitch * d[1];
     // x: each row alone; y: the rows of a slice together; z: one row of every slice together.
