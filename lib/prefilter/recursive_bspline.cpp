@@ -1,4 +1,5 @@
 #include <prefilter/recursive_bspline.h>
+#include <util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -18,7 +19,8 @@ const int kHorizon = int(std::ceil(std::log(1e-17) / std::log(std::fabs(kPole)))
 
 // Filters `width` adjacent lines at once: element i of line l is at x[l + i * step], so the
 // inner loops run over contiguous memory for the y and z axes.
-void filter_lines(double* x, int n, std::ptrdiff_t step, int width) {
+template <class T>
+void filter_lines(T* x, int n, std::ptrdiff_t step, int width) {
     const double z = kPole;
     if (n < 2) return;
     auto at = [&](int i) { return x + i * step; };
@@ -49,7 +51,10 @@ void filter_lines(double* x, int n, std::ptrdiff_t step, int width) {
 
 }  // namespace
 
-void cubic_bspline_prefilter_mirror(RealGrid& g) {
+template <class T>
+void cubic_bspline_prefilter_mirror(RealGridT<T>& g) {
+    // The recursions run on the grid's own rows; a grid of external samples has none.
+    if (g.external()) throw Error("mirror prefilter: expected a grid that holds its samples, given external ones");
     const auto d = g.dims();
     const std::ptrdiff_t pitch = 2 * g.half_x(), slice = pitch * d[1];
     // x: each row alone; y: the rows of a slice together; z: one row of every slice together.
@@ -63,5 +68,8 @@ void cubic_bspline_prefilter_mirror(RealGrid& g) {
         for (int j = r.begin(); j != r.end(); ++j) filter_lines(g.row(j, 0), d[2], slice, d[0]);
     });
 }
+
+template void cubic_bspline_prefilter_mirror<double>(RealGrid&);
+template void cubic_bspline_prefilter_mirror<float>(RealGridF&);
 
 }  // namespace bcc
