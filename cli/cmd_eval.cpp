@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "gl_options.h"
 #include "open_volume.h"
+#include "numeric_options.h"
 #include "report.h"
 
 #include <io/format.h>
@@ -26,6 +27,10 @@
 namespace bcc::cli {
 
 namespace {
+
+// Random or reference points per evaluation: far beyond any useful statistic, and each one
+// costs memory (the points, their values) before the first is evaluated.
+constexpr std::uint64_t kMaxPoints = 1'000'000'000;
 
 struct EvalArgs {
     VolumeInput input{VolumeUse::Reconstruct};
@@ -238,23 +243,30 @@ void add_eval(CLI::App& app) {
     s->add_option("-k,--kernel", a->kernel, "kernel: " + kernel_names())->required();
     a->function_opt =
         s->add_option("-f,--function", a->function, "analytic truth: " + function_names())->capture_default_str();
-    a->samples_opt = s->add_option("-n,--samples", a->samples, "random points (--function)")->capture_default_str();
+    a->samples_opt = s->add_option("-n,--samples", a->samples, "random points (--function)")
+                       ->capture_default_str()
+                       ->check(unsigned_in(1, kMaxPoints, "points"));
     s->add_option("--seed", a->seed, "seed of the point generator (--function; --reference with --points)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(unsigned_in(0));
     s->add_option("-r,--reference", a->reference,
                   "instead of --function: a cc scan (" + readable_formats(false) +
                       ") covering the volume's box; the error at its own grid points inside the box less --margin");
     a->margin_opt = s->add_option("--margin", a->margin,
                                   "--reference: world distance cut from each face (default: the kernel's support in "
-                                  "world units + one reference spacing)");
-    a->mask_opt = s->add_option("--mask-above", a->mask_above, "--reference: only reference points with a value >= T");
+                                  "world units + one reference spacing)")
+                        ->check(real_in(0, Bound::Closed, 0, Bound::None, "world units"));
+    a->mask_opt = s->add_option("--mask-above", a->mask_above, "--reference: only reference points with a value >= T")
+                      ->check(finite_real());
     a->points_opt = s->add_option("--points", a->points,
-                                  "--reference: a seeded random subset of N of its points (default: all)");
+                                  "--reference: a seeded random subset of N of its points (default: all)")
+                        ->check(unsigned_in(1, kMaxPoints, "points"));
     s->add_option("--backend", a->backend, "cpu (double, TBB) or gl (the GLSL, float)")->capture_default_str();
     s->add_option("--form", a->form, "pp or b")->capture_default_str();
     s->add_option("--fetch", a->fetch, "gl: nn or lin texture fetches (Table 1)")->capture_default_str();
     add_gl_options(*s, a->gl, GlUse::Shaders, "gl: ");
-    s->add_option("--profile", a->profile, "also L1/L2 error in N bins of distance from the box's nearest face (cpu)");
+    s->add_option("--profile", a->profile, "also L1/L2 error in N bins of distance from the box's nearest face (cpu)")
+        ->check(integer_in(0, 10000, "bins"));
     s->add_option("--at", a->at, "instead of statistics: print 'x y z value' at the world points of FILE ('-': stdin), one 'x y z' a line");
     s->add_flag("--json", a->json, "one JSON object on stdout");
     s->callback([a] { run(*a); });

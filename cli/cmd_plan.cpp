@@ -4,6 +4,7 @@
 // BCC needs at that error against CC.
 #include "commands.h"
 #include "gl_options.h"
+#include "numeric_options.h"
 #include "report.h"
 
 #include <eval/plan.h>
@@ -22,6 +23,9 @@
 namespace bcc::cli {
 
 namespace {
+
+// The timed frame's side: a benchmark frame, not an image anyone keeps.
+constexpr int kMaxPlanImage = 4096;
 
 struct PlanArgs {
     double target = 0;
@@ -53,9 +57,7 @@ std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const
     std::vector<Frame> out(p.rows.size());
     const GlContext context = open_gl(a.gl);
     *renderer = context.info().renderer;
-    int w = 0, h = 0;
-    if (std::sscanf(a.image.c_str(), "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 4096 || h > 4096)
-        throw UsageError("--image: expected WxH (1..4096), given '" + a.image + "'");
+    const auto [w, h] = parse_image_size(a.image, "--image", kMaxPlanImage);
     const ShaderLibrary lib = shader_library(a.gl);
     for (std::size_t i = 0; i < p.rows.size(); ++i) {
         const PlanRow& r = p.rows[i];
@@ -210,8 +212,12 @@ PlanOptions options(const PlanArgs& a) {
     o.pad = a.pad;
     o.max_samples = a.max_samples;
     o.quiet = a.quiet;
-    if (a.pad < 0 || a.pad > 64) throw UsageError("--pad: expected 0..64, given " + std::to_string(a.pad));
-    if (!(a.max_samples >= 4096)) throw UsageError("--max-samples: expected at least 4096");
+    // Every usage check before the search, which takes seconds to minutes.
+    if (a.frame) {
+        parse_image_size(a.image, "--image", kMaxPlanImage);
+        parse_gl_backend(a.gl.backend);
+    }
+    if (!a.reference.empty()) find_kernel(a.source_kernel);
     return o;
 }
 
@@ -254,16 +260,19 @@ void run(const PlanArgs& a) {
 void add_plan(CLI::App& app) {
     auto a = std::make_shared<PlanArgs>();
     auto* s = app.add_subcommand("plan", "the lattice, kernel and resolution that reach an error most cheaply");
-    s->add_option("-e,--target-error", a->target, "the error to reach")->required();
+    s->add_option("-e,--target-error", a->target, "the error to reach")->required()->check(real_in(0, Bound::Open, 0, Bound::None));
     s->add_option("-m,--metric", a->metric,
                   "l1 (mu_1), l2 (mu_2, the mean squared error), rmse, max, or psnr (--reference; higher is better)")
         ->capture_default_str();
     a->function_opt =
         s->add_option("-f,--function", a->function, "analytic function: " + function_names())->capture_default_str();
     a->samples_opt =
-        s->add_option("-n,--samples", a->samples, "--function: random points per evaluation")->capture_default_str();
+        s->add_option("-n,--samples", a->samples, "--function: random points per evaluation")
+            ->capture_default_str()
+            ->check(unsigned_in(1, 1'000'000'000, "points"));
     s->add_option("--seed", a->seed, "seed of the points (--function) or of the subset (--reference)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(unsigned_in(0));
     s->add_option("-r,--reference", a->reference,
                   "instead of --function: a cc scan (" + readable_formats(false) +
                       "); every candidate is made from it and measured against it");
@@ -272,14 +281,20 @@ void add_plan(CLI::App& app) {
                                ->capture_default_str();
     a->points_opt = s->add_option("--points", a->points,
                                   "--reference: scan grid points per evaluation, a seeded random subset")
-                        ->capture_default_str();
+                        ->capture_default_str()
+                        ->check(unsigned_in(1, 1'000'000'000, "points"));
     a->margin_opt = s->add_option("--margin", a->margin,
-                                  "--reference: world distance cut from each face (default: as eval --reference)");
-    a->mask_opt = s->add_option("--mask-above", a->mask_above, "--reference: only scan points with a value >= T");
-    s->add_option("-p,--pad", a->pad, "padding of every lattice tried")->capture_default_str();
+                                  "--reference: world distance cut from each face (default: as eval --reference)")
+                        ->check(real_in(0, Bound::Closed, 0, Bound::None, "world units"));
+    a->mask_opt = s->add_option("--mask-above", a->mask_above, "--reference: only scan points with a value >= T")
+                      ->check(finite_real());
+    s->add_option("-p,--pad", a->pad, "padding of every lattice tried")
+        ->capture_default_str()
+        ->check(integer_in(0, 64, "samples"));
     a->max_opt = s->add_option("--max-samples", a->max_samples,
                                "the largest lattice tried (--reference: default the scan's sample count)")
-                     ->capture_default_str();
+                     ->capture_default_str()
+                     ->check(real_in(4096, Bound::Closed, 0, Bound::None, "samples"));
     s->add_flag("!--no-frame", a->frame, "skip the rendered-frame timing (no GL needed)");
     s->add_option("--image", a->image, "image size of the timed frame, WxH")->capture_default_str();
     add_gl_options(*s, a->gl, GlUse::Shaders);

@@ -3,6 +3,7 @@
 // bccvol prefilter IN --kernel K --method quasi [--filter NAME] [--force] [--report [--json]] -o OUT.vdb
 #include "commands.h"
 #include "open_volume.h"
+#include "numeric_options.h"
 #include "report.h"
 
 #include <io/format.h>
@@ -124,8 +125,11 @@ void add_prefilter(CLI::App& app) {
     for (const QuasiFilter& f : quasi_filters()) filters += std::string(filters.empty() ? "" : "; ") + f.name + ": " + f.description;
     s->add_option("--filter", a->filter, "with --method quasi: " + filters + " (default: the kernel's first)");
     auto* eps = s->add_option("--epsilon", a->epsilon,
-                              "lift G by epsilon G(0) (default 0.01 for the BCC B-splines, 0 otherwise)");
-    auto* lambda = s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")->capture_default_str();
+                              "lift G by epsilon G(0) (default 0.01 for the BCC B-splines, 0 otherwise)")
+                   ->check(real_in(0, Bound::Closed, 1, Bound::Closed, "a fraction of G(0)"));
+    auto* lambda = s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")
+                      ->capture_default_str()
+                      ->check(real_in(0, Bound::Closed, 1, Bound::Closed, "G(0)^2 = 1"));
     auto* boundary =
         s->add_option("--boundary", a->boundary, "periodic (FFT), or mirror (recursive, cc-tricubic)")->capture_default_str();
     s->add_flag("--report", a->report,

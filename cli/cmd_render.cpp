@@ -6,6 +6,7 @@
 //   -o OUT.png|exr
 #include "commands.h"
 #include "gl_options.h"
+#include "numeric_options.h"
 #include "open_volume.h"
 #include "report.h"
 
@@ -41,6 +42,9 @@ struct RenderArgs {
 
 enum class ImageFormat { Png, Exr };
 
+// --distance beyond this many framing distances (the box filling the view) is refused.
+constexpr double kMaxDistanceInFramings = 1e4;
+
 ImageFormat image_format(const std::string& path, const char* option) {
     auto ends = [&](const char* ext) {
         const std::string e(ext);
@@ -56,16 +60,6 @@ void write_image(const Image& img, ImageFormat f, const std::string& path) {
     Image rgb(img.width, img.height);  // the PNG is the image over the background: no alpha
     for (const char* c : {"R", "G", "B"}) rgb.channel(c) = img.channel(c);
     write_png_rgb(rgb, path);
-}
-
-std::pair<int, int> parse_size(const std::string& s) {
-    int w = 0, h = 0;
-    char x = 0, rest = 0;
-    const int n = std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &rest);
-    if (n == 1) h = w;
-    if (!((n == 1) || (n == 3 && (x == 'x' || x == 'X'))) || w < 1 || h < 1)
-        throw UsageError("--size: expected WxH (or N) with W, H >= 1, given '" + s + "'");
-    return {w, h};
 }
 
 Vec3 parse_rgb(const std::string& s, const char* option) {
@@ -84,10 +78,9 @@ Vec3 parse_rgb(const std::string& s, const char* option) {
 // Everything but the camera, which needs the volume's box.
 Scene parse_scene(const RenderArgs& a) {
     Scene s;
-    std::tie(s.width, s.height) = parse_size(a.size);
-    if (!(a.step > 0 && a.step <= 100)) throw UsageError("--step: expected 0 < S <= 100 voxels, given " + std::to_string(a.step));
-    if (!(a.gradient_step > 0 && a.gradient_step <= 2))
-        throw UsageError("--gradient-step: expected 0 < G <= 2 lattice units, given " + std::to_string(a.gradient_step));
+    // The GL limits (GL_MAX_VIEWPORT_DIMS) are checked once there is a context; this bound
+    // is above every driver's and keeps W x H in range of the int arithmetic that follows.
+    std::tie(s.width, s.height) = parse_image_size(a.size, "--size", kMaxImageSide);
     s.step = a.step;
     s.gradient_step = a.gradient_step;
     s.background = parse_rgb(a.background, "--background");
@@ -100,13 +93,18 @@ Scene parse_scene(const RenderArgs& a) {
 Camera place_camera(const RenderArgs& a, const Box& box) {
     if (!a.lookat.empty()) return parse_lookat(a.lookat, a.fov);
     const double d = a.orbit_opts[2]->count() ? a.distance : framing_distance(box, a.fov);
+    // The shader marches in float from the eye: far beyond the box the rays' positions
+    // would carry no digits of the box.
+    const double far = kMaxDistanceInFramings * framing_distance(box, a.fov);
+    if (d > far)
+        throw UsageError("--distance: expected at most " + number_text(far) + " (" + number_text(kMaxDistanceInFramings) +
+                         " times the framing distance of this box), given " + number_text(d));
     return orbit_camera(a.azimuth, a.elevation, d, a.fov, box_center(box));
 }
 
 void check_options(const RenderArgs& a) {
     if (a.output.empty() && a.bench == 0 && !a.count_fetches)
         throw UsageError("render: expected -o OUT.png|exr (it may be left out with --bench or --count-fetches)");
-    if (a.bench < 0) throw UsageError("--bench: expected N >= 1 frames, given " + std::to_string(a.bench));
     if (!a.tf.empty() && a.iso_opt->count()) throw UsageError("expected either --iso or --tf, given both");
     if (!a.tf.empty() && !a.function.empty())
         throw UsageError("--function compares iso-surface normals: expected --iso (or none) with it, not --tf");
@@ -225,8 +223,11 @@ void run(const RenderArgs& a) {
     // Fail before the work, not after.
     if (format) check_writable(a.output);
     if (angle_format) check_writable(a.angle_error);
+    check_distinct_outputs({{"-o", a.output}, {"--angle-error", a.angle_error}});
+    if (!a.lookat.empty()) parse_lookat(a.lookat, a.fov);
 
     const Volume v = open_volume(a.input, k);
+    check_step(v.spec, s.step);
     s.camera = place_camera(a, v.spec.box);
     set_surface(a, v, s);
     const GlContext context = open_gl(a.gl);
@@ -246,22 +247,36 @@ void add_render(CLI::App& app) {
     s->add_option("-k,--kernel", a->kernel, "kernel: " + kernel_names())->required();
     s->add_option("--form", a->form, "pp or b")->capture_default_str();
     s->add_option("--fetch", a->fetch, "nn or lin texture fetches (Table 1)")->capture_default_str();
-    a->iso_opt = s->add_option("--iso", a->iso, "iso-value: the first crossing along each ray (default: mid-range of the data)");
+    a->iso_opt = s->add_option("--iso", a->iso, "iso-value: the first crossing along each ray (default: mid-range of the data)")
+                     ->check(finite_real());
     s->add_option("--tf", a->tf, "transfer function file, lines 'value r g b a' (a: opacity per voxel) instead of --iso");
-    a->orbit_opts[0] = s->add_option("--azimuth", a->azimuth, "orbit camera: degrees around +z from +x")->capture_default_str();
-    a->orbit_opts[1] = s->add_option("--elevation", a->elevation, "orbit camera: degrees above the xy-plane")->capture_default_str();
-    a->orbit_opts[2] = s->add_option("--distance", a->distance, "orbit camera: from the box centre (default: the box fills the view)");
+    a->orbit_opts[0] = s->add_option("--azimuth", a->azimuth, "orbit camera: degrees around +z from +x")
+                           ->capture_default_str()
+                           ->check(real_in(-360, Bound::Closed, 360, Bound::Closed, "degrees"));
+    a->orbit_opts[1] = s->add_option("--elevation", a->elevation, "orbit camera: degrees above the xy-plane")
+                           ->capture_default_str()
+                           ->check(real_in(-90, Bound::Open, 90, Bound::Open, "degrees"));
+    a->orbit_opts[2] = s->add_option("--distance", a->distance, "orbit camera: from the box centre (default: the box fills the view)")
+                           ->check(real_in(0, Bound::Open, 0, Bound::None, "world units"));
     s->add_option("--lookat", a->lookat, "camera 'ex,ey,ez,tx,ty,tz[,ux,uy,uz]' instead of the orbit");
-    s->add_option("--fov", a->fov, "vertical field of view, degrees")->capture_default_str();
-    s->add_option("--step", a->step, "ray step in voxels (CC spacing; BCC coset spacing)")->capture_default_str();
+    s->add_option("--fov", a->fov, "vertical field of view, degrees")
+        ->capture_default_str()
+        ->check(real_in(0, Bound::Open, 180, Bound::Open, "degrees"));
+    s->add_option("--step", a->step,
+                  "ray step in voxels (CC spacing; BCC coset spacing); at most " + std::to_string(kMaxStepsPerRay) +
+                      " steps across the box")
+        ->capture_default_str()
+        ->check(real_in(0, Bound::Open, 100, Bound::Closed, "voxels"));
     s->add_option("--gradient-step", a->gradient_step, "central differences, lattice units (CC index; BCC doubled grid)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(real_in(0, Bound::Open, 2, Bound::Closed, "lattice units"));
     s->add_option("--size", a->size, "image WxH")->capture_default_str();
     s->add_option("--background", a->background, "linear RGB")->capture_default_str();
     s->add_option("--color", a->color, "iso-surface colour, linear RGB")->capture_default_str();
     s->add_option("-f,--function", a->function, "analytic truth for normals: " + function_names());
     s->add_option("--angle-error", a->angle_error, "with --function: angle error image (.png: 0 black, >= 30 degrees white; .exr: degrees)");
-    s->add_option("--bench", a->bench, "time N frames after a warm-up: median ms/frame and fps");
+    s->add_option("--bench", a->bench, "time N frames after a warm-up: median ms/frame and fps")
+        ->check(integer_in(1, 100000, "frames"));
     s->add_flag("--count-fetches", a->count_fetches, "count texture fetches per reconstruction in the shader (Table 1)");
     s->add_flag("--no-skip", a->no_skip,
                 "sample every step: no empty-space skipping (the image is the same; the paper's tables time this)");

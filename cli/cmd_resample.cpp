@@ -3,9 +3,11 @@
 //                 [--noise SIGMA --seed S] -o OUT.vdb
 #include "commands.h"
 #include "open_volume.h"
+#include "numeric_options.h"
 
 #include <functions/function.h>
 #include <io/format.h>
+#include <io/volume_file.h>
 #include <kernels/kernel.h>
 #include <resample/resample.h>
 #include <resample/resample_volume.h>
@@ -18,6 +20,10 @@ namespace bcc::cli {
 
 namespace {
 
+// Gaussian draws here stay within 9 sigma (the largest a 53-bit uniform gives Box-Muller),
+// so sigma up to this leaves every noisy float sample finite, with 40x to spare.
+constexpr double kMaxNoise = 1e36;
+
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
     std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter;
@@ -28,26 +34,17 @@ struct ResampleArgs {
     const CLI::Option *ratio_opt = nullptr, *total_opt = nullptr;
 };
 
-std::string number(double x) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%g", x);
-    return b;
-}
-
 void check_args(const ResampleArgs& a, LatticeKind kind) {
     if (int(!a.input.path.empty()) + int(!a.function.empty()) + int(!a.pattern.empty()) != 1)
         throw UsageError("resample: expected exactly one source: an INPUT file, --function NAME or --pattern NAME");
     const bool ratio = a.ratio_opt->count() > 0, total = a.total_opt->count() > 0;
     if (int(!a.size.empty()) + int(ratio) + int(total) != 1)
         throw UsageError("resample: expected exactly one of --size, --samples-ratio or --total-samples");
-    if (ratio && !(a.ratio > 0 && a.ratio <= 64)) throw UsageError("--samples-ratio: expected 0 < R <= 64, given " + number(a.ratio));
-    if (total && !(a.total >= 8)) throw UsageError("--total-samples: expected N >= 8, given " + number(a.total));
     if (ratio && a.input.path.empty())
         throw UsageError("--samples-ratio is relative to a source volume; for --function or --pattern give --size or --total-samples");
     if (!a.filter.empty() && parse_filter(a.filter) == Filter::Lowpass && a.input.path.empty())
         throw UsageError("--filter lowpass is for a volume source: a function or pattern is sampled at every target "
                          "position as it is (expected --filter point or none)");
-    if (a.pad < 0 || a.pad > 64) throw UsageError("--pad: expected 0..64, given " + std::to_string(a.pad));
     check_output(a.output, kind);  // fail before the work, not after
 }
 
@@ -85,7 +82,12 @@ void run(const ResampleArgs& a) {
     const LatticeKind kind = parse_lattice(a.lattice);
     check_args(a, kind);
     Volume out = resample(a, kind);
-    if (a.noise != 0) add_white_noise(out, a.noise, a.seed);
+    if (a.noise != 0) {
+        add_white_noise(out, a.noise, a.seed);
+        // The range of --noise keeps sigma times any draw finite; a sample near the float
+        // limit could still overflow, and no file gets an Inf it was not asked for.
+        if (!a.input.allow_nonfinite) check_finite(out, a.output, "--noise " + number_text(a.noise) + " took samples past the float range");
+    }
     out.meta["bccvol:coefficients"] = "samples";
     write_output(out, a.output);
     if (a.quiet) return;
@@ -108,12 +110,16 @@ void add_resample(CLI::App& app) {
     s->add_option("--pattern", a->pattern, "lattice pattern source: coset-alternating (bcc: primary 1, secondary 0)");
     s->add_option("-s,--size", a->size, "target size: cc n or nx x ny x nz; bcc paper notation nx x ny x nz (nz even)");
     a->ratio_opt = s->add_option("--samples-ratio", a->ratio,
-                                 "instead of --size, for a volume source: target samples / source samples (e.g. 0.7)");
+                                 "instead of --size, for a volume source: target samples / source samples (e.g. 0.7)")
+                       ->check(real_in(0, Bound::Open, 64, Bound::Closed));
     a->total_opt = s->add_option("--total-samples", a->total,
                                  "instead of --size, for any source: the lattice with about N samples (cc n^3 or bcc "
                                  "nx x ny x nz, the same spacing on every axis, as --samples-ratio picks)")
-                       ->type_name("N");
-    s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")->capture_default_str();
+                       ->type_name("N")
+                       ->check(real_in(8, Bound::Closed, 0, Bound::None, "samples"));
+    s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")
+        ->capture_default_str()
+        ->check(integer_in(0, 64, "samples"));
     s->add_option("-k,--kernel", a->kernel,
                   "kernel reconstructing a volume source, on its lattice (samples are prefiltered for a kernel that "
                   "does not interpolate, unless --force): " + kernel_names())
@@ -124,8 +130,9 @@ void add_resample(CLI::App& app) {
                   "than the source, else point")
         ->type_name("point|lowpass");
     s->add_option("--box", a->box, "world box 'x0 y0 z0 x1 y1 z1' (default: the function's, the source's, or -1..1 for a pattern)");
-    s->add_option("--noise", a->noise, "add Gaussian white noise of this standard deviation to every sample");
-    s->add_option("--seed", a->seed, "seed of the noise")->capture_default_str();
+    s->add_option("--noise", a->noise, "add Gaussian white noise of this standard deviation to every sample")
+        ->check(real_in(0, Bound::Closed, kMaxNoise, Bound::Closed));
+    s->add_option("--seed", a->seed, "seed of the noise")->capture_default_str()->check(unsigned_in(0));
     s->add_option("-o,--output", a->output, "output volume " + writable_formats())->required();
     s->add_flag("-q,--quiet", a->quiet, "no progress or summary on stderr");
     s->callback([a] { run(*a); });

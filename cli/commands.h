@@ -6,6 +6,8 @@
 #include <lattice/volume.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace bcc::cli {
 
@@ -22,6 +24,9 @@ const std::string& command_line();
 // Before the work: the output name is of a format that holds `kind` (io/format.h), and
 // its folder is writable.
 void check_output(const std::string& path, LatticeKind kind);
+// Before the work: no two of the (option, path) outputs name one file (an empty path is
+// an output not asked for); bcc::UsageError naming both options.
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 // Stamps provenance (command, version) and writes the volume (write_volume).
 void write_output(Volume& v, const std::string& path);
 std::string version_string();

@@ -16,6 +16,7 @@
 #include <png.h>
 #include <tbb/version.h>
 
+#include <csignal>
 #include <cstdio>
 #include <iostream>
 
@@ -41,6 +42,14 @@ void check_output(const std::string& path, LatticeKind kind) {
     check_writable(path);
 }
 
+void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+        for (std::size_t j = i + 1; j < outputs.size(); ++j)
+            if (same_output(outputs[i].second, outputs[j].second))
+                throw UsageError(outputs[i].first + " '" + outputs[i].second + "' and " + outputs[j].first + " '" +
+                                 outputs[j].second + "' name the same file: expected two different outputs");
+}
+
 void write_output(Volume& v, const std::string& path) {
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
@@ -51,6 +60,9 @@ void write_output(Volume& v, const std::string& path) {
 
 int main(int argc, char** argv) {
     using namespace bcc;
+    // A file-size limit (RLIMIT_FSIZE) then fails the write with EFBIG, one line naming it,
+    // instead of killing the process with SIGXFSZ.
+    std::signal(SIGXFSZ, SIG_IGN);
     for (int i = 0; i < argc; ++i) cli::g_command_line += (i ? " " : "") + std::string(argv[i]);
 
     CLI::App app{"bccvol: volume data on the body-centered cubic lattice (resample, prefilter, render, eval)"};

@@ -53,13 +53,11 @@ float nonzero(float x) {
 
 #include "brick_grid.glsl"
 
-// At most MAX_STEPS steps per ray, in this one place: a span longer than MAX_STEPS steps is
-// sampled with the step that spreads MAX_STEPS over it, so that no step count overflows
-// (`--step 1e-9`) and every ray still reaches the far side of the box. Mesa's llvmpipe ends
-// every loop of a shader once 65535 iterations have run in all of them together, which
-// silently cut long rays short; 32768 steps leave room for the skipped runs and the
-// bisection. At the default step (half a voxel) that is a ray through 16384 voxels.
-const int MAX_STEPS = 32768;
+// At most MAX_STEPS steps per ray (#defined from kMaxStepsPerRay, lib/render/scene.h, why
+// there): a span longer than MAX_STEPS steps is sampled with the step that spreads
+// MAX_STEPS over it, so that no step count overflows (`--step 1e-9`) and every ray still
+// reaches the far side of the box. At the default step (half a voxel) that is a ray through
+// 16384 voxels. bccvol render refuses a --step that would need more.
 
 float ray_step(vec2 span) {
     return max(u_step, (span.y - span.x) / float(MAX_STEPS));

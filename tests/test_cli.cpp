@@ -164,7 +164,7 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
     r = bccvol(t, "plan --target-error -1");
     CHECK(r.code == 2);
-    CHECK_THAT(r.err, Catch::Contains("expected a positive number"));
+    CHECK_THAT(r.err, Catch::Contains("--target-error: expected a finite number > 0, given '-1'"));
     r = bccvol(t, "plan --target-error 1e-3 --metric l3");
     CHECK(r.code == 2);
     CHECK_THAT(r.err, Catch::Contains("expected l1, l2, rmse, max or psnr"));
@@ -305,7 +305,7 @@ TEST_CASE("cli: resample --total-samples sizes any source the way --samples-rati
     } cases[] = {
         {"--function ml --lattice cc --size 8 --total-samples 512", "expected exactly one of --size, --samples-ratio or --total-samples"},
         {t / "s.vdb --lattice cc --samples-ratio 0.5 --total-samples 512", "expected exactly one of"},
-        {"--function ml --lattice cc --total-samples 4", "--total-samples: expected N >= 8, given 4"},
+        {"--function ml --lattice cc --total-samples 4", "--total-samples: expected a finite number >= 8 (samples), given '4'"},
         {"--function ml --lattice cc --total-samples 1e30", "--max-memory is"},
         {"--function ml --lattice cc --samples-ratio 0.5", "for --function or --pattern give --size or --total-samples"},
     };

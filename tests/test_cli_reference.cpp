@@ -96,7 +96,7 @@ TEST_CASE("cli: eval --reference refusals", "[cli][reference]") {
              Refusal{"--reference " + t / "scan.nrrd --at -", "expected one of them, given both", 2},
              Refusal{"--points 10", "expected --reference with it", 2},
              Refusal{"--mask-above 1", "expected --reference with it", 2},
-             Refusal{"--reference " + t / "scan.nrrd --margin -1", "expected a world distance >= 0", 2},
+             Refusal{"--reference " + t / "scan.nrrd --margin -1", "--margin: expected a finite number >= 0 (world units), given '-1'", 2},
              Refusal{"--reference " + t / "scan.nrrd --margin 5", "no grid point inside the volume's box", 1},
              Refusal{"--reference " + t / "half.nrrd",
                      "spans [-1, 0] x [-1, 1] x [-1, 1], expected it to cover the volume's box [-1, 1] x [-1, 1] x [-1, 1]", 1},

@@ -356,7 +356,7 @@ TEST_CASE("render gl: bad input, one line each, exit codes, no output left", "[g
         std::string expect;
     } cases[] = {
         {"render " + s + " --kernel cc-trilinear --size 0 -o " + out, 2, "--size: expected WxH"},
-        {"render " + s + " --kernel cc-trilinear --size 16x0 -o " + out, 2, "W, H >= 1"},
+        {"render " + s + " --kernel cc-trilinear --size 16x0 -o " + out, 2, "1 <= W, H <= 65536, given '16x0'"},
         {"render " + s + " --kernel cc-tricubic --form b --fetch lin -o " + out, 2, "expected --form pp with --fetch lin"},
         {"render " + s + " --kernel cc-nearest --fetch lin -o " + out, 2, "n.a."},
         {"render " + s + " --kernel cc-trilinear -o " + t / "out.jpg", 2, "expected a .png or .exr"},
@@ -391,8 +391,9 @@ TEST_CASE("render gl: bad input, one line each, exit codes, no output left", "[g
     }
     CHECK(!t.has("out.png"));
     with_context(GlBackend::Auto, [&](const GlInfo&) {
-        // Beyond GL_MAX_TEXTURE_SIZE: a usage error, found once there is a context.
-        Run r = bccvol(t, "render " + s + " --kernel cc-trilinear --size 1000000x16 -o " + out);
+        // Beyond GL_MAX_TEXTURE_SIZE (32768 at most on the drivers we know; --size itself
+        // takes up to 65536): a usage error, found once there is a context.
+        Run r = bccvol(t, "render " + s + " --kernel cc-trilinear --size 60000x16 -o " + out);
         CHECK(r.code == 2);
         CHECK_THAT(r.err, Catch::Contains("GL_MAX_TEXTURE_SIZE"));
         CHECK(lines(r.err) == 1);

@@ -43,6 +43,9 @@ Camera parse_lookat(const std::string& s, double fov) {
     while (in >> x) v.push_back(x);
     if (!in.eof() || (v.size() != 6 && v.size() != 9))
         throw UsageError("--lookat: expected 'ex,ey,ez,tx,ty,tz[,ux,uy,uz]', given '" + s + "'");
+    for (double x : v)
+        if (!std::isfinite(x)) throw UsageError("--lookat: expected finite numbers, given '" + s + "'");
+    if (!(fov > 0 && fov < 180)) throw UsageError("--fov: expected 0 < fov < 180 degrees, given " + std::to_string(fov));
     Camera c;
     c.eye = {v[0], v[1], v[2]};
     c.target = {v[3], v[4], v[5]};

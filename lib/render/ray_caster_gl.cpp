@@ -29,7 +29,7 @@ const Scene& checked_size(const Scene& s) {
 
 GlProgram raycast_program(const KernelVariant& v, const Scene& s, const ShaderLibrary& lib, bool count) {
     check_variant(v);
-    std::string defines = variant_defines(v);
+    std::string defines = variant_defines(v) + "#define MAX_STEPS " + std::to_string(kMaxStepsPerRay) + "\n";
     if (s.transfer) defines += "#define RAYCAST_TF\n";
     if (s.skip) defines += "#define SKIP\n";
     if (count) defines += "#define COUNT_FETCHES\n";

@@ -1,7 +1,9 @@
 #include <render/scene.h>
+#include <util/error.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace bcc {
@@ -10,6 +12,25 @@ double world_step(const LatticeSpec& spec, double step) {
     const Vec3 h = spec.step();
     const double voxel = *std::min_element(h.begin(), h.end()) * (spec.kind == LatticeKind::BCC ? 2.0 : 1.0);
     return step * voxel;
+}
+
+double box_diagonal_voxels(const LatticeSpec& spec) {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a) d2 += (spec.box.hi[a] - spec.box.lo[a]) * (spec.box.hi[a] - spec.box.lo[a]);
+    return std::sqrt(d2) / world_step(spec, 1.0);
+}
+
+double min_step_voxels(const LatticeSpec& spec) { return box_diagonal_voxels(spec) / kMaxStepsPerRay; }
+
+void check_step(const LatticeSpec& spec, double step) {
+    const double steps = box_diagonal_voxels(spec) / step;  // in double: no overflow
+    if (steps <= kMaxStepsPerRay) return;
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "--step: a ray across this volume's box (%.6g voxels) would take %.3g steps of %g voxels, more than "
+                  "the %d per ray the ray caster takes; expected --step >= %.3g",
+                  box_diagonal_voxels(spec), steps, step, kMaxStepsPerRay, min_step_voxels(spec) * (1 + 1e-6));
+    throw UsageError(b);
 }
 
 std::array<double, 2> value_range(const Volume& v) {

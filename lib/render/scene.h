@@ -38,6 +38,22 @@ struct Scene {
 // World distance of `step` voxels on this lattice.
 double world_step(const LatticeSpec& spec, double step);
 
+// The most steps one ray takes (the shader's MAX_STEPS, defined from this): a span holding
+// more is sampled with the step that spreads this many over it, so no count overflows.
+// Mesa's llvmpipe ends every loop of a shader once 65535 iterations have run in all of them
+// together, which silently cut longer rays short; this leaves room for the skipped runs
+// and the bisection (docs/DESIGN.md §7).
+inline constexpr int kMaxStepsPerRay = 32768;
+
+// The longest ray through the volume's box (its diagonal) in voxels, and the smallest
+// --step whose steps along it stay within kMaxStepsPerRay.
+double box_diagonal_voxels(const LatticeSpec& spec);
+double min_step_voxels(const LatticeSpec& spec);
+// bcc::UsageError when `step` voxels would need more than kMaxStepsPerRay steps on a ray
+// across the box: the ray caster would take a coarser step than asked, so a user asking
+// for it is told rather than given a different image.
+void check_step(const LatticeSpec& spec, double step);
+
 // Smallest and largest stored value (coefficients, padding included). Every kernel here has
 // non-negative weights that sum to one (tests/test_skip_gl.cpp checks it over the registry),
 // so a reconstruction never leaves this range and an iso-value outside it has no surface.
