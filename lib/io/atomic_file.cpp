@@ -1,14 +1,20 @@
 #include <io/atomic_file.h>
 #include <util/error.h>
 
+#include <atomic>
 #include <cerrno>
+#include <climits>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <vector>
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -45,13 +51,132 @@ mode_t default_file_mode() {
     return 0644;
 }
 
+// `.<name>.tmp.XXXXXX`, as the constructor makes them (mkstemp's six letters and digits).
+bool is_temporary_name(const std::string& n) {
+    const std::string mid = ".tmp.";
+    if (n.size() < 1 + 1 + mid.size() + 6 || n[0] != '.') return false;
+    const std::size_t at = n.size() - 6 - mid.size();
+    if (n.compare(at, mid.size(), mid) != 0) return false;
+    for (std::size_t i = n.size() - 6; i < n.size(); ++i)
+        if (!std::isalnum((unsigned char)n[i])) return false;
+    return true;
+}
+
+// The names a signal must unlink, in storage the handler can read without locks or
+// allocation: a slot is filled first and marked used after, and unmarked before it is reused.
+constexpr int kSlots = 16;
+struct Slot {
+    std::atomic<int> used{0};
+    char path[PATH_MAX];
+};
+Slot g_slots[kSlots];
+std::mutex g_slots_mutex;  // between writers; the handler takes no lock
+constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
+extern "C" void unlink_temporaries_and_die(int sig) {
+    for (Slot& s : g_slots)
+        if (s.used.load(std::memory_order_acquire)) ::unlink(s.path);
+    // SA_RESETHAND restored the default action; the signal is blocked until we return,
+    // and then kills the process as it would have without us.
+    ::raise(sig);
+}
+
+// Only over the default action: a signal the user's shell ignores (nohup) stays ignored.
+void install_handlers() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        for (int sig : kSignals) {
+            struct sigaction old {};
+            if (::sigaction(sig, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
+            struct sigaction sa {};
+            sa.sa_handler = unlink_temporaries_and_die;
+            sigemptyset(&sa.sa_mask);
+            for (int other : kSignals) sigaddset(&sa.sa_mask, other);
+            sa.sa_flags = SA_RESETHAND;
+            ::sigaction(sig, &sa, nullptr);
+        }
+    });
+}
+
+int register_temporary(const std::string& path) {
+    install_handlers();
+    if (path.size() >= PATH_MAX) return -1;
+    std::lock_guard<std::mutex> lock(g_slots_mutex);
+    for (int i = 0; i < kSlots; ++i)
+        if (!g_slots[i].used.load(std::memory_order_relaxed)) {
+            std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
+            g_slots[i].used.store(1, std::memory_order_release);
+            return i;
+        }
+    return -1;  // more writers at once than slots: a signal leaves this one for the next run
+}
+
+void unregister_temporary(int slot) {
+    if (slot < 0) return;
+    std::lock_guard<std::mutex> lock(g_slots_mutex);
+    g_slots[slot].used.store(0, std::memory_order_release);
+}
+
 }  // namespace
+
+std::string output_target(const std::string& path) {
+    std::string p = path;
+    for (int hops = 0; hops < 40; ++hops) {
+        struct stat st {};
+        if (::lstat(p.c_str(), &st) != 0 || !S_ISLNK(st.st_mode)) return p;
+        std::vector<char> buf(std::size_t(st.st_size > 0 ? st.st_size : PATH_MAX) + 1);
+        const ssize_t n = ::readlink(p.c_str(), buf.data(), buf.size() - 1);
+        if (n < 0) return p;
+        const std::string link(buf.data(), std::size_t(n));
+        p = link[0] == '/' ? link : folder_of(p) + "/" + link;
+    }
+    fail_write(path, ELOOP);
+}
+
+bool same_output(const std::string& a, const std::string& b) {
+    if (a.empty() || b.empty()) return false;
+    const std::string ra = output_target(a), rb = output_target(b);
+    struct stat sa {}, sb {};
+    if (::stat(ra.c_str(), &sa) == 0 && ::stat(rb.c_str(), &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    auto canonical = [](const std::string& p) {
+        char* folder = ::realpath(folder_of(p).c_str(), nullptr);
+        if (!folder) return p;
+        const std::string c = std::string(folder) + "/" + base_of(p);
+        std::free(folder);
+        return c;
+    };
+    return canonical(ra) == canonical(rb);
+}
+
+int remove_stale_temporaries(const std::string& folder) {
+    DIR* d = ::opendir(folder.c_str());
+    if (!d) return 0;
+    int removed = 0;
+    const int dfd = ::dirfd(d);
+    while (dirent* e = ::readdir(d)) {
+        const std::string name = e->d_name;
+        if (!is_temporary_name(name)) continue;
+        const int fd = ::openat(dfd, name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0) continue;
+        struct stat st {};
+        // A writer holds its flock from creation to rename (the constructor checks that it
+        // still has its name once it holds it), so a free lock means nobody will finish it.
+        if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == ::geteuid() &&
+            ::flock(fd, LOCK_EX | LOCK_NB) == 0 && ::unlinkat(dfd, name.c_str(), 0) == 0)
+            ++removed;
+        ::close(fd);
+    }
+    ::closedir(d);
+    return removed;
+}
 
 void check_writable(const std::string& target) {
     if (target.empty()) throw Error("cannot write '': expected a file name, given an empty one");
+    const std::string resolved = output_target(target);
     struct stat st {};
-    if (::stat(target.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) fail_write(target, EISDIR);
-    const std::string folder = folder_of(target);
+    if (::stat(resolved.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) fail_write(target, EISDIR);
+    const std::string folder = folder_of(resolved);
     if (::stat(folder.c_str(), &st) != 0) fail_write(target, errno, folder);
     if (!S_ISDIR(st.st_mode)) fail_write(target, ENOTDIR, folder);
     // Creating and renaming an entry needs write and search permission on the folder.
@@ -69,26 +194,48 @@ void check_readable(const std::string& path) {
 
 AtomicFile::AtomicFile(const std::string& target) : target_(target) {
     check_writable(target);
-    const std::string folder = folder_of(target);
-    std::string pattern = (folder == "/" ? "" : folder) + "/." + base_of(target) + ".tmp.XXXXXX";
-    std::vector<char> buf(pattern.begin(), pattern.end());
-    buf.push_back('\0');
-    const int fd = ::mkstemp(buf.data());
-    if (fd < 0) fail_write(target, errno, folder);
-    ::fchmod(fd, default_file_mode());
-    // Writers (OpenVDB among them) open the file by name, so the descriptor is not kept.
-    ::close(fd);
-    tmp_.assign(buf.data());
+    resolved_ = output_target(target);
+    const std::string folder = folder_of(resolved_);
+    remove_stale_temporaries(folder);
+    struct stat old {};
+    mode_ = ::stat(resolved_.c_str(), &old) == 0 ? (old.st_mode & 07777) : default_file_mode();
+    const std::string pattern = (folder == "/" ? "" : folder) + "/." + base_of(resolved_) + ".tmp.XXXXXX";
+    // Another run's stale-file sweep may see our file between mkstemp and flock and remove
+    // it: then the name no longer leads to our descriptor, and we make another.
+    for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
+        std::vector<char> buf(pattern.begin(), pattern.end());
+        buf.push_back('\0');
+        const int fd = ::mkostemp(buf.data(), O_CLOEXEC);
+        if (fd < 0) fail_write(target, errno, folder);
+        struct stat by_fd {}, by_name {};
+        if (::flock(fd, LOCK_EX) != 0 || ::fstat(fd, &by_fd) != 0 || ::stat(buf.data(), &by_name) != 0 ||
+            by_fd.st_ino != by_name.st_ino || by_fd.st_dev != by_name.st_dev) {
+            ::close(fd);
+            continue;
+        }
+        fd_ = fd;
+        tmp_.assign(buf.data());
+    }
+    if (fd_ < 0) fail_write(target, EEXIST, folder);
+    // Writers (OpenVDB among them) open the file by name; fd_ only holds the lock.
+    slot_ = register_temporary(tmp_);
 }
 
 AtomicFile::~AtomicFile() {
     if (!committed_) ::unlink(tmp_.c_str());
+    unregister_temporary(slot_);
+    if (fd_ >= 0) ::close(fd_);
 }
 
 void AtomicFile::commit() {
     if (committed_) return;
-    if (::rename(tmp_.c_str(), target_.c_str()) != 0) fail_write(target_, errno);
+    if (::fchmod(fd_, mode_t(mode_)) != 0) fail_write(target_, errno);
+    if (::rename(tmp_.c_str(), resolved_.c_str()) != 0) fail_write(target_, errno);
     committed_ = true;
+    unregister_temporary(slot_);
+    slot_ = -1;
+    ::close(fd_);
+    fd_ = -1;
 }
 
 }  // namespace bcc

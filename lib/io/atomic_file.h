@@ -1,30 +1,54 @@
 #pragma once
-// File-system helpers for outputs and inputs (docs/DESIGN.md §3): every output goes to a
-// temporary name in the target's own folder and is renamed into place, so a crash or an
+// File-system helpers for outputs and inputs (docs/DESIGN.md §3, §11): every output goes to
+// a temporary name in the target's own folder and is renamed into place, so a crash or an
 // error never leaves a half-written file under the real name; and both ends are checked
 // up front, so a bad path fails before minutes of computation rather than after.
+//
+// The temporary file is `.<name>.tmp.XXXXXX` next to the target. While it is being written
+// the writer holds an flock on it, and SIGINT, SIGTERM, SIGHUP and SIGQUIT unlink it before
+// the process dies of the signal; a temporary file that nobody holds is what a killed or
+// crashed run left, and the next write to that folder removes it. A target that exists
+// keeps its permission bits; a target that is a symbolic link is written through: the file
+// it points to is replaced, the link stays.
 #include <string>
 
 namespace bcc {
 
 class AtomicFile {
 public:
-    // Creates an empty temporary file next to `target` (same folder, so that the final
-    // rename stays on one file system and is atomic). Throws bcc::Error if it cannot.
+    // Creates an empty temporary file next to `target` (next to the file a symbolic link
+    // `target` points to), so that the final rename stays on one file system and is
+    // atomic. Throws bcc::Error if it cannot.
     explicit AtomicFile(const std::string& target);
     ~AtomicFile();  // removes the temporary file unless commit() succeeded
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
 
-    const std::string& path() const { return tmp_; }  // where the writer writes
+    const std::string& path() const { return tmp_; }  // where the writer writes (by name)
     const std::string& target() const { return target_; }
-    void commit();  // renames path() onto target(); throws bcc::Error on failure
+    void commit();  // renames path() onto the target; throws bcc::Error on failure
 
 private:
-    std::string target_;
+    std::string target_;    // as given, for messages
+    std::string resolved_;  // what is replaced: target_, or the end of its symbolic links
     std::string tmp_;
+    int fd_ = -1;           // holds the flock that marks tmp_ as in use
+    int slot_ = -1;         // in the signal handler's list of names to unlink
+    unsigned mode_ = 0;     // given to the file at commit (0600 while written: a 0444 target stays writable)
     bool committed_ = false;
 };
+
+// The file a write to `path` replaces: `path`, or where the chain of symbolic links that
+// `path` is ends (a dangling link: the file it names). bcc::Error for a loop of links.
+std::string output_target(const std::string& path);
+
+// Whether writing `a` and writing `b` would put both in one file: the same canonical path
+// (folders and links resolved), or the same existing file (hard links included).
+bool same_output(const std::string& a, const std::string& b);
+
+// Removes every `.<name>.tmp.XXXXXX` in `folder` that is a regular file of this user and
+// not held by a writer (its flock can be taken). Returns how many it removed.
+int remove_stale_temporaries(const std::string& folder);
 
 // Throws bcc::Error ("cannot write 'out/x.vdb': No such file or directory (folder 'out')")
 // when target's folder is missing or not writable, or target is a directory.
