@@ -9,6 +9,8 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -39,6 +41,10 @@ struct Egl {
     PFNEGLGETPLATFORMDISPLAYEXTPROC GetPlatformDisplayEXT = nullptr;
 
     Egl() {
+        // Mesa's libEGL prints a warning line per failed screen ("failed to create dri2
+        // screen") on stderr; what failed is in the one-line error already. A user's own
+        // EGL_LOG_LEVEL is kept.
+        ::setenv("EGL_LOG_LEVEL", "fatal", 0);
         void* lib = dlopen("libEGL.so.1", RTLD_NOW | RTLD_LOCAL);
         if (!lib) {
             missing = std::string("cannot load libEGL.so.1 (") + dlerror() + ")";
