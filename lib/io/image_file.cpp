@@ -10,6 +10,8 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -89,18 +91,54 @@ unsigned char to_srgb8(float linear) {
     return (unsigned char)std::lround(s * 255.0f);
 }
 
+// libpng's default handlers print to stderr ("libpng error: Write Error") and say nothing
+// of why; these keep its message and the write's errno for the one line we throw.
+struct PngSink {
+    std::FILE* file = nullptr;
+    int err = 0;          // errno of the failed write or flush
+    std::string message;  // libpng's, for its own errors
+};
+
+[[noreturn]] void png_fail(png_structp png, png_const_charp msg) {
+    static_cast<PngSink*>(png_get_error_ptr(png))->message = msg;
+    png_longjmp(png, 1);
+}
+
+void png_quiet(png_structp, png_const_charp) {}
+
+void png_write(png_structp png, png_bytep data, png_size_t n) {
+    auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+    if (std::fwrite(data, 1, n, sink->file) != n) {
+        sink->err = errno ? errno : EIO;
+        png_error(png, "write failed");
+    }
+}
+
+void png_flush(png_structp png) {
+    auto* sink = static_cast<PngSink*>(png_get_io_ptr(png));
+    if (std::fflush(sink->file) != 0) {
+        sink->err = errno ? errno : EIO;
+        png_error(png, "flush failed");
+    }
+}
+
 void write_png_bytes(const std::vector<unsigned char>& bytes, int w, int h, int comps, const std::string& path) {
     AtomicFile out(path);
-    std::FILE* f = std::fopen(out.path().c_str(), "wb");
-    if (!f) throw Error("cannot write '" + path + "'");
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    // On the heap: what the callbacks change after setjmp must not be a local of this frame.
+    const auto owned = std::make_unique<PngSink>();
+    PngSink& sink = *owned;
+    sink.file = std::fopen(out.path().c_str(), "wb");
+    if (!sink.file) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &sink, png_fail, png_quiet);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
     if (!png || !info || setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        std::fclose(f);
-        throw Error("cannot write PNG '" + path + "'");
+        std::fclose(sink.file);
+        const std::string why = sink.err ? std::strerror(sink.err) : !sink.message.empty() ? "libpng: " + sink.message
+                                                                                           : std::string("libpng failed");
+        throw Error("cannot write '" + path + "': " + why);
     }
-    png_init_io(png, f);
+    png_set_write_fn(png, &sink, png_write, png_flush);
     const int type = comps == 1 ? PNG_COLOR_TYPE_GRAY : comps == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA;
     png_set_IHDR(png, info, w, h, 8, type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (comps != 1) png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
@@ -108,7 +146,9 @@ void write_png_bytes(const std::vector<unsigned char>& bytes, int w, int h, int 
     for (int y = 0; y < h; ++y) png_write_row(png, const_cast<unsigned char*>(&bytes[std::size_t(y) * w * comps]));
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);
-    if (std::fclose(f) != 0) throw Error("cannot write '" + path + "'");
+    // The last buffered bytes reach the file only here: a full disk shows up now.
+    errno = 0;
+    if (std::fclose(sink.file) != 0) throw Error("cannot write '" + path + "': " + std::strerror(errno ? errno : EIO));
     out.commit();
 }
 
