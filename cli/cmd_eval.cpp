@@ -226,8 +226,10 @@ void run(const EvalArgs& a) {
         return print(reference_report(a, v, k, p, eval_reference(v, k, r, reference_options(a, p))), a.json);
     }
     const Function& f = find_function(a.function);
+    // The points before the volume: a bad line fails before the volume is read.
+    const std::vector<Vec3> points = a.at.empty() ? std::vector<Vec3>() : read_points(a.at);
     const Volume v = open_volume(a.input, k);
-    if (!a.at.empty()) return print_values(v, k, p.opt.form, read_points(a.at));
+    if (!a.at.empty()) return print_values(v, k, p.opt.form, points);
     if (!p.gl) return print(eval_report(a, v, k, f, p, eval_cpu(v, k, f, p.opt), nullptr), a.json);
     const GlContext context = open_gl(a.gl);
     const EvalResult r = eval_gl(v, k, f, p.opt, p.fetch, shader_library(a.gl));

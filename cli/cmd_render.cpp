@@ -116,12 +116,10 @@ void check_options(const RenderArgs& a) {
         throw UsageError("--lookat places the camera itself: expected no --azimuth, --elevation or --distance with it");
 }
 
-// The iso-value (default: mid-range of the data) or the transfer function, which need the volume.
+// The iso-value (default: mid-range of the data), which needs the volume; a transfer
+// function (read before the volume, so that a bad one fails first) needs nothing more.
 void set_surface(const RenderArgs& a, const Volume& v, Scene& s) {
-    if (!a.tf.empty()) {
-        s.transfer = read_transfer_function(a.tf);
-        return;
-    }
+    if (s.transfer) return;
     const std::array<double, 2> range = value_range(v);
     s.iso = a.iso_opt->count() ? a.iso : 0.5 * (range[0] + range[1]);
     if (!(s.iso > range[0] && s.iso < range[1]))
@@ -225,6 +223,7 @@ void run(const RenderArgs& a) {
     if (angle_format) check_writable(a.angle_error);
     check_distinct_outputs({{"-o", a.output}, {"--angle-error", a.angle_error}});
     if (!a.lookat.empty()) parse_lookat(a.lookat, a.fov);
+    if (!a.tf.empty()) s.transfer = read_transfer_function(a.tf);
 
     const Volume v = open_volume(a.input, k);
     check_step(v.spec, s.step);
