@@ -147,7 +147,7 @@ TEST_CASE("atomic file: an existing output keeps its mode", "[io][atomic][cli]")
     }
 }
 
-TEST_CASE("atomic file: a symbolic link output is written through; the link stays", "[io][atomic][cli]") {
+TEST_CASE("atomic file: a symbolic link output is written through and the link stays", "[io][atomic][cli]") {
     TempDir t;
     REQUIRE(::mkdir((t / "real").c_str(), 0755) == 0);
     REQUIRE(::symlink("real/target.vdb", (t / "link.vdb").c_str()) == 0);  // dangling: written through too

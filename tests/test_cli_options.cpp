@@ -132,7 +132,7 @@ TEST_CASE("cli options: two outputs naming one file are refused, however they ar
                    {"cc.vdb", "link.png", "sub"});
 }
 
-TEST_CASE("cli options: render takes at most kMaxStepsPerRay steps a ray; a step needing more is refused",
+TEST_CASE("cli options: render takes at most kMaxStepsPerRay steps a ray, a step needing more is refused",
           "[cli][options][gl]") {
     TempDir t;
     // 6^3 over [-1,1]^3: the box's diagonal is 5 sqrt(3) = 8.66 voxels.
