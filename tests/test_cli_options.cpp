@@ -175,7 +175,7 @@ TEST_CASE("cli options: a Mesa that crashes making a context is the one-line no-
         INFO(args);
         const auto t0 = std::chrono::steady_clock::now();
         const Run r = bccvol(t, args, "GALLIUM_DRIVER=bogus ");
-        CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10.0);
+        CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 2.0);
         if (r.code == 0 && args.find("osmesa") == std::string::npos) {
             WARN("--gl auto found a context that needs no Mesa driver (a hardware EGL device): " << args);
             continue;
@@ -185,4 +185,23 @@ TEST_CASE("cli options: a Mesa that crashes making a context is the one-line no-
         CHECK(lines(r.err) == 1);
         CHECK(!t.has("r.png"));
     }
+}
+
+TEST_CASE("cli options: render on a full disk is one line with the reason, and no file", "[cli][options][gl]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 6 -q -o " + t / "cc.vdb").code == 0);
+    with_context(GlBackend::Auto, [&](const GlInfo&) {
+        // A file-size limit of a few KiB fails the write with EFBIG, as a full disk fails it
+        // with ENOSPC (bccvol ignores SIGXFSZ itself; the trap makes sure of it here).
+        for (const char* image : {"r.png", "r.exr"}) {
+            INFO(image);
+            const Run r = bccvol(t, "render " + t / "cc.vdb --kernel cc-trilinear --size 256 -q -o " + t / image,
+                                 "ulimit -f 8; trap '' XFSZ; ");
+            CHECK(r.code == 1);
+            CHECK_THAT(r.err, Catch::StartsWith(std::string("bccvol: error: cannot write '") + t / image + "'") &&
+                                  Catch::Contains("File too large"));
+            CHECK(lines(r.err) == 1);
+            CHECK(t.files() == std::vector<std::string>{"cc.vdb"});
+        }
+    });
 }
