@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <mutex>
 #include <vector>
@@ -15,6 +16,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/random.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -96,6 +98,20 @@ void install_handlers() {
             ::sigaction(sig, &sa, nullptr);
         }
     });
+}
+
+// mkstemp's six letters and digits, from the kernel's random source.
+std::string random_suffix() {
+    static const char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+    unsigned char bytes[6] = {0, 0, 0, 0, 0, 0};
+    if (::getrandom(bytes, sizeof bytes, 0) != ssize_t(sizeof bytes)) {
+        // No entropy source: time and pid make collisions unlikely, and O_EXCL makes them harmless.
+        const unsigned long long x = (unsigned long long)::getpid() * 0x9E3779B97F4A7C15ull ^ (unsigned long long)std::time(nullptr) ^ (unsigned long long)(std::clock());
+        for (int i = 0; i < 6; ++i) bytes[i] = (unsigned char)(x >> (8 * i));
+    }
+    std::string s(6, 'X');
+    for (int i = 0; i < 6; ++i) s[i] = kAlphabet[bytes[i] % 62];
+    return s;
 }
 
 int register_temporary(const std::string& path) {
@@ -199,26 +215,35 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target) {
     remove_stale_temporaries(folder);
     struct stat old {};
     mode_ = ::stat(resolved_.c_str(), &old) == 0 ? (old.st_mode & 07777) : default_file_mode();
-    const std::string pattern = (folder == "/" ? "" : folder) + "/." + base_of(resolved_) + ".tmp.XXXXXX";
-    // Another run's stale-file sweep may see our file between mkstemp and flock and remove
-    // it: then the name no longer leads to our descriptor, and we make another.
+    const std::string prefix = (folder == "/" ? "" : folder) + "/." + base_of(resolved_) + ".tmp.";
+    // The name is registered with the signal handler before the file exists (mkstemp would
+    // make it first, and a signal in between would leave it behind): a signal before the
+    // open unlinks a name that is not there yet. Another run's stale-file sweep may see the
+    // new file before we hold its flock and remove it: then the name no longer leads to our
+    // descriptor, and we make another.
     for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
-        std::vector<char> buf(pattern.begin(), pattern.end());
-        buf.push_back('\0');
-        const int fd = ::mkostemp(buf.data(), O_CLOEXEC);
-        if (fd < 0) fail_write(target, errno, folder);
+        const std::string name = prefix + random_suffix();
+        const int slot = register_temporary(name);
+        const int fd = ::open(name.c_str(), O_CREAT | O_EXCL | O_RDWR | O_CLOEXEC, 0600);
+        if (fd < 0) {
+            const int err = errno;
+            unregister_temporary(slot);
+            if (err == EEXIST) continue;
+            fail_write(target, err, folder);
+        }
         struct stat by_fd {}, by_name {};
-        if (::flock(fd, LOCK_EX) != 0 || ::fstat(fd, &by_fd) != 0 || ::stat(buf.data(), &by_name) != 0 ||
+        if (::flock(fd, LOCK_EX) != 0 || ::fstat(fd, &by_fd) != 0 || ::stat(name.c_str(), &by_name) != 0 ||
             by_fd.st_ino != by_name.st_ino || by_fd.st_dev != by_name.st_dev) {
+            unregister_temporary(slot);
             ::close(fd);
             continue;
         }
         fd_ = fd;
-        tmp_.assign(buf.data());
+        slot_ = slot;
+        tmp_ = name;
     }
     if (fd_ < 0) fail_write(target, EEXIST, folder);
     // Writers (OpenVDB among them) open the file by name; fd_ only holds the lock.
-    slot_ = register_temporary(tmp_);
 }
 
 AtomicFile::~AtomicFile() {
