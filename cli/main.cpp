@@ -4,6 +4,7 @@
 #include <bccvol_version.h>
 #include <io/atomic_file.h>
 #include <io/format.h>
+#include <io/input_file.h>
 #include <io/vdb_file.h>
 #include <io/volume_file.h>
 #include <util/error.h>
@@ -68,6 +69,10 @@ int main(int argc, char** argv) {
     app.add_flag_callback("--densify", [] { set_vdb_densify(true); },
                           "read a sparse foreign VDB grid (active voxels under 1/16 of their bounding box) densely "
                           "over its whole box, 8 B a voxel of the box")
+        ->trigger_on_parse();
+    app.add_flag_callback("--allow-external-data", [] { set_allow_external_data(true); },
+                          "let an NRRD header's 'data file' name a file outside the header's folder (an absolute "
+                          "path, '..' or a link that leads out)")
         ->trigger_on_parse();
     cli::add_resample(app);
     cli::add_prefilter(app);

@@ -1,4 +1,5 @@
 #include <io/format.h>
+#include <io/input_file.h>
 #include <io/nifti.h>
 #include <io/nrrd.h>
 #include <io/vdb_file.h>
@@ -58,10 +59,11 @@ const std::vector<VolumeFormat>& volume_formats() {
 }
 
 const VolumeFormat* format_by_content(const std::string& path) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!f) return nullptr;
+    // A FIFO or a device is refused here, at once: the sniff must never block or read forever.
+    InputFile in = open_input_file(path);
     std::string head(64, '\0');
-    head.resize(std::fread(&head[0], 1, head.size(), f.get()));
+    head.resize(std::fread(&head[0], 1, head.size(), in.file.get()));
+    in.file.reset();
     for (const VolumeFormat& v : volume_formats())
         if (!v.magic.empty() && head.compare(0, v.magic.size(), v.magic) == 0) return &v;
     for (const VolumeFormat& v : volume_formats())

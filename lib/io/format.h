@@ -34,7 +34,8 @@ struct VolumeFormat {
 const std::vector<VolumeFormat>& volume_formats();
 
 // By content: the first format whose magic the file starts with or whose detect accepts it;
-// nullptr if none (or the file cannot be read; read_volume checks readability first).
+// nullptr if none. Throws bcc::Error when the file cannot be opened or is not a regular file
+// (open_input_file, io/input_file.h), so a FIFO or /dev/zero is refused without blocking.
 const VolumeFormat* format_by_content(const std::string& path);
 // By name, case-insensitively: the format reading this extension (write: writing it).
 const VolumeFormat* format_by_extension(const std::string& path, bool write);

@@ -1,4 +1,5 @@
 #include <io/nifti.h>
+#include <io/input_file.h>
 #include <io/atomic_file.h>
 #include <io/raw.h>
 #include <util/error.h>
@@ -108,8 +109,18 @@ bool ends_with_nocase(const std::string& s, const char* suffix) {
 // as they are otherwise.
 std::string leading_bytes(const std::string& path, std::size_t n) {
     std::string buf(n, '\0');
-    gzFile g = gzopen(path.c_str(), "rb");
-    if (!g) return "";
+    InputFile in;
+    try {
+        in = open_input_file(path);
+    } catch (const Error&) {
+        return "";
+    }
+    const int fd = ::dup(::fileno(in.file.get()));
+    gzFile g = fd < 0 ? nullptr : gzdopen(fd, "rb");
+    if (!g) {
+        if (fd >= 0) ::close(fd);
+        return "";
+    }
     const int got = gzread(g, &buf[0], unsigned(n));
     gzclose(g);
     buf.resize(got < 0 ? 0 : std::size_t(got));
@@ -118,8 +129,8 @@ std::string leading_bytes(const std::string& path, std::size_t n) {
 
 bool starts_gzip(const std::string& path) {
     unsigned char b[2] = {0, 0};
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-    return f && std::fread(b, 1, 2, f.get()) == 2 && b[0] == 0x1f && b[1] == 0x8b;
+    InputFile in = open_input_file(path);
+    return std::fread(b, 1, 2, in.file.get()) == 2 && b[0] == 0x1f && b[1] == 0x8b;
 }
 
 std::uint64_t file_size(const std::string& path) {
@@ -394,7 +405,7 @@ bool looks_like_nifti(const std::string& path) {
 
 Volume read_nifti(const std::string& path, bool warn) {
     configure_nifticlib();
-    check_readable(path);
+    check_input_file(path);
     if (!ends_with_nocase(path, ".nii") && !ends_with_nocase(path, ".nii.gz"))
         fail(path, "expected a name ending in .nii or .nii.gz for NIfTI data (nifticlib opens no other names; "
                    "rename the file)");

@@ -1,5 +1,6 @@
 #include <io/nrrd.h>
 #include <io/atomic_file.h>
+#include <io/input_file.h>
 #include <io/raw.h>
 #include <util/error.h>
 
@@ -19,8 +20,6 @@
 namespace bcc {
 
 namespace {
-
-using FilePtr = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
 
 enum class Encoding { Raw, Gzip, Ascii };
 
@@ -219,13 +218,39 @@ std::string folder_of(const std::string& path) {
     return slash == std::string::npos ? "." : path.substr(0, slash == 0 ? 1 : slash);
 }
 
+bool has_dotdot(const std::string& path) {
+    for (std::size_t b = 0; b <= path.size();) {
+        const std::size_t e = std::min(path.find('/', b), path.size());
+        if (path.compare(b, e - b, "..") == 0 && e - b == 2) return true;
+        b = e + 1;
+    }
+    return false;
+}
+
+// A header names its own data: a file in its folder (or below), unless --allow-external-data.
+// Whether a symbolic link leads outside is checked once the file is open (check_inside).
 std::string parse_data_file(const Header& h, const std::string& value) {
     const auto w = words(value);
     // The multi-file forms ("LIST", "fmt min max step") split one volume over many files.
     if (w.empty() || w[0] == "LIST" || (w.size() >= 3 && value.find('%') != std::string::npos))
         fail(h, "data file: expected one file name (multi-file data is not supported), given '" + value + "'");
-    if (value[0] == '/') return value;
+    const bool absolute = value[0] == '/';
+    if ((absolute || has_dotdot(value)) && !allow_external_data())
+        fail(h, "data file: expected a file in the header's folder, given '" + value + "' (" +
+                    (absolute ? "an absolute path" : "a path through '..'") +
+                    "; use --allow-external-data to read it)");
+    if (absolute) return value;
     return folder_of(h.path) + "/" + value;
+}
+
+void check_inside(const Header& h, std::FILE* data, const std::string& data_path) {
+    if (allow_external_data()) return;
+    const std::string folder = resolved_path(nullptr, folder_of(h.path));
+    const std::string file = resolved_path(data, data_path);
+    const std::string prefix = folder == "/" ? folder : folder + "/";
+    if (folder.empty() || file.compare(0, prefix.size(), prefix) != 0)
+        fail(h, "data file: expected a file in the header's folder, given '" + data_path + "', which resolves to '" +
+                    file + "' (use --allow-external-data to read it)");
 }
 
 long long parse_skip(const Header& h, const std::string& field, long long min) {
@@ -301,14 +326,6 @@ Layout parse_layout(const Header& h) {
     return l;
 }
 
-std::uint64_t file_size(std::FILE* f) {
-    const long long here = ftello(f);
-    std::fseek(f, 0, SEEK_END);
-    const long long n = ftello(f);
-    fseeko(f, here, SEEK_SET);
-    return n < 0 ? 0 : std::uint64_t(n);
-}
-
 void skip_lines(std::FILE* f, long long n, const std::string& data_name) {
     for (long long i = 0; i < n; ++i) {
         int c;
@@ -320,19 +337,45 @@ void skip_lines(std::FILE* f, long long n, const std::string& data_name) {
     }
 }
 
-void read_raw_data(std::FILE* f, const Layout& l, SampleDecoder& dec, const std::string& data_name) {
-    const std::uint64_t here = std::uint64_t(ftello(f));
-    const std::uint64_t size = file_size(f);
-    const std::uint64_t skip = l.byte_skip < 0 ? 0 : std::uint64_t(l.byte_skip);
-    if (l.byte_skip < 0) {  // the data are the file's last bytes, whatever precedes them
-        // Too short: read what there is, so the message says how much was found.
-        if (size - here >= dec.bytes_needed()) fseeko(f, off_t(size - dec.bytes_needed()), SEEK_SET);
-    } else if (here + skip > size) {
-        throw Error(data_name + ": expected " + std::to_string(skip) + " bytes to skip ('byte skip'), found " +
-                    std::to_string(size - here));
-    } else {
-        fseeko(f, off_t(here + skip), SEEK_SET);
+// deflate's largest expansion: 258 bytes out of one length/distance pair of 2 bits' worth.
+constexpr std::uint64_t kGzipMaxRatio = 1032;
+
+// Before anything is allocated: the samples the header declares must fit in the bytes the data
+// file still holds (`avail`, from its size), in checked 64-bit arithmetic. Raw data need their
+// exact bytes, gzip at least 1/1032 of them (deflate's bound), ascii 2 bytes a sample (a digit
+// and a separator, the last one's optional).
+void check_data_fits(const Layout& l, std::uint64_t count, std::uint64_t avail, const std::string& data_name) {
+    const std::uint64_t ss = sample_size(l.type);
+    std::uint64_t need = 0, skip = l.byte_skip < 0 ? 0 : std::uint64_t(l.byte_skip), total = 0;
+    const bool overflow = __builtin_mul_overflow(count, ss, &need) || __builtin_add_overflow(need, skip, &total);
+    const std::string expected = data_name + ": expected " + (overflow ? std::string("more than 2^64") : std::to_string(need)) +
+                                 " bytes of " + sample_type_name(l.type) + " data";
+    switch (l.encoding) {
+        case Encoding::Raw:
+            if (l.byte_skip > 0 && skip > avail)
+                throw Error(data_name + ": expected " + std::to_string(skip) + " bytes to skip ('byte skip'), found " +
+                            std::to_string(avail));
+            if (overflow || need > avail - skip) throw Error(expected + ", found " + std::to_string(avail - skip));
+            break;
+        case Encoding::Gzip:
+            if (overflow || total / kGzipMaxRatio > avail)
+                throw Error(expected + (skip ? " after " + std::to_string(skip) + " skipped" : std::string()) +
+                            ", found " + std::to_string(avail) + " bytes of gzip data (which hold at most " +
+                            std::to_string(kGzipMaxRatio) + " times as many)");
+            break;
+        case Encoding::Ascii:
+            if (2 * count - 1 > avail)  // count <= 10^18: no overflow
+                throw Error(data_name + ": expected " + std::to_string(count) + " ascii samples, found " +
+                            std::to_string(avail) + " bytes (at least 2 a sample)");
+            break;
     }
+}
+
+void read_raw_data(std::FILE* f, const Layout& l, SampleDecoder& dec, std::uint64_t size, const std::string& data_name) {
+    const std::uint64_t here = std::uint64_t(ftello(f));
+    // check_data_fits made sure the bytes are there: -1, the data are the file's last bytes.
+    const std::uint64_t start = l.byte_skip < 0 ? size - dec.bytes_needed() : here + std::uint64_t(l.byte_skip);
+    if (fseeko(f, off_t(start), SEEK_SET) != 0) throw Error("cannot read '" + data_name + "': " + std::strerror(errno));
     decode_from_file(f, dec);
     if (!dec.done()) throw Error(dec.truncation_message(data_name));
 }
@@ -357,11 +400,14 @@ void read_gzip_data(std::FILE* f, const Layout& l, SampleDecoder& dec, const std
         }
         z.next_out = out.data();
         z.avail_out = uInt(out.size());
+        const uInt in_before = z.avail_in;
         const int rc = inflate(&z, Z_NO_FLUSH);
         if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR)
             throw Error(data_name + ": expected gzip-compressed data, found corrupt data (zlib: " +
                         (z.msg ? z.msg : zError(rc)) + ")");
         std::size_t n = out.size() - z.avail_out;
+        if (n == 0 && z.avail_in == in_before && rc != Z_STREAM_END)  // no progress with input left: never ends
+            throw Error(data_name + ": expected gzip-compressed data, found data zlib cannot continue");
         const unsigned char* p = out.data();
         const std::size_t skipped = std::size_t(std::min<std::uint64_t>(to_skip, n));
         to_skip -= skipped;
@@ -371,6 +417,7 @@ void read_gzip_data(std::FILE* f, const Layout& l, SampleDecoder& dec, const std
     if (!dec.done()) throw Error(dec.truncation_message(data_name));
 }
 
+// `out` null: only counts (and checks) the samples, for the message of a file too short.
 void read_ascii_data(std::FILE* f, std::uint64_t count, float* out, const std::string& data_name) {
     std::uint64_t found = 0;
     std::string token;
@@ -382,13 +429,21 @@ void read_ascii_data(std::FILE* f, std::uint64_t count, float* out, const std::s
         if (end != token.c_str() + token.size())
             throw Error(data_name + ": ascii data: expected a number, found '" + token.substr(0, 32) + "' (sample " +
                         std::to_string(found) + ")");
-        out[found++] = float(v);
+        if (out) out[found] = float(v);
+        ++found;
         token.clear();
     };
     int c;
     while (found < count && (c = std::fgetc(f)) != EOF) {
-        if (std::isspace(c) || c == ',') flush();
-        else token += char(c);
+        if (std::isspace(c) || c == ',') {
+            flush();
+        } else {
+            token += char(c);
+            // No number needs more: a long run is not a sample, and must not grow without bound.
+            if (token.size() > 512)
+                throw Error(data_name + ": ascii data: expected a number, found '" + token.substr(0, 32) +
+                            "...' of more than 512 characters (sample " + std::to_string(found) + ")");
+        }
     }
     if (found < count) flush();
     if (found < count)
@@ -425,36 +480,41 @@ void flip_axes(Volume& v, const std::array<bool, 3>& flip) {
     }
 }
 
-}  // namespace
-
-Volume read_nrrd(const std::string& path) {
-    check_readable(path);
-    FilePtr hf(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!hf) throw Error("cannot read '" + path + "': " + std::strerror(errno));
-    const Header h = read_header(hf.get(), path);
+// The reader over an open header: `hsize` bytes from position 0. `in_memory`: the header came
+// from bytes (the fuzzer's entry point), so a detached data file is refused after its checks.
+Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& path, bool in_memory) {
+    const Header h = read_header(hf, path);
     Layout l = parse_layout(h);
 
-    FilePtr df(nullptr, &std::fclose);
-    std::FILE* f = hf.get();
+    InputFile data;
+    std::FILE* f = hf;
+    std::uint64_t size = hsize;
     std::string data_name = path;
     if (!l.data_path.empty()) {
-        check_readable(l.data_path);
-        df.reset(std::fopen(l.data_path.c_str(), "rb"));
-        if (!df) throw Error("cannot read '" + l.data_path + "': " + std::strerror(errno));
-        f = df.get();
+        if (in_memory) fail(h, "data file: expected the data after the header (a header in memory has no folder)");
+        data = open_input_file(l.data_path);
+        check_inside(h, data.file.get(), l.data_path);
+        f = data.file.get();
+        size = data.size;
         data_name = l.data_path;
     }
+    skip_lines(f, l.line_skip, data_name);
+    const long long here = ftello(f);
+    const std::uint64_t avail = here < 0 || std::uint64_t(here) > size ? 0 : size - std::uint64_t(here);
+    const std::uint64_t count = std::uint64_t(l.sizes[0]) * std::uint64_t(l.sizes[1]) * std::uint64_t(l.sizes[2]);
+    // Too short for ascii samples: count what is there (no allocation; it cannot be enough), so
+    // the message says how many were found, as it does for a file that runs out while reading.
+    if (l.encoding == Encoding::Ascii && 2 * count - 1 > avail) read_ascii_data(f, count, nullptr, data_name);
+    check_data_fits(l, count, avail, data_name);
 
-    // Allocate only after the header is known good, and before reading a byte of data.
+    // Allocate only once the header is known good and the file can hold what it declares.
     const auto flip = make_directions_positive(l);
     Volume v = make_cc_volume(l.sizes, l.spacing, l.origin, path);
-    const std::uint64_t count = v.coset[0].size();
-    skip_lines(f, l.line_skip, data_name);
     if (l.encoding == Encoding::Ascii) {
         read_ascii_data(f, count, v.coset[0].data(), data_name);
     } else {
         SampleDecoder dec(l.type, l.big_endian, v.coset[0].data(), count);
-        if (l.encoding == Encoding::Raw) read_raw_data(f, l, dec, data_name);
+        if (l.encoding == Encoding::Raw) read_raw_data(f, l, dec, size, data_name);
         else read_gzip_data(f, l, dec, data_name);
     }
     flip_axes(v, flip);
@@ -462,6 +522,20 @@ Volume read_nrrd(const std::string& path) {
         if (key.rfind("bccvol:", 0) == 0) v.meta[key] = value;
     v.meta["bccvol:source"] = "nrrd:" + path;
     return v;
+}
+
+}  // namespace
+
+Volume read_nrrd(const std::string& path) {
+    InputFile in = open_input_file(path);
+    return read_nrrd_from(in.file.get(), in.size, path, false);
+}
+
+Volume read_nrrd_bytes(const void* data, std::size_t size, const std::string& name) {
+    if (size == 0) throw Error(name + ": expected the NRRD magic 'NRRD000N' on the first line, found ''");
+    FilePtr f(fmemopen(const_cast<void*>(data), size, "rb"), &std::fclose);
+    if (!f) throw Error("cannot read '" + name + "' from memory: " + std::strerror(errno));
+    return read_nrrd_from(f.get(), size, name, true);
 }
 
 void write_nrrd(const Volume& v, const std::string& path) {

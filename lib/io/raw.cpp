@@ -1,5 +1,6 @@
 #include <io/raw.h>
 #include <io/atomic_file.h>
+#include <io/input_file.h>
 #include <util/error.h>
 
 #include <cerrno>
@@ -66,13 +67,6 @@ std::vector<std::string> split_list(const std::string& s, const char* seps) {
 
 std::string dims_string(const std::array<int, 3>& d) {
     return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
-}
-
-std::uint64_t file_size(std::FILE* f) {
-    if (std::fseek(f, 0, SEEK_END) != 0) return 0;
-    const long long n = ftello(f);
-    std::rewind(f);
-    return n < 0 ? 0 : std::uint64_t(n);
 }
 
 }  // namespace
@@ -216,34 +210,52 @@ RawLayout parse_raw_layout(const std::string& dims, const std::string& type, con
     return l;
 }
 
-Volume read_raw(const std::string& path, const RawLayout& layout) {
-    check_readable(path);
+namespace {
+
+// `found` bytes from position 0 of `f`; the size is checked before anything is allocated.
+Volume read_raw_from(std::FILE* f, std::uint64_t found, const std::string& path, const RawLayout& layout) {
     const SampleType type = parse_sample_type(layout.type);
     for (int d : layout.dims)
         if (d < 2 || d > 1000000)
             throw Error(path + ": expected 2..1000000 samples per axis, given " + dims_string(layout.dims));
-    const std::uint64_t count = std::uint64_t(layout.dims[0]) * layout.dims[1] * layout.dims[2];
-    const std::uint64_t expected = layout.byte_skip + count * sample_size(type);
-
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!f) throw Error("cannot read '" + path + "': " + std::strerror(errno));
-    const std::uint64_t found = file_size(f.get());
+    const std::uint64_t count = std::uint64_t(layout.dims[0]) * layout.dims[1] * layout.dims[2];  // <= 10^18
+    std::uint64_t expected = 0;
+    const bool overflow = __builtin_mul_overflow(count, std::uint64_t(sample_size(type)), &expected) ||
+                          __builtin_add_overflow(expected, layout.byte_skip, &expected);
     // An exact size is the only check a headerless file allows against wrong dims or type.
-    if (found != expected) {
+    if (overflow || found != expected) {
         std::ostringstream msg;
-        msg << path << ": expected " << expected << " bytes (" << dims_string(layout.dims) << " " << layout.type;
+        msg << path << ": expected ";
+        if (overflow) msg << "more than 2^64";
+        else msg << expected;
+        msg << " bytes (" << dims_string(layout.dims) << " " << layout.type;
         if (layout.byte_skip) msg << " after " << layout.byte_skip << " skipped";
         msg << "), found " << found;
         throw Error(msg.str());
     }
     Volume v = make_cc_volume(layout.dims, layout.spacing, layout.origin, path);
     v.meta["bccvol:source"] = "raw:" + path;
-    if (fseeko(f.get(), off_t(layout.byte_skip), SEEK_SET) != 0)
+    if (fseeko(f, off_t(layout.byte_skip), SEEK_SET) != 0)
         throw Error("cannot read '" + path + "': " + std::strerror(errno));
     SampleDecoder dec(type, layout.big_endian, v.coset[0].data(), count);
-    decode_from_file(f.get(), dec);
+    decode_from_file(f, dec);
     if (!dec.done()) throw Error(dec.truncation_message(path));
     return v;
+}
+
+}  // namespace
+
+Volume read_raw(const std::string& path, const RawLayout& layout) {
+    InputFile in = open_input_file(path);
+    return read_raw_from(in.file.get(), in.size, path, layout);
+}
+
+Volume read_raw_bytes(const void* data, std::size_t size, const RawLayout& layout, const std::string& name) {
+    // fmemopen refuses a zero size; an empty file is a size mismatch like any other.
+    static const char empty = 0;
+    FilePtr f(fmemopen(const_cast<void*>(size ? data : &empty), size ? size : 1, "rb"), &std::fclose);
+    if (!f) throw Error("cannot read '" + name + "' from memory: " + std::strerror(errno));
+    return read_raw_from(f.get(), size, name, layout);
 }
 
 }  // namespace bcc

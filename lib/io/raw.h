@@ -26,8 +26,12 @@ struct RawLayout {
 RawLayout parse_raw_layout(const std::string& dims, const std::string& type, const std::string& spacing,
                            const std::string& endian);
 
-// Reads a CC volume; the file must hold exactly byte_skip + the samples' bytes.
+// Reads a CC volume; the file (a regular file: io/input_file.h) must hold exactly byte_skip +
+// the samples' bytes, checked before anything is allocated.
 Volume read_raw(const std::string& path, const RawLayout& layout);
+// The fuzzing entry point: the same over `size` bytes in memory (`name` in messages).
+Volume read_raw_bytes(const void* data, std::size_t size, const RawLayout& layout,
+                      const std::string& name = "<memory>");
 
 // ---- shared with the NRRD reader ----
 

@@ -1,4 +1,5 @@
 #include <io/vdb_file.h>
+#include <io/input_file.h>
 #include <io/atomic_file.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
@@ -126,7 +127,7 @@ void check_header(std::ifstream& in, const std::string& path) {
 
 FileContents load(const std::string& path) {
     init_openvdb();
-    check_readable(path);
+    check_input_file(path);
     // Read as a stream with exceptions on, not with io::File: OpenVDB does not check
     // every read, so a file cut a few hundred bytes short would otherwise come back with
     // silently wrong values in its last leaves.

@@ -8,6 +8,7 @@
 //   ok:    u32 lattice (0 cc, 1 bcc), i32 size[3], f64 box lo[3] hi[3], i32 pad,
 //          u32 metadata count, each as u32 length + key, u32 length + value,
 //          then each coset's stored samples (float, x fastest), then "BCCEND1\0".
+#include <io/input_file.h>
 #include <io/atomic_file.h>
 #include <io/vdb_file.h>
 #include <io/vdb_guard.h>
@@ -440,7 +441,7 @@ std::string vdb_reader_path() {
 }
 
 Volume read_vdb_guarded(const std::string& path, const VdbGuard& g) {
-    check_readable(path);
+    check_input_file(path);
     struct stat st {};
     const double bytes = ::stat(path.c_str(), &st) == 0 ? double(st.st_size) : 0.0;
     const double seconds = g.seconds > 0 ? g.seconds : 60.0 + bytes / double(16 << 20);

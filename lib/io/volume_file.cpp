@@ -1,4 +1,5 @@
 #include <io/volume_file.h>
+#include <io/input_file.h>
 #include <io/atomic_file.h>
 #include <io/format.h>
 #include <util/error.h>
@@ -11,7 +12,7 @@ namespace bcc {
 const char* const kAllowNonfiniteHint = "use --allow-nonfinite to accept";
 
 Volume read_volume(const std::string& path, const RawLayout* raw) {
-    check_readable(path);
+    check_input_file(path);
     if (raw) return layout_format().read(path, raw);
     // Content first: a misnamed file still reads, and a .vdb that is really NRRD (or
     // garbage) gets the message of the format it actually is.

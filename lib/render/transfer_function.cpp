@@ -1,4 +1,5 @@
 #include <render/transfer_function.h>
+#include <io/input_file.h>
 #include <util/error.h>
 
 #include <algorithm>
@@ -31,8 +32,18 @@ std::vector<float> TransferFunction::table(int n) const {
 }
 
 TransferFunction read_transfer_function(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error("cannot read transfer function '" + path + "'");
+    InputFile f = open_input_file(path);  // a regular file: a FIFO or a device is refused at once
+    constexpr std::uint64_t kMost = 16 << 20;
+    if (f.size > kMost)
+        throw Error("transfer function '" + path + "': expected at most 16 MiB of text, given " +
+                    std::to_string(f.size) + " bytes");
+    std::string text(std::size_t(f.size), '\0');
+    text.resize(std::fread(&text[0], 1, text.size(), f.file.get()));
+    return parse_transfer_function(text, path);
+}
+
+TransferFunction parse_transfer_function(const std::string& text, const std::string& path) {
+    std::istringstream in(text);
     TransferFunction tf;
     std::vector<int> line_of;  // for the duplicate-value message
     int lineno = 0;

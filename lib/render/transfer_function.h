@@ -24,6 +24,9 @@ struct TransferFunction {
 // One point a line, '#' starts a comment, blank lines are skipped; the points may come in
 // any order. Throws bcc::Error naming FILE:LINE for a malformed line, a component outside
 // 0..1, two points at one value, or fewer than two points.
+// The file must be a regular file of at most 16 MiB (io/input_file.h).
 TransferFunction read_transfer_function(const std::string& path);
+// The same over text in memory (`path` in messages): the fuzzing entry point.
+TransferFunction parse_transfer_function(const std::string& text, const std::string& path);
 
 }  // namespace bcc

@@ -1,0 +1,220 @@
+// Hostile NRRD and raw inputs (issue 11): every length a file declares is checked against
+// the bytes it holds before anything is allocated; inputs and NRRD data files are regular
+// files, decided without blocking; a data file stays in its header's folder unless
+// --allow-external-data. Each refusal: exit 1 or 2, one line, within 2 s of CPU, under
+// 200 MB, nothing left behind (check_refused).
+#include "cli_helpers.h"
+#include "hostile_helpers.h"
+
+#include <io/input_file.h>
+#include <io/nrrd.h>
+#include <io/raw.h>
+#include <io/volume_file.h>
+#include <util/error.h>
+
+#include <catch2/catch.hpp>
+#include <zlib.h>
+
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <sys/stat.h>
+#include <unistd.h>
+
+using namespace bcc;
+using bcc::test::check_refused;
+using bcc::test::TempDir;
+
+namespace {
+
+void write_bytes(const std::string& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    REQUIRE(out.good());
+}
+
+std::string message_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "(no bcc::Error thrown)";
+}
+
+std::string gzip(const std::string& bytes) {
+    z_stream z{};
+    REQUIRE(deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) == Z_OK);
+    std::string out(deflateBound(&z, uLong(bytes.size())) + 64, '\0');
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
+    z.avail_in = uInt(bytes.size());
+    z.next_out = reinterpret_cast<Bytef*>(&out[0]);
+    z.avail_out = uInt(out.size());
+    REQUIRE(deflate(&z, Z_FINISH) == Z_STREAM_END);
+    out.resize(z.total_out);
+    deflateEnd(&z);
+    return out;
+}
+
+const std::string kBigHeader = "NRRD0004\ntype: float\ndimension: 3\nsizes: 1000 1000 2000\nendian: little\n";
+
+// A small valid detached pair: 2x2x2 uchar samples 0..7, header `name`.nhdr.
+std::string small_header(const std::string& data_file, const std::string& extra = "") {
+    return "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n" + extra + "data file: " + data_file +
+           "\n";
+}
+
+}  // namespace
+
+TEST_CASE("hostile nrrd: sizes the file cannot hold fail before any allocation", "[hostile][io]") {
+    TempDir t;
+    // The issue's memory bomb: 90 bytes claiming 1000x1000x2000 floats (7.5 GiB) with 4 bytes of data.
+    const std::string bomb = kBigHeader + "encoding: raw\n\n" + std::string(4, '\0');
+    REQUIRE(bomb.size() < 100);
+    write_bytes(t / "bomb.nrrd", bomb);
+    check_refused(t, {"info", t / "bomb.nrrd"}, "expected 8000000000 bytes of float32 data, found 4");
+    check_refused(t, {"resample", t / "bomb.nrrd", "--lattice", "cc", "--size", "8", "-o", t / "out.vdb"},
+                  "expected 8000000000 bytes of float32 data, found 4");
+    CHECK_THAT(message_of([&] { read_nrrd_bytes(bomb.data(), bomb.size()); }),
+               Catch::Contains("<memory>: expected 8000000000 bytes of float32 data, found 4"));
+
+    // gzip: deflate expands at most 1032 times, so 8e9 bytes need at least 7.75 MB of it.
+    write_bytes(t / "bomb-gz.nrrd", kBigHeader + "encoding: gzip\n\n" + gzip(std::string(4096, '\0')));
+    check_refused(t, {"info", t / "bomb-gz.nrrd"}, "bytes of gzip data (which hold at most 1032 times as many)");
+    // A byte skip counts too, and one too large for 64 bits is no wrap-around.
+    write_bytes(t / "skip-gz.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n"
+                                    "byte skip: 9000000000000000000\n\n" + gzip(std::string(8, '\1')));
+    check_refused(t, {"info", t / "skip-gz.nrrd"}, "after 9000000000000000000 skipped");
+
+    // ascii: every sample takes at least a digit and a separator.
+    write_bytes(t / "bomb-txt.nrrd", kBigHeader + "encoding: ascii\n\n1 2 3 4\n");
+    check_refused(t, {"info", t / "bomb-txt.nrrd"}, "expected 2000000000 ascii samples, found 4");
+    // One endless "number" is refused at 512 characters, whatever the file's size.
+    write_bytes(t / "long-txt.nrrd",
+                "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n" + std::string(100000, '7'));
+    check_refused(t, {"info", t / "long-txt.nrrd"}, "of more than 512 characters (sample 0)");
+
+    // A raw byte skip past the end.
+    write_bytes(t / "skip.nrrd",
+                "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nbyte skip: 100\n\n" +
+                    std::string(8, '\0'));
+    check_refused(t, {"info", t / "skip.nrrd"}, "expected 100 bytes to skip ('byte skip'), found 8");
+}
+
+TEST_CASE("hostile nrrd: what fits is still read exactly", "[hostile][io]") {
+    // The bounds refuse only what cannot be: data exactly as long as declared read back.
+    std::string gz_samples;
+    for (int i = 0; i < 8; ++i) gz_samples += char(i * 3);
+    const std::string gz = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\nbyte skip: 2\n\n" +
+                           gzip("XY" + gz_samples);
+    const Volume g = read_nrrd_bytes(gz.data(), gz.size());
+    for (int i = 0; i < 8; ++i) CHECK(g.coset[0][std::size_t(i)] == float(i * 3));
+    const std::string txt = "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n0 1 2 3 4 5 6 7";
+    const Volume a = read_nrrd_bytes(txt.data(), txt.size());
+    for (int i = 0; i < 8; ++i) CHECK(a.coset[0][std::size_t(i)] == float(i));
+    const std::string last = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nbyte skip: -1\n\n" +
+                             std::string("junk") + gz_samples;
+    CHECK(read_nrrd_bytes(last.data(), last.size()).coset[0] == g.coset[0]);
+    // In memory there is no folder to find a data file in.
+    const std::string det = small_header("a.raw");
+    CHECK_THAT(message_of([&] { read_nrrd_bytes(det.data(), det.size()); }),
+               Catch::Contains("data file: expected the data after the header"));
+}
+
+TEST_CASE("hostile nrrd: data files are regular files in the header's folder", "[hostile][io][cli]") {
+    TempDir t;
+    std::string samples;
+    for (int i = 0; i < 8; ++i) samples += char(i);
+    REQUIRE(::mkdir((t / "sub").c_str(), 0755) == 0);
+    write_bytes(t / "sub/ok.raw", samples);
+    write_bytes(t / "outside.raw", samples);
+    write_bytes(t / "sub/ok.nhdr", small_header("ok.raw"));
+    CHECK(read_nrrd(t / "sub/ok.nhdr").coset[0][7] == 7.0f);
+
+    // Absolute paths and '..' leave the folder: refused, unless --allow-external-data.
+    write_bytes(t / "sub/abs.nhdr", small_header(t / "outside.raw"));
+    check_refused(t, {"info", t / "sub/abs.nhdr"}, "an absolute path; use --allow-external-data to read it");
+    write_bytes(t / "sub/up.nhdr", small_header("../outside.raw"));
+    check_refused(t, {"info", t / "sub/up.nhdr"}, "a path through '..'; use --allow-external-data");
+    write_bytes(t / "sub/up2.nhdr", small_header("./x/../../outside.raw"));
+    check_refused(t, {"info", t / "sub/up2.nhdr"}, "a path through '..'");
+    // A name that merely contains two dots is not '..'.
+    write_bytes(t / "sub/..ok.raw", samples);
+    write_bytes(t / "sub/dots.nhdr", small_header("..ok.raw"));
+    CHECK(read_nrrd(t / "sub/dots.nhdr").coset[0][7] == 7.0f);
+    // A symbolic link that leads out is caught once the file is open.
+    REQUIRE(::symlink((t / "outside.raw").c_str(), (t / "sub/link.raw").c_str()) == 0);
+    write_bytes(t / "sub/link.nhdr", small_header("link.raw"));
+    check_refused(t, {"info", t / "sub/link.nhdr"}, "which resolves to '");
+    // With the option, all three read.
+    for (const char* h : {"sub/abs.nhdr", "sub/up.nhdr", "sub/link.nhdr"}) {
+        const auto r = bcc::test::bccvol(t, "info --allow-external-data '" + (t / h) + "'");
+        INFO(h << ": " << r.err);
+        CHECK(r.code == 0);
+        CHECK(r.err.empty());
+    }
+    set_allow_external_data(true);
+    CHECK(read_nrrd(t / "sub/up.nhdr").coset[0][7] == 7.0f);
+    set_allow_external_data(false);
+    CHECK_THAT(message_of([&] { read_nrrd(t / "sub/up.nhdr"); }), Catch::Contains("--allow-external-data"));
+
+    // Devices, FIFOs and folders are refused without blocking, even where the path is allowed:
+    // /dev/zero would be an endless line skip or an endless ascii number, a FIFO a wait forever.
+    REQUIRE(::mkfifo((t / "sub/fifo").c_str(), 0644) == 0);
+    REQUIRE(::mkdir((t / "sub/folder").c_str(), 0755) == 0);
+    write_bytes(t / "sub/fifo.nhdr", small_header("fifo"));
+    check_refused(t, {"info", t / "sub/fifo.nhdr"}, "expected a regular file, given a FIFO");
+    write_bytes(t / "sub/folder.nhdr", small_header("folder"));
+    check_refused(t, {"info", t / "sub/folder.nhdr"}, "expected a regular file, given a directory");
+    write_bytes(t / "sub/zero-skip.nhdr", small_header("/dev/zero", "line skip: 1\n"));
+    check_refused(t, {"info", "--allow-external-data", t / "sub/zero-skip.nhdr"},
+                  "cannot read '/dev/zero': expected a regular file, given a character device");
+    write_bytes(t / "sub/zero-txt.nhdr",
+                "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\ndata file: /dev/zero\n");
+    check_refused(t, {"info", "--allow-external-data", t / "sub/zero-txt.nhdr"}, "given a character device");
+    REQUIRE(::symlink("/dev/zero", (t / "sub/zero-link").c_str()) == 0);
+    write_bytes(t / "sub/zero-link.nhdr", small_header("zero-link", "line skip: 1\n"));
+    check_refused(t, {"info", t / "sub/zero-link.nhdr"}, "given a character device");
+    check_refused(t, {"resample", t / "sub/zero-link.nhdr", "--lattice", "cc", "--size", "8", "-o", t / "o.nrrd"},
+                  "given a character device");
+}
+
+TEST_CASE("hostile inputs: a FIFO, a device or a folder as the input is refused at once", "[hostile][io][cli]") {
+    TempDir t;
+    REQUIRE(::mkfifo((t / "in.vdb").c_str(), 0644) == 0);
+    REQUIRE(::mkfifo((t / "fifo").c_str(), 0644) == 0);
+    check_refused(t, {"info", t / "in.vdb"}, "cannot read '" + (t / "in.vdb") + "': expected a regular file, given a FIFO");
+    check_refused(t, {"info", t / "fifo"}, "given a FIFO");
+    check_refused(t, {"info", "/dev/zero"}, "cannot read '/dev/zero': expected a regular file, given a character device");
+    check_refused(t, {"info", t.path}, "expected a regular file, given a directory");
+    check_refused(t, {"resample", "/dev/zero", "--dims", "4x4x4", "--type", "uint8", "--lattice", "cc", "--size", "8",
+                      "-o", t / "o.vdb"},
+                  "given a character device");
+    check_refused(t, {"resample", t / "fifo", "--dims", "4x4x4", "--type", "uint8", "--lattice", "cc", "--size", "8",
+                      "-o", t / "o.vdb"},
+                  "given a FIFO");
+    // The library refuses them the same way, whichever reader is asked.
+    CHECK_THAT(message_of([&] { read_volume(t / "fifo"); }), Catch::Contains("given a FIFO"));
+    CHECK_THAT(message_of([&] { read_nrrd("/dev/zero"); }), Catch::Contains("given a character device"));
+    RawLayout l = parse_raw_layout("4x4x4", "uint8", "", "");
+    CHECK_THAT(message_of([&] { read_raw(t / "fifo", l); }), Catch::Contains("given a FIFO"));
+    CHECK_THAT(message_of([&] { open_input_file(t / "missing"); }),
+               Catch::Contains("cannot read '" + (t / "missing") + "': No such file or directory"));
+}
+
+TEST_CASE("hostile raw: the size is checked before anything is allocated", "[hostile][io]") {
+    TempDir t;
+    write_bytes(t / "small.raw", std::string(64, '\0'));
+    check_refused(t, {"resample", t / "small.raw", "--dims", "1000000x1000000x1000000", "--type", "float64",
+                      "--lattice", "cc", "--size", "8", "-o", t / "o.vdb"},
+                  "expected 8000000000000000000 bytes (1000000x1000000x1000000 float64), found 64");
+    RawLayout l = parse_raw_layout("4x4x4", "uint8", "", "");
+    const std::string bytes(64, '\5');
+    CHECK(read_raw_bytes(bytes.data(), bytes.size(), l).coset[0][63] == 5.0f);
+    CHECK_THAT(message_of([&] { read_raw_bytes(bytes.data(), 63, l); }),
+               Catch::Contains("<memory>: expected 64 bytes (4x4x4 uint8), found 63"));
+    CHECK_THAT(message_of([&] { read_raw_bytes(bytes.data(), 0, l); }), Catch::Contains("found 0"));
+    l.byte_skip = ~std::uint64_t(0) - 10;
+    CHECK_THAT(message_of([&] { read_raw_bytes(bytes.data(), bytes.size(), l); }),
+               Catch::Contains("expected more than 2^64 bytes"));
+}
