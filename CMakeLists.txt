@@ -9,6 +9,25 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# `make sanitize` (docs/DESIGN.md §8): the test suite under AddressSanitizer (leak detection
+# included) and UndefinedBehaviorSanitizer, in its own build folder; any report stops the test.
+option(BCCVOL_SANITIZE "build with -fsanitize=address,undefined (make sanitize)" OFF)
+if(BCCVOL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# `make fuzz`: libFuzzer targets (tests/fuzz/), built with clang into their own folder; the
+# normal gcc build is untouched. Everything is instrumented for coverage and ASan/UBSan.
+option(BCCVOL_FUZZ "build the libFuzzer targets (clang; make fuzz)" OFF)
+if(BCCVOL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BCCVOL_FUZZ needs clang++ (CMAKE_CXX_COMPILER=clang++; Debian clang and libfuzzer-14-dev)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Every dependency comes from a Debian 12 package (see `make deps`).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED COMPONENTS openvdb)
@@ -87,7 +106,8 @@ target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2 bccvol_nift
 target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(bccvol-tests bccvol bccvol-float32-loss bccvol-bench-quasi bccvol-vdb-reader)  # the CLI and script tests run them
+# The CLI and script tests run them (scripts.reproduce runs bccvol-bench through reproduce.sh).
+add_dependencies(bccvol-tests bccvol bccvol-bench bccvol-float32-loss bccvol-bench-quasi bccvol-vdb-reader)
 # A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
 # ctest then reports it skipped, never passed.
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
@@ -149,3 +169,12 @@ endforeach()
 add_test(NAME scripts.reproduce COMMAND ${CMAKE_SOURCE_DIR}/tests/test_reproduce.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 set_tests_properties(scripts.reproduce PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # ---- end GL ------------------------------------------------------------------------------
+
+# ---- fuzzing: tests/fuzz/fuzz_*.cpp, one libFuzzer program each (make fuzz) --------------
+if(BCCVOL_FUZZ)
+  foreach(target nrrd raw nifti vdb tf options)
+    add_executable(bccvol-fuzz-${target} tests/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(bccvol-fuzz-${target} PRIVATE bccvol_lib)
+    target_link_options(bccvol-fuzz-${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

@@ -13,9 +13,10 @@ PACKAGES := build-essential cmake pkg-config python3-imath \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
-  python3 python3-matplotlib teem-apps openexr
+  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev
 
-.PHONY: all deps build test demo bench tables clean
+# clang and libfuzzer-14-dev build the libFuzzer targets of `make fuzz` (build-fuzz/ only).
+.PHONY: all deps build test sanitize fuzz demo bench tables clean
 
 all: build
 
@@ -37,6 +38,31 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The test suite under ASan+UBSan, leak detection on (docs/DESIGN.md §8): gcc, build-asan/,
+# only what the tests run. Any report fails the test that caused it.
+SANITIZE_BUILD ?= build-asan
+SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|build\.configure_clean)
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBCCVOL_SANITIZE=ON \
+	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bccvol-tests
+	cd $(SANITIZE_BUILD) && \
+	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
+	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)'
+
+# libFuzzer targets (tests/fuzz/), clang into build-fuzz/; each runs FUZZ_SECONDS on its seed
+# corpus and fails on a crash, a leak, a timeout or an allocation over FUZZ_RSS_MB.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= nrrd raw nifti vdb tf options
+fuzz: deps
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBCCVOL_FUZZ=ON \
+	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix bccvol-fuzz-,$(FUZZ_TARGETS))
+	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+
 demo: build
 	scripts/table4.sh --build $(BUILD)
 
@@ -49,4 +75,4 @@ tables: build
 	scripts/reproduce.sh --build $(BUILD) $(if $(QUICK),--quick)
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD) $(FUZZ_BUILD)

@@ -1,4 +1,5 @@
 #include <prefilter/real_grid.h>
+#include <util/fftw_threads.h>
 #include <util/progress.h>
 
 #include <fftw3.h>
@@ -17,13 +18,24 @@ namespace bcc {
 
 namespace {
 
+// Owns the cached plans: destroyed at exit, before FFTW's threads are cleaned up (its
+// constructor calls fftw_threads(), so it is the younger static and goes first).
+struct PlanCache {
+    std::map<std::tuple<int, int, int, bool>, fftw_plan> plans;
+    int threads = fftw_threads();
+    ~PlanCache() {
+        for (auto& entry : plans) fftw_destroy_plan(entry.second);
+    }
+};
+
 // FFTW's planner is not thread-safe and planning costs more than small transforms, so
 // plans are made once per (size, direction) under one lock and executed on any grid of
 // that size: fftw_malloc gives every grid the alignment the plan was made for.
 fftw_plan plan_for(const std::array<int, 3>& d, bool forward, double* data) {
     static std::mutex mutex;
-    static std::map<std::tuple<int, int, int, bool>, fftw_plan> plans;
-    static const int threads = fftw_init_threads();
+    static PlanCache cache;
+    auto& plans = cache.plans;
+    const int threads = cache.threads;
     std::lock_guard<std::mutex> lock(mutex);
     auto key = std::make_tuple(d[0], d[1], d[2], forward);
     auto it = plans.find(key);

@@ -1,5 +1,6 @@
 #include <prefilter/bcc_dft.h>
 #include <resample/lowpass.h>
+#include <util/fftw_threads.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
 #include <util/progress.h>
@@ -35,11 +36,7 @@ struct FftwFree {
 // because FFTW's planner is not reentrant; ESTIMATE leaves the data untouched.
 fftw_plan dct1_plan(const std::array<int, 3>& d, double* data) {
     static std::mutex mutex;
-    static const int threads = [] {
-        const int ok = fftw_init_threads();
-        if (ok) fftw_make_planner_thread_safe();
-        return ok;
-    }();
+    static const int threads = fftw_threads();
     std::lock_guard<std::mutex> lock(mutex);
     const long n = long(d[0]) * d[1] * d[2];
     const long hw = std::max(1u, std::thread::hardware_concurrency());

@@ -1,0 +1,27 @@
+#include <util/fftw_threads.h>
+
+#include <fftw3.h>
+
+namespace bcc {
+
+namespace {
+
+struct FftwThreads {
+    int ok;
+    FftwThreads() : ok(fftw_init_threads()) {
+        if (ok) fftw_make_planner_thread_safe();
+    }
+    ~FftwThreads() {
+        if (ok) fftw_cleanup_threads();  // also fftw_cleanup(): the planner's wisdom and buffers
+        else fftw_cleanup();
+    }
+};
+
+}  // namespace
+
+int fftw_threads() {
+    static const FftwThreads t;
+    return t.ok;
+}
+
+}  // namespace bcc
