@@ -7,15 +7,19 @@
 #include "hostile_helpers.h"
 
 #include <io/input_file.h>
+#include <io/nifti.h>
 #include <io/nrrd.h>
 #include <io/raw.h>
 #include <io/volume_file.h>
+#include <render/transfer_function.h>
 #include <util/error.h>
 
 #include <catch2/catch.hpp>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstring>
+#include <dirent.h>
 #include <fstream>
 #include <functional>
 #include <sys/stat.h>
@@ -217,4 +221,65 @@ TEST_CASE("hostile raw: the size is checked before anything is allocated", "[hos
     l.byte_skip = ~std::uint64_t(0) - 10;
     CHECK_THAT(message_of([&] { read_raw_bytes(bytes.data(), bytes.size(), l); }),
                Catch::Contains("expected more than 2^64 bytes"));
+}
+
+namespace {
+
+const std::string kFuzz = std::string(BCCVOL_SOURCE_DIR) + "/tests/fuzz/";
+
+std::vector<std::string> files_in(const std::string& dir) {
+    std::vector<std::string> v;
+    if (DIR* d = ::opendir(dir.c_str())) {
+        while (dirent* e = ::readdir(d)) {
+            const std::string n = e->d_name;
+            if (n != "." && n != ".." && n != "README.md") v.push_back(dir + "/" + n);
+        }
+        ::closedir(d);
+    }
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
+// What tests/fuzz/fuzz_raw.cpp does with its input: four option lines, then the bytes.
+Volume read_raw_input(const std::string& bytes) {
+    std::string field[4];
+    std::size_t at = 0;
+    for (auto& f : field) {
+        const std::size_t nl = bytes.find('\n', at);
+        if (nl == std::string::npos) throw Error("raw fuzz input: expected four option lines");
+        f = bytes.substr(at, nl - at);
+        at = nl + 1;
+    }
+    return read_raw_bytes(bytes.data() + at, bytes.size() - at, parse_raw_layout(field[0], field[1], field[2], field[3]));
+}
+
+}  // namespace
+
+TEST_CASE("fuzz seeds: every seed is a valid input of its target", "[hostile][io]") {
+    // A seed the reader refuses would start the fuzzer outside the code worth fuzzing.
+    const auto nrrd = files_in(kFuzz + "nrrd"), raw = files_in(kFuzz + "raw"), nifti = files_in(kFuzz + "nifti"),
+               tf = files_in(kFuzz + "tf");
+    CHECK(nrrd.size() >= 5);
+    CHECK(raw.size() >= 4);
+    CHECK(nifti.size() >= 3);
+    CHECK(tf.size() >= 2);
+    for (const auto& f : nrrd) {
+        INFO(f);
+        const std::string b = bcc::test::slurp(f);
+        CHECK_NOTHROW(read_nrrd_bytes(b.data(), b.size()));
+        CHECK_NOTHROW(read_nrrd(f));
+    }
+    for (const auto& f : raw) {
+        INFO(f);
+        CHECK_NOTHROW(read_raw_input(bcc::test::slurp(f)));
+    }
+    for (const auto& f : nifti) {
+        INFO(f);
+        const std::string b = bcc::test::slurp(f);
+        CHECK_NOTHROW(read_nifti_bytes(b.data(), b.size(), b.size() >= 2 && b[0] == '\x1f' && b[1] == '\x8b'));
+    }
+    for (const auto& f : tf) {
+        INFO(f);
+        CHECK_NOTHROW(parse_transfer_function(bcc::test::slurp(f), f));
+    }
 }

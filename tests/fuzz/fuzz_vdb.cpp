@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -16,26 +17,29 @@
 
 namespace {
 
-// OpenVDB reads files by name: one temporary file for the whole run, rewritten per input.
-const std::string& scratch() {
-    static const std::string path = [] {
+// OpenVDB reads files by name: one temporary file for the whole run, rewritten per input. A
+// plain array, so that the exit handler never sees a destroyed string.
+char g_scratch[4096];
+
+const char* scratch() {
+    if (!g_scratch[0]) {
         const char* dir = std::getenv("TMPDIR");
-        std::string p = std::string(dir && *dir ? dir : "/tmp") + "/bccvol-fuzz-vdb-XXXXXX";
-        const int fd = ::mkstemp(&p[0]);
+        std::snprintf(g_scratch, sizeof g_scratch, "%s/bccvol-fuzz-vdb-XXXXXX", dir && *dir ? dir : "/tmp");
+        const int fd = ::mkstemp(g_scratch);
         if (fd < 0) std::abort();
         ::close(fd);
-        std::atexit([] { ::unlink(scratch().c_str()); });
-        return p;
-    }();
-    return path;
+        std::atexit([] { ::unlink(g_scratch); });
+    }
+    return g_scratch;
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const bool once = (bcc::set_memory_budget(std::uint64_t(256) << 20), true);
+    // 64 MiB, not the others' 256: --densify (odd-sized inputs) fills whole boxes up to it.
+    static const bool once = (bcc::set_memory_budget(std::uint64_t(64) << 20), true);
     (void)once;
-    std::FILE* f = std::fopen(scratch().c_str(), "wb");
+    std::FILE* f = std::fopen(scratch(), "wb");
     if (!f) std::abort();
     if (std::fwrite(data, 1, size, f) != size) std::abort();
     std::fclose(f);
