@@ -13,9 +13,10 @@ PACKAGES := build-essential cmake pkg-config python3-imath \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
-  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev
+  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev libclang-rt-14-dev
 
-# clang and libfuzzer-14-dev build the libFuzzer targets of `make fuzz` (build-fuzz/ only).
+# clang, libfuzzer-14-dev and libclang-rt-14-dev (the sanitizer runtimes) build the libFuzzer
+# targets of `make fuzz` (build-fuzz/ only).
 .PHONY: all deps build test sanitize fuzz demo bench tables clean
 
 all: build
@@ -53,15 +54,16 @@ sanitize: deps
 	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)'
 
 # libFuzzer targets (tests/fuzz/), clang into build-fuzz/; each runs FUZZ_SECONDS on its seed
-# corpus and fails on a crash, a leak, a timeout or an allocation over FUZZ_RSS_MB.
+# corpus and fails on a crash, a leak, a timeout or an oversized allocation; the vdb target's
+# crashes inside OpenVDB itself count when the guarded reader (build/bccvol) contains them.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?= nrrd raw nifti vdb tf options
-fuzz: deps
+fuzz: build
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBCCVOL_FUZZ=ON \
 	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target $(addprefix bccvol-fuzz-,$(FUZZ_TARGETS))
-	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
+	tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(BUILD)/bccvol $(FUZZ_TARGETS)
 
 demo: build
 	scripts/table4.sh --build $(BUILD)
