@@ -25,7 +25,7 @@ limits=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -detect_leaks=1)
 # The first frame of a reproducer's report that is neither the sanitizer nor libstdc++.
 first_frame() {
   "$build/bccvol-fuzz-vdb" "${limits[@]}" "$1" 2>&1 | grep -E '^ +#[0-9]+ ' |
-    grep -vE ' in (operator new|operator delete|malloc|calloc|realloc|free|__asan|__sanitizer|__interceptor|__cxa|abort|raise|std::|__gnu_cxx::|__libc|__GI_)' |
+    grep -vE ' in (operator new|operator delete|malloc|calloc|realloc|free|__asan|__sanitizer|__interceptor|__cxa|abort|raise|fuzzer::|std::|__gnu_cxx::|__libc|__GI_)' |
     grep -vE '\((/usr/lib/llvm|/lib/x86_64-linux-gnu/libstdc|/lib/x86_64-linux-gnu/libc\.)' | head -1
 }
 
