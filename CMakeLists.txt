@@ -106,6 +106,11 @@ target_link_libraries(bccvol-tests PRIVATE bccvol_lib Catch2::Catch2 bccvol_nift
 target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_BINARY="$<TARGET_FILE:bccvol>"
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(BCCVOL_SANITIZE)
+  # The test code itself (Catch2's macros, no hot loops: those are in bccvol_lib, at -O2) at
+  # -O1 with line tables only: it halves the sanitized build, and reports keep their lines.
+  target_compile_options(bccvol-tests PRIVATE -O1 -g1)
+endif()
 # The CLI and script tests run them (scripts.reproduce runs bccvol-bench through reproduce.sh).
 add_dependencies(bccvol-tests bccvol bccvol-bench bccvol-float32-loss bccvol-bench-quasi bccvol-vdb-reader)
 # A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
