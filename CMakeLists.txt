@@ -108,7 +108,8 @@ target_compile_definitions(bccvol-tests PRIVATE
   BCCVOL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(BCCVOL_SANITIZE)
   # The test code itself (Catch2's macros, no hot loops: those are in bccvol_lib, at -O2) at
-  # -O1 with line tables only: it halves the sanitized build, and reports keep their lines.
+  # -O1 with line tables only, to shorten the sanitized build (not measured against -O2 -g);
+  # reports keep their lines.
   target_compile_options(bccvol-tests PRIVATE -O1 -g1)
 endif()
 # The CLI and script tests run them (scripts.reproduce runs bccvol-bench through reproduce.sh).

@@ -42,13 +42,15 @@ test: build
 # The test suite under ASan+UBSan, leak detection on (docs/DESIGN.md §8): gcc, build-asan/,
 # only what the tests run. Any report fails the test that caused it.
 SANITIZE_BUILD ?= build-asan
-SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|build\.configure_clean)
+# Excluded, with the reasons in docs/DESIGN.md §8: the paper scripts end to end, the interop
+# tools, a configure, and the one test that needs operator new to throw (ASan's never does).
+SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|build\.configure_clean|vdb: a damaged length field)
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBCCVOL_SANITIZE=ON \
 	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target bccvol-tests
 	cd $(SANITIZE_BUILD) && \
-	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0 \
+	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)'
