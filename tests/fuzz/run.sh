@@ -52,12 +52,16 @@ for t in "$@"; do
   rm -rf "$arts"
   mkdir -p "$arts"
   "$build/bccvol-fuzz-vdb" -fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=0 \
-    -max_total_time="$seconds" "${limits[@]}" -artifact_prefix="$arts/" "$work" "$seeds" >"$log" 2>&1 || {
-    echo "fuzz vdb: FAILED (a timeout or a fuzzer error; see $log)" >&2
+    -max_total_time="$seconds" "${limits[@]}" -artifact_prefix="$arts/" "$work" "$seeds" >"$log" 2>&1 || true
+  # Fork mode exits 1 whenever a job crashed, ignored or not: the status lines say what happened.
+  last=$(grep -E '^#[0-9]+: .*oom/timeout/crash:' "$log" | tail -1 || true)
+  runs=$(echo "$last" | grep -oE '^#[0-9]+' | tr -d '#' || true)
+  timeouts=$(echo "$last" | sed -E 's|.*oom/timeout/crash: *[0-9]+/([0-9]+)/.*|\1|')
+  if [ -z "$last" ] || [ "${timeouts:-0}" != 0 ]; then
+    echo "fuzz vdb: FAILED (${timeouts:-no} timeouts, or no fuzzing at all; see $log)" >&2
     status=1
     continue
-  }
-  runs=$(grep -oE '^#[0-9]+:' "$log" | tail -1 | tr -d '#:' || true)
+  fi
   contained=0 bad=0
   for a in "$arts"/*; do
     [ -e "$a" ] || continue
