@@ -1,4 +1,5 @@
 #include <prefilter/real_grid.h>
+#include <util/fftw_threads.h>
 #include <util/progress.h>
 
 #include <fftw3.h>
@@ -28,7 +29,8 @@ struct Fftw<double> {
     using Cplx = fftw_complex;
     static void* malloc(std::size_t n) { return fftw_malloc(n); }
     static constexpr void (*free)(void*) = fftw_free;
-    static int init_threads() { return fftw_init_threads(); }
+    static int init_threads() { return fftw_threads(); }
+    static void destroy(Plan p) { fftw_destroy_plan(p); }
     static void plan_with_nthreads(int n) { fftw_plan_with_nthreads(n); }
     static int alignment_of(double* p) { return fftw_alignment_of(p); }
     static Plan r2c(const std::array<int, 3>& d, double* in, Cplx* out, unsigned flags) {
@@ -47,7 +49,8 @@ struct Fftw<float> {
     using Cplx = fftwf_complex;
     static void* malloc(std::size_t n) { return fftwf_malloc(n); }
     static constexpr void (*free)(void*) = fftwf_free;
-    static int init_threads() { return fftwf_init_threads(); }
+    static int init_threads() { return fftwf_threads(); }
+    static void destroy(Plan p) { fftwf_destroy_plan(p); }
     static void plan_with_nthreads(int n) { fftwf_plan_with_nthreads(n); }
     static int alignment_of(float* p) { return fftwf_alignment_of(p); }
     static Plan r2c(const std::array<int, 3>& d, float* in, Cplx* out, unsigned flags) {
@@ -60,6 +63,19 @@ struct Fftw<float> {
     static void exec_c2r(Plan p, Cplx* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
 };
 
+// Owns one precision's cached plans: destroyed at exit, before FFTW's threads are cleaned up
+// (its constructor calls fftw_threads() or fftwf_threads(), so it is the younger static and
+// goes first).
+template <class T>
+struct PlanCache {
+    using F = Fftw<T>;
+    std::map<std::tuple<int, int, int, bool, bool, int>, typename F::Plan> plans;
+    int threads = F::init_threads();
+    ~PlanCache() {
+        for (auto& entry : plans) F::destroy(entry.second);
+    }
+};
+
 // FFTW's planner is not thread-safe and planning costs more than small transforms, so
 // plans are made once per (size, direction, layout) under one lock and executed on any grid
 // of that size: fftw_malloc gives every spectrum the alignment the plan was made for, and
@@ -69,8 +85,9 @@ template <class T>
 typename Fftw<T>::Plan plan_for(const std::array<int, 3>& d, bool forward, T* samples, T* spectrum) {
     using F = Fftw<T>;
     static std::mutex mutex;
-    static std::map<std::tuple<int, int, int, bool, bool, int>, typename F::Plan> plans;
-    static const int threads = F::init_threads();
+    static PlanCache<T> cache;
+    auto& plans = cache.plans;
+    const int threads = cache.threads;
     std::lock_guard<std::mutex> lock(mutex);
     const bool in_place = samples == spectrum;
     auto key = std::make_tuple(d[0], d[1], d[2], forward, in_place, F::alignment_of(samples));
