@@ -2,6 +2,8 @@
 // Running the bccvol binary from tests the way a user does, in a temporary folder that
 // is removed afterwards; files() lists hidden files too, so a temporary output left
 // behind by a failed write is caught.
+#include <catch2/catch.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -64,5 +66,21 @@ inline Run bccvol(const TempDir& t, const std::string& args, const std::string& 
 }
 
 inline int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+// Usage errors of one command: each `before + args + after` exits 2 with one line that
+// says "usage error" and the expected text.
+struct UsageCase {
+    std::string args, expect;
+};
+inline void check_usage_errors(const TempDir& t, const std::string& before, const std::vector<UsageCase>& cases,
+                               const std::string& after) {
+    for (const UsageCase& c : cases) {
+        INFO(c.args);
+        const Run r = bccvol(t, before + c.args + after);
+        CHECK(r.code == 2);
+        CHECK_THAT(r.err, Catch::Contains("usage error") && Catch::Contains(c.expect));
+        CHECK(lines(r.err) == 1);
+    }
+}
 
 }  // namespace bcc::test

@@ -442,9 +442,7 @@ TEST_CASE("cli: prefilter --method quasi usage errors: one line, exit 2, nothing
     REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "s.vdb").code == 0);
     const std::string s = "prefilter " + t / "s.vdb ", out = " -o " + t / "out.vdb";
     const std::string have = "expected --kernel " + quasi_kernel_names();
-    struct Case {
-        std::string args, expect;
-    } cases[] = {
+    check_usage_errors(t, s, {
         {"--kernel bcc-tricubic --method quasi", "bcc-tricubic has no quasi-interpolation filter; " + have},
         {"--kernel bcc-linear --method quasi", "bcc-linear has no quasi-interpolation filter; " + have},
         {"--kernel bcc-quintic --method quasi --epsilon 0", "--epsilon goes with --method fft"},
@@ -453,13 +451,6 @@ TEST_CASE("cli: prefilter --method quasi usage errors: one line, exit 2, nothing
         {"--kernel bcc-quintic --filter n6", "--filter goes with --method quasi"},
         {"--kernel bcc-quintic --method quasi --filter n99", "has no quasi filter 'n99' (expected one of: n8, n6)"},
         {"--kernel bcc-quintic --method wavelet", "unknown method 'wavelet' (expected fft or quasi)"},
-    };
-    for (const Case& c : cases) {
-        INFO(c.args);
-        const Run r = bccvol(t, s + c.args + out);
-        CHECK(r.code == 2);
-        CHECK_THAT(r.err, Catch::Contains("usage error") && Catch::Contains(c.expect));
-        CHECK(lines(r.err) == 1);
-    }
+    }, out);
     CHECK(t.files() == std::vector<std::string>{"s.vdb"});
 }

@@ -3,6 +3,7 @@
 // files, decided without blocking; a data file stays in its header's folder unless
 // --allow-external-data. Each refusal: exit 1 or 2, one line, within 2 s of CPU, under
 // 200 MB, nothing left behind (check_refused).
+#include "file_helpers.h"
 #include "cli_helpers.h"
 #include "hostile_helpers.h"
 
@@ -26,39 +27,13 @@
 #include <unistd.h>
 
 using namespace bcc;
+using bcc::test::message_of;
+using bcc::test::write_bytes;
+using bcc::test::gzip;
 using bcc::test::check_refused;
 using bcc::test::TempDir;
 
 namespace {
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    REQUIRE(out.good());
-}
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no bcc::Error thrown)";
-}
-
-std::string gzip(const std::string& bytes) {
-    z_stream z{};
-    REQUIRE(deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) == Z_OK);
-    std::string out(deflateBound(&z, uLong(bytes.size())) + 64, '\0');
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(bytes.data()));
-    z.avail_in = uInt(bytes.size());
-    z.next_out = reinterpret_cast<Bytef*>(&out[0]);
-    z.avail_out = uInt(out.size());
-    REQUIRE(deflate(&z, Z_FINISH) == Z_STREAM_END);
-    out.resize(z.total_out);
-    deflateEnd(&z);
-    return out;
-}
 
 const std::string kBigHeader = "NRRD0004\ntype: float\ndimension: 3\nsizes: 1000 1000 2000\nendian: little\n";
 
@@ -83,11 +58,11 @@ TEST_CASE("hostile nrrd: sizes the file cannot hold fail before any allocation",
                Catch::Contains("<memory>: expected 8000000000 bytes of float32 data, found 4"));
 
     // gzip: deflate expands at most 1032 times, so 8e9 bytes need at least 7.75 MB of it.
-    write_bytes(t / "bomb-gz.nrrd", kBigHeader + "encoding: gzip\n\n" + gzip(std::string(4096, '\0')));
+    write_bytes(t / "bomb-gz.nrrd", kBigHeader + "encoding: gzip\n\n" + gzip(std::string(4096, '\0'), 9));
     check_refused(t, {"info", t / "bomb-gz.nrrd"}, "bytes of gzip data (which hold at most 1032 times as many)");
     // A byte skip counts too, and one too large for 64 bits is no wrap-around.
     write_bytes(t / "skip-gz.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n"
-                                    "byte skip: 9000000000000000000\n\n" + gzip(std::string(8, '\1')));
+                                    "byte skip: 9000000000000000000\n\n" + gzip(std::string(8, '\1'), 9));
     check_refused(t, {"info", t / "skip-gz.nrrd"}, "after 9000000000000000000 skipped");
 
     // ascii: every sample takes at least a digit and a separator.
@@ -110,7 +85,7 @@ TEST_CASE("hostile nrrd: what fits is still read exactly", "[hostile][io]") {
     std::string gz_samples;
     for (int i = 0; i < 8; ++i) gz_samples += char(i * 3);
     const std::string gz = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\nbyte skip: 2\n\n" +
-                           gzip("XY" + gz_samples);
+                           gzip("XY" + gz_samples, 9);
     const Volume g = read_nrrd_bytes(gz.data(), gz.size());
     for (int i = 0; i < 8; ++i) CHECK(g.coset[0][std::size_t(i)] == float(i * 3));
     const std::string txt = "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\nencoding: ascii\n\n0 1 2 3 4 5 6 7";

@@ -7,6 +7,8 @@
 #include <lattice/volume.h>
 #include <util/error.h>
 
+#include "file_helpers.h"
+
 #include <catch2/catch.hpp>
 #include <zlib.h>
 
@@ -26,6 +28,8 @@
 #include <unistd.h>
 
 using namespace bcc;
+using bcc::test::message_of;
+using bcc::test::gzip;
 
 namespace {
 
@@ -95,33 +99,10 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
     return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
 }
 
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no bcc::Error thrown)";
-}
-
 std::string floats_le(const std::vector<float>& v) {
     std::string s(v.size() * 4, '\0');
     std::memcpy(&s[0], v.data(), s.size());  // the test machines are little-endian
     return s;
-}
-
-std::string gzip(const std::string& raw) {
-    z_stream z{};
-    REQUIRE(deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) == Z_OK);
-    std::string out(deflateBound(&z, uLong(raw.size())) + 64, '\0');
-    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(raw.data()));
-    z.avail_in = uInt(raw.size());
-    z.next_out = reinterpret_cast<Bytef*>(&out[0]);
-    z.avail_out = uInt(out.size());
-    REQUIRE(deflate(&z, Z_FINISH) == Z_STREAM_END);
-    out.resize(z.total_out);
-    deflateEnd(&z);
-    return out;
 }
 
 const std::vector<float> kRamp = [] {

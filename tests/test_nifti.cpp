@@ -2,6 +2,7 @@
 // and its header structs (nifti_make_new_n1_header / _n2_header) where a test needs a field
 // that writer will not store (a negative pixdim, big-endian order, NIfTI-2, a damaged header)
 // — read back exactly, and every hostile header refused with one line.
+#include "file_helpers.h"
 #include "cli_helpers.h"
 
 #include <io/format.h>
@@ -24,18 +25,10 @@
 #include <vector>
 
 using namespace bcc;
+using bcc::test::message_of;
 using bcc::test::TempDir;
 
 namespace {
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no bcc::Error thrown)";
-}
 
 std::string slurp(const std::string& path) { return bcc::test::slurp(path); }
 

@@ -214,19 +214,10 @@ TEST_CASE("cli: prefilter --precision usage errors: one line, exit 2, nothing wr
     TempDir t;
     REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "s.vdb").code == 0);
     const std::string s = "prefilter " + t / "s.vdb ", out = " -o " + t / "out.vdb";
-    struct Case {
-        std::string args, expect;
-    } cases[] = {
+    check_usage_errors(t, s, {
         {"--kernel bcc-quintic --precision half", "unknown precision 'half' (expected double or single)"},
         {"--kernel bcc-quintic --precision Single", "unknown precision 'Single' (expected double or single)"},
         {"--kernel bcc-quintic --method quasi --precision single", "--precision goes with --method fft"},
-    };
-    for (const Case& c : cases) {
-        INFO(c.args);
-        const Run r = bccvol(t, s + c.args + out);
-        CHECK(r.code == 2);
-        CHECK_THAT(r.err, Catch::Contains("usage error") && Catch::Contains(c.expect));
-        CHECK(lines(r.err) == 1);
-    }
+    }, out);
     CHECK(t.files() == std::vector<std::string>{"s.vdb"});
 }

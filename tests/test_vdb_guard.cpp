@@ -2,6 +2,7 @@
 // sizes are checked before anything is allocated, and every refusal is one line, fast and
 // small. The files are made here, with OpenVDB, from what bccvol writes; the crash
 // reproducers found by flipping single bytes are fixtures in tests/fuzz/regressions/vdb/.
+#include "file_helpers.h"
 #include "cli_helpers.h"
 #include "hostile_helpers.h"
 
@@ -26,27 +27,14 @@
 #include <sys/stat.h>
 
 using namespace bcc;
+using bcc::test::message_of;
+using bcc::test::write_bytes;
 using bcc::test::TempDir;
 using bcc::test::check_refused;
 
 namespace {
 
 std::string read_bytes(const std::string& path) { return bcc::test::slurp(path); }
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(bytes.data(), std::streamsize(bytes.size()));
-    REQUIRE(out.good());
-}
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "(no bcc::Error thrown)";
-}
 
 // A length-prefixed string of a VDB file (u32 length, the bytes) replaced by another of
 // any length: how an edited or hostile file says something else.
