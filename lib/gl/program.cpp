@@ -7,23 +7,20 @@ namespace bcc {
 
 namespace {
 
-std::string shader_log(GLuint shader) {
+// A shader's or a program's info log: the two differ only in the two GL calls.
+template <class GetLength, class GetLog>
+std::string info_log(GLuint object, GetLength get_length, GetLog get_log) {
     GLint n = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &n);
+    get_length(object, GL_INFO_LOG_LENGTH, &n);
     std::string s(std::size_t(n > 0 ? n : 1), '\0');
-    glGetShaderInfoLog(shader, GLsizei(s.size()), nullptr, s.data());
+    get_log(object, GLsizei(s.size()), nullptr, s.data());
     s.resize(s.find('\0'));
     return s;
 }
 
-std::string program_log(GLuint program) {
-    GLint n = 0;
-    glGetProgramiv(program, GL_INFO_LOG_LENGTH, &n);
-    std::string s(std::size_t(n > 0 ? n : 1), '\0');
-    glGetProgramInfoLog(program, GLsizei(s.size()), nullptr, s.data());
-    s.resize(s.find('\0'));
-    return s;
-}
+std::string shader_log(GLuint shader) { return info_log(shader, glGetShaderiv, glGetShaderInfoLog); }
+
+std::string program_log(GLuint program) { return info_log(program, glGetProgramiv, glGetProgramInfoLog); }
 
 std::string names(const ShaderLibrary& lib, const ShaderFiles& files) {
     std::string s;
