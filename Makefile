@@ -45,6 +45,9 @@ SANITIZE_BUILD ?= build-asan
 # Excluded, with the reasons in docs/DESIGN.md §8: the paper scripts end to end, the interop
 # tools, a configure, and the one test that needs operator new to throw (ASan's never does).
 SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|build\.configure_clean|vdb: a damaged length field)
+# Run with ASan and UBSan but without leak detection (docs/DESIGN.md §8): Mesa made to fail
+# leaks in a driver it has already dlclose()d by exit, so no suppression can name it.
+SANITIZE_NO_LEAKS ?= ^(cli options: a Mesa that crashes|plan times a rendered frame)
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBCCVOL_SANITIZE=ON \
 	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -53,7 +56,11 @@ sanitize: deps
 	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
-	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)'
+	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)|$(SANITIZE_NO_LEAKS)'
+	cd $(SANITIZE_BUILD) && \
+	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:abort_on_error=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) -R '$(SANITIZE_NO_LEAKS)'
 
 # libFuzzer targets (tests/fuzz/), clang into build-fuzz/; each runs FUZZ_SECONDS on its seed
 # corpus and fails on a crash, a leak, a timeout or an oversized allocation; the vdb target's
