@@ -120,7 +120,9 @@ add_dependencies(bccvol-tests bccvol bccvol-bench bccvol-float32-loss bccvol-ben
 # A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
 # ctest then reports it skipped, never passed.
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-  PROPERTIES SKIP_REGULAR_EXPRESSION "skipped on --gl")
+  PROPERTIES SKIP_REGULAR_EXPRESSION "skipped on --gl"
+  # No user wisdom (docs/DESIGN.md §5): every run plans as on a fresh machine.
+  ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.table4b COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4b.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME build.test_names COMMAND ${CMAKE_SOURCE_DIR}/tests/test_names.sh $<TARGET_FILE:bccvol-tests>)

@@ -6,6 +6,8 @@
 // scripts/bench.sh (make bench); notes in bench/bench_prefilter.md.
 #include <eval/precision_loss.h>
 #include <functions/function.h>
+#include <prefilter/bcc_shear.h>
+#include <prefilter/real_grid.h>
 #include <prefilter/prefilter.h>
 #include <resample/resample.h>
 
@@ -16,6 +18,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <sys/wait.h>
 #include <thread>
@@ -26,6 +29,8 @@ using namespace bcc;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+bool g_measure = false;  // --measure: every plan, the round trip's too, measured (wisdom)
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -53,15 +58,19 @@ struct Result {
 };
 
 // The transforms a periodic prefilter runs, alone, in precision T: forward and inverse of
-// each coset grid (BCC: two of the coset dims; CC: one). What the prefilter cannot beat.
+// its one grid (CC: the volume's; BCC: the sheared grid, or where no shear fits, each of
+// the two cosets: bcc_shear.h). What the prefilter cannot beat.
 template <class T>
 double time_transforms(const LatticeSpec& spec, std::vector<RealGridT<T>>& g) {
-    if (g.empty())
-        for (int c = 0; c < spec.coset_count(); ++c) {
-            g.emplace_back(spec.stored_dims());
-            g.back().forward();  // plans
-            g.back().inverse();
+    if (g.empty()) {
+        const std::optional<BccShear> sh =
+            spec.kind == LatticeKind::BCC ? bcc_shear(spec.stored_dims()) : std::nullopt;
+        for (int c = 0; c < (sh ? 1 : spec.coset_count()); ++c) g.emplace_back(sh ? sh->grid() : spec.stored_dims());
+        for (auto& x : g) {
+            x.forward();  // plans
+            x.inverse();
         }
+    }
     const auto t0 = Clock::now();
     for (auto& x : g) x.forward();
     for (auto& x : g) x.inverse();
@@ -78,10 +87,14 @@ Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o
     r.stored = spec.stored_count();
     r.input_bytes = double(r.stored) * sizeof(float);
     auto t0 = Clock::now();
-    prefilter(v, k, o);  // also plans
+    PrefilterOptions first = o;
+    first.measure_fft = g_measure;
+    prefilter(v, k, first);  // also plans (--measure: measured, the wisdom kept)
     r.peak_bytes = status_bytes("VmHWM") - rss0;
     // One CC grid of the same sample count (BCC: the paper-notation size as CC dims).
-    RealGrid g(spec.kind == LatticeKind::CC ? spec.stored_dims() : spec.size);
+    const std::array<int, 3> rt = spec.kind == LatticeKind::CC ? spec.stored_dims() : spec.size;
+    if (g_measure) measure_fft<double>(rt, nullptr);
+    RealGrid g(rt);
     g.forward();  // plans
     g.inverse();
     std::vector<RealGrid> own_d;
@@ -180,20 +193,24 @@ int main(int argc, char** argv) {
             rounds = std::max(1, std::atoi(argv[++i]));
         else if (!std::strcmp(argv[i], "--no-table4"))
             table4 = false;
+        else if (!std::strcmp(argv[i], "--measure"))
+            g_measure = true;
         else if (!std::strcmp(argv[i], "--kernel") && i + 1 < argc)
             only = find_kernel(argv[++i]).name;
         else {
-            std::fprintf(stderr, "usage: bccvol-bench-prefilter [--cc N] [--bcc NXxNYxNZ] [--rounds R] [--kernel K] [--no-table4]\n");
+            std::fprintf(stderr, "usage: bccvol-bench-prefilter [--cc N] [--bcc NXxNYxNZ] [--rounds R] [--kernel K] [--no-table4] [--measure]\n");
             return 2;
         }
     }
     const LatticeSpec cs = parse_lattice_size(LatticeKind::CC, cc, Box{}, 0);
     const LatticeSpec bs = parse_lattice_size(LatticeKind::BCC, bcc, Box{}, 0);
     std::printf("prefilter: ML, CC %s (%llu samples, %.0f MiB as float) and BCC %s (%llu samples, %.0f MiB), best of "
-                "%d, %u hardware threads; round trip = one double FFTW r2c + c2r of the same sample count\n",
+                "%d, %u hardware threads; round trip = one double FFTW r2c + c2r of the same sample count; plans: %s\n",
                 cs.size_string().c_str(), (unsigned long long)cs.sample_count(), cs.stored_count() * 4.0 / 1048576,
                 bs.size_string().c_str(), (unsigned long long)bs.sample_count(), bs.stored_count() * 4.0 / 1048576,
-                rounds, std::thread::hardware_concurrency());
+                rounds, std::thread::hardware_concurrency(),
+                g_measure ? "FFTW_MEASURE for both (wisdom kept in $XDG_CACHE_HOME/bccvol)"
+                          : "FFTW_ESTIMATE (with any wisdom in $XDG_CACHE_HOME/bccvol)");
 
     // Every kernel a prefilter serves, on its lattice, in both precisions; mirror too where
     // the kernel has it. Each case in its own process.

@@ -21,7 +21,7 @@ namespace {
 
 struct PrefilterArgs {
     VolumeInput input{VolumeUse::Prefilter};
-    std::string kernel, boundary = "periodic", output, method = "fft", filter, precision;
+    std::string kernel, boundary = "periodic", output, method = "fft", filter, precision, fft_plan;
     double epsilon = 0, lambda = 0;
     bool epsilon_given = false, lambda_given = false, boundary_given = false;
     bool report = false, json = false, quiet = false;
@@ -63,7 +63,8 @@ PrefilterOptions options(const PrefilterArgs& a, const Kernel& k) {
     if (o.method == Method::Quasi) {
         for (auto [given, name] : {std::pair{a.epsilon_given, "--epsilon"}, std::pair{a.lambda_given, "--lambda"},
                                    std::pair{a.boundary_given, "--boundary"},
-                                   std::pair{!a.precision.empty(), "--precision"}})
+                                   std::pair{!a.precision.empty(), "--precision"},
+                                   std::pair{!a.fft_plan.empty(), "--fft-plan"}})
             if (given)
                 throw UsageError(std::string(name) + " goes with --method fft; --method quasi is a fixed local filter");
     } else {
@@ -71,6 +72,11 @@ PrefilterOptions options(const PrefilterArgs& a, const Kernel& k) {
         o.lambda = a.lambda;
         o.boundary = parse_boundary(a.boundary);
         o.precision = a.precision.empty() ? default_precision(k) : parse_precision(a.precision);
+        if (!a.fft_plan.empty() && a.fft_plan != "estimate" && a.fft_plan != "measure")
+            throw UsageError("--fft-plan: expected estimate or measure, given '" + a.fft_plan + "'");
+        o.measure_fft = a.fft_plan == "measure";
+        if (o.measure_fft && o.boundary == Boundary::Mirror)
+            throw UsageError("--fft-plan goes with --boundary periodic; the mirror filter is recursive, not an FFT");
     }
     o.quiet = a.quiet;
     validate(k, o);
@@ -105,6 +111,9 @@ void run(const PrefilterArgs& a) {
         return;
     }
     if (a.report) return print(spectrum_report(k, v, o, spectrum_stats(k, v.spec.stored_dims(), o)), a.json);
+    if (o.measure_fft && !a.quiet)
+        std::fprintf(stderr, "measuring FFTW plans for %s (%s precision); later runs of this size reuse them\n",
+                     v.spec.size_string().c_str(), to_string(o.precision));
     const SpectrumStats s = prefilter(v, k, o);
     write_output(v, a.output);
     if (!a.quiet)
@@ -139,6 +148,11 @@ void add_prefilter(CLI::App& app) {
     s->add_option("--precision", a->precision,
                   "double or single: the FFT's real type (default: the kernel's prefilter_precision in `bccvol "
                   "kernels --json`, single where it keeps every Table 4 entry within 1e-5 of double)");
+    s->add_option("--fft-plan", a->fft_plan,
+                  "estimate (default: FFTW's quick plans, or measured ones where saved wisdom has them) or measure "
+                  "(time FFTW's candidate plans for this size first, seconds to a minute, and keep the fastest in "
+                  "$XDG_CACHE_HOME/bccvol/fftw-wisdom-double|single, ~/.cache without XDG_CACHE_HOME, for every "
+                  "later run)");
     s->add_flag("--report", a->report,
                 "print min|G|, max|G|, condition and white-noise gain (quasi: the filter and its gain); write nothing");
     s->add_flag("--json", a->json, "with --report: one JSON object on stdout");

@@ -6,11 +6,13 @@
 #include <io/vdb_file.h>
 #include <kernels/reconstructor.h>
 #include <prefilter/bcc_dft.h>
+#include <prefilter/bcc_shear.h>
 #include <prefilter/kernel_spectrum.h>
 #include <prefilter/prefilter.h>
 #include <prefilter/recursive_bspline.h>
 #include <resample/resample.h>
 #include <util/error.h>
+#include <util/progress.h>
 
 #include "cli_helpers.h"
 
@@ -24,6 +26,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -153,6 +156,75 @@ TEST_CASE("the two-coset BCC DFT equals a brute-force DFT over the BCC points", 
             inv = std::max(inv, std::fabs(h[c](i, j, k) - f[c](i, j, k)));
         });
         CHECK(inv < 1e-12);
+    }
+}
+
+TEST_CASE("the sheared BCC grid: its CC DFT is the BCC DFT, and the Volume path equals the two-coset one", "[prefilter]") {
+    CHECK(!bcc_shear({5, 3, 3}));
+    CHECK(!bcc_shear({10, 9, 8}));
+    struct Case {
+        const char* paper_size;
+        int axis;  // the shear axis bcc_shear must pick: z first, then y, then x
+    } cases[] = {{"4x4x8", 2}, {"3x6x12", 2}, {"4x8x4", 1}, {"6x3x4", 0}};
+    for (const Case& c : cases) {
+        INFO("BCC " << c.paper_size);
+        const LatticeSpec spec = parse_lattice_size(LatticeKind::BCC, c.paper_size, Box{}, 0);
+        const auto d = spec.stored_dims();
+        const std::optional<BccShear> sh = bcc_shear(d);
+        REQUIRE(sh);
+        CHECK(sh->axis == c.axis);
+        Volume v(spec);
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+        for (int s = 0; s < 2; ++s)
+            for (float& x : v.coset[s]) x = u(rng);
+        std::vector<RealGrid> f = load_cosets<double>(v);
+
+        // Every stored frequency against the brute-force BCC DFT; an identity filter then
+        // gives the samples back.
+        Volume w = v;
+        Progress quiet("test", 5, true);
+        double fwd = 0;
+        int rows = 0;
+        bcc_shear_filter<double>(*sh, w.coset[0].data(), w.coset[1].data(), [&](int xi1, int xi2, int shift, Complex* a, int n) {
+            ++rows;
+            std::array<int, 3> xi{};
+            xi[sh->a1] = xi1;
+            xi[sh->a2] = xi2;
+            for (int r = 0; r < n; ++r) {
+                xi[sh->axis] = (r + shift) % (2 * d[sh->axis]);
+                fwd = std::max(fwd, std::abs(a[r] - brute_bcc_dft(f, xi)));
+            }
+        }, quiet);
+        CHECK(rows == d[sh->a1] * d[sh->a2]);
+        CHECK(fwd < 1e-11);
+        double back = 0;
+        for (int s = 0; s < 2; ++s)
+            for (std::size_t i = 0; i < v.coset[s].size(); ++i) back = std::max(back, double(std::fabs(w.coset[s][i] - v.coset[s][i])));
+        CHECK(back < 1e-6);
+
+        // Every BCC kernel a prefilter serves: the sheared Volume path (both precisions)
+        // against the two-coset grid path in double.
+        for (const Kernel& k : kernels()) {
+            if (k.interpolating || k.lattice != LatticeKind::BCC) continue;
+            INFO(k.name);
+            PrefilterOptions o;
+            o.epsilon = default_epsilon(k);
+            std::vector<RealGrid> g = copy_of(f);
+            prefilter(k, g, o);
+            for (Precision p : {Precision::Double, Precision::Single}) {
+                INFO(to_string(p));
+                o.precision = p;
+                Volume x = v;
+                prefilter(x, k, o);
+                double worst = 0, max_c = 0;
+                for_each_sample(LatticeKind::BCC, d, [&](int s, int i, int j, int kk, const std::array<int, 3>&) {
+                    worst = std::max(worst, std::fabs(double(x.at(s, i, j, kk)) - g[s](i, j, kk)));
+                    max_c = std::max(max_c, std::fabs(g[s](i, j, kk)));
+                });
+                CHECK(worst <= (p == Precision::Double ? 1e-6 : 1e-5) * max_c);
+            }
+        }
     }
 }
 
@@ -484,6 +556,71 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     CHECK(l.coset[0] == b.coset[0]);
     CHECK(l.coset[1] == b.coset[1]);
     CHECK(t.files() == std::vector<std::string>{"b.vdb", "c.vdb", "l.vdb", "m.vdb", "q.vdb", "t.vdb"});
+}
+
+TEST_CASE("cli prefilter --fft-plan measure: wisdom kept for later runs, the same coefficients, a damaged file ignored",
+          "[prefilter][cli]") {
+    TempDir t;
+    const std::string cache = "XDG_CACHE_HOME=" + t / "cache" + " ";
+    REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 12x12x24 -q -o " + t / "b.vdb").code == 0);
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 12 -q -o " + t / "c.vdb").code == 0);
+    struct Case {
+        const char* input;
+        const char* kernel;
+        const char* precision;
+        const char* wisdom;
+    } cases[] = {{"b.vdb", "bcc-quintic", "single", "fftw-wisdom-single"},
+                 {"b.vdb", "bcc-tricubic", "double", "fftw-wisdom-double"},
+                 {"c.vdb", "cc-tricubic", "single", "fftw-wisdom-single"}};
+    for (const Case& c : cases) {
+        INFO(c.kernel << " " << c.precision);
+        const std::string args = std::string("prefilter ") + t / c.input + " --kernel " + c.kernel + " --precision " +
+                                 c.precision + " -q --force -o ";
+        REQUIRE(bccvol(t, args + t / "est.vdb", cache).code == 0);
+        Run r = bccvol(t, args + t / "meas.vdb --fft-plan measure", cache);
+        REQUIRE(r.code == 0);
+        CHECK(r.err.empty());
+        const std::string wisdom = slurp(t / ("cache/bccvol/" + std::string(c.wisdom)));
+        CHECK_THAT(wisdom, Catch::StartsWith("(fftw-3") &&
+                               Catch::Contains(std::string(c.precision) == "single" ? "fftwf_wisdom" : "fftw_wisdom"));
+        r = bccvol(t, args + t / "wise.vdb", cache);  // estimate, reading the wisdom
+        REQUIRE(r.code == 0);
+        CHECK(r.err.empty());
+        const Volume e = read_vdb(t / "est.vdb");
+        for (const char* other : {"meas.vdb", "wise.vdb"}) {
+            const Volume m = read_vdb(t / other);
+            double worst = 0, max_c = 0;
+            for (int s = 0; s < e.spec.coset_count(); ++s)
+                for (std::size_t i = 0; i < e.coset[s].size(); ++i) {
+                    worst = std::max(worst, double(std::fabs(m.coset[s][i] - e.coset[s][i])));
+                    max_c = std::max(max_c, double(std::fabs(e.coset[s][i])));
+                }
+            CHECK(worst <= 1e-5 * max_c);  // another plan: the same result to rounding
+        }
+    }
+    // A damaged wisdom file: one warning line naming it, and the prefilter runs.
+    {
+        std::ofstream(t / "cache/bccvol/fftw-wisdom-single") << "(fftw-3.3.10 fftwf_wisdom #x0 garbage";
+        const Run r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quintic -q --force -o " + t / "d.vdb", cache);
+        CHECK(r.code == 0);
+        CHECK_THAT(r.err, Catch::Contains("fftw-wisdom-single") && Catch::Contains("expected FFTW single-precision wisdom"));
+        CHECK(lines(r.err) == 1);
+    }
+    // Nowhere to keep it: a warning, and the coefficients all the same.
+    {
+        std::ofstream(t / "file") << "x";
+        const Run r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quintic -q --force --fft-plan measure -o " + t / "n.vdb",
+                             "XDG_CACHE_HOME=" + t / "file" + " ");
+        CHECK(r.code == 0);
+        CHECK_THAT(r.err, Catch::Contains("warning: FFTW wisdom not saved"));
+        CHECK(t.has("n.vdb"));
+    }
+    check_usage_errors(t, "prefilter " + t / "c.vdb --kernel cc-tricubic ",
+                       {{"--fft-plan patient", "--fft-plan: expected estimate or measure, given 'patient'"},
+                        {"--fft-plan measure --boundary mirror", "--fft-plan goes with --boundary periodic"},
+                        {"--method quasi --fft-plan measure", "--fft-plan goes with --method fft"}},
+                       " -o " + t / "x.vdb");
+    CHECK(!t.has("x.vdb"));
 }
 
 TEST_CASE("cli prefilter refusals: one line, the right exit code, nothing written", "[prefilter][cli]") {

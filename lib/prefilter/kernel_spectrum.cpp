@@ -39,16 +39,18 @@ KernelSpectrum::KernelSpectrum(const Kernel& k, const std::array<int, 3>& period
     }
 }
 
-KernelSpectrum::Row KernelSpectrum::row(int fy, int fz) const {
+KernelSpectrum::Row KernelSpectrum::row_along(int axis, int f1, int f2) const {
+    const int b1 = axis == 0 ? 1 : 0, b2 = axis == 2 ? 1 : 2;
     Row r;
     r.s_ = this;
+    r.axis_ = axis;
     r.sum_.assign(r_ + 1, 0.0);
-    for (const Tap& t : taps_) r.sum_[t.q[0]] += t.weight * cosine(1, fy, t.q[1]) * cosine(2, fz, t.q[2]);
+    for (const Tap& t : taps_) r.sum_[t.q[axis]] += t.weight * cosine(b1, f1, t.q[b1]) * cosine(b2, f2, t.q[b2]);
     return r;
 }
 
-double KernelSpectrum::Row::operator()(int fx) const {
-    const double* c = &s_->cos_[0][std::size_t(fx) * (s_->r_ + 1)];
+double KernelSpectrum::Row::operator()(int f) const {
+    const double* c = &s_->cos_[axis_][std::size_t(f) * (s_->r_ + 1)];
     double g = 0;
     for (int q = 0; q <= s_->r_; ++q) g += sum_[q] * c[q];
     return g;

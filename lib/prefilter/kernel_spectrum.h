@@ -29,9 +29,13 @@ public:
     private:
         friend class KernelSpectrum;
         const KernelSpectrum* s_;
-        std::vector<double> sum_;  // per q_x >= 0: sum over q_y, q_z of m K(q) cos_y cos_z
+        int axis_;
+        std::vector<double> sum_;  // per q_axis >= 0: sum over the other two q of m K(q) cos cos
     };
-    Row row(int fy, int fz) const;
+    Row row(int fy, int fz) const { return row_along(0, fy, fz); }
+    // A row along `axis` (G as a function of f_axis), the other two axes' frequencies f1, f2
+    // in axis order (the sheared BCC filter's rows run along its shear axis: bcc_shear.h).
+    Row row_along(int axis, int f1, int f2) const;
     double at(int fx, int fy, int fz) const { return row(fy, fz)(fx); }
     double dc() const { return dc_; }  // G(0) = sum of the lattice samples
 

@@ -1,4 +1,5 @@
 #include <prefilter/bcc_dft.h>
+#include <prefilter/bcc_shear.h>
 #include <prefilter/kernel_spectrum.h>
 #include <prefilter/prefilter.h>
 #include <prefilter/quasi_filter.h>
@@ -136,6 +137,23 @@ void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, 
     }, progress);
 }
 
+// The BCC filter on the sheared grid (bcc_shear.h): one even-length real FFT each way.
+template <class T>
+void apply_sheared(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, const BccShear& sh, Volume& v) {
+    using C = std::complex<T>;
+    const KernelSpectrum spec(k, st.period);
+    const Inverse inv = inverse_for(spec, o);
+    const int period = st.period[sh.axis];
+    Progress progress("prefilter", 5, o.quiet);
+    bcc_shear_filter<T>(sh, v.coset[0].data(), v.coset[1].data(), [&](int xi1, int xi2, int shift, C* a, int n) {
+        const KernelSpectrum::Row row = spec.row_along(sh.axis, xi1, xi2);
+        for (int r = 0, f = shift; r < n; ++r) {
+            a[r] *= T(inv(row(f)));
+            if (++f == period) f = 0;
+        }
+    }, progress);
+}
+
 template <class T>
 SpectrumStats prefilter_grids(const Kernel& k, std::vector<RealGridT<T>>& cosets, const PrefilterOptions& o) {
     const int expected = k.lattice == LatticeKind::BCC ? 2 : 1;
@@ -150,12 +168,29 @@ SpectrumStats prefilter_grids(const Kernel& k, std::vector<RealGridT<T>>& cosets
 
 template <class T>
 void prefilter_volume(Volume& v, const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o) {
+    const std::optional<BccShear> sh =
+        k.lattice == LatticeKind::BCC && o.boundary == Boundary::Periodic ? bcc_shear(v.spec.stored_dims()) : std::nullopt;
+    // The grids' own layout: the sheared grid, the float volume's samples (external), or
+    // the in-place copy.
+    const bool external = !sh && std::is_same_v<T, float> && o.boundary == Boundary::Periodic;
+    if (o.measure_fft && o.boundary == Boundary::Periodic) {
+        const auto dims = sh ? sh->grid() : v.spec.stored_dims();
+        const double held = 4.0 * double(v.spec.stored_count());
+        require_memory(held + double(measure_fft_bytes<T>(dims, external)), "--fft-plan measure " + v.spec.size_string(),
+                       "the float volume and scratch arrays of the transform's size");
+        for (int c = 0; c < (external ? v.spec.coset_count() : 1); ++c)
+            measure_fft<T>(dims, external ? reinterpret_cast<const T*>(v.coset[c].data()) : nullptr);
+    }
+    if (sh) {
+        apply_sheared<T>(k, st, o, *sh, v);
+        return;
+    }
     std::vector<RealGridT<T>> g;
     if constexpr (std::is_same_v<T, float>) {
         // The FFTs read the float volume and write the coefficients back into it: no copy
         // in or out, only the spectra are allocated. (The mirror filter works in place on
         // padded rows, so it takes the copy below.)
-        if (o.boundary == Boundary::Periodic) {
+        if (external) {
             for (int c = 0; c < v.spec.coset_count(); ++c) g.emplace_back(v.spec.stored_dims(), v.coset[c].data());
             apply(k, st, o, g);
             return;

@@ -39,6 +39,9 @@ struct PrefilterOptions {
     // fft: the real type of the working copy and the transforms (the Volume overload; the
     // core below computes in the type of the grids it is given).
     Precision precision = Precision::Double;
+    // fft: plan the transforms with FFTW_MEASURE first and keep the wisdom for later runs
+    // (measure_fft in real_grid.h); the result is the same to rounding.
+    bool measure_fft = false;
 };
 
 // The registry's default epsilon: 0.01 (Csébfalvi et al.'s and the paper's 1%) for the

@@ -3,16 +3,24 @@
 #include <util/progress.h>
 
 #include <fftw3.h>
+#include <io/atomic_file.h>
+#include <util/error.h>
+#include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
 #include <new>
 #include <thread>
+#include <sys/stat.h>
 #include <tuple>
+#include <unistd.h>
 
 namespace bcc {
 
@@ -41,6 +49,10 @@ struct Fftw<double> {
     }
     static void exec_r2c(Plan p, double* in, Cplx* out) { fftw_execute_dft_r2c(p, in, out); }
     static void exec_c2r(Plan p, Cplx* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
+    static constexpr const char* name = "double";
+    static void import_system_wisdom() { fftw_import_system_wisdom(); }
+    static int import_wisdom(const char* path) { return fftw_import_wisdom_from_filename(path); }
+    static int export_wisdom(const char* path) { return fftw_export_wisdom_to_filename(path); }
 };
 
 template <>
@@ -61,20 +73,53 @@ struct Fftw<float> {
     }
     static void exec_r2c(Plan p, float* in, Cplx* out) { fftwf_execute_dft_r2c(p, in, out); }
     static void exec_c2r(Plan p, Cplx* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
+    static constexpr const char* name = "single";
+    static void import_system_wisdom() { fftwf_import_system_wisdom(); }
+    static int import_wisdom(const char* path) { return fftwf_import_wisdom_from_filename(path); }
+    static int export_wisdom(const char* path) { return fftwf_export_wisdom_to_filename(path); }
 };
 
 // Owns one precision's cached plans: destroyed at exit, before FFTW's threads are cleaned up
 // (its constructor calls fftw_threads() or fftwf_threads(), so it is the younger static and
 // goes first).
+// Also reads the wisdom (docs/DESIGN.md §5) before the first plan: the system's
+// (/etc/fftw/wisdom, /etc/fftw/wisdomf: Debian's fftw-wisdom tool writes them), then the
+// user's file that measure_fft() adds to. ESTIMATE planning takes a measured plan from
+// wisdom where one matches, at no planning cost.
 template <class T>
 struct PlanCache {
     using F = Fftw<T>;
     std::map<std::tuple<int, int, int, bool, bool, int>, typename F::Plan> plans;
     int threads = F::init_threads();
+    std::mutex mutex;  // FFTW's planner and the map
+    PlanCache() {
+        F::import_system_wisdom();
+        const std::string path = fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double);
+        if (!path.empty() && access(path.c_str(), F_OK) == 0 && !F::import_wisdom(path.c_str()))
+            std::fprintf(stderr, "bccvol: ignored '%s': expected FFTW %s-precision wisdom (delete it, or remake it "
+                                 "with prefilter --fft-plan measure)\n",
+                         path.c_str(), F::name);
+    }
     ~PlanCache() {
         for (auto& entry : plans) F::destroy(entry.second);
     }
 };
+
+template <class T>
+PlanCache<T>& plan_cache() {
+    static PlanCache<T> cache;
+    return cache;
+}
+
+// Threads only pay off on large grids (tests and tiny volumes stay on one). Wisdom is kept
+// per thread count, so measuring and planning must agree on it.
+int threads_for(const std::array<int, 3>& d) {
+    const long n = long(d[0]) * d[1] * d[2];
+    const long hw = std::max(1u, std::thread::hardware_concurrency());
+    return int(std::clamp(n / 32768, 1L, hw));
+}
+
+constexpr unsigned kPlanFlags = FFTW_DESTROY_INPUT;  // the samples are not needed after forward()
 
 // FFTW's planner is not thread-safe and planning costs more than small transforms, so
 // plans are made once per (size, direction, layout) under one lock and executed on any grid
@@ -84,45 +129,56 @@ struct PlanCache {
 template <class T>
 typename Fftw<T>::Plan plan_for(const std::array<int, 3>& d, bool forward, T* samples, T* spectrum) {
     using F = Fftw<T>;
-    static std::mutex mutex;
-    static PlanCache<T> cache;
+    PlanCache<T>& cache = plan_cache<T>();
     auto& plans = cache.plans;
-    const int threads = cache.threads;
-    std::lock_guard<std::mutex> lock(mutex);
+    std::lock_guard<std::mutex> lock(cache.mutex);
     const bool in_place = samples == spectrum;
     auto key = std::make_tuple(d[0], d[1], d[2], forward, in_place, F::alignment_of(samples));
     auto it = plans.find(key);
     if (it != plans.end()) return it->second;
-    // Threads only pay off on large grids (tests and tiny volumes stay on one).
-    const long n = long(d[0]) * d[1] * d[2];
-    const long hw = std::max(1u, std::thread::hardware_concurrency());
-    if (threads) F::plan_with_nthreads(int(std::clamp(n / 32768, 1L, hw)));
-    // FFTW's dims are slowest first; ESTIMATE planning leaves the data untouched. The
-    // samples are not needed after the forward transform, so FFTW may overwrite them.
+    if (cache.threads) F::plan_with_nthreads(threads_for(d));
+    // FFTW's dims are slowest first; ESTIMATE planning leaves the data untouched.
     auto* spec = reinterpret_cast<typename F::Cplx*>(spectrum);
-    typename F::Plan p = forward ? F::r2c(d, samples, spec, FFTW_ESTIMATE | FFTW_DESTROY_INPUT)
-                                 : F::c2r(d, spec, samples, FFTW_ESTIMATE | FFTW_DESTROY_INPUT);
+    typename F::Plan p = forward ? F::r2c(d, samples, spec, FFTW_ESTIMATE | kPlanFlags)
+                                 : F::c2r(d, spec, samples, FFTW_ESTIMATE | kPlanFlags);
     if (!p) throw std::bad_alloc();
     plans.emplace(key, p);
+    return p;
+}
+
+// A grid's buffer: FFTW's alignment, and transparent huge pages asked for where the kernel
+// gives them on request (Debian's default THP mode is madvise): a large grid is touched
+// once per 2 MiB instead of once per 4 KiB page, which made page faults a tenth of a
+// prefilter's time (bench/bench_prefilter.md).
+template <class T>
+T* allocate_grid(std::size_t n) {
+    T* p = static_cast<T*>(Fftw<T>::malloc(n * sizeof(T)));
+    if (!p) throw std::bad_alloc();
+    const std::size_t bytes = n * sizeof(T), huge = std::size_t(2) << 20;
+    if (bytes >= 4 * huge) {
+        const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+        const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+        if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint only
+    }
     return p;
 }
 
 }  // namespace
 
 template <class T>
-RealGridT<T>::RealGridT(const std::array<int, 3>& dims) : dims_(dims), data_(nullptr, Fftw<T>::free) {
-    const std::size_t n = std::size_t(2 * half_x()) * dims_[1] * dims_[2];
-    data_.reset(static_cast<T*>(Fftw<T>::malloc(n * sizeof(T))));
-    if (!data_) throw std::bad_alloc();
-    std::memset(data_.get(), 0, n * sizeof(T));
+RealGridT<T>::RealGridT(const std::array<int, 3>& dims, Uninitialized) : dims_(dims), data_(nullptr, Fftw<T>::free) {
+    data_.reset(allocate_grid<T>(std::size_t(2 * half_x()) * dims_[1] * dims_[2]));
+}
+
+template <class T>
+RealGridT<T>::RealGridT(const std::array<int, 3>& dims) : RealGridT(dims, Uninitialized{}) {
+    std::memset(data_.get(), 0, std::size_t(2 * half_x()) * dims_[1] * dims_[2] * sizeof(T));
 }
 
 template <class T>
 RealGridT<T>::RealGridT(const std::array<int, 3>& dims, T* samples)
     : dims_(dims), data_(nullptr, Fftw<T>::free), samples_(samples) {
-    const std::size_t n = std::size_t(2 * half_x()) * dims_[1] * dims_[2];
-    data_.reset(static_cast<T*>(Fftw<T>::malloc(n * sizeof(T))));
-    if (!data_) throw std::bad_alloc();
+    data_.reset(allocate_grid<T>(std::size_t(2 * half_x()) * dims_[1] * dims_[2]));
 }
 
 template <class T>
@@ -138,6 +194,69 @@ void RealGridT<T>::inverse() {
     auto* spec = reinterpret_cast<typename Fftw<T>::Cplx*>(data_.get());
     Fftw<T>::exec_c2r(plan_for<T>(dims_, false, x, data_.get()), spec, x);
 }
+
+std::string fft_wisdom_path(Precision p) {
+    std::string base;
+    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg == '/')
+        base = xdg;
+    else if (const char* home = std::getenv("HOME"); home && *home == '/')
+        base = std::string(home) + "/.cache";
+    else
+        return "";
+    return base + "/bccvol/fftw-wisdom-" + to_string(p);
+}
+
+template <class T>
+std::size_t measure_fft_bytes(const std::array<int, 3>& dims, bool external) {
+    const std::size_t spectrum = std::size_t(2 * (dims[0] / 2 + 1)) * dims[1] * dims[2] * sizeof(T);
+    return spectrum + (external ? std::size_t(dims[0]) * dims[1] * dims[2] * sizeof(T) + 64 : 0);
+}
+
+template <class T>
+std::string measure_fft(const std::array<int, 3>& d, const T* samples) {
+    using F = Fftw<T>;
+    PlanCache<T>& cache = plan_cache<T>();
+    {
+        std::lock_guard<std::mutex> lock(cache.mutex);
+        // Scratch arrays of the grid's layout, the external samples at their own alignment
+        // (FFTW keys plans, and wisdom, by it): MEASURE overwrites what it plans on.
+        const std::size_t n_spec = std::size_t(2 * (d[0] / 2 + 1)) * d[1] * d[2];
+        std::unique_ptr<T, void (*)(void*)> spec(allocate_grid<T>(n_spec), F::free);
+        std::unique_ptr<T, void (*)(void*)> ext(nullptr, F::free);
+        T* x = spec.get();
+        if (samples) {
+            const std::size_t n = std::size_t(d[0]) * d[1] * d[2];
+            ext.reset(allocate_grid<T>(n + 64 / sizeof(T)));
+            x = ext.get() + F::alignment_of(const_cast<T*>(samples)) / sizeof(T);
+        }
+        if (cache.threads) F::plan_with_nthreads(threads_for(d));
+        auto* c = reinterpret_cast<typename F::Cplx*>(spec.get());
+        for (typename F::Plan p : {F::r2c(d, x, c, FFTW_MEASURE | kPlanFlags), F::c2r(d, c, x, FFTW_MEASURE | kPlanFlags)}) {
+            if (!p) throw std::bad_alloc();
+            F::destroy(p);  // its wisdom stays
+        }
+    }
+    // Saved for later runs; a failure costs them the measurement only, so it warns.
+    const std::string path = fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double);
+    try {
+        if (path.empty()) throw Error("no $XDG_CACHE_HOME or $HOME to keep it in");
+        for (std::size_t at = path.find('/', 1); at != std::string::npos; at = path.find('/', at + 1))
+            mkdir(path.substr(0, at).c_str(), 0755);  // the folders; an error shows in the write
+        AtomicFile out(path);
+        std::lock_guard<std::mutex> lock(cache.mutex);
+        if (!F::export_wisdom(out.path().c_str())) throw Error("cannot write '" + out.path() + "'");
+        out.commit();
+    } catch (const Error& e) {
+        std::fprintf(stderr, "bccvol: warning: FFTW wisdom not saved: %s\n", e.what());
+        return "";
+    }
+    return path;
+}
+
+template std::size_t measure_fft_bytes<double>(const std::array<int, 3>&, bool);
+template std::size_t measure_fft_bytes<float>(const std::array<int, 3>&, bool);
+template std::string measure_fft<double>(const std::array<int, 3>&, const double*);
+template std::string measure_fft<float>(const std::array<int, 3>&, const float*);
 
 void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<void(int, int)>& fn) {
     const int ny = dims[1];

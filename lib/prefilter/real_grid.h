@@ -4,11 +4,14 @@
 // second copy is ever held (docs/DESIGN.md §5). One template over the real type: double
 // (fftw_*) and float (fftwf_*, half the memory and bandwidth) share every line but the
 // FFTW calls.
+#include <kernels/kernel.h>
+
 #include <array>
 #include <complex>
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <string>
 #include <type_traits>
 
 namespace bcc {
@@ -25,6 +28,10 @@ public:
 
     // Zeroed; throws std::bad_alloc when it does not fit.
     explicit RealGridT(const std::array<int, 3>& dims);
+    // Not zeroed, for a caller that writes every sample before forward(): the pages are
+    // first touched by its (parallel) writes instead of by one thread's memset.
+    struct Uninitialized {};
+    RealGridT(const std::array<int, 3>& dims, Uninitialized);
     // A grid whose samples live outside it, in `samples` (dims, x fastest, no padding, held
     // by the caller): forward() reads them (and may overwrite them), inverse() writes them;
     // the grid's own buffer holds the spectrum only, so the samples are never copied.
@@ -67,6 +74,22 @@ struct NonDeduced {
 };
 
 class Progress;
+
+// FFTW wisdom (docs/DESIGN.md §5). Plans are made with FFTW_ESTIMATE, which uses wisdom where
+// it has some for the size: the system's and the user's file below, read before the first
+// plan of each precision. measure_fft() plans a grid's transforms (dims; samples: the external
+// samples a grid will be given, whose alignment the plan is keyed by, or nullptr for in
+// place) with FFTW_MEASURE on scratch arrays, which takes seconds to minutes once per size
+// on a machine, and writes all wisdom of that precision to the user's file (atomically).
+// Returns that file, or "" when it could not be saved (warned on stderr).
+// The user's file: $XDG_CACHE_HOME/bccvol/fftw-wisdom-double|single ($HOME/.cache without
+// XDG_CACHE_HOME); "" when neither is an absolute path.
+std::string fft_wisdom_path(Precision p);
+template <class T>
+std::string measure_fft(const std::array<int, 3>& dims, const T* samples);
+// The scratch bytes measure_fft holds while it plans.
+template <class T>
+std::size_t measure_fft_bytes(const std::array<int, 3>& dims, bool external);
 
 // fn(ky, kz) for every spectrum row of a dims-sized grid, rows in parallel.
 void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<void(int ky, int kz)>& fn);
