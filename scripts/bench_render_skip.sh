@@ -48,9 +48,7 @@ jobs="$tmp/jobs"
   echo "ml cc-tricubic $tmp/ml-cc-tricubic.vdb 0.5"
   echo "ml bcc-quintic $tmp/ml-bcc-quintic.vdb 0.5"
 } > "$jobs"
-if [ ! -f "$data" ] && [ "$data" = "$root/datasets/data/ct-head.nhdr" ]; then
-  "$root/datasets/fetch-ct-head.sh" >&2 || true
-fi
+data=$(ct_head "$data")
 if [ -f "$data" ]; then
   "$bccvol" prefilter "$data" --kernel cc-tricubic -q -o "$tmp/ct-cc-tricubic.vdb"
   "$bccvol" resample "$data" --lattice bcc --samples-ratio 1 --kernel cc-trilinear -q -o "$tmp/ct-bcc.vdb"

@@ -31,9 +31,7 @@ if ! command -v teem-unu >/dev/null; then
   echo "  skipped: teem-unu not found (Debian package teem-apps)"
   exit 0
 fi
-if [ ! -f "$data" ] && [ "$data" = "$root/datasets/data/ct-head.nhdr" ]; then
-  "$root/datasets/fetch-ct-head.sh" >&2 || true
-fi
+data=$(ct_head "$data")
 [ -f "$data" ] || { echo "  skipped: no volume at $data (datasets/fetch-ct-head.sh fetches the CT head)"; exit 0; }
 
 tmp=$(mktemp -d)

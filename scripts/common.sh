@@ -13,6 +13,17 @@ require_gl() {
 
 step() { [ "$quiet" = 1 ] || echo "$script: $*" >&2; }
 
+# ct_head [FILE]: FILE when one was given, else the CT head of datasets/, fetched first when
+# it is missing (datasets/fetch-ct-head.sh; its messages go to stderr, a failed fetch leaves
+# the path missing). Whether the path exists is the caller's check.
+ct_head() {
+  local data
+  data="$(dirname "$here")/datasets/data"
+  if [ -n "${1:-}" ] && [ "$1" != "$data/ct-head.nhdr" ]; then echo "$1"; return; fi
+  [ -f "$data/ct-head.nhdr" ] || "$(dirname "$here")/datasets/fetch-ct-head.sh" "$data" >&2 || true
+  echo "$data/ct-head.nhdr"
+}
+
 # kernels [--where KEY=VALUE]... [FIELD...]: the registry's kernels, one a line (kernels.py).
 kernels() { python3 "$here/kernels.py" --bccvol "$bccvol" "$@"; }
 

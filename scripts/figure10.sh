@@ -38,10 +38,8 @@ while [ $# -gt 0 ]; do
 done
 . "$here/common.sh"
 b=$bccvol
-if [ -z "$ct" ]; then
-  ct="$root/datasets/data/ct-head.nhdr"
-  [ -f "$ct" ] || "$root/datasets/fetch-ct-head.sh" "$root/datasets/data" >&2
-fi
+ct=$(ct_head "$ct")
+[ -f "$ct" ] || { echo "figure10.sh: expected a scan at $ct" >&2; exit 1; }
 size=512x512; [ "$quick" = 1 ] && size=128x128
 dir="$out/figure10"
 mkdir -p "$dir"

@@ -45,10 +45,7 @@ done
 . "$here/common.sh"
 b=$bccvol
 require_gl auto
-if [ -z "$ct" ]; then
-  ct="$root/datasets/data/ct-head.nhdr"
-  [ -f "$ct" ] || "$root/datasets/fetch-ct-head.sh" "$root/datasets/data" >&2
-fi
+ct=$(ct_head "$ct")
 [ -f "$ct" ] || { echo "figure9.sh: expected a scan at $ct" >&2; exit 1; }
 load_lattices
 for k in bcc-linear bcc-quintic cc-tricubic; do by_lattice "$k" x x >/dev/null; done

@@ -6,7 +6,11 @@ children), never their sum. With --tree first, the command and every descendant 
 polled (every 2 ms) for their own VmHWM, and the sum of those peaks is printed too: the
 memory to count when a command runs part of its work in a child process (bccvol reads VDB
 files in one, docs/DESIGN.md §3). Polling can miss growth in a process's last 2 ms, so the
-sum is at least the kernel's figure (it is raised to it) and close to the true total.
+sum is at least the kernel's figure (it is raised to it) and close to the true total. That
+sum is an upper bound on what the tree holds at one time (a child that exits before its
+parent grows never holds its peak beside the parent's); the largest sum of the processes'
+current RSS over the polls (VmRSS) is printed beside it as the tree's peak at one time
+(a lower bound: a spike between two polls is missed).
 --of BYTES (after --tree) also prints both figures as multiples of BYTES (an input's size).
 
 usage: peak_rss.py [--tree [--of BYTES]] COMMAND...
@@ -18,15 +22,19 @@ import sys
 import time
 
 
-def vm_hwm_kib(pid):
+def vm_kib(pid):
+    """(VmHWM, VmRSS) of pid in KiB, zeros once it has gone."""
+    hwm = rss = 0
     try:
         with open("/proc/%d/status" % pid) as f:
             for line in f:
                 if line.startswith("VmHWM:"):
-                    return int(line.split()[1])
+                    hwm = int(line.split()[1])
+                elif line.startswith("VmRSS:"):
+                    rss = int(line.split()[1])
     except (OSError, ValueError):
         pass
-    return 0
+    return hwm, rss
 
 
 def children(pid):
@@ -51,13 +59,18 @@ if tree:
 t0 = time.time()
 proc = subprocess.Popen(cmd)
 peaks = {}
+at_once = 0  # KiB: the largest sum of current RSS over one poll
 if tree:
     while proc.poll() is None:
         todo = [proc.pid]
+        now = 0
         while todo:
             p = todo.pop()
-            peaks[p] = max(peaks.get(p, 0), vm_hwm_kib(p))
+            hwm, rss = vm_kib(p)
+            peaks[p] = max(peaks.get(p, 0), hwm)
+            now += rss
             todo += children(p)
+        at_once = max(at_once, now)
         time.sleep(0.002)
 rc = proc.wait()
 dt = time.time() - t0
@@ -69,7 +82,9 @@ if tree:
     ratio = ""
     if of > 0:
         mib = of / 1048576.0
-        ratio = ": %.2fx (max) and %.2fx (sum) the %.0f MiB input" % (peak / mib, total / mib, mib)
-    print("  %-70s processes %d, sum of their peaks %.0f MiB (%s MiB)%s" % (
-        "", len(peaks), total, " + ".join("%.0f" % (peaks[p] / 1024.0) for p in sorted(peaks)), ratio))
+        ratio = ": %.2fx (max), %.2fx (sum of peaks) and %.2fx (at one time) the %.0f MiB input" % (
+            peak / mib, total / mib, at_once / 1024.0 / mib, mib)
+    print("  %-70s processes %d, sum of their peaks %.0f MiB (%s MiB), at one time %.0f MiB%s" % (
+        "", len(peaks), total, " + ".join("%.0f" % (peaks[p] / 1024.0) for p in sorted(peaks)), at_once / 1024.0,
+        ratio))
 sys.exit(rc)
