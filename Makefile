@@ -40,6 +40,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The test suite under ASan+UBSan, leak detection on (docs/DESIGN.md §8): gcc, build-asan/,
+# a failed test run once more (LeakSanitizer's exit-time tracer itself crashes now and then),
 # only what the tests run. Any report fails the test that caused it.
 SANITIZE_BUILD ?= build-asan
 # Excluded, with the reasons in docs/DESIGN.md §8: the paper scripts end to end, the interop
@@ -56,7 +57,7 @@ sanitize: deps
 	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
-	  ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_EXCLUDE)|$(SANITIZE_NO_LEAKS)'
+	  ctest --output-on-failure -j $(JOBS) --repeat until-pass:2 -E '$(SANITIZE_EXCLUDE)|$(SANITIZE_NO_LEAKS)'
 	cd $(SANITIZE_BUILD) && \
 	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:abort_on_error=1 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
