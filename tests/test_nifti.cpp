@@ -462,6 +462,19 @@ TEST_CASE("NIfTI: truncated, damaged and misnamed files", "[io][nifti]") {
         std::ofstream(badgz, std::ios::binary) << z.substr(0, z.size() / 2);
         CHECK_THAT(msg(badgz), Catch::StartsWith(badgz + ": expected "));
     }
+    // A whole gzip stream whose trailer CRC32 is wrong: gzread fails at the end of the data
+    // and znzread hands on its -1 as (size_t)-1 (issue 17: read as a byte count, it wrote
+    // past the volume). Larger than one 1 MiB read, so the failure comes mid-loop as well.
+    {
+        NiftiFile big;
+        big.dim = {3, 128, 128, 40, 1, 1, 1, 1};
+        const auto bv = values_for(type_cases()[2], std::size_t(big.count()));
+        std::string z = test::gzip(big.bytes(encode_as<std::int16_t>(bv)));
+        z[z.size() - 8] = char(z[z.size() - 8] ^ 0x5a);  // CRC32, first byte
+        write_bytes(badgz, z, false);
+        CHECK_THAT(msg(badgz), Catch::StartsWith(badgz + ": damaged gzip data after ") &&
+                                   Catch::EndsWith("bytes of int16 data (expected a complete gzip stream)"));
+    }
 
     std::string b = whole;
     std::memcpy(&b[344], "\0\0\0\0", 4);

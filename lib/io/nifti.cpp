@@ -384,6 +384,11 @@ void read_samples(const std::string& path, const nifti_image& nim, const NiftiTy
     while (got < want) {
         const std::size_t ask = std::size_t(std::min<std::uint64_t>(buf.size(), want - got));
         const std::size_t n = znzread(buf.data(), 1, ask, f);
+        // znzread hands on gzread's -1 (a damaged gzip stream: bad CRC, bad deflate data)
+        // as (size_t)-1; anything above what was asked is that error, never a byte count.
+        if (n > ask)
+            throw Error(path + ": damaged gzip data after " + std::to_string(got) + " of the " +
+                        std::to_string(want) + " bytes of " + t.name + " data (expected a complete gzip stream)");
         const std::size_t whole = n / std::size_t(t.bytes);
         if (swap) nifti_swap_Nbytes(std::int64_t(whole), t.bytes, buf.data());
         convert(t.code, buf.data(), whole, scaled, h.slope, h.inter, out);
