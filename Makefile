@@ -2,7 +2,7 @@
 # Debian packages first when any is missing.
 BUILD ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
-CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
+CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 # Every Debian 12 package the project needs (build, tests, scripts, GL, charts). The tests
 # run the tools users read bccvol's files with: vdb_print (libopenvdb-tools), teem-unu
