@@ -92,7 +92,7 @@ endif()
 add_executable(bccvol-bench bench/bench_main.cpp)
 target_link_libraries(bccvol-bench PRIVATE bccvol_lib)
 
-# Run by hand (not by ctest): prefilter time and memory, results in bench/bench_prefilter.md.
+# Run by hand (not by ctest): prefilter time and memory, results in docs/results/2026-12-19-prefilter.md.
 add_executable(bccvol-bench-prefilter bench/bench_prefilter.cpp)
 target_link_libraries(bccvol-bench-prefilter PRIVATE bccvol_lib)
 add_executable(bccvol-float32-loss bench/float32_loss.cpp)  # float32 coefficient loss (scripts/stability.sh)

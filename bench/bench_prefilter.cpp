@@ -3,7 +3,7 @@
 // multiple of the input's float size; the single result's relative difference from the
 // double one; on a CC and a BCC volume of (nearly) the same sample count. Then what single
 // precision changes in Table 4 per kernel (the prefilter_precision trait). Run by
-// scripts/bench.sh (make bench); notes in bench/bench_prefilter.md.
+// scripts/bench.sh (make bench); notes in docs/results/2026-12-19-prefilter.md.
 #include <eval/precision_loss.h>
 #include <functions/function.h>
 #include <prefilter/bcc_shear.h>

@@ -149,7 +149,7 @@ typename Fftw<T>::Plan plan_for(const std::array<int, 3>& d, bool forward, T* sa
 // A grid's buffer: FFTW's alignment, and transparent huge pages asked for where the kernel
 // gives them on request (Debian's default THP mode is madvise): a large grid is touched
 // once per 2 MiB instead of once per 4 KiB page, which made page faults a tenth of a
-// prefilter's time (bench/bench_prefilter.md).
+// prefilter's time (docs/results/2026-12-19-prefilter.md).
 template <class T>
 T* allocate_grid(std::size_t n) {
     T* p = static_cast<T*>(Fftw<T>::malloc(n * sizeof(T)));
