@@ -130,6 +130,8 @@ add_test(NAME build.configure_clean COMMAND ${CMAKE_SOURCE_DIR}/tests/test_confi
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.equal_error COMMAND ${CMAKE_SOURCE_DIR}/tests/test_equal_error.py)
 add_test(NAME docs.design_refs COMMAND ${CMAKE_SOURCE_DIR}/tests/test_design_refs.sh ${CMAKE_SOURCE_DIR})
+# The kernel table in docs/DESIGN.md §4 against the registry (bccvol kernels --json).
+add_test(NAME docs.kernel_table COMMAND ${CMAKE_SOURCE_DIR}/tests/test_kernel_table.py $<TARGET_FILE:bccvol> ${CMAKE_SOURCE_DIR})
 # Interop (issue 10): files bccvol writes, read by vdb_print, teem-unu and exrheader; Teem's
 # NRRDs read by bccvol. Skipped (77) only when the tool is missing (make deps installs it) or,
 # for exrheader, when no GL context can be made.
