@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The repository carries its own design: every "DESIGN.md §N" (or "DESIGN.md section N")
-# citation in the tree must name a section that docs/DESIGN.md has, and no file may point
-# outside the repository (the design and the paper used to live in a shared folder next
-# to it). Looks at the files git knows (tracked, and untracked but not ignored), or,
+# citation in the tree must name a section that docs/DESIGN.md has, every docs/NAME.md (or
+# docs/results/NAME.md) a file names must exist, and no file may point outside the
+# repository (the design and the paper used to live in a shared folder next to it): no path
+# into a shared folder or another checkout, and no Markdown link in a document that leads
+# out of the tree, to an absolute path, or to a file that is not there. Looks at the files git knows (tracked, and untracked but not ignored), or,
 # without git, at every file outside the build and output folders.
 #
 # usage: tests/test_design_refs.sh [SOURCE_DIR]     (default: the folder above this script)
@@ -56,9 +58,49 @@ while IFS= read -r hit; do
   fail=1
 done < <(search '[.][.]/+shared|/work/(shared|main|wt)\b')
 
+# Documents named by path: docs/formats.md, docs/results/2026-12-19-prefilter.md, ... A
+# placeholder (docs/results/YYYY-MM-DD-topic.md) is a pattern, not a file.
+docs_named=0
+while IFS= read -r hit; do
+  file=${hit%%:*}
+  rest=${hit#*:}
+  line=${rest%%:*}
+  doc=${rest#*:}
+  case "$doc" in *YYYY*) continue ;; esac
+  docs_named=$((docs_named + 1))
+  if [ ! -f "$doc" ]; then
+    echo "$file:$line: names '$doc', which the repository lacks (docs/ has: $(cd docs && find . -name '*.md' | sed 's|^\./||' | sort | tr '\n' ' '))" >&2
+    fail=1
+  fi
+done < <(search '\bdocs/[A-Za-z0-9_./-]*[A-Za-z0-9_-]\.md')
+
+# Markdown links in the documents (README.md, docs/**.md): a relative target must resolve
+# inside the repository to something that exists; an absolute path or file:// never does.
+links=0
+root=$(pwd -P)
+while IFS= read -r hit; do
+  file=${hit%%:*}
+  rest=${hit#*:}
+  line=${rest%%:*}
+  target=${rest#*:}
+  target=${target#](}
+  target=${target%)}
+  target=${target%%#*}
+  case "$target" in
+    http://*|https://*|mailto:*|'') continue ;;
+    file:*|/*) echo "$file:$line: links to '$target', outside the repository" >&2; fail=1; continue ;;
+  esac
+  links=$((links + 1))
+  resolved=$(realpath -m "$(dirname "$file")/$target")
+  case "$resolved/" in
+    "$root"/*) [ -e "$resolved" ] || { echo "$file:$line: links to '$target', which does not exist" >&2; fail=1; } ;;
+    *) echo "$file:$line: links to '$target', which leads out of the repository ($resolved)" >&2; fail=1 ;;
+  esac
+done < <(files | grep -zE '^(README\.md|docs/.*\.md)$' | xargs -0 -r grep -IsnoE '\]\([^) ]+\)' || true)
+
 if [ "$cited" = 0 ]; then
   echo "test_design_refs: found no DESIGN.md citation at all; expected the code's '§N' comments" >&2
   exit 1
 fi
 [ "$fail" = 0 ] || exit 1
-echo "test_design_refs: $cited citations, each names a section of $design; no file refers outside the repository"
+echo "test_design_refs: $cited citations, each names a section of $design; $docs_named names of docs/*.md, each a file; $links links in the documents, each inside the repository; no file refers outside it"
