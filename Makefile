@@ -43,7 +43,7 @@ test: build
 # a failed test run once more (LeakSanitizer's exit-time tracer itself crashes now and then),
 # only what the tests run. Any report fails the test that caused it.
 SANITIZE_BUILD ?= build-asan
-# Excluded, with the reasons in docs/DESIGN.md §8: the paper scripts end to end, the interop
+# Excluded, with the reasons in docs/testing.md ("Sanitizers"): the paper scripts end to end, the interop
 # tools, a configure, and the one test that needs operator new to throw (ASan's never does).
 SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|build\.configure_clean|vdb: a damaged length field)
 # Run with ASan and UBSan but without leak detection (docs/DESIGN.md §8): Mesa made to fail
