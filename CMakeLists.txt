@@ -72,6 +72,8 @@ find_library(FFTW3_THREADS_LIBRARY fftw3_threads REQUIRED)
 find_library(FFTW3F_THREADS_LIBRARY fftw3f_threads REQUIRED)
 target_link_libraries(bccvol_lib PUBLIC ${FFTW3_THREADS_LIBRARY} ${FFTW3F_THREADS_LIBRARY})
 target_link_libraries(bccvol_lib PRIVATE bccvol_nifti)  # only lib/io/nifti.cpp includes nifticlib
+# Position-independent: the Python module (python/) links the same library into a shared object.
+set_target_properties(bccvol_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The guarded VDB reader's child (docs/DESIGN.md §3): OpenVDB parses untrusted files in this
 # process, never in bccvol's. The library looks for it next to the running program, then here.
@@ -97,6 +99,9 @@ add_executable(bccvol-bench-prefilter bench/bench_prefilter.cpp)
 target_link_libraries(bccvol-bench-prefilter PRIVATE bccvol_lib)
 add_executable(bccvol-float32-loss bench/float32_loss.cpp)  # float32 coefficient loss (scripts/stability.sh)
 target_link_libraries(bccvol-float32-loss PRIVATE bccvol_lib)
+# The C++ block path the Python module's reconstruct is compared with (scripts/bench_python.py).
+add_executable(bccvol-bench-reconstruct bench/bench_reconstruct.cpp)
+target_link_libraries(bccvol-bench-reconstruct PRIVATE bccvol_lib)
 add_executable(bccvol-bench-quasi bench/bench_quasi.cpp)  # quasi vs FFT prefilter (scripts/stability.sh)
 target_link_libraries(bccvol-bench-quasi PRIVATE bccvol_lib)
 
@@ -137,6 +142,20 @@ foreach(check vdb_print unu exrheader teem_nrrd)
   add_test(NAME interop.${check} COMMAND ${CMAKE_SOURCE_DIR}/tests/test_interop.py $<TARGET_FILE_DIR:bccvol> ${check})
   set_tests_properties(interop.${check} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
+
+# ---- Python: the module `bccvol` (python/, docs/DESIGN.md §15) and its pytest suite --------
+# Debian's interpreter (its numpy, pytest, nibabel), not one earlier on PATH (pyenv).
+if(EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for and tested with")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+add_subdirectory(python)
+add_test(NAME python.module COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+         ${CMAKE_SOURCE_DIR}/tests/test_python.py)
+set_tests_properties(python.module PROPERTIES ENVIRONMENT
+  "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BCCVOL_BINARY=$<TARGET_FILE:bccvol>;XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 
 # ---- GL: lib/gl, shaders/ (docs/DESIGN.md §7) --------------------------------------------
 # Every GL call goes through a glad loader generated at build time by Debian's python3-glad

@@ -13,8 +13,11 @@ PACKAGES := build-essential cmake pkg-config python3-imath \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
-  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev libclang-rt-14-dev
+  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev libclang-rt-14-dev \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-nibabel
 
+# pybind11-dev, python3-numpy and python3-pytest build and test the Python module (python/);
+# python3-nibabel runs its README example.
 # clang, libfuzzer-14-dev and libclang-rt-14-dev (the sanitizer runtimes) build the libFuzzer
 # targets of `make fuzz` (build-fuzz/ only).
 .PHONY: all deps build test sanitize fuzz demo bench tables clean

@@ -68,15 +68,20 @@ EvalResult error_statistics(const std::vector<double>& truth, const std::vector<
     return res;
 }
 
-std::vector<double> reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const std::vector<Vec3>& x,
-                                    double* seconds) {
+void reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const Vec3* x, std::size_t n, double* out,
+                     double* seconds) {
     const Reconstructor rec(v, k, form);
-    std::vector<double> recon(x.size());
     const auto t0 = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, x.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
-        rec(x.data() + r.begin(), r.size(), recon.data() + r.begin());  // the block path
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+        rec(x + r.begin(), r.size(), out + r.begin());  // the block path
     });
     if (seconds) *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::vector<double> reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const std::vector<Vec3>& x,
+                                    double* seconds) {
+    std::vector<double> recon(x.size());
+    reconstruct_cpu(v, k, form, x.data(), x.size(), recon.data(), seconds);
     return recon;
 }
 

@@ -53,6 +53,9 @@ EvalResult error_statistics(const std::vector<double>& truth, const std::vector<
 // given, receives the wall time of the loop alone.
 std::vector<double> reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const std::vector<Vec3>& x,
                                     double* seconds = nullptr);
+// The same into caller-owned memory (out[j] for x[j], j < n): the Python module's buffers.
+void reconstruct_cpu(const Volume& v, const Kernel& k, Form form, const Vec3* x, std::size_t n, double* out,
+                     double* seconds = nullptr);
 
 EvalResult eval_cpu(const Volume& v, const Kernel& k, const Function& f, const EvalOptions& opt);
 
