@@ -27,6 +27,9 @@ trap 'rm -rf "$tmp"' EXIT
   echo "# bccvol bench, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
   "$build/bccvol-bench" --json-out "$out/bench.json"
   echo
+  echo "python module: Volume.reconstruct against the C++ block path (docs/results/2026-12-25-python.md):"
+  /usr/bin/python3 "$here/bench_python.py" --build "$build"
+  echo
   echo "resample peak memory (max RSS of the process):"
   python3 "$here/peak_rss.py" "$bccvol" resample --function ml --lattice cc --size 256 -o "$tmp/cc256.vdb" -q
   python3 "$here/peak_rss.py" "$bccvol" resample "$tmp/cc256.vdb" --kernel cc-tricubic --filter point --force --lattice bcc --samples-ratio 0.7 -o "$tmp/bcc.vdb" -q
