@@ -3,7 +3,10 @@
 // resample, prefilter and eval. Checks run in the CLI's order with the CLI's messages.
 #include "py_volume.h"
 
+#include <eval/error_metric.h>
 #include <eval/error_stats.h>
+#include <eval/plan.h>
+#include <eval/plan_source.h>
 #include <eval/reference_error.h>
 #include <functions/function.h>
 #include <io/volume_file.h>
@@ -344,6 +347,79 @@ pyb::dict eval(const PyVolume& p, const std::string& kernel, const std::optional
     return d;
 }
 
+pyb::dict trial_list_row(const PlanResult& p, const PlanOptions& o, std::size_t i) {
+    const PlanRow& r = p.rows[i];
+    pyb::list trials;
+    for (const PlanTrial& t : r.trials) trials.append(pyb::make_tuple(t.samples, t.error));
+    pyb::dict d("kernel"_a = r.kernel->name, "prefiltered"_a = r.prefiltered, "method"_a = method_string(r),
+                "reached"_a = r.reached, "lattice"_a = to_string(r.spec.kind), "size"_a = r.spec.size_string(),
+                "samples"_a = r.spec.sample_count(), "metric"_a = to_string(o.metric), "error"_a = r.error,
+                "target"_a = o.target, "ns_per_eval"_a = r.ns_per_eval, "fewest_samples"_a = p.fewest == int(i),
+                "fastest"_a = p.fastest == int(i), "lattices_tried"_a = r.lattices_tried,
+                "samples_at_target"_a = r.samples_at_target, "trials"_a = trials);
+    for (const EqualError& e : p.pairs)
+        if (e.bcc == int(i)) {
+            d["compared_with"] = pyb::make_tuple(p.rows[e.cc].kernel->name, method_string(p.rows[e.cc]));
+            d["bcc_over_cc"] = e.ratio;
+        }
+    if (p.best.bcc == int(i) || p.best.cc == int(i)) {
+        d[p.best.bcc == int(i) ? "best_bcc" : "best_cc"] = true;
+        d["best_bcc_over_cc"] = p.best.ratio;
+    }
+    return d;
+}
+
+// cmd_plan.cpp's run without the rendered frame: the candidates as dicts with the keys of `plan --json`.
+pyb::list plan(const pyb::object& source, double target, const std::string& metric,
+               const std::optional<unsigned long long>& samples, unsigned long long seed, int pad,
+               const std::optional<double>& max_samples, const std::optional<std::string>& resample_kernel,
+               const std::optional<unsigned long long>& points, const std::optional<double>& margin,
+               const std::optional<double>& mask_above) {
+    const bool scan = pyb::isinstance<PyVolume>(source);
+    if (!scan && !pyb::isinstance<pyb::str>(source))
+        throw UsageError("plan: expected a source: a function name (" + function_names() + ") or a bccvol.Volume scan");
+    if (!scan) {
+        if (resample_kernel || points || margin || mask_above)
+            throw UsageError(std::string(resample_kernel ? "--resample-kernel" : points ? "--points" : margin ? "--margin" : "--mask-above") +
+                             " is for --reference SCAN: expected --reference with it");
+    } else {
+        if (samples) throw UsageError("--samples counts random points for --function; with --reference give --points N");
+        if (points && *points == 0) throw UsageError("--points: expected at least 1, given 0");
+    }
+    if (!(target > 0)) throw UsageError("--target-error: expected a number > 0, given " + num(target));
+    if (pad < 0 || pad > 64) throw UsageError("--pad: expected 0 to 64 samples, given " + std::to_string(pad));
+    if (max_samples && !(*max_samples >= 4096)) throw UsageError("--max-samples: expected at least 4096 samples, given " + num(*max_samples));
+    PlanOptions o;
+    o.target = target;
+    o.metric = parse_metric(metric);
+    o.eval_samples = samples ? *samples : 20000;
+    o.seed = seed;
+    o.pad = pad;
+    if (max_samples) o.max_samples = *max_samples;
+    PlanResult p;
+    if (!scan) {
+        const FunctionSource src(find_function(source.cast<std::string>()), o.eval_samples, o.seed);
+        pyb::gil_scoped_release nogil;
+        p = bcc::plan(src, o);
+    } else {
+        const PyVolume& v = source.cast<const PyVolume&>();
+        const Kernel& k = find_kernel(resample_kernel ? *resample_kernel : "cc-tricubic");
+        ReferenceOptions ro;
+        ro.margin = margin;
+        ro.mask_above = mask_above;
+        ro.points = points ? *points : 200000;
+        ro.seed = seed;
+        if (ro.margin && !(*ro.margin >= 0)) throw UsageError("--margin: expected a world distance >= 0");
+        if (!max_samples) o.max_samples = std::max(4096.0, double(v.v.spec.sample_count()));
+        const ScanSource src(v.v, v.name, k, ro);
+        pyb::gil_scoped_release nogil;
+        p = bcc::plan(src, o);
+    }
+    pyb::list rows;
+    for (std::size_t i = 0; i < p.rows.size(); ++i) rows.append(trial_list_row(p, o, i));
+    return rows;
+}
+
 }  // namespace
 
 void add_operations(pyb::module_& m) {
@@ -416,6 +492,21 @@ prefilter_report gives them without the work. force: prefilter coefficients as s
 `bccvol prefilter --report --json` in process: the dict of the spectrum's statistics
 (min_G, max_G, G0, condition, noise_gain, admissible, ...), or for method 'quasi' the
 filter's (filter, taps, noise_gain). Options as prefilter's.
+)doc");
+    m.def("plan", &plan, "source"_a, pyb::kw_only(), "target"_a, "metric"_a = "l2", "samples"_a = pyb::none(),
+          "seed"_a = 1, "pad"_a = 4, "max_samples"_a = pyb::none(), "resample_kernel"_a = pyb::none(),
+          "points"_a = pyb::none(), "margin"_a = pyb::none(), "mask_above"_a = pyb::none(), R"doc(
+`bccvol plan --no-frame --json` in process: for every kernel (on its samples, prefiltered,
+quasi-interpolated), the smallest isotropic lattice whose error meets `target`, one dict a
+candidate with the CLI's keys (kernel, method, reached, lattice, size, samples, error,
+ns_per_eval, fewest_samples, fastest, samples_at_target, bcc_over_cc, ...) plus `trials`,
+every (samples, error) measured.
+
+source: a function name (samples random points per evaluation, default 20000, with seed)
+or a CC Volume scan (each candidate resampled from it with resample_kernel, default
+cc-tricubic, and measured against it at points of its grid points, default 200000, with
+margin and mask_above; max_samples defaults to the scan's sample count). metric: l1, l2,
+rmse, max or psnr (a scan only). pad: of every lattice tried.
 )doc");
     m.def("eval", &eval, "volume"_a, "kernel"_a, pyb::kw_only(), "function"_a = pyb::none(), "reference"_a = pyb::none(),
           "samples"_a = pyb::none(), "seed"_a = 1, "form"_a = "pp", "profile"_a = 0, "margin"_a = pyb::none(),

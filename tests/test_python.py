@@ -13,6 +13,7 @@ import pathlib
 import re
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -244,6 +245,45 @@ def test_resample_equals_the_cli(files, loaded, tmp_path):
     assert r.meta["bccvol:source"] == f.meta["bccvol:source"].replace(str(files["cc"]), str(files["cc"]))
     g = bccvol.resample("ml", lattice="cc", size=(12, 11, 10), pad=1)
     assert np.array_equal(g.coset(0), loaded["cc"].coset(0))
+
+
+def test_plan_equals_the_cli():
+    args = dict(target=1e-2, samples=2000, max_samples=8192)
+    _, out, _ = cli("plan", "--target-error", args["target"], "--samples", args["samples"], "--max-samples",
+                    args["max_samples"], "--no-frame", "--json", "-q")
+    want = [json.loads(line) for line in out.splitlines()]
+    got = bccvol.plan("ml", **args)
+    assert [(r["kernel"], r["method"]) for r in got] == [(r["kernel"], r["method"]) for r in want]
+    for w, g in zip(want, got):
+        for key in ("reached", "size", "samples", "error", "lattices_tried", "fewest_samples"):
+            assert g[key] == (pytest.approx(w[key], rel=1e-12) if isinstance(w[key], float) else w[key]), key
+        assert g["trials"][-1][0] <= 8192 * 1.1 and len(g["trials"]) == g["lattices_tried"]
+
+
+def test_reconstruct_releases_the_gil(loaded):
+    """Another Python thread runs while reconstruct works (it would not if the GIL were held)."""
+    import threading
+    v = loaded["bcc"]
+    lo, hi = (np.array(c) for c in v.box)
+    pts = lo + (hi - lo) * np.random.default_rng(5).random((400_000, 3))
+    span = []
+
+    def work():
+        t0 = time.perf_counter()
+        v.reconstruct(pts, "bcc-cwcb", force=True)
+        span.extend((t0, time.perf_counter()))
+
+    t = threading.Thread(target=work)
+    stamps = []
+    t.start()
+    while t.is_alive():
+        stamps.append(time.perf_counter())
+    t.join()
+    # Held, the GIL would stop this thread for the whole call but the moments before it starts
+    # (a switch interval, 5 ms): one gap between its ticks as long as the call.
+    inside = [span[0]] + [x for x in stamps if span[0] < x < span[1]] + [span[1]]
+    gap = max(b - a for a, b in zip(inside, inside[1:]))
+    assert gap < 0.5 * (span[1] - span[0]), (gap, span[1] - span[0])
 
 
 # ---- exceptions: bccvol.Error for data, ValueError for usage, the CLI's messages ----
