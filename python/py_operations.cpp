@@ -297,7 +297,7 @@ pyb::dict eval(const PyVolume& p, const std::string& kernel, const std::optional
         VolumePtr ref = pyb::isinstance<PyVolume>(reference)
                             ? reference.cast<VolumePtr>()
                             : std::make_shared<PyVolume>(PyVolume{read_volume(reference.cast<std::string>()), reference.cast<std::string>()});
-        check_reconstruct(p, k, force, false);  // the CLI's --reference offers no --allow-nonfinite
+        check_reconstruct(p, k, force, allow_nonfinite);
         const Reference r = make_reference(ref->v, ref->name);
         ReferenceOptions o;
         o.margin = margin;
@@ -347,7 +347,7 @@ pyb::dict eval(const PyVolume& p, const std::string& kernel, const std::optional
     return d;
 }
 
-pyb::dict trial_list_row(const PlanResult& p, const PlanOptions& o, std::size_t i) {
+pyb::dict plan_row(const PlanResult& p, const PlanOptions& o, std::size_t i) {
     const PlanRow& r = p.rows[i];
     pyb::list trials;
     for (const PlanTrial& t : r.trials) trials.append(pyb::make_tuple(t.samples, t.error));
@@ -416,7 +416,7 @@ pyb::list plan(const pyb::object& source, double target, const std::string& metr
         p = bcc::plan(src, o);
     }
     pyb::list rows;
-    for (std::size_t i = 0; i < p.rows.size(); ++i) rows.append(trial_list_row(p, o, i));
+    for (std::size_t i = 0; i < p.rows.size(); ++i) rows.append(plan_row(p, o, i));
     return rows;
 }
 
