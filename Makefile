@@ -13,8 +13,11 @@ PACKAGES := build-essential cmake pkg-config python3-imath \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \
-  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev libclang-rt-14-dev
+  python3 python3-matplotlib teem-apps openexr clang libfuzzer-14-dev libclang-rt-14-dev \
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-nibabel
 
+# pybind11-dev, python3-numpy and python3-pytest build and test the Python module (python/);
+# python3-nibabel runs its README example.
 # clang, libfuzzer-14-dev and libclang-rt-14-dev (the sanitizer runtimes) build the libFuzzer
 # targets of `make fuzz` (build-fuzz/ only).
 .PHONY: all deps build test sanitize fuzz demo bench tables clean
@@ -44,8 +47,8 @@ test: build
 # only what the tests run. Any report fails the test that caused it.
 SANITIZE_BUILD ?= build-asan
 # Excluded, with the reasons in docs/testing.md ("Sanitizers"): the paper scripts end to end, the interop
-# tools, a configure, and the one test that needs operator new to throw (ASan's never does).
-SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|build\.configure_clean|vdb: a damaged length field)
+# tools, the Python module, a configure, and the one test that needs operator new to throw (ASan's never does).
+SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|python\.|build\.configure_clean|vdb: a damaged length field)
 # Run with ASan and UBSan but without leak detection (docs/DESIGN.md §8): Mesa made to fail
 # leaks in a driver it has already dlclose()d by exit, so no suppression can name it.
 SANITIZE_NO_LEAKS ?= ^(cli options: a Mesa that crashes|plan times a rendered frame)
