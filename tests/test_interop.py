@@ -196,12 +196,20 @@ def check_nrrd(bccvol, tmp):
               f"{name}: space directions {fields['space directions']}, expected diagonal {step}")
         o = vectors(fields["space origin"])[0]
         check(all(close(o[a], lo[a], 1e-12) for a in range(3)), f"{name}: space origin {o}, expected {lo}")
-        # Reading sets bccvol:source to the NRRD itself; the file keeps the one it was made from.
-        want = {k: v for k, v in info.items() if k.startswith("bccvol:")}
-        want["bccvol:source"] = "function:ml"
+        # Reading sets bccvol:source to the NRRD itself; the file keeps the one it was made from,
+        # each bccvol:NAME entry as the key bccvol_NAME.
+        want = {"bccvol_" + k[7:]: v for k, v in info.items() if k.startswith("bccvol:")}
+        want["bccvol_source"] = "function:ml"
         check(set(kv) == set(want), f"{name}: key/values {sorted(kv)}, expected {sorted(want)}")
         for k, v in want.items():
             check(kv[k] == v, f"{name}: {k}:= {kv[k]!r}, expected {v!r}")
+    # pynrrd 1.x names a header line by what comes before its first ':' and refuses a name
+    # twice ("Duplicate header field"): every line of bccvol's header must have its own.
+    with open(path, "rb") as f:
+        head = f.read().split(b"\n\n", 1)[0].decode("ascii").splitlines()[1:]
+    names = [re.split(r":=?", line, maxsplit=1)[0].strip() for line in head if not line.startswith("#")]
+    check(len(names) == len(set(names)) and "bccvol_coefficients" in names,
+          f"header names as pynrrd splits them: {names}, expected each once, bccvol_coefficients among them")
     mm = dict(line.split(": ", 1) for line in run("teem-unu", "minmax", path).splitlines() if ": " in line)
     check(float(mm["min"]) == info["min"] and float(mm["max"]) == info["max"] and info["min"] < info["max"],
           f"unu minmax {mm}, bccvol info min {info['min']!r} max {info['max']!r}")

@@ -260,6 +260,16 @@ TEST_CASE("NRRD inline raw float", "[io]") {
     CHECK(v.coset[0] == kRamp);
     CHECK(v.at(0, 3, 2, 1) == kRamp.back());
     CHECK(v.meta.at("bccvol:source") == "nrrd:" + (dir / "a.nrrd"));
+    // Both key forms come back as bccvol:NAME: bccvol_NAME (written now) and bccvol:NAME
+    // (written before); other readers' keys stay out.
+    write_file(dir / "k.nrrd", std::string(kRampHeader) +
+                                   "encoding: raw\nendian: little\nbccvol_coefficients:=cc-tricubic\n"
+                                   "bccvol:epsilon:=0.01\nother:=x\n\n" + floats_le(kRamp));
+    const Volume k = read_nrrd(dir / "k.nrrd");
+    CHECK(k.meta.at("bccvol:coefficients") == "cc-tricubic");
+    CHECK(k.meta.at("bccvol:epsilon") == "0.01");
+    CHECK(k.meta.count("other") == 0);
+    CHECK(k.meta.count("bccvol_coefficients") == 0);
 }
 
 TEST_CASE("NRRD detached header with a relative data file, line and byte skip", "[io]") {
@@ -397,6 +407,17 @@ TEST_CASE("write_nrrd and read_nrrd round trip", "[io]") {
     }
     CHECK(r.meta.at("bccvol:coefficients") == v.meta.at("bccvol:coefficients"));
     CHECK(r.meta.at("bccvol:source") == "nrrd:" + (dir / "w.nrrd"));
+    // The bccvol keys are bccvol_NAME: no ':' before the ':=', so pynrrd sees one field a key
+    // (the one other entry, "note", is written as it is named).
+    std::ifstream in(dir / "w.nrrd", std::ios::binary);
+    int keys = 0;
+    for (std::string line; std::getline(in, line) && !line.empty();) {
+        if (line.find(":=") == std::string::npos) continue;
+        ++keys;
+        CHECK((line.rfind("bccvol_", 0) == 0 || line.rfind("note:=", 0) == 0));
+        CHECK(line.find(':') == line.find(":="));
+    }
+    CHECK(keys == int(v.meta.size()));
     CHECK_THROWS_AS(write_nrrd(random_bits_volume(LatticeKind::BCC, "3x3x4", 0, 9), dir / "b.nrrd"), Error);
     CHECK(dir.entries() == 1);
 }

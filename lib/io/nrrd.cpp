@@ -14,6 +14,7 @@
 #include <cstring>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -78,6 +79,19 @@ const std::map<std::string, std::string>& known_fields() {
         {"block size", "block size"}, {"blocksize", "block size"},
     };
     return m;
+}
+
+// The volume's "bccvol:NAME" entries are the NRRD keys "bccvol_NAME": pynrrd splits a header
+// line at its first ':' (so every "bccvol:..." key was its one field "bccvol", and a second
+// one a duplicate it refuses), and ITK and teem take either. Files written before still read.
+std::string nrrd_key(const std::string& meta) {
+    return meta.rfind("bccvol:", 0) == 0 ? "bccvol_" + meta.substr(7) : meta;
+}
+
+std::optional<std::string> meta_key(const std::string& key) {
+    if (key.rfind("bccvol:", 0) == 0) return key;
+    if (key.rfind("bccvol_", 0) == 0) return "bccvol:" + key.substr(7);
+    return std::nullopt;
 }
 
 // NRRD key/value escapes are exactly "\n" and "\\".
@@ -519,7 +533,7 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
     }
     flip_axes(v, flip);
     for (const auto& [key, value] : h.keyvalues)
-        if (key.rfind("bccvol:", 0) == 0) v.meta[key] = value;
+        if (auto meta = meta_key(key)) v.meta[*meta] = value;
     v.meta["bccvol:source"] = "nrrd:" + path;
     return v;
 }
@@ -558,7 +572,7 @@ void write_nrrd(const Volume& v, const std::string& path) {
     std::snprintf(buf, sizeof buf, "space origin: (%.17g,%.17g,%.17g)\n", o[0], o[1], o[2]);
     head += buf;
     head += "encoding: raw\nendian: little\n";
-    for (const auto& [key, value] : v.meta) head += escape(key) + ":=" + escape(value) + "\n";
+    for (const auto& [key, value] : v.meta) head += escape(nrrd_key(key)) + ":=" + escape(value) + "\n";
     head += "\n";
 
     bool ok = std::fwrite(head.data(), 1, head.size(), f.get()) == head.size();
