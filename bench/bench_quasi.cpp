@@ -44,12 +44,14 @@ struct Way {
         }
         PrefilterOptions o;
         o.epsilon = default_epsilon(*kernel);
+        o.boundary = Boundary::Periodic;  // the paper's, whose gain analytic_gain states
         prefilter(v, *kernel, o);
     }
     double analytic_gain(const LatticeSpec& s) const {
         if (quasi) return noise_gain(*quasi);
         PrefilterOptions o;
         o.epsilon = default_epsilon(*kernel);
+        o.boundary = Boundary::Periodic;
         return spectrum_stats(*kernel, s.stored_dims(), o).noise_gain;
     }
 };

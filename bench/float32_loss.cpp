@@ -46,6 +46,7 @@ Loss measure(const Kernel& k, const LatticeSpec& spec, const Function& f, const 
     const Volume samples = resample_function(f, spec, true);
     PrefilterOptions o;
     o.epsilon = r.epsilon = default_epsilon(k);
+    o.boundary = Boundary::Periodic;  // the grid core: over the stored array as it is
     std::vector<RealGrid> c = load_cosets(samples);
     prefilter(k, c, o);
     Volume rounded(spec), residual(spec);

@@ -34,7 +34,7 @@ constexpr std::uint64_t kMaxPoints = 1'000'000'000;
 
 struct EvalArgs {
     VolumeInput input{VolumeUse::Reconstruct};
-    std::string kernel, function = "ml", backend = "cpu", form = "pp", fetch = "nn", at, reference;
+    std::string kernel, function, backend = "cpu", form = "pp", fetch = "nn", at, reference;
     GlArgs gl;
     int profile = 0;
     unsigned long long samples = 100000, seed = 1, points = 0;
@@ -98,6 +98,10 @@ void check_reference_args(const EvalArgs& a) {
     if (a.reference.empty()) {
         for (const CLI::Option* o : {a.margin_opt, a.mask_opt, a.points_opt})
             if (o->count()) throw UsageError(o->get_name() + " is for --reference REF: expected --reference with it");
+        // No silent truth: a statistic against a function nobody named measures nothing asked.
+        if (!a.function_opt->count() && a.at.empty())
+            throw UsageError("eval: expected the truth to measure against, --function F (" + function_names() +
+                             ") or --reference SCAN; given neither");
         return;
     }
     if (a.function_opt->count())
@@ -225,11 +229,11 @@ void run(const EvalArgs& a) {
         const Reference r = make_reference(ref, a.reference);
         return print(reference_report(a, v, k, p, eval_reference(v, k, r, reference_options(a, p))), a.json);
     }
-    const Function& f = find_function(a.function);
     // The points before the volume: a bad line fails before the volume is read.
     const std::vector<Vec3> points = a.at.empty() ? std::vector<Vec3>() : read_points(a.at);
+    if (!a.at.empty()) return print_values(open_volume(a.input, k), k, p.opt.form, points);
+    const Function& f = find_function(a.function);
     const Volume v = open_volume(a.input, k);
-    if (!a.at.empty()) return print_values(v, k, p.opt.form, points);
     if (!p.gl) return print(eval_report(a, v, k, f, p, eval_cpu(v, k, f, p.opt), nullptr), a.json);
     const GlContext context = open_gl(a.gl);
     const EvalResult r = eval_gl(v, k, f, p.opt, p.fetch, shader_library(a.gl));
@@ -244,7 +248,7 @@ void add_eval(CLI::App& app) {
     add_volume_input(*s, a->input, "volume", true);
     s->add_option("-k,--kernel", a->kernel, "kernel: " + kernel_names())->required();
     a->function_opt =
-        s->add_option("-f,--function", a->function, "analytic truth: " + function_names())->capture_default_str();
+        s->add_option("-f,--function", a->function, "analytic truth: " + function_names() + " (this or --reference)");
     a->samples_opt = s->add_option("-n,--samples", a->samples, "random points (--function)")
                        ->capture_default_str()
                        ->check(unsigned_in(1, kMaxPoints, "points"));

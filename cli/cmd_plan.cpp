@@ -31,7 +31,7 @@ struct PlanArgs {
     double target = 0;
     std::string metric = "l2", function = "ml";
     unsigned long long samples = 20000, seed = 1;
-    int pad = 4;
+    int pad = kDefaultPad;
     double max_samples = 16.8e6;
     bool json = false, quiet = false, frame = true;
     GlArgs gl;

@@ -29,7 +29,7 @@ struct ResampleArgs {
     std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter;
     double ratio = 0, total = 0, noise = 0;
     unsigned long long seed = 1;
-    int pad = 0;
+    int pad = kDefaultPad;
     bool quiet = false;
     const CLI::Option *ratio_opt = nullptr, *total_opt = nullptr;
 };

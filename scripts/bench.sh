@@ -41,7 +41,7 @@ trap 'rm -rf "$tmp"' EXIT
   input=$(( $("$bccvol" info "$tmp/bcc203.vdb" --json | python3 "$here/json_get.py" stored) * 4 ))
   for k in $(kernels --where interpolating=false --where lattice=bcc); do
     for p in double single; do
-      python3 "$here/peak_rss.py" --tree --of "$input" "$bccvol" prefilter "$tmp/bcc203.vdb" --kernel "$k" --precision $p -q -o "$tmp/pre.vdb"
+      python3 "$here/peak_rss.py" --tree --of "$input" "$bccvol" prefilter "$tmp/bcc203.vdb" --kernel "$k" --precision $p --boundary periodic -q -o "$tmp/pre.vdb"
     done
   done
   rm -f "$tmp/bcc203.vdb" "$tmp/pre.vdb"

@@ -41,8 +41,8 @@ trap 'rm -rf "$tmp"' EXIT
 # dataset kernel volume iso, one a line.
 "$bccvol" resample --function ml --lattice cc --size 40 --pad 2 -q -o "$tmp/ml-cc.vdb"
 "$bccvol" resample --function ml --lattice bcc --size 28x28x56 --pad 2 -q -o "$tmp/ml-bcc.vdb"
-"$bccvol" prefilter "$tmp/ml-cc.vdb" --kernel cc-tricubic -q -o "$tmp/ml-cc-tricubic.vdb"
-"$bccvol" prefilter "$tmp/ml-bcc.vdb" --kernel bcc-quintic -q -o "$tmp/ml-bcc-quintic.vdb"
+"$bccvol" prefilter "$tmp/ml-cc.vdb" --kernel cc-tricubic --boundary periodic -q -o "$tmp/ml-cc-tricubic.vdb"
+"$bccvol" prefilter "$tmp/ml-bcc.vdb" --kernel bcc-quintic --boundary periodic -q -o "$tmp/ml-bcc-quintic.vdb"
 jobs="$tmp/jobs"
 {
   echo "ml cc-tricubic $tmp/ml-cc-tricubic.vdb 0.5"
@@ -50,9 +50,9 @@ jobs="$tmp/jobs"
 } > "$jobs"
 data=$(ct_head "$data")
 if [ -f "$data" ]; then
-  "$bccvol" prefilter "$data" --kernel cc-tricubic -q -o "$tmp/ct-cc-tricubic.vdb"
+  "$bccvol" prefilter "$data" --kernel cc-tricubic --boundary periodic -q -o "$tmp/ct-cc-tricubic.vdb"
   "$bccvol" resample "$data" --lattice bcc --samples-ratio 1 --kernel cc-trilinear -q -o "$tmp/ct-bcc.vdb"
-  "$bccvol" prefilter "$tmp/ct-bcc.vdb" --kernel bcc-quintic -q -o "$tmp/ct-bcc-quintic.vdb"
+  "$bccvol" prefilter "$tmp/ct-bcc.vdb" --kernel bcc-quintic --boundary periodic -q -o "$tmp/ct-bcc-quintic.vdb"
   echo "ct-head cc-tricubic $tmp/ct-cc-tricubic.vdb 300" >> "$jobs"
   echo "ct-head bcc-quintic $tmp/ct-bcc-quintic.vdb 300" >> "$jobs"
 else

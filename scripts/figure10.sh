@@ -58,7 +58,7 @@ make_volumes() {
   local k
   for k in bcc-quintic bcc-tricubic cc-tricubic; do
     [ "$(by_lattice "$k" cc bcc)" = "$lattice" ] || continue
-    "$b" prefilter "$work/$name.vdb" --kernel "$k" -q -o "$work/$name-$k.vdb"
+    "$b" prefilter "$work/$name.vdb" --kernel "$k" --boundary periodic -q -o "$work/$name-$k.vdb"
   done
 }
 # error_of NAME-KERNEL KERNEL: "rmse psnr" of that volume against the dense scan.
@@ -69,7 +69,7 @@ for filter in point lowpass; do
   make_volumes "bcc-$filter" bcc "$ratio" "$filter"
   make_volumes "cc-$filter" cc "$ratio" "$filter"
 done
-"$b" prefilter "$ct" --kernel cc-tricubic -q -o "$work/dense-cc-tricubic.vdb"
+"$b" prefilter "$ct" --kernel cc-tricubic --boundary periodic -q -o "$work/dense-cc-tricubic.vdb"
 
 view=(--azimuth 90 --elevation 15 --size "$size" --iso "$iso" -q)
 {

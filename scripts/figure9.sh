@@ -78,8 +78,8 @@ print(",".join("%.4f" % x for x in world(sys.argv[3]) + world(sys.argv[2])) + ",
 
 step "resample $(basename "$ct") to BCC (${sizing[*]}), prefilter for bcc-quintic"
 "$b" resample "$ct" --lattice bcc "${sizing[@]}" -q -o "$work/bcc.vdb"
-"$b" prefilter "$work/bcc.vdb" --kernel bcc-quintic -q -o "$work/bcc-quintic.vdb"
-"$b" prefilter "$ct" --kernel cc-tricubic -q -o "$work/dense.vdb"
+"$b" prefilter "$work/bcc.vdb" --kernel bcc-quintic --boundary periodic -q -o "$work/bcc-quintic.vdb"
+"$b" prefilter "$ct" --kernel cc-tricubic --boundary periodic -q -o "$work/dense.vdb"
 set -- $("$b" info "$work/bcc.vdb" --json | python3 "$here/json_get.py" size samples)
 bcc_size=$1 bcc_samples=$2
 

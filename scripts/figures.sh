@@ -60,7 +60,7 @@ while read -r panel kernel coefficients label; do
   src=$(by_lattice "$kernel" "$cc" "$bcc")
   [ "$coefficients" = prefiltered ] && [ -z "${prefiltered[$kernel]:-}" ] || continue
   prefiltered[$kernel]="${src%.vdb}-$kernel.vdb"
-  "$bccvol" prefilter "$src" --kernel "$kernel" -q -o "${prefiltered[$kernel]}"
+  "$bccvol" prefilter "$src" --kernel "$kernel" --boundary periodic -q -o "${prefiltered[$kernel]}"
 done <<< "$panels"
 
 runs="$figs/figures.jsonl.tmp"

@@ -202,7 +202,9 @@ def boundary(runs, o):
                 o.value("boundary", k, name, v, pad=pad, epsilon=rep["epsilon"])
     nbins = len(br[0]["eval"]["profile"])
     o.line("## 3. The boundary: periodic wrap-around (paper §4.2)", "",
-           "The prefilter assumes periodic data. Each prefiltered kernel at its default epsilon, `bccvol eval "
+           "The paper's prefilter assumes periodic data (`bccvol prefilter --boundary periodic`, as this study "
+           "runs it; bccvol's default, clamp, extends the faces first). Each prefiltered kernel at its default "
+           "epsilon, `bccvol eval "
            "--profile %d` (L2 in bins of distance from the nearest face of [-1,1]^3), at pad %s and at pad %d, "
            "the reference: the same points, the prefilter's wrap-around landing in a pad wide enough for it "
            "to have died out. Spread >t: the far edge of the last bin whose L2 differs from the reference's by "

@@ -31,7 +31,7 @@ def main():
                 pre = os.path.join(tmp, k["name"] + ".vdb")
                 run([b, "prefilter", src, "--kernel", k["name"], "-q", "-o", pre])
                 src = pre
-            rows.append(json.loads(run([b, "eval", src, "--kernel", k["name"], "--samples", str(a.samples), "--json"])))
+            rows.append(json.loads(run([b, "eval", src, "--kernel", k["name"], "--function", "ml", "--samples", str(a.samples), "--json"])))
     os.makedirs(a.out, exist_ok=True)
     lib.write_jsonl(os.path.join(a.out, "render_accuracy.jsonl"), rows)
     print("render_accuracy: %d kernels evaluated on the Table 2-3 lattices" % len(rows))

@@ -53,7 +53,7 @@ def main():
                 info = json.loads(lib.run([b, "info", vol, "--json"]))
                 size, samples = info["size"], info["samples"]
                 t["prefilter"] = lib.timed_run([b, "prefilter", vol, "--kernel", k, "-q", "-o", pre])[0] - startup
-                out = lib.run([b, "eval", pre, "--kernel", k, "--samples", "100000", "--json"])
+                out = lib.run([b, "eval", pre, "--kernel", k, "--function", "ml", "--samples", "100000", "--json"])
                 t["eval"] = json.loads(out)["seconds"]
                 if render:
                     out = lib.run([b, "render", pre, "--kernel", k, "--size", image, "--bench", "3", "--json", "-q"])

@@ -86,6 +86,9 @@ emit() {
 }
 vol_for() { by_lattice "$1" "$2/cc.vdb" "$2/bcc.vdb"; }
 report() { "$bccvol" prefilter "$1" --kernel "$2" "${@:3}" --report --json; }
+# The paper's periodic FFT prefilter (bccvol's default extends the faces instead): this study
+# measures what the periodic one does at the boundary.
+fft=(--boundary periodic)
 eval_json() { "$bccvol" eval "$1" --kernel "$2" --function ml --samples "$samples" --seed "$seed" "${@:3}" --json; }
 
 # ---- 1. the alternating example ---------------------------------------------------------
@@ -105,15 +108,15 @@ for k in $bcc_all; do
   alt_run $k "$alt" '"coefficients": "samples"' --force
 done
 for k in $bcc_prefiltered; do
-  "$bccvol" prefilter "$alt" --kernel $k -q -o "$tmp/alt-$k.vdb"  # the default epsilon
-  alt_run $k "$tmp/alt-$k.vdb" "\"coefficients\": \"prefiltered\", \"report\": $(report "$alt" $k)"
+  "$bccvol" prefilter "$alt" --kernel $k "${fft[@]}" -q -o "$tmp/alt-$k.vdb"  # the default epsilon
+  alt_run $k "$tmp/alt-$k.vdb" "\"coefficients\": \"prefiltered\", \"report\": $(report "$alt" $k "${fft[@]}")"
 done
 
 # ---- 2. epsilon and lambda against noise --------------------------------------------------
 sweep_run() {  # kernel sweep-name prefilter-options...; in folder $d at noise $s
   local k=$1 name=$2; shift 2
-  "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k "$@" -q -o "$d/p.vdb"
-  emit sweep "\"sweep\": \"$name\"" "\"sigma\": $s" "\"report\": $(report "$(vol_for $k "$d")" $k "$@")" \
+  "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k "${fft[@]}" "$@" -q -o "$d/p.vdb"
+  emit sweep "\"sweep\": \"$name\"" "\"sigma\": $s" "\"report\": $(report "$(vol_for $k "$d")" $k "${fft[@]}" "$@")" \
     "\"eval\": $(eval_json "$d/p.vdb" $k)"
 }
 quasi_sweep() {  # kernel filter; in folder $d at noise $s
@@ -159,9 +162,9 @@ for pad in 0 4 16; do
   "$bccvol" resample --function ml --lattice cc --size $cc --pad $pad -q -o "$d/cc.vdb"
   "$bccvol" resample --function ml --lattice bcc --size $bcc --pad $pad -q -o "$d/bcc.vdb"
   for k in $prefiltered; do
-    "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k -q -o "$d/p.vdb"
+    "$bccvol" prefilter "$(vol_for $k "$d")" --kernel $k "${fft[@]}" -q -o "$d/p.vdb"
     # lattice_step: bccvol info's step (BCC: of the doubled grid), for the spread in samples.
-    emit boundary "\"pad\": $pad" "\"report\": $(report "$(vol_for $k "$d")" $k)" \
+    emit boundary "\"pad\": $pad" "\"report\": $(report "$(vol_for $k "$d")" $k "${fft[@]}")" \
       "\"eval\": $(eval_json "$d/p.vdb" $k --profile $bins)" \
       "\"lattice_step\": $("$bccvol" info "$d/p.vdb" --json | python3 "$here/json_get.py" step_x)"
   done

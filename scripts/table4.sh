@@ -61,7 +61,7 @@ for pad in $pads; do
     vol=$(by_lattice $k "$out/volumes/ml-cc40-pad$pad.vdb" "$out/volumes/ml-bcc31-pad$pad.vdb")
     pre="$out/volumes/$(basename "$vol" .vdb)-$k.vdb"
     step "prefilter for $k, then eval (pad $pad)"
-    "$bccvol" prefilter "$vol" --kernel $k -q -o "$pre"
+    "$bccvol" prefilter "$vol" --kernel $k --boundary periodic -q -o "$pre"
     "$bccvol" eval "$pre" --kernel $k --function ml --samples "$samples" --seed "$seed" --json >> "$jsonl"
   done
 done

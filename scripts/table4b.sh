@@ -65,7 +65,7 @@ for pad in 0 4; do
     vol=$(by_lattice $k "$ccv" "$bccv")
     pre="$vols/$(basename "$vol" .vdb)-$k.vdb"
     step "prefilter for $k (defaults), then eval (pad $pad)"
-    "$bccvol" prefilter "$vol" --kernel $k -q -o "$pre"
+    "$bccvol" prefilter "$vol" --kernel $k --boundary periodic -q -o "$pre"
     run $k "$pre" "$("$bccvol" info "$pre" --json)" fft
   done
   while read -r k fs; do

@@ -127,6 +127,7 @@ TEST_CASE("bcc-cwcb's BCC prefilter is a periodic CC cubic B-spline prefilter of
     const Kernel& k = find_kernel("bcc-cwcb");
     const Kernel& cc = find_kernel("cc-tricubic");
     PrefilterOptions o;
+    o.boundary = Boundary::Periodic;
     o.epsilon = default_epsilon(k);
     CHECK(o.epsilon == 0);  // nothing to stabilize: exact generalized interpolation
     for (const std::array<int, 3>& d : {std::array<int, 3>{8, 6, 5}, std::array<int, 3>{7, 9, 4}}) {
@@ -138,7 +139,7 @@ TEST_CASE("bcc-cwcb's BCC prefilter is a periodic CC cubic B-spline prefilter of
         for (int c = 0; c < 2; ++c) {
             std::vector<RealGrid> both = random_cosets(d, 59), one;
             one.push_back(std::move(both[c]));
-            prefilter(cc, one, PrefilterOptions{});
+            prefilter(cc, one, PrefilterOptions{0, 0, Boundary::Periodic});
             for (int kk = 0; kk < d[2]; ++kk)
                 for (int j = 0; j < d[1]; ++j)
                     for (int i = 0; i < d[0]; ++i) {
@@ -159,6 +160,7 @@ TEST_CASE("prefiltered bcc-cwcb interpolates the samples through the registry's 
     const Volume f = resample_function(find_function("ml"), spec, true);
     Volume c = f;
     PrefilterOptions o;
+    o.boundary = Boundary::Periodic;
     o.epsilon = default_epsilon(k);
     const SpectrumStats st = prefilter(c, k, o);
     const CosetView cs[2] = {c.view(0), c.view(1)};

@@ -605,6 +605,7 @@ TEST_CASE("prefilter bcc-quartic: refused at epsilon 0, the registry's default e
     const Kernel& k = find_kernel("bcc-quartic");
     CHECK(default_epsilon(k) == 0.01);
     PrefilterOptions none;
+    none.boundary = Boundary::Periodic;
     const SpectrumStats s = spectrum_stats(k, {4, 4, 4}, none);
     CHECK_FALSE(s.admissible);
     CHECK(s.min_g < 1e-15);
@@ -612,7 +613,7 @@ TEST_CASE("prefilter bcc-quartic: refused at epsilon 0, the registry's default e
     REQUIRE(test::bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "b.vdb").code == 0);
     const test::Run refused = test::bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quartic --epsilon 0 -o " + t / "q.vdb");
     CHECK(refused.code == 1);
-    CHECK_THAT(refused.err, Catch::Contains("bcc-quartic: G has a zero at frequency (6,0,0)") &&
+    CHECK_THAT(refused.err, Catch::Contains("bcc-quartic: G has a zero at frequency (26,0,0) of the 52x52x52-periodic") &&
                                 Catch::Contains("expected a kernel with nonzero spectrum, or --epsilon > 0"));
     CHECK(test::lines(refused.err) == 1);
     CHECK(!t.has("q.vdb"));

@@ -63,7 +63,7 @@ TEST_CASE("cli: usage errors exit 2 with the valid choices named", "[cli]") {
     struct Case {
         std::string args, expect;
     } cases[] = {
-        {"eval x.vdb --kernel bcc-cubic", "expected one of: cc-nearest"},
+        {"eval x.vdb --function ml --kernel bcc-cubic", "expected one of: cc-nearest"},
         {"resample --function carp --lattice cc --size 8 -o " + t / "a.vdb", "expected one of: ml"},
         {"resample --function ml --lattice bcc --size 31x31x61 -o " + t / "a.vdb", "even nz"},
         {"resample --function ml --lattice cc --size 0 -o " + t / "a.vdb", "expected 2.."},
@@ -104,12 +104,12 @@ TEST_CASE("cli: bad files and outputs exit 1, one line, no partial output", "[cl
     struct Case {
         std::string args, expect;
     } cases[] = {
-        {"eval " + t / "cc.vdb --kernel bcc-quintic", "expects a bcc lattice"},
+        {"eval " + t / "cc.vdb --function ml --kernel bcc-quintic", "expects a bcc lattice"},
         {"resample " + t / "short.nrrd --lattice bcc --size 4x4x8 -o " + t / "out.vdb", "expected"},
         {"resample " + t / "nan.nrrd --lattice bcc --size 4x4x8 -o " + t / "out.vdb", "non-finite"},
-        {"eval " + t / "cut.vdb --kernel cc-trilinear", "cut.vdb"},
+        {"eval " + t / "cut.vdb --function ml --kernel cc-trilinear", "cut.vdb"},
         {"info " + t / "junk.vdb", "junk.vdb"},
-        {"eval " + t / "missing.vdb --kernel cc-trilinear", "cannot read"},
+        {"eval " + t / "missing.vdb --function ml --kernel cc-trilinear", "cannot read"},
         {"resample --function ml --lattice cc --size 6 -o " + t / "no/such/dir/x.vdb", "cannot write"},
     };
     for (const Case& c : cases) {
@@ -133,22 +133,22 @@ TEST_CASE("cli: eval refuses coefficients that do not belong to the kernel, and 
     TempDir t;
     REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 6x6x12 -q -o " + t / "s.vdb").code == 0);
     REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic -q -o " + t / "q.vdb").code == 0);
-    Run r = bccvol(t, "eval " + t / "s.vdb --kernel bcc-quintic --samples 100");
+    Run r = bccvol(t, "eval " + t / "s.vdb --function ml --kernel bcc-quintic --samples 100");
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Catch::Contains("does not interpolate") && Catch::Contains("bccvol prefilter") &&
                           Catch::Contains("--kernel bcc-quintic"));
     CHECK(lines(r.err) == 1);
-    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-tricubic --samples 100");
+    r = bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-tricubic --samples 100");
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Catch::Contains("holds coefficients for bcc-quintic"));
-    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-linear --samples 100");
+    r = bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-linear --samples 100");
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Catch::Contains("expected samples"));
     // What is allowed: the kernel's own coefficients, samples for an interpolating
     // kernel, and anything with --force.
-    CHECK(bccvol(t, "eval " + t / "q.vdb --kernel bcc-quintic --samples 100").code == 0);
-    CHECK(bccvol(t, "eval " + t / "s.vdb --kernel bcc-linear --samples 100").code == 0);
-    CHECK(bccvol(t, "eval " + t / "s.vdb --kernel bcc-quintic --samples 100 --force").code == 0);
+    CHECK(bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-quintic --samples 100").code == 0);
+    CHECK(bccvol(t, "eval " + t / "s.vdb --function ml --kernel bcc-linear --samples 100").code == 0);
+    CHECK(bccvol(t, "eval " + t / "s.vdb --function ml --kernel bcc-quintic --samples 100 --force").code == 0);
 }
 
 TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[cli][plan]") {
@@ -411,10 +411,10 @@ TEST_CASE("cli: prefilter --method quasi end to end: the library's coefficients,
     r = bccvol(t, "info " + t / "q.vdb --json");
     CHECK_THAT(r.out, Catch::Contains("\"bccvol:prefilter_method\": \"quasi:n8\""));
     // eval takes the kernel's own coefficients, however made: no --force.
-    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-quintic --samples 2000 --json");
+    r = bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-quintic --samples 2000 --json");
     CHECK(r.code == 0);
     CHECK_THAT(r.out, Catch::Contains("\"coefficients\": \"bcc-quintic\""));
-    r = bccvol(t, "eval " + t / "q.vdb --kernel bcc-tricubic --samples 100");
+    r = bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-tricubic --samples 100");
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Catch::Contains("holds coefficients for bcc-quintic"));
     // Coefficients are not filtered again unless --force; another filter by name.

@@ -53,7 +53,7 @@ TEST_CASE("cli options: non-finite and out-of-range numbers are refused with the
     const std::string render = "render " + cc + " --kernel cc-trilinear" + out;
     const std::string resample = "resample --function ml --lattice cc --size 8 -q -o " + t / "out.vdb";
     const std::string prefilter = "prefilter " + t / "b.vdb --kernel bcc-quintic -q -o " + t / "out.vdb";
-    const std::string eval = "eval " + cc + " --kernel cc-trilinear";
+    const std::string eval = "eval " + cc + " --function ml --kernel cc-trilinear";
     const std::string plan = "plan --target-error 1e-3 --no-frame -q";
     const std::string lookat = " --lookat 0,-3,2,0,0,0";
     check_refusals(t,

@@ -109,6 +109,13 @@ TEST_CASE("cli: eval --reference refusals", "[cli][reference]") {
         CHECK(lines(r.err) == 1);
         CHECK(r.out.empty());
     }
+    // Neither truth: no silent Marschner-Lobb.
+    const Run r = bccvol(t, "eval " + t / "in.vdb --kernel bcc-linear --json");
+    CHECK(r.code == 2);
+    CHECK_THAT(r.err, Catch::Contains("expected the truth to measure against, --function F (") &&
+                          Catch::Contains(") or --reference SCAN; given neither"));
+    CHECK(lines(r.err) == 1);
+    CHECK(r.out.empty());
 }
 
 TEST_CASE("cli: plan --reference on a small synthetic scan", "[cli][plan][reference]") {

@@ -104,7 +104,7 @@ TEST_CASE("eval profile: the bins add up to the whole, and pad 0 error sits at t
     EvalResult r[2];
     for (int pad : {0, 4}) {
         Volume v = resample_function(ramp, parse_lattice_size(LatticeKind::CC, "20", Box{}, pad), true);
-        prefilter(v, k, PrefilterOptions{});
+        prefilter(v, k, PrefilterOptions{0, 0, Boundary::Periodic});
         r[pad / 4] = eval_cpu(v, k, ramp, o);
     }
     for (const EvalResult& e : r) {
@@ -134,19 +134,19 @@ TEST_CASE("eval profile: the bins add up to the whole, and pad 0 error sits at t
 TEST_CASE("cli: eval --profile adds a table and a JSON list", "[eval]") {
     Folder t;
     REQUIRE(sh("resample --function ml --lattice cc --size 12 -q -o " + t / "c.vdb").code == 0);
-    Shell r = sh("eval " + t / "c.vdb --kernel cc-trilinear --samples 3000 --profile 6 --json");
+    Shell r = sh("eval " + t / "c.vdb --function ml --kernel cc-trilinear --samples 3000 --profile 6 --json");
     REQUIRE(r.code == 0);
     CHECK_THAT(r.out, Catch::Contains("\"l2_mean\"") && Catch::Contains("\"profile\": [{\"distance_lo\": 0, "));
     CHECK(count(r.out, "\"distance_hi\"") == 6);
     for (const char* key : {"\"distance_lo\"", "\"points\"", "\"l1_mean\""}) CHECK(count(r.out, key) >= 6);
-    r = sh("eval " + t / "c.vdb --kernel cc-trilinear --samples 3000 --profile 4");
+    r = sh("eval " + t / "c.vdb --function ml --kernel cc-trilinear --samples 3000 --profile 4");
     REQUIRE(r.code == 0);
     CHECK_THAT(r.out, Catch::Contains("nearest face") && Catch::Contains("[ 0.7500,  1.0000)"));
-    r = sh("eval " + t / "c.vdb --kernel cc-trilinear --profile 0 --samples 100");
+    r = sh("eval " + t / "c.vdb --function ml --kernel cc-trilinear --profile 0 --samples 100");
     CHECK(r.code == 0);
     CHECK_THAT(r.out, !Catch::Contains("nearest face"));
-    CHECK(sh("eval " + t / "c.vdb --kernel cc-trilinear --profile -2").code == 2);
-    r = sh("eval " + t / "c.vdb --kernel cc-trilinear --profile 4 --backend gl");
+    CHECK(sh("eval " + t / "c.vdb --function ml --kernel cc-trilinear --profile -2").code == 2);
+    r = sh("eval " + t / "c.vdb --function ml --kernel cc-trilinear --profile 4 --backend gl");
     CHECK(r.code == 2);
     CHECK_THAT(r.out, Catch::Contains("expected --backend cpu"));
 }

@@ -122,8 +122,8 @@ TEST_CASE("eval --reference on a scan of ML agrees with eval --function within t
         Volume in_d = resample_volume(scan, find_kernel("cc-trilinear"), spec, true);
         Volume in_f = resample_function(ml, spec, true);
         if (c.prefilter) {
-            prefilter(in_d, k, PrefilterOptions{});
-            prefilter(in_f, k, PrefilterOptions{});
+            prefilter(in_d, k, PrefilterOptions{0, 0, Boundary::Periodic});
+            prefilter(in_f, k, PrefilterOptions{0, 0, Boundary::Periodic});
         }
         ReferenceOptions ro;
         ro.margin = h / 2;
@@ -268,7 +268,7 @@ TEST_CASE("eval_reference refuses a reference that is not a cc scan of samples c
     const Volume bcc = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "4x4x8", ml.box, 0), true);
     CHECK_THROWS_WITH(make_reference(bcc, "b.vdb"), Catch::Contains("expected a cc volume"));
     Volume coeffs = in;
-    prefilter(coeffs, find_kernel("cc-tricubic"), PrefilterOptions{});
+    prefilter(coeffs, find_kernel("cc-tricubic"), PrefilterOptions{0, 0, Boundary::Periodic});
     CHECK_THROWS_WITH(make_reference(coeffs, "q.vdb"), Catch::Contains("holds coefficients for cc-tricubic") &&
                                                           Catch::Contains("expected samples"));
     Volume nan = in;

@@ -258,11 +258,11 @@ TEST_CASE("gl: bccvol eval --backend gl and bccvol info --gl", "[gl][cli]") {
     const std::string vol = t.path + "/b.vdb";
     REQUIRE(bccvol("resample --function ml --lattice bcc --size 8x8x16 --pad 2 -o " + vol + " -q", out) == 0);
     // Usage errors come before any context is made.
-    CHECK(bccvol("eval " + vol + " --kernel bcc-nearest --backend gl --fetch lin", out) == 2);
+    CHECK(bccvol("eval " + vol + " --function ml --kernel bcc-nearest --backend gl --fetch lin", out) == 2);
     CHECK_THAT(out, Catch::Contains("n.a."));
-    CHECK(bccvol("eval " + vol + " --kernel bcc-linear --fetch lin", out) == 2);
+    CHECK(bccvol("eval " + vol + " --function ml --kernel bcc-linear --fetch lin", out) == 2);
     CHECK_THAT(out, Catch::Contains("expected --backend gl"));
-    CHECK(bccvol("eval " + vol + " --kernel bcc-linear --backend gl --gl glx", out) == 2);
+    CHECK(bccvol("eval " + vol + " --function ml --kernel bcc-linear --backend gl --gl glx", out) == 2);
     CHECK(bccvol("info", out) == 2);
     CHECK_THAT(out, Catch::Contains("expected either a volume file or --gl"));
     with_context(GlBackend::Auto, [&](const GlInfo& info) {
@@ -271,11 +271,11 @@ TEST_CASE("gl: bccvol eval --backend gl and bccvol info --gl", "[gl][cli]") {
         CHECK(bccvol("info --gl=osmesa --json", out) == 0);
         CHECK_THAT(out, Catch::Contains("\"gl_path\": \"osmesa\""));
         for (const char* fetch : {"nn", "lin"}) {
-            CHECK(bccvol("eval " + vol + " --kernel bcc-tricubic --backend gl --fetch " + fetch + " --json --force", out) ==
+            CHECK(bccvol("eval " + vol + " --function ml --kernel bcc-tricubic --backend gl --fetch " + fetch + " --json --force", out) ==
                   0);
             CHECK_THAT(out, Catch::Contains(std::string("\"fetch\": \"") + fetch + "\""));
             // A box spline too: LIN on the coset textures, NN on the interleaved one.
-            CHECK(bccvol("eval " + vol + " --kernel bcc-linear --backend gl --fetch " + fetch + " --json --force", out) ==
+            CHECK(bccvol("eval " + vol + " --function ml --kernel bcc-linear --backend gl --fetch " + fetch + " --json --force", out) ==
                   0);
             CHECK_THAT(out, Catch::Contains("\"backend\": \"gl\"") && Catch::Contains("\"l1_mean\"") &&
                                 Catch::Contains(std::string("\"fetch\": \"") + fetch + "\"") &&

@@ -118,9 +118,11 @@ TEST_CASE("the default epsilon is nonzero exactly where the spectrum has a zero"
         const std::array<int, 3> dims = k.lattice == LatticeKind::CC ? std::array<int, 3>{8, 8, 8}
                                                                      : std::array<int, 3>{4, 4, 4};
         PrefilterOptions none;
+        none.boundary = Boundary::Periodic;
         const bool singular = !spectrum_stats(k, dims, none).admissible;
         CHECK(singular == (k.default_epsilon > 0));
         PrefilterOptions def;
+        def.boundary = Boundary::Periodic;
         def.epsilon = default_epsilon(k);
         CHECK(def.epsilon == k.default_epsilon);
         CHECK(spectrum_stats(k, dims, def).admissible);

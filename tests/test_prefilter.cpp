@@ -209,6 +209,7 @@ TEST_CASE("the sheared BCC grid: its CC DFT is the BCC DFT, and the Volume path 
             if (k.interpolating || k.lattice != LatticeKind::BCC) continue;
             INFO(k.name);
             PrefilterOptions o;
+            o.boundary = Boundary::Periodic;
             o.epsilon = default_epsilon(k);
             std::vector<RealGrid> g = copy_of(f);
             prefilter(k, g, o);
@@ -285,6 +286,7 @@ TEST_CASE("prefilter then reconstruct returns the samples at every lattice point
         }
         std::vector<RealGrid> coef = copy_of(f);
         PrefilterOptions o;
+        o.boundary = Boundary::Periodic;
         o.lambda = c.lambda;
         prefilter(k, coef, o);
         CHECK(periodic_residual(k, coef, f) < 1e-10);
@@ -298,7 +300,7 @@ TEST_CASE("the float volume path interpolates through the registry's pp-form", "
         const LatticeSpec spec = parse_lattice_size(k.lattice, k.lattice == LatticeKind::BCC ? "8x7x12" : "11", Box{}, 1);
         const Volume f = resample_function(find_function("ml"), spec, true);
         Volume c = f;
-        const SpectrumStats st = prefilter(c, k, PrefilterOptions{});
+        const SpectrumStats st = prefilter(c, k, PrefilterOptions{0, 0, Boundary::Periodic});
         CHECK(c.meta.at("bccvol:coefficients") == name);
         CHECK(c.meta.at("bccvol:source") == "function:ml");
         // The coefficients' periodic extension, so that every stored sample is checked.
@@ -345,6 +347,7 @@ TEST_CASE("epsilon > 0 breaks interpolation by exactly eps G(0) / (G + eps G(0))
     for (double eps : {0.01, 0.05}) {
         INFO("epsilon " << eps);
         PrefilterOptions o;
+        o.boundary = Boundary::Periodic;
         o.epsilon = eps;
         const std::array<int, 3> xi{2, 1, 1};
         std::vector<RealGrid> f = random_grids(k.lattice, d, 1);
@@ -409,6 +412,7 @@ TEST_CASE("the paper's coset-alternating example: box splines oscillate, BCC B-s
         Volume v = alt;
         if (c.prefiltered) {
             PrefilterOptions o;
+            o.boundary = Boundary::Periodic;
             o.epsilon = default_epsilon(k);
             prefilter(v, k, o);
         }
@@ -432,6 +436,7 @@ TEST_CASE("no stabilizer on a kernel with a spectral zero: one-line error with m
         CHECK(default_epsilon(k) == 0.01);
         std::vector<RealGrid> g = random_grids(k.lattice, {4, 4, 4}, 1);
         PrefilterOptions o;  // epsilon 0, lambda 0
+        o.boundary = Boundary::Periodic;
         CHECK_THROWS_WITH(prefilter(k, g, o), Catch::Contains(std::string(name) + ": G has a zero at frequency (4,0,0)") &&
                                                   Catch::Contains("min |G| = ") && Catch::Contains("--epsilon > 0"));
         const SpectrumStats s = spectrum_stats(k, {4, 4, 4}, o);
@@ -449,7 +454,7 @@ TEST_CASE("no stabilizer on a kernel with a spectral zero: one-line error with m
 TEST_CASE("report numbers: min/max |G|, condition and white-noise gain", "[prefilter]") {
     const Kernel& k = find_kernel("cc-tricubic");
     // Separable: G = prod_a (2/3 + cos(theta_a) / 3), smallest (1/3)^3 at Nyquist.
-    const SpectrumStats s = spectrum_stats(k, {8, 8, 8}, PrefilterOptions{});
+    const SpectrumStats s = spectrum_stats(k, {8, 8, 8}, PrefilterOptions{0, 0, Boundary::Periodic});
     CHECK(s.min_g == Approx(1.0 / 27));
     CHECK(s.min_g_at == std::array<int, 3>{4, 4, 4});
     CHECK(s.max_g == Approx(1.0));
@@ -470,6 +475,7 @@ TEST_CASE("CC mirror boundaries: the recursive prefilter interpolates and differ
     const std::vector<RealGrid> f = random_grids(LatticeKind::CC, d, 7);
     std::vector<RealGrid> c = copy_of(f);
     PrefilterOptions o;
+    o.boundary = Boundary::Periodic;
     o.boundary = Boundary::Mirror;
     prefilter(k, c, o);
     auto mirror = [](int i, int n) {
@@ -491,7 +497,7 @@ TEST_CASE("CC mirror boundaries: the recursive prefilter interpolates and differ
     const std::vector<RealGrid> g = random_grids(LatticeKind::CC, n, 8);
     std::vector<RealGrid> cm = copy_of(g), cp = copy_of(g);
     prefilter(k, cm, o);
-    prefilter(k, cp, PrefilterOptions{});
+    prefilter(k, cp, PrefilterOptions{0, 0, Boundary::Periodic});
     std::vector<double> by_distance(16, 0.0);
     for_each_sample(LatticeKind::CC, n, [&](int, int i, int j, int kk, const std::array<int, 3>&) {
         const int dist = std::min({i, j, kk, n[0] - 1 - i, n[1] - 1 - j, n[2] - 1 - kk});
@@ -522,11 +528,11 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     CHECK(q.meta.at("bccvol:coefficients") == "bcc-quintic");
     CHECK(q.meta.at("bccvol:epsilon") == "0");
     CHECK(q.meta.at("bccvol:lambda") == "0");
-    CHECK(q.meta.at("bccvol:boundary") == "periodic");
+    CHECK(q.meta.at("bccvol:boundary") == "clamp");  // the default
     CHECK(q.meta.at("bccvol:source") == "function:ml");
     CHECK_THAT(q.meta.at("bccvol:command"), Catch::Contains("prefilter"));
     for (const char* key : {"bccvol:min_G", "bccvol:max_G", "bccvol:condition"}) CHECK(std::atof(q.meta.at(key).c_str()) > 0);
-    CHECK(bccvol(t, "eval " + t / "q.vdb --kernel bcc-quintic --samples 1000").code == 0);
+    CHECK(bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-quintic --samples 1000").code == 0);
 
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-tricubic -q -o " + t / "t.vdb");
     REQUIRE(r.code == 0);
@@ -638,7 +644,7 @@ TEST_CASE("cli prefilter refusals: one line, the right exit code, nothing writte
         int code;
         std::string expect;
     } cases[] = {
-        {"prefilter " + b + " --kernel bcc-tricubic --epsilon 0" + out, 1, "G has a zero at frequency (6,0,0)"},
+        {"prefilter " + b + " --kernel bcc-tricubic --epsilon 0" + out, 1, "G has a zero at frequency (26,0,0) of the 52x52x52"},
         {"prefilter " + b + " --kernel bcc-trilinear --epsilon 0" + out, 1, "min |G| = "},
         {"prefilter " + t / "q.vdb --kernel bcc-quintic" + out, 1, "holds coefficients for 'bcc-quintic'"},
         {"prefilter " + b + " --kernel cc-tricubic" + out, 1, "expects a cc lattice"},
@@ -648,7 +654,7 @@ TEST_CASE("cli prefilter refusals: one line, the right exit code, nothing writte
         {"prefilter " + b + " --kernel bcc-quintic --epsilon -0.1" + out, 2, "--epsilon: expected a finite number >= 0"},
         {"prefilter " + b + " --kernel bcc-quintic --lambda -1" + out, 2, "--lambda: expected a finite number >= 0"},
         {"prefilter " + b + " --kernel bcc-quintic --boundary mirror" + out, 2, "expected --kernel cc-tricubic"},
-        {"prefilter " + b + " --kernel bcc-quintic --boundary wrap" + out, 2, "expected periodic or mirror"},
+        {"prefilter " + b + " --kernel bcc-quintic --boundary wrap" + out, 2, "expected clamp, periodic or mirror"},
         {"prefilter " + b + " --kernel bcc-quintic", 2, "--output is required"},
         {"prefilter " + b + " --kernel bcc-quintic --report" + out, 2, "--report writes nothing"},
         {"prefilter " + b + " --kernel bcc-quintic --json" + out, 2, "--json goes with --report"},

@@ -77,6 +77,7 @@ TEST_CASE("single-precision prefilter == double within 8 u times the condition n
         // Odd and even dims: FFTW's half spectrum and the BCC Nyquist rows both ways.
         for (const std::array<int, 3> d : {std::array<int, 3>{12, 10, 9}, std::array<int, 3>{7, 8, 6}}) {
             PrefilterOptions o;
+            o.boundary = Boundary::Periodic;
             o.epsilon = default_epsilon(k);
             const Difference r = single_vs_double(k, d, o);
             INFO("dims " << d[0] << "x" << d[1] << "x" << d[2] << ": max rel " << r.max_rel << " = "
@@ -87,6 +88,7 @@ TEST_CASE("single-precision prefilter == double within 8 u times the condition n
         }
         if (k.mirror_boundary) {
             PrefilterOptions o;
+            o.boundary = Boundary::Periodic;
             o.boundary = Boundary::Mirror;
             const Difference r = single_vs_double(k, {12, 10, 9}, o);
             INFO("mirror: max rel " << r.max_rel << ", condition " << r.condition);
@@ -105,6 +107,7 @@ TEST_CASE("the Volume path prefilters in the precision asked for and records it"
         const Volume f = resample_function(find_function("ml"), spec, true);
         Volume vd = f, vs = f;
         PrefilterOptions o;
+        o.boundary = Boundary::Periodic;
         o.epsilon = default_epsilon(k);
         const SpectrumStats sd = prefilter(vd, k, o);
         o.precision = Precision::Single;
@@ -165,6 +168,7 @@ TEST_CASE("a grid of external samples transforms them in place of its own rows",
         worst = std::max(worst, std::fabs(samples[i] / double(ext.size()) - original[i]));
     CHECK(worst < 1e-6);
     PrefilterOptions mirror;
+    mirror.boundary = Boundary::Periodic;
     mirror.boundary = Boundary::Mirror;
     std::vector<RealGridF> g;
     g.emplace_back(d, samples.data());
@@ -191,10 +195,11 @@ TEST_CASE("cli: prefilter --precision: recorded, shown by info, the trait by def
             CHECK(v.meta.at("bccvol:prefilter_precision") == to_string(p));
             // The CLI is the library, in that precision.
             Volume lib = read_vdb(in);
-            PrefilterOptions o;
+            PrefilterOptions o;  // the default boundary, as the CLI's
             o.epsilon = default_epsilon(k);
             o.precision = p;
             prefilter(lib, k, o);
+            CHECK(v.spec == lib.spec);
             for (int c = 0; c < v.spec.coset_count(); ++c) CHECK(v.coset[c] == lib.coset[c]);
             CHECK_THAT(bccvol(t, "info " + t / "p.vdb").out,
                        Catch::Contains(std::string("coefficients  ") + k.name + " (fft, " + to_string(p) + " precision)"));

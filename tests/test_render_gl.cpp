@@ -80,6 +80,7 @@ Volume sphere_volume(const Kernel& k) {
     Volume v = resample_function(find_function("sphere"), spec, true);
     if (!k.interpolating) {
         PrefilterOptions o;
+        o.boundary = Boundary::Periodic;
         o.epsilon = default_epsilon(k);
         prefilter(v, k, o);
     }

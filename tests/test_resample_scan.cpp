@@ -70,7 +70,7 @@ TEST_CASE("the coefficient rule: own coefficients as stored, another kernel's re
 
     // Coefficients for the kernel itself: reconstructed as they are, not prefiltered again.
     Volume coef = samples;
-    prefilter(coef, cubic, PrefilterOptions{});
+    prefilter(coef, cubic, PrefilterOptions{0, 0, Boundary::Periodic});
     const Volume own = resample_volume(coef, cubic, target, point);
     CHECK(max_difference(own, resample_volume(coef, cubic, target, true)) == 0);
     CHECK(own.meta.at("bccvol:reconstruction") == "cc-tricubic coefficients as stored");

@@ -89,6 +89,7 @@ Volume spikes_volume(const Kernel& k) {
 Volume coefficients_for(Volume v, const Kernel& k) {
     if (!k.interpolating) {
         PrefilterOptions o;
+        o.boundary = Boundary::Periodic;
         o.epsilon = default_epsilon(k);
         prefilter(v, k, o);
     }

@@ -575,8 +575,9 @@ TEST_CASE("cli: --max-memory is one global option, before or after the command",
     CHECK(p.code == 1);
     CHECK_THAT(p.err, Catch::Contains("prefilter 64x64x64: needs") && Catch::Contains("--max-memory is 3.0 MiB"));
     CHECK(!t.has("p.vdb"));
-    CHECK(bccvol(t, "prefilter " + (t / "a.vdb") + " --kernel cc-tricubic --precision single -q -o " + (t / "p.vdb") +
-                        " --max-memory 3M").code == 0);
+    // Periodic: the default clamp boundary also holds its extension (84^3 samples).
+    CHECK(bccvol(t, "prefilter " + (t / "a.vdb") + " --kernel cc-tricubic --precision single --boundary periodic -q -o " +
+                        (t / "p.vdb") + " --max-memory 3M").code == 0);
     for (const char* bad : {"0", "-5G", "nan", "lots", "1e400"}) {
         const bcc::test::Run r = bccvol(t, std::string("info --max-memory ") + bad + " " + (t / "a.vdb"));
         INFO(bad);

@@ -19,7 +19,7 @@ struct PlanOptions {
     ErrorMetric metric = ErrorMetric::L2;
     std::uint64_t eval_samples = 20000;  // plan(Function): random points per evaluation
     std::uint64_t seed = 1;              // plan(Function): their seed
-    int pad = 4;
+    int pad = kDefaultPad;
     double max_samples = 16.8e6;  // the largest lattice tried (about 256^3)
     int bisections = 4;           // between the last miss and the first hit
     bool quiet = true;

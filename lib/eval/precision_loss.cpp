@@ -24,6 +24,7 @@ std::vector<PrecisionLoss> table4_precision_loss(const Kernel& k, std::uint64_t 
             Volume v = samples_vol;
             PrefilterOptions o;
             o.epsilon = default_epsilon(k);
+            o.boundary = Boundary::Periodic;  // Table 4's filter, as scripts/table4.sh pins it
             o.precision = p;
             prefilter(v, k, o);
             const EvalResult e = eval_cpu(v, k, ml, eo);

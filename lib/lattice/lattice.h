@@ -27,6 +27,11 @@ struct Box {
     static Box parse(const std::string& s);  // 6 numbers, lo < hi on every axis
 };
 
+// The padding resample and plan give a lattice when the user names none, so that what plan
+// measures is what resample makes. 0: the prefilter's default clamp boundary keeps the faces
+// exact without it (docs/DESIGN.md §5), and padding costs samples a user did not ask for.
+constexpr int kDefaultPad = 0;
+
 struct LatticeSpec {
     LatticeKind kind = LatticeKind::CC;
     std::array<int, 3> size{0, 0, 0};  // CC: samples per axis; BCC: paper nx, ny, nz

@@ -19,7 +19,13 @@
 
 namespace bcc {
 
-const char* to_string(Boundary b) { return b == Boundary::Mirror ? "mirror" : "periodic"; }
+const char* to_string(Boundary b) {
+    switch (b) {
+        case Boundary::Mirror: return "mirror";
+        case Boundary::Periodic: return "periodic";
+        default: return "clamp";
+    }
+}
 
 const char* to_string(Method m) { return m == Method::Quasi ? "quasi" : "fft"; }
 
@@ -30,10 +36,60 @@ Method parse_method(const std::string& s) {
 }
 
 Boundary parse_boundary(const std::string& s) {
+    if (s == "clamp") return Boundary::Clamp;
     if (s == "periodic") return Boundary::Periodic;
     if (s == "mirror") return Boundary::Mirror;
-    throw UsageError("unknown boundary '" + s + "' (expected periodic or mirror)");
+    throw UsageError("unknown boundary '" + s + "' (expected clamp, periodic or mirror)");
 }
+
+int coefficient_reach(const Kernel& k) {
+    const double per_coset = k.lattice == LatticeKind::BCC ? 2.0 : 1.0;
+    return int(std::ceil(k.support_radius / per_coset));
+}
+
+int prefilter_extension(const Kernel& k) { return coefficient_reach(k) + 8; }
+
+Volume extended(const Volume& src, int extra) {
+    // Clamped, not reflected through the edge (2 f(e) - f(e + t), which continues a linear
+    // trend): on the CT head a cut through bone at the bottom face reflected into values
+    // 390 HU below the scan's minimum, and the round trip's RMSE grew 5% (docs/results/
+    // 2026-12-25-faces.md).
+    LatticeSpec s = src.spec;
+    s.pad += extra;
+    Volume out(s);
+    out.meta = src.meta;
+    const auto d = s.stored_dims();
+    const int p = s.pad;
+    for (int c = 0; c < s.coset_count(); ++c) {
+        const CosetView v = src.view(c);
+        tbb::parallel_for(tbb::blocked_range<int>(-p, d[2] - p), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = -p; j < d[1] - p; ++j)
+                    for (int i = -p; i < d[0] - p; ++i) out.at(c, i, j, k) = float(v(i, j, k));
+        });
+    }
+    return out;
+}
+
+namespace {
+
+// The inner `pad` samples of padding of w, whose padding is at least that.
+Volume cropped(const Volume& w, int pad) {
+    LatticeSpec s = w.spec;
+    s.pad = pad;
+    Volume out(s);
+    out.meta = w.meta;
+    const auto d = s.stored_dims();
+    for (int c = 0; c < s.coset_count(); ++c)
+        tbb::parallel_for(tbb::blocked_range<int>(-pad, d[2] - pad), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = -pad; j < d[1] - pad; ++j)
+                    for (int i = -pad; i < d[0] - pad; ++i) out.at(c, i, j, k) = w.at(c, i, j, k);
+        });
+    return out;
+}
+
+}  // namespace
 
 namespace {
 
@@ -156,6 +212,9 @@ void apply_sheared(const Kernel& k, const SpectrumStats& st, const PrefilterOpti
 
 template <class T>
 SpectrumStats prefilter_grids(const Kernel& k, std::vector<RealGridT<T>>& cosets, const PrefilterOptions& o) {
+    if (o.boundary == Boundary::Clamp)
+        throw Error("prefilter: the grid core filters the grids as given, expected Boundary::Periodic or Mirror "
+                    "(the Volume overload extends them for Boundary::Clamp)");
     const int expected = k.lattice == LatticeKind::BCC ? 2 : 1;
     if (int(cosets.size()) != expected)
         throw Error(std::string("prefilter: kernel '") + k.name + "' expects " + std::to_string(expected) +
@@ -222,7 +281,8 @@ static std::string mirror_kernels() {
 void validate(const Kernel& k, const PrefilterOptions& o) {
     if (o.method == Method::Quasi) {
         quasi_filter_for(k, o.filter);  // throws for a kernel without it
-        if (o.epsilon != 0 || o.lambda != 0 || o.boundary != Boundary::Periodic)
+        // The quasi filter clamps past the edge by its nature (§5): the default boundary only.
+        if (o.epsilon != 0 || o.lambda != 0 || o.boundary != Boundary::Clamp)
             throw UsageError("--method quasi is a fixed local filter; --epsilon, --lambda and --boundary go with "
                              "--method fft");
         return;
@@ -234,7 +294,8 @@ void validate(const Kernel& k, const PrefilterOptions& o) {
         throw UsageError("--lambda: expected a finite number >= 0, given " + num(o.lambda));
     if (o.boundary == Boundary::Mirror && !k.mirror_boundary)
         throw UsageError("--boundary mirror: the recursive filter is the cubic B-spline's; expected --kernel " +
-                         mirror_kernels() + ", given " + std::string(k.name));
+                         mirror_kernels() + ", given " + std::string(k.name) +
+                         " (the default, clamp, keeps the faces for every kernel)");
     if (o.boundary == Boundary::Mirror && (o.epsilon > 0 || o.lambda > 0))
         throw UsageError("--boundary mirror is the exact recursive inverse; expected --epsilon 0 and --lambda 0");
 }
@@ -255,6 +316,7 @@ SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, co
     SpectrumStats st;
     std::array<int, 3> freqs = dims;  // coset frequencies per axis
     for (int a = 0; a < 3; ++a) {
+        if (o.boundary == Boundary::Clamp) freqs[a] = dims[a] + 2 * prefilter_extension(k);
         if (o.boundary == Boundary::Mirror) freqs[a] = std::max(1, 2 * (dims[a] - 1));
         st.period[a] = k.lattice == LatticeKind::BCC ? 2 * freqs[a] : freqs[a];
     }
@@ -307,6 +369,27 @@ SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const P
 
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     check_lattice(k, v.spec, "the volume");
+    if (o.boundary == Boundary::Clamp && o.method == Method::Fft) {
+        // Refuse on the options, the spectrum and the memory while v is still whole.
+        require_admissible(k, spectrum_stats(k, v.spec.stored_dims(), o), o);
+        LatticeSpec ext = v.spec;
+        ext.pad += prefilter_extension(k);
+        const double per_sample = prefilter_bytes_per_sample(o.precision);
+        require_memory(per_sample * double(ext.stored_count()), "prefilter " + v.spec.size_string(),
+                       num(per_sample, "%.1f") + " B a sample of the clamped extension: the float volume and its " +
+                           to_string(o.precision) + " working copy");
+        // The periodic filter over the clamped extension, then only the padding the box's
+        // reconstruction reads: the seam and its decay stay outside the data.
+        const int keep = std::max(v.spec.pad, coefficient_reach(k));
+        Volume w = extended(v, prefilter_extension(k));
+        v = Volume();  // the extension replaces it: one float volume held, not two
+        PrefilterOptions periodic = o;
+        periodic.boundary = Boundary::Periodic;
+        const SpectrumStats st = prefilter(w, k, periodic);
+        v = cropped(w, keep);
+        v.meta["bccvol:boundary"] = to_string(Boundary::Clamp);
+        return st;
+    }
     // Fail on the options and the spectrum before the working copy is allocated.
     const SpectrumStats st = spectrum_stats(k, v.spec.stored_dims(), o);
     require_admissible(k, st, o);

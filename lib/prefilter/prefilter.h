@@ -1,10 +1,13 @@
 #pragma once
 // Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; docs/DESIGN.md §5): the
 // coefficients c with sum_k c_k K(x_j - k) = f_j at every stored sample, padding included,
-// so that reconstructing c with K interpolates f. Periodic boundaries over the stored array
-// (C = F / G with the lattice's DFT; with --pad the wrap-around error lands in the pad), or,
-// for the cubic B-spline, mirror boundaries by the recursive filter. In double or single
-// precision (PrefilterOptions::precision; the kernel's default is its registry trait).
+// so that reconstructing c with K interpolates f. By default (Boundary::Clamp) the samples
+// are first extended past every face by their edge value, so that the periodic FFT's seam
+// (C = F / G with the lattice's DFT) falls outside the data instead of wrapping each face
+// into the opposite one; Boundary::Periodic is the paper's filter over the stored array as
+// it is (with --pad the wrap-around error lands in the pad); Boundary::Mirror, for the cubic
+// B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
+// the kernel's default is its registry trait).
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 #include <prefilter/real_grid.h>
@@ -15,9 +18,21 @@
 
 namespace bcc {
 
-enum class Boundary { Periodic, Mirror };
+enum class Boundary { Clamp, Periodic, Mirror };
 const char* to_string(Boundary b);
-Boundary parse_boundary(const std::string& s);  // "periodic" | "mirror", else UsageError
+Boundary parse_boundary(const std::string& s);  // "clamp" | "periodic" | "mirror", else UsageError
+
+// Boundary::Clamp: samples of the working copy beyond the stored ones on every side, per
+// coset, clamped to the edge (docs/DESIGN.md §2): the kernel's support in coset samples, so
+// that reconstructing at a stored sample never reaches the clamp, plus 8 for the seam, whose
+// effect on the coefficients decays geometrically (for the cubic B-spline by 0.268 a sample,
+// 2.6e-5 after 8). resample's in-run prefilter extends by the same.
+int prefilter_extension(const Kernel& k);
+// The padding Boundary::Clamp keeps of that extension (at least the volume's own): the
+// coefficients that reconstruction anywhere in the box reads, the support in coset samples.
+int coefficient_reach(const Kernel& k);
+// v with `extra` more samples of padding on every side, clamped to its edge per coset.
+Volume extended(const Volume& v, int extra);
 
 // fft: generalized interpolation, below (the default). quasi: one pass of a short filter
 // for the kernels whose registry row names one (quasi.h); epsilon, lambda and the boundary
@@ -32,7 +47,7 @@ Method parse_method(const std::string& s);  // else UsageError
 struct PrefilterOptions {
     double epsilon = 0;
     double lambda = 0;
-    Boundary boundary = Boundary::Periodic;
+    Boundary boundary = Boundary::Clamp;
     bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
     Method method = Method::Fft;
     const char* filter = "";  // quasi: one of the kernel's quasi_filters (quasi_filter.h); "" = its default
@@ -58,8 +73,9 @@ Precision default_precision(const Kernel& k);
 void validate(const Kernel& k, const PrefilterOptions& o);
 
 // The spectrum of the problem the prefilter solves, over all its frequencies: periodic,
-// the stored dims (BCC: doubled grid, twice the coset dims); mirror, the period 2(n-1) of
-// the whole-sample symmetric extension. Frequencies are integers modulo `period`.
+// the stored dims (BCC: doubled grid, twice the coset dims); clamp, those dims extended by
+// prefilter_extension on every side; mirror, the period 2(n-1) of the whole-sample
+// symmetric extension. Frequencies are integers modulo `period`.
 struct SpectrumStats {
     std::array<int, 3> period{0, 0, 0};
     double g0 = 0;                  // G(0)
@@ -84,14 +100,18 @@ void require_admissible(const Kernel& k, const SpectrumStats& s, const Prefilter
 
 // The core, in the grids' precision (double or float; o.precision is not read): cosets[c]
 // holds coset c's stored samples (x fastest, padding included) and is overwritten by its
-// coefficients. Throws before any work when the options are invalid or the spectrum has a
+// coefficients. Periodic or mirror over the grids as given: Boundary::Clamp, which grows
+// the array, is the Volume overload's (an Error here). Throws before any work when the options are invalid or the spectrum has a
 // zero that nothing stabilizes. The FFT method only (this, spectrum_stats and the Volume
 // overload refuse Method::Quasi: quasi.h). G and the stabilized inverse are computed in
 // double either way; only the transforms and the working copy are in the grids' type.
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o);
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const PrefilterOptions& o);
 
-// The float volume in place, through the core in o.precision; records bccvol:coefficients
+// The float volume in place, through the core in o.precision; with Boundary::Clamp the
+// result keeps max(pad, coefficient_reach(k)) samples of padding, the coefficients beyond
+// the faces that reconstruction in the box reads (so the faces interpolate exactly). Records
+// bccvol:coefficients
 // (the kernel's name), bccvol:prefilter_method (fft), bccvol:prefilter_precision (double |
 // single), bccvol:epsilon, bccvol:lambda, bccvol:boundary, bccvol:min_G, bccvol:max_G,
 // bccvol:condition and bccvol:noise_gain, and keeps every other entry.

@@ -34,39 +34,12 @@ Filter default_filter(const LatticeSpec& source, const LatticeSpec& target) {
     return sample_density(target) < sample_density(source) * (1 - 1e-9) ? Filter::Lowpass : Filter::Point;
 }
 
-int prefilter_extension(const Kernel& k) {
-    // The support in coset samples, so that reconstructing at a stored sample never reaches
-    // the clamp; plus 8 for the seam: the coefficients' response to it decays
-    // geometrically (for the cubic B-spline by 0.268 a sample, 2.6e-5 after 8).
-    const double per_coset = k.lattice == LatticeKind::BCC ? 2.0 : 1.0;
-    return int(std::ceil(k.support_radius / per_coset)) + 8;
-}
-
 namespace {
 
 std::string number(double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", x);
     return b;
-}
-
-// src with `extra` more samples of padding on every side, clamped to its edge per coset.
-Volume extended(const Volume& src, int extra) {
-    LatticeSpec s = src.spec;
-    s.pad += extra;
-    Volume out(s);
-    out.meta = src.meta;
-    const auto d = s.stored_dims();
-    const int p = s.pad;
-    for (int c = 0; c < s.coset_count(); ++c) {
-        const CosetView v = src.view(c);
-        tbb::parallel_for(tbb::blocked_range<int>(-p, d[2] - p), [&](const tbb::blocked_range<int>& r) {
-            for (int k = r.begin(); k != r.end(); ++k)
-                for (int j = -p; j < d[1] - p; ++j)
-                    for (int i = -p; i < d[0] - p; ++i) out.at(c, i, j, k) = float(v(i, j, k));
-        });
-    }
-    return out;
 }
 
 }  // namespace
@@ -107,6 +80,9 @@ Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, c
         PrefilterOptions po;
         po.epsilon = default_epsilon(k);
         po.quiet = o.quiet;
+        // The clamp boundary, extended here and kept whole: a padded target reads beyond the
+        // coefficients the library's Boundary::Clamp would keep.
+        po.boundary = Boundary::Periodic;
         src = extended(src, prefilter_extension(k));
         prefilter(src, k, po);
         reconstruction = "prefiltered for " + std::string(k.name) + " (epsilon " + number(po.epsilon) + ")";

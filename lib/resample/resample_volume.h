@@ -4,8 +4,8 @@
 // kernel's reconstruction is sampled at the target's positions:
 //   - low-passes the source to the target's Nyquist zone (Filter::Lowpass; lowpass.h),
 //   - prefilters samples for a kernel that does not interpolate (the library prefilter
-//     with the kernel's default epsilon and the periodic boundary, as `bccvol prefilter`
-//     does), so that resampling onto the source's own lattice returns the source.
+//     with the kernel's default epsilon over the clamped extension, as `bccvol prefilter`
+//     does by default), so that resampling onto the source's own lattice returns the source.
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 
@@ -36,10 +36,5 @@ struct ResampleOptions {
 // chain of what was done), bccvol:filter and bccvol:reconstruction (docs/DESIGN.md §3).
 // src is taken by value: the steps work in it, so a caller that moves it in saves a copy.
 Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, const ResampleOptions& o);
-
-// Samples of the prefilter's working copy beyond the source's stored samples on every side,
-// per coset (clamped to the edge, docs/DESIGN.md §2): the periodic prefilter's seam lands
-// there, so every stored sample is interpolated exactly.
-int prefilter_extension(const Kernel& k);
 
 }  // namespace bcc
