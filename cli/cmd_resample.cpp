@@ -1,4 +1,5 @@
 // bccvol resample (INPUT [--kernel K] [--filter point|lowpass] [--force] | --function F | --pattern P)
+//                 [--filter least-squares --for K [--margin M] [--mask-above V] [--dense N]]
 //                 --lattice cc|bcc (--size S | --samples-ratio R | --total-samples N) [--pad P]
 //                 [--noise SIGMA --seed S] -o OUT.vdb
 #include "commands.h"
@@ -9,6 +10,7 @@
 #include <io/format.h>
 #include <io/volume_file.h>
 #include <kernels/kernel.h>
+#include <resample/least_squares.h>
 #include <resample/resample.h>
 #include <resample/resample_volume.h>
 #include <util/error.h>
@@ -26,12 +28,16 @@ constexpr double kMaxNoise = 1e36;
 
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
-    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter;
-    double ratio = 0, total = 0, noise = 0;
+    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter, for_kernel;
+    double ratio = 0, total = 0, noise = 0, margin = 0, mask_above = 0;
+    int dense = 4, max_iterations = LeastSquaresOptions{}.max_iterations;
+    double tolerance = LeastSquaresOptions{}.tolerance;
     unsigned long long seed = 1;
     int pad = 0;
     bool quiet = false;
-    const CLI::Option *ratio_opt = nullptr, *total_opt = nullptr;
+    const CLI::Option *ratio_opt = nullptr, *total_opt = nullptr, *margin_opt = nullptr, *mask_opt = nullptr,
+                      *dense_opt = nullptr;
+    bool least_squares() const { return filter == "least-squares"; }
 };
 
 void check_args(const ResampleArgs& a, LatticeKind kind) {
@@ -42,7 +48,19 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
         throw UsageError("resample: expected exactly one of --size, --samples-ratio or --total-samples");
     if (ratio && a.input.path.empty())
         throw UsageError("--samples-ratio is relative to a source volume; for --function or --pattern give --size or --total-samples");
-    if (!a.filter.empty() && parse_filter(a.filter) == Filter::Lowpass && a.input.path.empty())
+    if (a.least_squares()) {
+        if (a.for_kernel.empty())
+            throw UsageError("--filter least-squares: expected --for K, the kernel whose coefficients to fit");
+        if (!a.pattern.empty()) throw UsageError("--filter least-squares is for a volume or function source, not --pattern");
+        if (a.dense_opt->count() && a.function.empty())
+            throw UsageError("--dense is for a --function source (a volume source is fitted at its own grid points)");
+        if (a.input.force) throw UsageError("--force does not apply to --filter least-squares (it fits the samples)");
+    } else {
+        for (const CLI::Option* o : {a.margin_opt, a.mask_opt, a.dense_opt})
+            if (o->count()) throw UsageError(o->get_name() + " is for --filter least-squares");
+        if (!a.for_kernel.empty()) throw UsageError("--for is for --filter least-squares");
+    }
+    if (!a.filter.empty() && !a.least_squares() && parse_filter(a.filter) == Filter::Lowpass && a.input.path.empty())
         throw UsageError("--filter lowpass is for a volume source: a function or pattern is sampled at every target "
                          "position as it is (expected --filter point or none)");
     check_output(a.output, kind);  // fail before the work, not after
@@ -63,13 +81,22 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
             throw UsageError("unknown pattern '" + a.pattern + "' (expected coset-alternating)");
         return coset_alternating(target_spec(a, kind, box_or(a, Box{}), 0));
     }
+    LeastSquaresOptions lo;
+    if (a.margin_opt->count()) lo.margin = a.margin;
+    if (a.mask_opt->count()) lo.mask_above = a.mask_above;
+    lo.max_iterations = a.max_iterations;
+    lo.tolerance = a.tolerance;
     if (!a.function.empty()) {
         const Function& f = find_function(a.function);
+        if (a.least_squares())
+            return least_squares_function(f, find_kernel(a.for_kernel), target_spec(a, kind, box_or(a, f.box), 0), a.dense,
+                                          lo, nullptr);
         return resample_function(f, target_spec(a, kind, box_or(a, f.box), 0), a.quiet);
     }
     const Kernel& k = find_kernel(a.kernel);
     Volume src = open_volume(a.input, k);
     const LatticeSpec spec = target_spec(a, kind, box_or(a, src.spec.box), double(src.spec.sample_count()));
+    if (a.least_squares()) return least_squares_volume(src, k, find_kernel(a.for_kernel), spec, lo, a.input.path, nullptr);
     ResampleOptions o;
     o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
     o.force = a.input.force;
@@ -88,7 +115,7 @@ void run(const ResampleArgs& a) {
         // limit could still overflow, and no file gets an Inf it was not asked for.
         if (!a.input.allow_nonfinite) check_finite(out, a.output, "--noise " + number_text(a.noise) + " took samples past the float range");
     }
-    out.meta["bccvol:coefficients"] = "samples";
+    if (!a.least_squares()) out.meta["bccvol:coefficients"] = "samples";
     write_output(out, a.output);
     if (a.quiet) return;
     std::fprintf(stderr, "wrote %s: %s %s, %llu samples (%llu stored with pad %d)\n", a.output.c_str(),
@@ -128,7 +155,29 @@ void add_resample(CLI::App& app) {
                   "volume source: point (sample the reconstruction) or lowpass (first remove what the target's "
                   "Nyquist zone cannot hold); default lowpass when the target has fewer samples per unit volume "
                   "than the source, else point")
-        ->type_name("point|lowpass");
+        ->type_name("point|lowpass|least-squares");
+    s->add_option("--for", a->for_kernel,
+                  "--filter least-squares: the kernel on the target lattice whose coefficients minimise the squared "
+                  "error at the source's grid points in eval --reference's region: " + kernel_names());
+    a->margin_opt = s->add_option("--margin", a->margin,
+                                  "--filter least-squares: world distance cut from every face of the target's box "
+                                  "(default: as eval --reference, the kernel's support plus one source spacing; 0 for a function)")
+                        ->check(real_in(0, Bound::Closed, 0, Bound::None, "world units"));
+    a->mask_opt = s->add_option("--mask-above", a->mask_above,
+                                "--filter least-squares: fit only source points whose value is >= V (as eval --reference)")
+                      ->type_name("V");
+    a->dense_opt = s->add_option("--dense", a->dense,
+                                 "--filter least-squares with --function: fit its samples on a cc grid N times the "
+                                 "target's resolution per axis")
+                       ->capture_default_str()
+                       ->check(integer_in(1, 16, "per axis"));
+    s->add_option("--max-iterations", a->max_iterations, "--filter least-squares: the conjugate gradients' iteration cap")
+        ->capture_default_str()
+        ->check(integer_in(0, 100000, "iterations"));
+    s->add_option("--tolerance", a->tolerance,
+                  "--filter least-squares: stop when the normal equations' residual is this fraction of |A^T b|")
+        ->capture_default_str()
+        ->check(real_in(0, Bound::Open, 1, Bound::Open));
     s->add_option("--box", a->box, "world box 'x0 y0 z0 x1 y1 z1' (default: the function's, the source's, or -1..1 for a pattern)");
     s->add_option("--noise", a->noise, "add Gaussian white noise of this standard deviation to every sample")
         ->check(real_in(0, Bound::Closed, kMaxNoise, Bound::Closed));

@@ -1,0 +1,506 @@
+#include <eval/reference_error.h>
+#include <functions/function.h>
+#include <prefilter/prefilter.h>
+#include <prefilter/real_grid.h>
+#include <resample/resample.h>
+#include <resample/resample_volume.h>
+#include <resample/least_squares.h>
+#include <resample/nyquist_zone.h>
+#include <util/error.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+namespace bcc {
+
+namespace {
+
+std::string number(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", x);
+    return b;
+}
+
+int ceil_int(double x) { return int(std::ceil(x)); }
+int floor_int_(double x) { return int(std::floor(x)); }
+
+// Fixed-size chunks summed in order: the same doubles for any thread count.
+constexpr std::size_t kChunk = 1 << 14;
+
+template <class F>
+double deterministic_sum(std::size_t n, F&& term) {
+    const std::size_t chunks = (n + kChunk - 1) / kChunk;
+    std::vector<double> part(chunks, 0.0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t c = r.begin(); c != r.end(); ++c) {
+            double s = 0;
+            const std::size_t end = std::min(n, (c + 1) * kChunk);
+            for (std::size_t i = c * kChunk; i < end; ++i) s += term(i);
+            part[c] = s;
+        }
+    });
+    double s = 0;
+    for (double x : part) s += x;
+    return s;
+}
+
+template <class F>
+void parallel_each(std::size_t n, F&& f) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kChunk), [&](const tbb::blocked_range<std::size_t>& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+    });
+}
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+    return deterministic_sum(a.size(), [&](std::size_t i) { return a[i] * b[i]; });
+}
+
+}  // namespace
+
+LeastSquaresProblem::LeastSquaresProblem(const Volume& scan, const Kernel& k, const LatticeSpec& target,
+                                         const LeastSquaresOptions& o, const std::string& scan_name)
+    : k_(&k), target_(target) {
+    check_lattice(k, target, "the target");
+    if (scan.coefficients() != "samples")
+        throw Error("least squares: '" + scan_name + "' holds coefficients for " + scan.coefficients() +
+                    ", expected samples (the data to fit)");
+    if (scan.spec.kind == LatticeKind::CC) check_covers(scan.spec, target, scan_name);
+    if (o.margin && !(*o.margin >= 0 && std::isfinite(*o.margin)))
+        throw UsageError("--margin: expected a world distance >= 0, given " + number(*o.margin));
+    default_margin_ = !o.margin;
+    margin_ = o.margin ? *o.margin : bcc::default_margin(k, target, scan.spec);
+    region_ = inner_box(target.box, margin_);
+
+    const Vec3 sstep = scan.spec.step();
+    const auto sd = scan.spec.coset_dims();
+    const int sp = scan.spec.pad;
+    const double cstep = scan.spec.kind == LatticeKind::BCC ? 2.0 : 1.0;
+    for (int c = 0; c < scan.spec.coset_count(); ++c) {
+        PointGrid g;
+        g.origin = scan.spec.sample_world(c, 0, 0, 0);
+        int last[3];
+        for (int a = 0; a < 3; ++a) {
+            g.step[a] = cstep * sstep[a];
+            // As reference_points: lattice-exact in index space, a face on a point keeps it.
+            const double t0 = (region_.lo[a] - g.origin[a]) / g.step[a], t1 = (region_.hi[a] - g.origin[a]) / g.step[a];
+            g.first[a] = std::max(-sp, ceil_int(t0 - 1e-9));
+            last[a] = std::min(sd[a] - 1 + sp, floor_int_(t1 + 1e-9));
+            g.dims[a] = std::max(0, last[a] - g.first[a] + 1);
+        }
+        const std::size_t n = std::size_t(g.dims[0]) * g.dims[1] * g.dims[2];
+        if (n == 0) continue;
+        g.value.resize(n);
+        g.used.resize(n);
+        std::size_t s = 0;
+        for (int kk = 0; kk < g.dims[2]; ++kk)
+            for (int jj = 0; jj < g.dims[1]; ++jj)
+                for (int ii = 0; ii < g.dims[0]; ++ii, ++s) {
+                    const float v = scan.at(c, g.first[0] + ii, g.first[1] + jj, g.first[2] + kk);
+                    g.value[s] = v;
+                    g.used[s] = !o.mask_above || v >= *o.mask_above;
+                    used_points_ += g.used[s];
+                }
+        g.offset = slots_;
+        slots_ += n;
+        grids_.push_back(std::move(g));
+    }
+    if (used_points_ == 0)
+        throw Error("least squares: no grid point of '" + scan_name + "' inside the target's box less the margin " +
+                    number(margin_) + (o.mask_above ? " with a value >= the mask" : "") +
+                    "; expected at least one (a smaller --margin?)");
+
+    // Lattice coordinates of every grid index; then the pad that holds every tap of every
+    // region point, so that no tap reaches the evaluator's clamp (the products would then
+    // not be each other's transpose).
+    const Vec3 tstep = target.step();
+    const double R = k.support_radius;
+    std::array<int, 3> tap_lo{0, 0, 0}, tap_hi{0, 0, 0};
+    bool any = false;
+    for (const PointGrid& g : grids_) {
+        std::array<std::vector<double>, 3> lat;
+        for (int a = 0; a < 3; ++a) {
+            lat[a].resize(g.dims[a]);
+            for (int n = 0; n < g.dims[a]; ++n)
+                lat[a][n] = (g.origin[a] + double(g.first[a] + n) * g.step[a] - target.box.lo[a]) / tstep[a];
+            const int lo = ceil_int(lat[a].front() - R) - 1, hi = floor_int_(lat[a].back() + R) + 1;
+            tap_lo[a] = any ? std::min(tap_lo[a], lo) : lo;
+            tap_hi[a] = any ? std::max(tap_hi[a], hi) : hi;
+        }
+        any = true;
+        lat_.push_back(std::move(lat));
+    }
+    const auto td = target.coset_dims();
+    int pad = target.pad;
+    for (int a = 0; a < 3; ++a) {
+        int lo = tap_lo[a], hi = tap_hi[a];
+        if (target.kind == LatticeKind::BCC) {  // coset index of doubled-grid coordinate u: floor(u / 2)
+            lo = floor_int_(lo / 2.0);
+            hi = floor_int_(hi / 2.0);
+        }
+        pad = std::max({pad, -lo, hi - (td[a] - 1)});
+    }
+    target_.pad = pad;
+    validate_spec(target_);
+    unknowns_ = target_.stored_count();
+    if (k.points == 1) {
+        // One lattice point per evaluation, and which one at a tie is the evaluator's rule
+        // (the kernel's value says 1 on both sides of a Voronoi face): read it from the
+        // evaluator, with each coefficient's own index as its value, 12 bits in one volume and
+        // the rest in another (both exact in float below 2^36 coefficients).
+        std::vector<double> hi(unknowns_), lo(unknowns_), a, b;
+        for (std::size_t i = 0; i < unknowns_; ++i) hi[i] = double(i >> 12), lo[i] = double(i & 4095);
+        forward(hi, a);
+        forward(lo, b);
+        nearest_.resize(slots_);
+        for (std::size_t s = 0; s < slots_; ++s) nearest_[s] = (std::uint64_t(a[s]) << 12) + std::uint64_t(b[s]);
+    }
+    // A target denser than the source has more unknowns than the points that fix them: the
+    // fit is underdetermined, and point sampling of the reconstruction is the conversion.
+    if (sample_density(target) > sample_density(scan.spec) * (1 + 1e-9))
+        throw Error("least squares: the target " + std::string(to_string(target.kind)) + " " + target.size_string() +
+                    " is denser than '" + scan_name + "' (" + std::string(to_string(scan.spec.kind)) + " " +
+                    scan.spec.size_string() + "): more unknowns than points; expected a coarser target, or --filter point");
+}
+
+template <class Visit>
+void LeastSquaresProblem::for_each_tap(int g, int i, int j, int k, Visit&& visit) const {
+    if (!nearest_.empty()) {
+        const PointGrid& G = grids_[g];
+        return visit(nearest_[G.offset + (std::size_t(k) * G.dims[1] + j) * G.dims[0] + i], 1.0);
+    }
+    const Vec3 q{lat_[g][0][i], lat_[g][1][j], lat_[g][2][k]};
+    const double R = k_->support_radius;
+    const auto d = target_.stored_dims();
+    const int p = target_.pad;
+    const KernelFn value = k_->value;
+    int lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = ceil_int(q[a] - R) - 1;  // one spare each side: the test below decides
+        hi[a] = floor_int_(q[a] + R) + 1;
+    }
+    auto inside = [&](double a, double b, double c) { return std::fabs(a) <= R && std::fabs(b) <= R && std::fabs(c) <= R; };
+    if (target_.kind == LatticeKind::CC) {
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) {
+                    const double dx = q[0] - x, dy = q[1] - y, dz = q[2] - z;
+                    if (!inside(dx, dy, dz)) continue;
+                    const double w = value({dx, dy, dz});
+                    if (w != 0) visit((std::size_t(z + p) * d[1] + std::size_t(y + p)) * d[0] + std::size_t(x + p), w);
+                }
+        return;
+    }
+    const std::size_t per = std::size_t(d[0]) * d[1] * d[2];
+    for (int c = 0; c < 2; ++c) {
+        int s[3];
+        for (int a = 0; a < 3; ++a) s[a] = lo[a] + ((lo[a] - c) & 1);  // first coordinate of parity c
+        for (int w = s[2]; w <= hi[2]; w += 2)
+            for (int v = s[1]; v <= hi[1]; v += 2)
+                for (int u = s[0]; u <= hi[0]; u += 2) {
+                    const double du = q[0] - u, dv = q[1] - v, dw = q[2] - w;
+                    if (!inside(du, dv, dw)) continue;
+                    const double wt = value({du, dv, dw});
+                    if (wt == 0) continue;
+                    const int x = (u - c) >> 1, y = (v - c) >> 1, z = (w - c) >> 1;
+                    visit(c * per + (std::size_t(z + p) * d[1] + std::size_t(y + p)) * d[0] + std::size_t(x + p), wt);
+                }
+    }
+}
+
+void LeastSquaresProblem::forward(const std::vector<double>& c, std::vector<double>& out) const {
+    out.assign(slots_, 0.0);
+    // The kernel's block evaluator reads float coefficients: c = hi + lo with hi = float(c)
+    // and lo = float(c - hi) carries c to about 2^-48, and the reconstruction is linear, so
+    // two evaluations give K's reconstruction from the double c (to the evaluator's 1e-12).
+    Volume hi(target_), lo(target_);
+    std::size_t s0 = 0;
+    for (int cs = 0; cs < target_.coset_count(); ++cs)
+        for (std::size_t i = 0; i < hi.coset[cs].size(); ++i, ++s0) {
+            hi.coset[cs][i] = float(c[s0]);
+            lo.coset[cs][i] = float(c[s0] - double(hi.coset[cs][i]));
+        }
+    CosetView vh[2], vl[2];
+    for (int cs = 0; cs < target_.coset_count(); ++cs) vh[cs] = hi.view(cs), vl[cs] = lo.view(cs);
+    const BlockEvaluator block = block_evaluator(*k_, Form::PP);
+    constexpr int kB = 64;
+    for (int g = 0; g < int(grids_.size()); ++g) {
+        const PointGrid& G = grids_[g];
+        const auto& lat = lat_[g];
+        tbb::parallel_for(tbb::blocked_range<int>(0, G.dims[2], 1), [&](const tbb::blocked_range<int>& r) {
+            double y[kB], z[kB], a[kB], b[kB];
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = 0; j < G.dims[1]; ++j) {
+                    std::fill(y, y + kB, lat[1][j]);
+                    std::fill(z, z + kB, lat[2][k]);
+                    const std::size_t row = (std::size_t(k) * G.dims[1] + j) * G.dims[0];
+                    for (int i0 = 0; i0 < G.dims[0]; i0 += kB) {
+                        const int m = std::min(kB, G.dims[0] - i0);
+                        block(vh, lat[0].data() + i0, y, z, std::size_t(m), a);
+                        block(vl, lat[0].data() + i0, y, z, std::size_t(m), b);
+                        for (int i = 0; i < m; ++i) {
+                            const std::size_t s = row + i0 + i;
+                            out[G.offset + s] = G.used[s] ? a[i] + b[i] : 0.0;
+                        }
+                    }
+                }
+        });
+    }
+}
+
+template <bool Square>
+void LeastSquaresProblem::scatter(const std::vector<double>& r, std::vector<double>& out) const {
+    out.assign(unknowns_, 0.0);
+    // Slabs of point rows (z) at least W lattice units thick, W beyond the taps' reach of
+    // two points in one slab; the even slabs touch disjoint coefficients, then the odd ones:
+    // each slab adds its points in order, so the sums do not depend on the threads.
+    const double W = 2 * k_->support_radius + 2;
+    for (int g = 0; g < int(grids_.size()); ++g) {
+        const PointGrid& G = grids_[g];
+        const auto& zl = lat_[g][2];
+        std::vector<int> starts{0};
+        for (int k = 1; k < G.dims[2]; ++k)
+            if (zl[k] - zl[starts.back()] >= W) starts.push_back(k);
+        starts.push_back(G.dims[2]);
+        const int slabs = int(starts.size()) - 1;
+        for (int colour = 0; colour < 2; ++colour) {
+            const int count = (slabs - colour + 1) / 2;
+            tbb::parallel_for(tbb::blocked_range<int>(0, std::max(0, count), 1), [&](const tbb::blocked_range<int>& rr) {
+                for (int q = rr.begin(); q != rr.end(); ++q) {
+                    const int sl = 2 * q + colour;
+                    for (int k = starts[sl]; k < starts[sl + 1]; ++k)
+                        for (int j = 0; j < G.dims[1]; ++j)
+                            for (int i = 0; i < G.dims[0]; ++i) {
+                                const std::size_t s = (std::size_t(k) * G.dims[1] + j) * G.dims[0] + i;
+                                if (!G.used[s]) continue;
+                                const double ri = Square ? 1.0 : r[G.offset + s];
+                                if (ri == 0) continue;
+                                for_each_tap(g, i, j, k, [&](std::size_t idx, double w) { out[idx] += Square ? w * w : ri * w; });
+                            }
+                }
+            });
+        }
+    }
+}
+
+void LeastSquaresProblem::adjoint(const std::vector<double>& r, std::vector<double>& out) const { scatter<false>(r, out); }
+
+std::vector<double> LeastSquaresProblem::gram_diagonal() const {
+    std::vector<double> out;
+    scatter<true>({}, out);
+    return out;
+}
+
+std::vector<double> LeastSquaresProblem::data() const {
+    std::vector<double> b(slots_, 0.0);
+    for (const PointGrid& g : grids_)
+        for (std::size_t s = 0; s < g.value.size(); ++s) b[g.offset + s] = g.used[s] ? g.value[s] : 0.0;
+    return b;
+}
+
+std::vector<double> LeastSquaresProblem::flatten(const Volume& v) const {
+    if (!(v.spec == target_)) throw Error("least squares: the initial coefficients are not on the problem's target");
+    std::vector<double> c;
+    c.reserve(unknowns_);
+    for (int k = 0; k < target_.coset_count(); ++k) c.insert(c.end(), v.coset[k].begin(), v.coset[k].end());
+    return c;
+}
+
+Volume LeastSquaresProblem::to_volume(const std::vector<double>& c) const {
+    Volume v(target_);
+    std::size_t s = 0;
+    for (int k = 0; k < target_.coset_count(); ++k)
+        for (float& x : v.coset[k]) x = float(c[s++]);
+    return v;
+}
+
+LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o) {
+    const std::size_t n = P.unknowns();
+    const std::vector<double> c0 = P.flatten(initial), b = P.data();
+    std::vector<double> atb;
+    P.adjoint(b, atb);
+    const double atb_norm = std::sqrt(dot(atb, atb));
+    const std::vector<double> diag = P.gram_diagonal();
+    double dmax = 0;
+    for (double x : diag) dmax = std::max(dmax, x);
+    if (!(dmax > 0)) dmax = 1;
+    std::vector<double> lam(n), scale_s(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        lam[i] = (diag[i] < 0.5 * dmax ? o.weak : o.floor) * dmax;
+        scale_s[i] = 1.0 / std::sqrt(diag[i] + lam[i]);
+    }
+    const bool spectral = o.preconditioner == LeastSquaresOptions::Preconditioner::Spectrum;
+    const Kernel& k = P.kernel();
+    const LatticeSpec& t = P.target();
+    const auto dims = t.stored_dims();
+    const std::size_t per = std::size_t(dims[0]) * dims[1] * dims[2];
+    PrefilterOptions po;
+    po.epsilon = default_epsilon(k);
+    po.precision = Precision::Double;
+    // x <- P x: K's periodic prefilter of the coefficient array, in double.
+    auto inverse_spectrum = [&](std::vector<double>& x) {
+        std::vector<RealGrid> g;
+        for (int c = 0; c < t.coset_count(); ++c) {
+            g.emplace_back(dims, RealGrid::Uninitialized{});
+            for (int kk = 0; kk < dims[2]; ++kk)
+                for (int j = 0; j < dims[1]; ++j)
+                    for (int i = 0; i < dims[0]; ++i) g[c](i, j, kk) = x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i];
+        }
+        prefilter(k, g, po);
+        for (int c = 0; c < t.coset_count(); ++c)
+            for (int kk = 0; kk < dims[2]; ++kk)
+                for (int j = 0; j < dims[1]; ++j)
+                    for (int i = 0; i < dims[0]; ++i) x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i] = g[c](i, j, kk);
+    };
+    std::vector<double> tmp(n);
+    auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
+        if (!spectral) {
+            parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * scale_s[i] * r[i]; });
+            return;
+        }
+        parallel_each(n, [&](std::size_t i) { tmp[i] = scale_s[i] * r[i]; });
+        inverse_spectrum(tmp);
+        inverse_spectrum(tmp);
+        parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * tmp[i]; });
+    };
+
+    // The normal residual at c0 + d: A^T (b - A (c0 + d)) - lambda d.
+    std::vector<double> ax, res(P.slots());
+    auto normal_residual = [&](const std::vector<double>& d, std::vector<double>& out, double* sse) {
+        std::vector<double> c(n);
+        parallel_each(n, [&](std::size_t i) { c[i] = c0[i] + d[i]; });
+        P.forward(c, ax);
+        parallel_each(res.size(), [&](std::size_t i) { res[i] = b[i] - ax[i]; });
+        if (sse) *sse = dot(res, res);
+        P.adjoint(res, out);
+        parallel_each(n, [&](std::size_t i) { out[i] -= lam[i] * d[i]; });
+    };
+
+    LeastSquaresResult R;
+    std::vector<double> d(n, 0.0), r, z(n), p(n), np(n);
+    normal_residual(d, r, nullptr);
+    const double scale = atb_norm > 0 ? atb_norm : 1.0;
+    double rnorm = std::sqrt(dot(r, r));
+    R.initial_residual = rnorm / scale;
+    precondition(r, z);
+    p = z;
+    double rz = dot(r, z);
+    int it = 0;
+    std::vector<double> ap;
+    while (rnorm > o.tolerance * scale && it < o.max_iterations) {
+        P.forward(p, ap);
+        P.adjoint(ap, np);
+        parallel_each(n, [&](std::size_t i) { np[i] += lam[i] * p[i]; });
+        const double pnp = dot(p, np);
+        if (!(pnp > 0)) break;
+        const double alpha = rz / pnp;
+        parallel_each(n, [&](std::size_t i) {
+            d[i] += alpha * p[i];
+            r[i] -= alpha * np[i];
+        });
+        precondition(r, z);
+        ++it;
+        rnorm = std::sqrt(dot(r, r));
+        const double rz_new = dot(r, z);
+        const double beta = rz_new / rz;
+        rz = rz_new;
+        parallel_each(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
+    }
+    // The recurrence drifts from the true residual by rounding: report the true one.
+    double sse = 0;
+    normal_residual(d, r, &sse);
+    R.residual = std::sqrt(dot(r, r)) / scale;
+    R.iterations = it;
+    R.rmse = std::sqrt(sse / double(P.points()));
+    R.exact.resize(n);
+    parallel_each(n, [&](std::size_t i) { R.exact[i] = c0[i] + d[i]; });
+    R.coefficients = P.to_volume(R.exact);
+    return R;
+}
+
+namespace {
+
+// K's default coefficients from samples on the target: the samples themselves where K
+// interpolates, else K's default prefilter (as `bccvol prefilter` runs it).
+void default_coefficients(Volume& v, const Kernel& k) {
+    if (k.interpolating) return;
+    PrefilterOptions po;
+    po.epsilon = default_epsilon(k);
+    po.precision = default_precision(k);
+    prefilter(v, k, po);
+}
+
+std::string box_text(const Box& b) {
+    char t[200];
+    std::snprintf(t, sizeof t, "[%g, %g] x [%g, %g] x [%g, %g]", b.lo[0], b.hi[0], b.lo[1], b.hi[1], b.lo[2], b.hi[2]);
+    return t;
+}
+
+Volume finish(const LeastSquaresProblem& P, const Volume& initial, const Kernel& k, const LeastSquaresOptions& o,
+              const std::string& chain, LeastSquaresSummary* summary) {
+    LeastSquaresResult r = solve_least_squares(P, initial, o);
+    Volume out = std::move(r.coefficients);
+    char t[400];
+    std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s%s), %llu points, normal residual %.3g after %d iterations, rmse %.9g",
+                  k.name, box_text(P.region()).c_str(), P.margin(), P.default_margin() ? ", default" : "",
+                  o.mask_above ? (", mask >= " + number(*o.mask_above)).c_str() : "", (unsigned long long)P.points(),
+                  r.residual, r.iterations, r.rmse);
+    out.meta["bccvol:coefficients"] = k.name;
+    out.meta["bccvol:prefilter_method"] = "least-squares";
+    out.meta["bccvol:filter"] = t;
+    out.meta["bccvol:reconstruction"] = "least-squares coefficients for " + std::string(k.name);
+    out.meta["bccvol:source"] = chain + " fitted by least squares for " + k.name + " on " + to_string(P.target().kind) +
+                                " " + P.target().size_string();
+    out.meta["bccvol:least_squares_residual"] = number(r.residual);
+    out.meta["bccvol:least_squares_iterations"] = std::to_string(r.iterations);
+    if (summary) {
+        summary->margin = P.margin();
+        summary->default_margin = P.default_margin();
+        summary->region = P.region();
+        summary->points = P.points();
+        summary->pad = P.target().pad;
+        summary->solve = std::move(r);
+        summary->solve.coefficients = Volume();
+    }
+    return out;
+}
+
+}  // namespace
+
+Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, const Kernel& k, const LatticeSpec& target,
+                            const LeastSquaresOptions& o, const std::string& scan_name, LeastSquaresSummary* summary) {
+    check_lattice(source_kernel, scan.spec, "'" + scan_name + "'");
+    const LeastSquaresProblem P(scan, k, target, o, scan_name);
+    ResampleOptions ro;
+    ro.source_name = scan_name;
+    Volume initial = resample_volume(scan, source_kernel, P.target(), ro);
+    default_coefficients(initial, k);
+    auto it = scan.meta.find("bccvol:source");
+    return finish(P, initial, k, o, it != scan.meta.end() ? it->second : std::string("volume"), summary);
+}
+
+Volume least_squares_function(const Function& f, const Kernel& k, const LatticeSpec& target, int dense,
+                              const LeastSquaresOptions& o, LeastSquaresSummary* summary) {
+    if (dense < 1) throw UsageError("--dense: expected an integer >= 1, given " + std::to_string(dense));
+    LatticeSpec d;
+    d.kind = LatticeKind::CC;
+    d.box = target.box;
+    const Vec3 h = target.step();
+    const double cstep = target.kind == LatticeKind::BCC ? 2.0 : 1.0;
+    for (int a = 0; a < 3; ++a)
+        d.size[a] = int(std::lround(dense * (target.box.hi[a] - target.box.lo[a]) / (cstep * h[a]))) + 1;
+    validate_spec(d);
+    const Volume samples = resample_function(f, d, true);
+    LeastSquaresOptions oo = o;
+    if (!oo.margin) oo.margin = 0.0;
+    const LeastSquaresProblem P(samples, k, target, oo, std::string(f.name) + " on cc " + d.size_string());
+    Volume initial = resample_function(f, P.target(), true);
+    default_coefficients(initial, k);
+    return finish(P, initial, k, oo, std::string(f.name) + " sampled on cc " + d.size_string(), summary);
+}
+
+}  // namespace bcc
