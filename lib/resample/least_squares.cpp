@@ -330,7 +330,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
     if (!(dmax > 0)) dmax = 1;
     std::vector<double> lam(n), scale_s(n);
     for (std::size_t i = 0; i < n; ++i) {
-        lam[i] = (diag[i] < 0.5 * dmax ? o.weak : o.floor) * dmax;
+        lam[i] = (diag[i] < o.weak_below * dmax ? o.weak : o.floor) * dmax;
         scale_s[i] = 1.0 / std::sqrt(diag[i] + lam[i]);
     }
     const bool spectral = o.preconditioner == LeastSquaresOptions::Preconditioner::Spectrum;

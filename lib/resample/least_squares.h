@@ -26,11 +26,11 @@ struct LeastSquaresOptions {
     double tolerance = 1e-6;           // stop at |normal residual| <= tolerance |A^T b|
     int max_iterations = 300;
     // The pull toward c0, as a fraction of the largest diagonal entry D of A^T A: `weak`
-    // for the coefficients the region sees less than half as well as the best seen one (its
-    // faces; their least-squares values are ill-determined and would drift), `floor` for
-    // every other (it only keeps the system definite: the normal residual moves by about
-    // floor x |c - c0| / |c|, far below the tolerance).
-    double weak = 1e-3, floor = 1e-10;
+    // for the coefficients the region sees less than `weak_below` as well as the best seen
+    // one (beyond its faces, under the mask: their least-squares values are ill-determined
+    // and would drift), `floor` for every other (it only keeps the system definite: the
+    // normal residual moves by about floor x |c - c0| / |c|, far below the tolerance).
+    double weak = 1e-3, weak_below = 0.01, floor = 1e-10;
     // spectrum: z = S P P S r, P the periodic inverse of K's lattice spectrum (the prefilter,
     // with K's default epsilon) and S = (diag + lambda)^-1/2; jacobi: z = r / (diag + lambda).
     enum class Preconditioner { Spectrum, Jacobi } preconditioner = Preconditioner::Spectrum;
