@@ -99,6 +99,9 @@ add_executable(bccvol-float32-loss bench/float32_loss.cpp)  # float32 coefficien
 target_link_libraries(bccvol-float32-loss PRIVATE bccvol_lib)
 add_executable(bccvol-bench-quasi bench/bench_quasi.cpp)  # quasi vs FFT prefilter (scripts/stability.sh)
 target_link_libraries(bccvol-bench-quasi PRIVATE bccvol_lib)
+# The exact separable least squares on a scan (scripts/bench_splineops.py, make bench only).
+add_executable(bccvol-bench-least-squares bench/bench_least_squares.cpp)
+target_link_libraries(bccvol-bench-least-squares PRIVATE bccvol_lib)
 
 # Tests: Debian's Catch2WithMain lacks benchmarking, so the suite has its own main.
 enable_testing()

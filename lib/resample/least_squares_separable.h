@@ -14,6 +14,7 @@
 #include <lattice/volume.h>
 
 #include <array>
+#include <vector>
 
 namespace bcc {
 
@@ -28,11 +29,17 @@ struct SeparableLeastSquaresReport {
 
 // Coefficients of k on `target` (padding included) minimising the squared error of k's
 // reconstruction at the scan's grid points with index in [lo, hi] (inclusive, per axis; clamped
-// to the scan's unpadded range), plus lambda |c - prior|^2. lambda >= 0; `prior` has the spec of
+// to the scan's stored range, padding included, as eval --reference's region is), plus lambda |c - prior|^2. lambda >= 0; `prior` has the spec of
 // target, null for 0. `report` may be null. Throws Error when the solve does not apply, the box
 // is empty or lambda is negative. The result's meta is empty: the caller describes it.
 Volume least_squares_separable(const Volume& scan, const Kernel& k, const LatticeSpec& target,
                                const std::array<int, 3>& lo, const std::array<int, 3>& hi, const Volume* prior,
                                double lambda, SeparableLeastSquaresReport* report);
+// The same coefficients in double precision (storage order, padding included), before the
+// result's rounding to float: for tests and callers that go on computing with them.
+std::vector<double> least_squares_separable_values(const Volume& scan, const Kernel& k, const LatticeSpec& target,
+                                                   const std::array<int, 3>& lo, const std::array<int, 3>& hi,
+                                                   const Volume* prior, double lambda,
+                                                   SeparableLeastSquaresReport* report);
 
 }  // namespace bcc

@@ -1,0 +1,347 @@
+#include <kernels/tensor_profile.h>
+#include <resample/least_squares_separable.h>
+#include <util/error.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace bcc {
+
+namespace {
+
+// A matrix taking an axis of n_in entries to one of n_out, stored by input index: input i
+// contributes to outputs first[i] .. first[i] + len(i) - 1 with values[offset[i] + t]. Both
+// the 1-D system matrices (whose rows, the clamped taps merged, are contiguous runs) and dense
+// eigenvector matrices fit this shape, so one axis pass serves both, its inner loop an axpy.
+struct RunMatrix {
+    int n_in = 0, n_out = 0;
+    std::vector<int> first;
+    std::vector<std::size_t> offset;  // n_in + 1 entries
+    std::vector<double> values;
+    int len(int i) const { return int(offset[std::size_t(i) + 1] - offset[std::size_t(i)]); }
+};
+
+// A dense double grid, x fastest.
+struct Grid {
+    std::array<int, 3> n{0, 0, 0};
+    std::vector<double> v;
+    Grid() = default;
+    explicit Grid(std::array<int, 3> dims) : n(dims), v(std::size_t(dims[0]) * dims[1] * dims[2], 0.0) {}
+    std::size_t size() const { return v.size(); }
+};
+
+// out(..., o, ...) = sum over i of M(i -> o) in(..., i, ...) along `axis`; lines in parallel.
+Grid apply(const Grid& in, int axis, const RunMatrix& m) {
+    std::array<int, 3> dims = in.n;
+    dims[axis] = m.n_out;
+    Grid out(dims);
+    const std::size_t nx_in = std::size_t(in.n[0]), nx_out = std::size_t(dims[0]);
+    if (axis == 0) {
+        const std::size_t lines = std::size_t(in.n[1]) * in.n[2];
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t l = r.begin(); l != r.end(); ++l) {
+                const double* src = in.v.data() + l * nx_in;
+                double* __restrict dst = out.v.data() + l * nx_out;
+                for (int i = 0; i < m.n_in; ++i) {
+                    const double a = src[i];
+                    if (a == 0.0) continue;
+                    const double* w = m.values.data() + m.offset[std::size_t(i)];
+                    double* d = dst + m.first[std::size_t(i)];
+                    const int len = m.len(i);
+                    for (int t = 0; t < len; ++t) d[t] += w[t] * a;
+                }
+            }
+        });
+    } else if (axis == 1) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, in.n[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k) {
+                const double* src = in.v.data() + std::size_t(k) * in.n[1] * nx_in;
+                double* dst = out.v.data() + std::size_t(k) * dims[1] * nx_out;
+                for (int i = 0; i < m.n_in; ++i) {
+                    const double* s = src + std::size_t(i) * nx_in;
+                    const double* w = m.values.data() + m.offset[std::size_t(i)];
+                    for (int t = 0; t < m.len(i); ++t) {
+                        double* __restrict d = dst + std::size_t(m.first[std::size_t(i)] + t) * nx_out;
+                        const double wt = w[t];
+                        for (std::size_t x = 0; x < nx_in; ++x) d[x] += wt * s[x];
+                    }
+                }
+            }
+        });
+    } else {
+        const std::size_t row = nx_in;
+        const std::size_t slice_in = row * in.n[1], slice_out = slice_in;
+        tbb::parallel_for(tbb::blocked_range<int>(0, in.n[1]), [&](const tbb::blocked_range<int>& r) {
+            for (int j = r.begin(); j != r.end(); ++j) {
+                for (int i = 0; i < m.n_in; ++i) {
+                    const double* s = in.v.data() + std::size_t(i) * slice_in + std::size_t(j) * row;
+                    const double* w = m.values.data() + m.offset[std::size_t(i)];
+                    for (int t = 0; t < m.len(i); ++t) {
+                        double* __restrict d =
+                            out.v.data() + std::size_t(m.first[std::size_t(i)] + t) * slice_out + std::size_t(j) * row;
+                        const double wt = w[t];
+                        for (std::size_t x = 0; x < row; ++x) d[x] += wt * s[x];
+                    }
+                }
+            }
+        });
+    }
+    return out;
+}
+
+// A_a by scan point (input: scan point along the axis, output: stored coefficient): the taps
+// and weights of the kernel's profile at the point's lattice coordinate, computed as
+// Reconstructor computes it from LatticeSpec::sample_world, each tap clamped to the stored
+// range as CosetView clamps and merged into the coefficient it then reads.
+RunMatrix axis_matrix(const TensorProfile& p, const LatticeSpec& scan, const LatticeSpec& target, int a, int lo,
+                      int hi) {
+    RunMatrix m;
+    m.n_in = hi - lo + 1;
+    m.n_out = target.stored_dims()[a];
+    m.offset.push_back(0);
+    const double hs = scan.step()[a], ht = target.step()[a];
+    const double inv_step = 1.0 / ht;
+    const int pad = target.pad, last = target.coset_dims()[a] - 1 + pad;
+    std::vector<double> w(std::size_t(p.taps));
+    for (int i = lo; i <= hi; ++i) {
+        const double x = scan.box.lo[a] + double(i) * hs;
+        const double q = (x - target.box.lo[a]) * inv_step;
+        const int i0 = p.taps_at(q, w.data());
+        const int f = std::clamp(i0, -pad, last), l = std::clamp(i0 + p.taps - 1, -pad, last);
+        m.first.push_back(f + pad);
+        const std::size_t base = m.values.size();
+        m.values.resize(base + std::size_t(l - f + 1), 0.0);
+        for (int t = 0; t < p.taps; ++t) m.values[base + std::size_t(std::clamp(i0 + t, -pad, last) - f)] += w[std::size_t(t)];
+        m.offset.push_back(m.values.size());
+    }
+    return m;
+}
+
+RunMatrix transpose(const RunMatrix& m) {
+    RunMatrix t;
+    t.n_in = m.n_out;
+    t.n_out = m.n_in;
+    std::vector<int> lo(std::size_t(t.n_in), t.n_out), hi(std::size_t(t.n_in), -1);
+    for (int i = 0; i < m.n_in; ++i)
+        for (int k = 0; k < m.len(i); ++k) {
+            const int o = m.first[std::size_t(i)] + k;
+            lo[std::size_t(o)] = std::min(lo[std::size_t(o)], i);
+            hi[std::size_t(o)] = std::max(hi[std::size_t(o)], i);
+        }
+    t.offset.push_back(0);
+    for (int o = 0; o < t.n_in; ++o) {
+        if (hi[std::size_t(o)] < lo[std::size_t(o)]) lo[std::size_t(o)] = hi[std::size_t(o)] + 1;  // empty run
+        t.first.push_back(lo[std::size_t(o)]);
+        t.offset.push_back(t.offset.back() + std::size_t(hi[std::size_t(o)] - lo[std::size_t(o)] + 1));
+    }
+    t.values.assign(t.offset.back(), 0.0);
+    for (int i = 0; i < m.n_in; ++i)
+        for (int k = 0; k < m.len(i); ++k) {
+            const int o = m.first[std::size_t(i)] + k;
+            t.values[t.offset[std::size_t(o)] + std::size_t(i - t.first[std::size_t(o)])] +=
+                m.values[m.offset[std::size_t(i)] + std::size_t(k)];
+        }
+    return t;
+}
+
+// G = A^T A (n_out x n_out, row-major), A given by scan point.
+std::vector<double> gram(const RunMatrix& m) {
+    const std::size_t n = std::size_t(m.n_out);
+    std::vector<double> g(n * n, 0.0);
+    for (int i = 0; i < m.n_in; ++i) {
+        const double* w = m.values.data() + m.offset[std::size_t(i)];
+        const std::size_t f = std::size_t(m.first[std::size_t(i)]);
+        for (int p = 0; p < m.len(i); ++p)
+            for (int q = 0; q < m.len(i); ++q) g[(f + std::size_t(p)) * n + f + std::size_t(q)] += w[p] * w[q];
+    }
+    return g;
+}
+
+// Cyclic Jacobi on a symmetric n x n matrix: g becomes diagonal (the eigenvalues), v (row-major,
+// column c the eigenvector of eigenvalue c) orthogonal. Rotations skip exactly zero
+// off-diagonal entries, so a coefficient no scan point touches (a zero row of g) keeps its unit
+// eigenvector and eigenvalue 0 exactly.
+void jacobi_eigen(std::vector<double>& g, std::size_t n, std::vector<double>& v) {
+    v.assign(n * n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) v[i * n + i] = 1.0;
+    auto A = [&](std::size_t i, std::size_t j) -> double& { return g[i * n + j]; };
+    for (int sweep = 0; sweep < 100; ++sweep) {
+        double off = 0, diag = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            diag += A(i, i) * A(i, i);
+            for (std::size_t j = i + 1; j < n; ++j) off += A(i, j) * A(i, j);
+        }
+        if (off <= 1e-32 * diag || off == 0.0) return;
+        for (std::size_t p = 0; p < n; ++p)
+            for (std::size_t q = p + 1; q < n; ++q) {
+                const double apq = A(p, q);
+                if (apq == 0.0) continue;
+                const double app = A(p, p), aqq = A(q, q);
+                if (std::fabs(apq) < 1e-300 ||
+                    (sweep > 3 && std::fabs(apq) * 1e18 < std::fabs(app) && std::fabs(apq) * 1e18 < std::fabs(aqq))) {
+                    A(p, q) = A(q, p) = 0.0;
+                    continue;
+                }
+                const double theta = (aqq - app) / (2.0 * apq);
+                const double t = (theta >= 0 ? 1.0 : -1.0) / (std::fabs(theta) + std::sqrt(theta * theta + 1.0));
+                const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
+                for (std::size_t k = 0; k < n; ++k) {  // columns p, q
+                    const double akp = A(k, p), akq = A(k, q);
+                    A(k, p) = c * akp - s * akq;
+                    A(k, q) = s * akp + c * akq;
+                }
+                for (std::size_t k = 0; k < n; ++k) {  // rows p, q
+                    const double apk = A(p, k), aqk = A(q, k);
+                    A(p, k) = c * apk - s * aqk;
+                    A(q, k) = s * apk + c * aqk;
+                }
+                A(p, q) = A(q, p) = 0.0;
+                for (std::size_t k = 0; k < n; ++k) {
+                    const double vkp = v[k * n + p], vkq = v[k * n + q];
+                    v[k * n + p] = c * vkp - s * vkq;
+                    v[k * n + q] = s * vkp + c * vkq;
+                }
+            }
+    }
+}
+
+// One axis's Gram eigendecomposition as two run matrices: into the eigenbasis (coefficient i to
+// eigen index c: V(i, c)) and back (c to i).
+struct AxisEigen {
+    std::vector<double> lambda;
+    RunMatrix to_eigen, from_eigen;
+    double max_lambda = 0;
+};
+
+AxisEigen axis_eigen(const RunMatrix& a) {
+    const std::size_t n = std::size_t(a.n_out);
+    std::vector<double> g = gram(a), v;
+    jacobi_eigen(g, n, v);
+    AxisEigen e;
+    for (std::size_t i = 0; i < n; ++i) {
+        e.lambda.push_back(g[i * n + i]);
+        e.max_lambda = std::max(e.max_lambda, g[i * n + i]);
+    }
+    for (RunMatrix* m : {&e.to_eigen, &e.from_eigen}) {
+        m->n_in = m->n_out = int(n);
+        m->first.assign(n, 0);
+        m->offset.resize(n + 1);
+        for (std::size_t i = 0; i <= n; ++i) m->offset[i] = i * n;
+        m->values.resize(n * n);
+    }
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t c = 0; c < n; ++c) {
+            e.to_eigen.values[i * n + c] = v[i * n + c];
+            e.from_eigen.values[c * n + i] = v[i * n + c];
+        }
+    return e;
+}
+
+double norm2(const std::vector<double>& x) {
+    double s = 0;
+    for (double y : x) s += y * y;
+    return s;
+}
+
+}  // namespace
+
+bool separable_least_squares_applies(const Volume& scan, const Kernel& k, const LatticeSpec& target, bool masked) {
+    return !masked && scan.spec.kind == LatticeKind::CC && scan.coefficients() == "samples" &&
+           target.kind == LatticeKind::CC && k.lattice == LatticeKind::CC && k.tensor != nullptr;
+}
+
+std::vector<double> least_squares_separable_values(const Volume& scan, const Kernel& k, const LatticeSpec& target,
+                                                   const std::array<int, 3>& lo_in, const std::array<int, 3>& hi_in,
+                                                   const Volume* prior, double lambda,
+                                                   SeparableLeastSquaresReport* report) {
+    if (!separable_least_squares_applies(scan, k, target, false))
+        throw Error("separable least squares: expected a cc scan of samples, a cc target and a tensor-product cc kernel, "
+                    "given a " + std::string(to_string(scan.spec.kind)) + " scan holding " + scan.coefficients() +
+                    ", a " + to_string(target.kind) + " target and " + k.name);
+    if (!(lambda >= 0 && std::isfinite(lambda)))
+        throw Error("separable least squares: expected a regularisation weight >= 0, given " + std::to_string(lambda));
+    if (prior && !(prior->spec == target))
+        throw Error("separable least squares: expected the prior on the target lattice " + target.size_string() +
+                    " pad " + std::to_string(target.pad) + ", given " + prior->spec.size_string() + " pad " +
+                    std::to_string(prior->spec.pad));
+    std::array<int, 3> lo, hi;
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = std::max(lo_in[a], -scan.spec.pad);
+        hi[a] = std::min(hi_in[a], scan.spec.size[a] - 1 + scan.spec.pad);
+        if (lo[a] > hi[a])
+            throw Error("separable least squares: expected a non-empty box of scan points, given indices " +
+                        std::to_string(lo_in[a]) + ".." + std::to_string(hi_in[a]) + " on axis " + std::to_string(a));
+    }
+    const TensorProfile& p = *k.tensor;
+    RunMatrix A[3], At[3];
+    AxisEigen E[3];
+    for (int a = 0; a < 3; ++a) {
+        A[a] = axis_matrix(p, scan.spec, target, a, lo[a], hi[a]);
+        At[a] = transpose(A[a]);
+    }
+    tbb::parallel_invoke([&] { E[0] = axis_eigen(A[0]); }, [&] { E[1] = axis_eigen(A[1]); },
+                         [&] { E[2] = axis_eigen(A[2]); });
+
+    Grid b({hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1});
+    for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y) {
+            double* d = b.v.data() + (std::size_t(z - lo[2]) * b.n[1] + std::size_t(y - lo[1])) * b.n[0];
+            for (int x = lo[0]; x <= hi[0]; ++x) d[x - lo[0]] = scan.at(0, x, y, z);
+        }
+    Grid r = apply(apply(apply(b, 0, A[0]), 1, A[1]), 2, A[2]);  // A^T b
+    if (prior && lambda > 0)
+        for (std::size_t i = 0; i < r.size(); ++i) r.v[i] += lambda * double(prior->coset[0][i]);
+    const double rhs_norm = std::sqrt(norm2(r.v));
+
+    // In the eigenbasis the normal matrix (x)G + lambda I is diagonal: mu = l_x l_y l_z + lambda.
+    // lambda = 0 is the pseudo-inverse of each axis (eigenvalues below 1e-11 of the axis's
+    // largest count as zero: sigma below about 3e-6 sigma_max), so the coefficients no point
+    // determines come out 0 (minimum norm).
+    Grid y = apply(apply(apply(r, 0, E[0].to_eigen), 1, E[1].to_eigen), 2, E[2].to_eigen);
+    std::vector<double> f[3];  // lambda > 0: the eigenvalues; lambda = 0: their pseudo-inverses
+    for (int a = 0; a < 3; ++a)
+        for (double l : E[a].lambda)
+            f[a].push_back(lambda > 0 ? l : (l > 1e-11 * E[a].max_lambda ? 1.0 / l : 0.0));
+    tbb::parallel_for(tbb::blocked_range<int>(0, y.n[2]), [&](const tbb::blocked_range<int>& rz) {
+        for (int z = rz.begin(); z != rz.end(); ++z)
+            for (int j = 0; j < y.n[1]; ++j)
+                for (int i = 0; i < y.n[0]; ++i) {
+                    double& v = y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i];
+                    if (lambda > 0)
+                        v /= f[0][std::size_t(i)] * f[1][std::size_t(j)] * f[2][std::size_t(z)] + lambda;
+                    else
+                        v *= f[0][std::size_t(i)] * f[1][std::size_t(j)] * f[2][std::size_t(z)];
+                }
+    });
+    Grid c = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
+
+    if (report) {
+        Grid e = apply(apply(apply(c, 0, At[0]), 1, At[1]), 2, At[2]);  // A c
+        for (std::size_t i = 0; i < e.size(); ++i) e.v[i] -= b.v[i];
+        report->residual_rms = std::sqrt(norm2(e.v) / double(e.size()));
+        Grid g = apply(apply(apply(e, 0, A[0]), 1, A[1]), 2, A[2]);  // A^T (A c - b)
+        if (lambda > 0)
+            for (std::size_t i = 0; i < g.size(); ++i)
+                g.v[i] += lambda * (c.v[i] - (prior ? double(prior->coset[0][i]) : 0.0));
+        const double gn = std::sqrt(norm2(g.v));
+        report->relative_normal_residual = rhs_norm > 0 ? gn / rhs_norm : gn;
+    }
+    return std::move(c.v);
+}
+
+Volume least_squares_separable(const Volume& scan, const Kernel& k, const LatticeSpec& target,
+                               const std::array<int, 3>& lo, const std::array<int, 3>& hi, const Volume* prior,
+                               double lambda, SeparableLeastSquaresReport* report) {
+    const std::vector<double> c = least_squares_separable_values(scan, k, target, lo, hi, prior, lambda, report);
+    Volume out(target);
+    for (std::size_t i = 0; i < c.size(); ++i) out.coset[0][i] = float(c[i]);
+    return out;
+}
+
+}  // namespace bcc
