@@ -127,9 +127,12 @@ const Box kBox{{-1.0, -0.8, -0.6}, {1.0, 0.9, 0.7}};
 
 TEST_CASE("least squares separable: the residual is orthogonal to every basis function", "[least-squares]") {
     const Kernel* k = GENERATE(from_range(tensor_kernels()));
-    DYNAMIC_SECTION(k->name) {
+    // A coarser target (banded Cholesky per axis), and one denser than the scan along x, whose
+    // 1-D Gram is singular there (the pseudo-inverse by eigendecomposition).
+    const int nx = GENERATE(7, 17);
+    DYNAMIC_SECTION(k->name << ", target x " << nx) {
         const Volume scan = random_volume(cc({13, 11, 9}, 0, kBox), 11);
-        const LatticeSpec target = cc({7, 6, 5}, 1, kBox);
+        const LatticeSpec target = cc({nx, 6, 5}, 1, kBox);
         const std::array<int, 3> lo{1, 0, 2}, hi{12, 9, 8};
         SeparableLeastSquaresReport report;
         const Volume c = least_squares_separable(scan, *k, target, lo, hi, nullptr, 0.0, &report);

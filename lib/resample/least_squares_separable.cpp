@@ -243,6 +243,115 @@ AxisEigen axis_eigen(const RunMatrix& a) {
     return e;
 }
 
+// The Cholesky factor of one axis's Gram restricted to the coefficients some point touches
+// (a contiguous run [t0, t1]: consecutive points' taps overlap), banded (half-width taps - 1).
+// ok is false where the run is not contiguous or a pivot falls below 1e-11 of the largest
+// diagonal entry (the threshold of the eigenvalue path): that axis then takes the eigen path.
+struct AxisCholesky {
+    bool ok = false;
+    int t0 = 0, t1 = -1, band = 0, n = 0;
+    std::vector<double> l;  // (t1 - t0 + 1) x (band + 1): l[i * (band + 1) + d] = L(i, i - d)
+    double at(int i, int d) const { return l[std::size_t(i) * std::size_t(band + 1) + std::size_t(d)]; }
+};
+
+AxisCholesky axis_cholesky(const RunMatrix& a, int taps) {
+    AxisCholesky c;
+    c.n = a.n_out;
+    c.band = taps - 1;
+    const std::vector<double> g = gram(a);
+    const std::size_t n = std::size_t(a.n_out);
+    std::vector<int> touched;
+    double max_diag = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (g[i * n + i] > 0) touched.push_back(int(i));
+        max_diag = std::max(max_diag, g[i * n + i]);
+    }
+    if (touched.empty() || touched.back() - touched.front() + 1 != int(touched.size())) return c;
+    c.t0 = touched.front();
+    c.t1 = touched.back();
+    const int m = c.t1 - c.t0 + 1, p = c.band;
+    c.l.assign(std::size_t(m) * std::size_t(p + 1), 0.0);
+    auto L = [&](int i, int j) -> double& { return c.l[std::size_t(i) * std::size_t(p + 1) + std::size_t(i - j)]; };
+    for (int i = 0; i < m; ++i)
+        for (int j = std::max(0, i - p); j <= i; ++j) {
+            double s = g[std::size_t(c.t0 + i) * n + std::size_t(c.t0 + j)];
+            for (int k = std::max(0, i - p); k < j; ++k) s -= L(i, k) * L(j, k);
+            if (i == j) {
+                if (!(s > 1e-11 * max_diag)) return c;
+                L(i, i) = std::sqrt(s);
+            } else {
+                L(i, j) = s / L(j, j);
+            }
+        }
+    c.ok = true;
+    return c;
+}
+
+// x = G^-1 r on the touched run (and 0 elsewhere: the minimum-norm solution) for every line of
+// g along `axis`: a line is `width` contiguous doubles per axis position, `stride` apart.
+void cholesky_solve_line(const AxisCholesky& c, double* base, std::size_t stride, std::size_t width) {
+    const int m = c.t1 - c.t0 + 1, p = c.band;
+    auto row = [&](int i) { return base + std::size_t(i) * stride; };
+    for (int i = 0; i < c.t0; ++i) std::fill(row(i), row(i) + width, 0.0);
+    for (int i = c.t1 + 1; i < c.n; ++i) std::fill(row(i), row(i) + width, 0.0);
+    for (int i = 0; i < m; ++i) {  // L y = r
+        double* __restrict y = row(c.t0 + i);
+        for (int j = std::max(0, i - p); j < i; ++j) {
+            const double w = c.at(i, i - j);
+            const double* yj = row(c.t0 + j);
+            for (std::size_t x = 0; x < width; ++x) y[x] -= w * yj[x];
+        }
+        const double inv = 1.0 / c.at(i, 0);
+        for (std::size_t x = 0; x < width; ++x) y[x] *= inv;
+    }
+    for (int i = m - 1; i >= 0; --i) {  // L^T x = y
+        double* __restrict y = row(c.t0 + i);
+        for (int j = i + 1; j <= std::min(m - 1, i + p); ++j) {
+            const double w = c.at(j, j - i);
+            const double* yj = row(c.t0 + j);
+            for (std::size_t x = 0; x < width; ++x) y[x] -= w * yj[x];
+        }
+        const double inv = 1.0 / c.at(i, 0);
+        for (std::size_t x = 0; x < width; ++x) y[x] *= inv;
+    }
+}
+
+void cholesky_solve(Grid& g, int axis, const AxisCholesky& c) {
+    const std::size_t nx = std::size_t(g.n[0]), ny = std::size_t(g.n[1]);
+    if (axis == 0) {
+        const std::size_t lines = ny * std::size_t(g.n[2]);
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines), [&](const tbb::blocked_range<std::size_t>& r) {
+            for (std::size_t l = r.begin(); l != r.end(); ++l) cholesky_solve_line(c, g.v.data() + l * nx, 1, 1);
+        });
+    } else if (axis == 1) {
+        tbb::parallel_for(tbb::blocked_range<int>(0, g.n[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k) cholesky_solve_line(c, g.v.data() + std::size_t(k) * ny * nx, nx, nx);
+        });
+    } else {
+        tbb::parallel_for(tbb::blocked_range<int>(0, g.n[1]), [&](const tbb::blocked_range<int>& r) {
+            for (int j = r.begin(); j != r.end(); ++j) cholesky_solve_line(c, g.v.data() + std::size_t(j) * nx, ny * nx, nx);
+        });
+    }
+}
+
+// pinv(G) = V Lambda^+ V^T as one dense pass (eigenvalues below 1e-11 of the largest count as
+// zero: sigma below about 3e-6 sigma_max).
+RunMatrix pseudo_inverse(const AxisEigen& e) {
+    const std::size_t n = e.lambda.size();
+    RunMatrix m = e.to_eigen;
+    std::fill(m.values.begin(), m.values.end(), 0.0);
+    for (std::size_t c = 0; c < n; ++c) {
+        const double l = e.lambda[c];
+        if (!(l > 1e-11 * e.max_lambda)) continue;
+        for (std::size_t i = 0; i < n; ++i) {
+            const double vic = e.to_eigen.values[i * n + c] / l;
+            if (vic == 0.0) continue;
+            for (std::size_t o = 0; o < n; ++o) m.values[i * n + o] += vic * e.to_eigen.values[o * n + c];
+        }
+    }
+    return m;
+}
+
 double norm2(const std::vector<double>& x) {
     double s = 0;
     for (double y : x) s += y * y;
@@ -281,12 +390,19 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     const TensorProfile& p = *k.tensor;
     RunMatrix A[3], At[3];
     AxisEigen E[3];
+    AxisCholesky C[3];
     for (int a = 0; a < 3; ++a) {
         A[a] = axis_matrix(p, scan.spec, target, a, lo[a], hi[a]);
         At[a] = transpose(A[a]);
     }
-    tbb::parallel_invoke([&] { E[0] = axis_eigen(A[0]); }, [&] { E[1] = axis_eigen(A[1]); },
-                         [&] { E[2] = axis_eigen(A[2]); });
+    // lambda = 0 is pinv(A_a) along each axis: pinv(G_a) A_a^T, by the banded Cholesky factor of
+    // G_a on its touched run where that is well conditioned (the same solution, O(n taps) a
+    // line), else by the eigendecomposition. lambda > 0 couples the axes: eigen on every axis.
+    auto prepare = [&](int a) {
+        if (lambda == 0) C[a] = axis_cholesky(A[a], p.taps);
+        if (!C[a].ok) E[a] = axis_eigen(A[a]);
+    };
+    tbb::parallel_invoke([&] { prepare(0); }, [&] { prepare(1); }, [&] { prepare(2); });
 
     Grid b({hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1});
     for (int z = lo[2]; z <= hi[2]; ++z)
@@ -299,27 +415,30 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
         for (std::size_t i = 0; i < r.size(); ++i) r.v[i] += lambda * double(prior->coset[0][i]);
     const double rhs_norm = std::sqrt(norm2(r.v));
 
-    // In the eigenbasis the normal matrix (x)G + lambda I is diagonal: mu = l_x l_y l_z + lambda.
-    // lambda = 0 is the pseudo-inverse of each axis (eigenvalues below 1e-11 of the axis's
-    // largest count as zero: sigma below about 3e-6 sigma_max), so the coefficients no point
-    // determines come out 0 (minimum norm).
-    Grid y = apply(apply(apply(r, 0, E[0].to_eigen), 1, E[1].to_eigen), 2, E[2].to_eigen);
-    std::vector<double> f[3];  // lambda > 0: the eigenvalues; lambda = 0: their pseudo-inverses
-    for (int a = 0; a < 3; ++a)
-        for (double l : E[a].lambda)
-            f[a].push_back(lambda > 0 ? l : (l > 1e-11 * E[a].max_lambda ? 1.0 / l : 0.0));
-    tbb::parallel_for(tbb::blocked_range<int>(0, y.n[2]), [&](const tbb::blocked_range<int>& rz) {
-        for (int z = rz.begin(); z != rz.end(); ++z)
-            for (int j = 0; j < y.n[1]; ++j)
-                for (int i = 0; i < y.n[0]; ++i) {
-                    double& v = y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i];
-                    if (lambda > 0)
-                        v /= f[0][std::size_t(i)] * f[1][std::size_t(j)] * f[2][std::size_t(z)] + lambda;
-                    else
-                        v *= f[0][std::size_t(i)] * f[1][std::size_t(j)] * f[2][std::size_t(z)];
-                }
-    });
-    Grid c = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
+    Grid c;
+    if (lambda == 0) {
+        c = std::move(r);
+        for (int a = 0; a < 3; ++a) {
+            if (C[a].ok)
+                cholesky_solve(c, a, C[a]);
+            else
+                c = apply(c, a, pseudo_inverse(E[a]));
+        }
+    } else {
+        // In the eigenbasis the normal matrix (x)G + lambda I is diagonal: l_x l_y l_z + lambda.
+        // A coefficient no point touches has a zero row in some G_a, whose unit vector Jacobi
+        // keeps exactly: it comes out at the prior.
+        Grid y = apply(apply(apply(r, 0, E[0].to_eigen), 1, E[1].to_eigen), 2, E[2].to_eigen);
+        tbb::parallel_for(tbb::blocked_range<int>(0, y.n[2]), [&](const tbb::blocked_range<int>& rz) {
+            for (int z = rz.begin(); z != rz.end(); ++z)
+                for (int j = 0; j < y.n[1]; ++j)
+                    for (int i = 0; i < y.n[0]; ++i)
+                        y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i] /=
+                            E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)] +
+                            lambda;
+        });
+        c = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
+    }
 
     if (report) {
         Grid e = apply(apply(apply(c, 0, At[0]), 1, At[1]), 2, At[2]);  // A c
