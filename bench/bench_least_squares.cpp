@@ -5,6 +5,8 @@
 // coefficient label so that `bccvol eval OUT --kernel K --reference SCAN` measures it. The
 // peer bench (scripts/bench_splineops.py) drives it until resample has --filter least-squares.
 //   build/bccvol-bench-least-squares SCAN --kernel K --samples-ratio R [--lambda L] -o OUT
+//   build/bccvol-bench-least-squares --applies K   (prints true or false: whether the exact
+//   separable solve serves kernel K onto a CC target, decided by the registry's tensor profile)
 // One JSON object on stdout: the target, the region's points, the solve's residual and its
 // wall and CPU seconds (the solve only; reading and writing excluded).
 #include <util/json.h>
@@ -28,6 +30,17 @@ using namespace bcc;
 int main(int argc, char** argv) {
     std::string scan_path, kernel = "cc-tricubic", out_path;
     double ratio = 0.5, lambda = 0;
+    if (argc == 3 && std::strcmp(argv[1], "--applies") == 0) {
+        try {
+            const Kernel& k = find_kernel(argv[2]);
+            Volume probe(parse_lattice_size(LatticeKind::CC, "2", Box{}, 0));
+            std::printf("%s\n", separable_least_squares_applies(probe, k, probe.spec, false) ? "true" : "false");
+            return 0;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "bccvol-bench-least-squares: %s\n", e.what());
+            return 1;
+        }
+    }
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string {

@@ -6,6 +6,14 @@ the registry on its lattice (prefiltered with its default epsilon where it does 
 interpolate) measured against the dense scan with `eval --reference` (default margin, every
 scan point). L2 is `l2_mean` (mu_2, the mean squared error) = RMSE^2, so the two rank alike.
 
+Least squares (issue 19): for every kernel, the coefficients on the same lattice that minimise
+its error at exactly the points eval measures: `bccvol resample SCAN --filter least-squares
+--for K` where resample has that filter, else, for the kernels the exact separable solve serves
+(a tensor profile onto CC), build/bccvol-bench-least-squares on the same size and region; a
+kernel neither serves gets no least-squares cell (--quick: only the separable solve's cells, which
+take seconds, where the general solver's would take minutes). Its output holds K's coefficients: eval reads
+it as it is. ls/point is L2 least squares over L2 point (at most 1 up to the solver's tolerance).
+
 Also, from the same runs, the BCC/CC sample ratio at equal RMSE for each BCC kernel and its
 registry cc_counterpart (both prefiltered where they need it), interpolated log-log
 between the ratios measured (sweep_accuracy.equal_error_ratio); none where the CC error
@@ -50,6 +58,21 @@ def main():
             sys.exit("scan_filters.py: expected a scan at %s" % a.ct)
         lib.run([os.path.join(root, "datasets", "fetch-ct-head.sh"), os.path.dirname(a.ct)])
     points = a.points or (20000 if a.quick else 0)
+    has_ls_filter = "least-squares" in lib.run([b, "resample", "--help"])
+    ls_bench = os.path.join(a.build, "bccvol-bench-least-squares")
+
+    def least_squares(kernel, lattice, ratio, path):
+        """Makes K's least-squares coefficients on the lattice; False where nothing here can."""
+        if has_ls_filter and not a.quick:
+            lib.run([b, "resample", a.ct, "--lattice", lattice, "--samples-ratio", str(ratio), "--filter",
+                     "least-squares", "--for", kernel, "-q", "-o", path])
+            return True
+        if lattice != "cc" or not os.access(ls_bench, os.X_OK) or \
+                lib.run([ls_bench, "--applies", kernel]).strip() != "true":
+            return False
+        lib.run([ls_bench, a.ct, "--kernel", kernel, "--samples-ratio", str(ratio), "-o", path])
+        return True
+
     registry = lib.kernels(b)
     by_name = {k["name"]: k for k in registry}
     scan = json.loads(lib.run([b, "info", a.ct, "--json"]))
@@ -85,28 +108,49 @@ def main():
                         rows.append(e)
                     say("  %d kernels measured" % sum(1 for r in rows if r["ratio"] == ratio
                                                        and r["lattice"] == lattice and r["filter"] == flt))
+                say("least squares on %s at %g, every kernel" % (lattice, ratio))
+                for k in registry:
+                    if k["lattice"] != lattice:
+                        continue
+                    vol = os.path.join(work, "ls.nrrd" if lattice == "cc" else "ls.vdb")
+                    if not least_squares(k["name"], lattice, ratio, vol):
+                        continue
+                    info = json.loads(lib.run([b, "info", vol, "--json"]))
+                    cmd = [b, "eval", vol, "--kernel", k["name"], "--reference", a.ct, "--json"]
+                    if points:
+                        cmd += ["--points", str(points)]
+                    e = json.loads(lib.run(cmd))
+                    e.update(ratio=ratio, filter="least-squares", samples=info["samples"], prefiltered=False)
+                    rows.append(e)
     lib.write_jsonl(os.path.join(a.out, "scan_filters.jsonl"), rows)
 
     cell = {(r["kernel"], r["ratio"], r["filter"]): r for r in rows}
     head = ["kernel", "lattice"]
     for ratio in ratios:
-        head += ["%g size" % ratio, "%g point" % ratio, "%g lowpass" % ratio, "%g lowpass/point" % ratio]
-    table, csv_rows, losses = [], [], []
+        head += ["%g size" % ratio, "%g point" % ratio, "%g lowpass" % ratio, "%g lowpass/point" % ratio,
+                 "%g least squares" % ratio, "%g ls/point" % ratio]
+    table, csv_rows, losses, ls_losses = [], [], [], []
     for k in registry:
         line = [k["name"] + ("" if k["interpolating"] else " (prefiltered)"), k["lattice"]]
         for ratio in ratios:
             p, l = cell[(k["name"], ratio, "point")], cell[(k["name"], ratio, "lowpass")]
             q = l["l2_mean"] / p["l2_mean"]
+            ls = cell.get((k["name"], ratio, "least-squares"))
             line += [p["size"], "%.3f" % p["rmse"], "%.3f" % l["rmse"], "%.4f" % q]
+            line += ["%.3f" % ls["rmse"], "%.4f" % (ls["l2_mean"] / p["l2_mean"])] if ls else ["-", "-"]
+            if ls and not ls["l2_mean"] < min(p["l2_mean"], l["l2_mean"]):
+                ls_losses.append((k["name"], ratio))
             csv_rows.append([k["name"], k["lattice"], ratio, p["size"], p["samples"], p["points"],
                              "%.6g" % p["rmse"], "%.6g" % l["rmse"], "%.6g" % p["l2_mean"], "%.6g" % l["l2_mean"],
-                             "%.6g" % p["max_error"], "%.6g" % l["max_error"]])
+                             "%.6g" % p["max_error"], "%.6g" % l["max_error"],
+                             "%.6g" % ls["rmse"] if ls else "", "%.6g" % ls["l2_mean"] if ls else "",
+                             "%.6g" % ls["max_error"] if ls else ""])
             if q >= 1:
                 losses.append((k["name"], ratio, q))
         table.append(line)
     lib.write_csv(os.path.join(a.out, "scan_filters.csv"),
                   ["kernel", "lattice", "ratio", "size", "samples", "points", "rmse_point", "rmse_lowpass",
-                   "l2_point", "l2_lowpass", "max_point", "max_lowpass"], csv_rows)
+                   "l2_point", "l2_lowpass", "max_point", "max_lowpass", "rmse_ls", "l2_ls", "max_ls"], csv_rows)
 
     # BCC/CC at equal RMSE, per filter, from the ratios measured.
     eq_head = ["BCC kernel", "CC kernel", "filter", "CC ratio", "CC RMSE", "BCC/CC samples at equal RMSE"]
@@ -115,7 +159,9 @@ def main():
         if bk["lattice"] != "bcc" or not bk["cc_counterpart"]:
             continue
         ck = by_name[bk["cc_counterpart"]]
-        for flt in ("point", "lowpass"):
+        for flt in ("point", "lowpass", "least-squares"):
+            if any((n, r, flt) not in cell for n in (bk["name"], ck["name"]) for r in ratios):
+                continue
             def curve(name):
                 return sorted((cell[(name, r, flt)]["samples"], cell[(name, r, flt)]["rmse"]) for r in ratios)
             found = dict(equal_error_ratio(curve(ck["name"]), curve(bk["name"])))
@@ -128,7 +174,7 @@ def main():
                     eq.append([bk["name"], ck["name"], flt, "%g" % ratio, "%.3f" % c["rmse"], "%.3f" % q])
 
     n_points = sorted({r["points"] for r in rows})
-    md = ["# Point against lowpass on %s" % os.path.basename(a.ct), "",
+    md = ["# Point against lowpass (and least squares) on %s" % os.path.basename(a.ct), "",
           "Scan: cc %s (%d samples). Each lattice made by `bccvol resample SCAN --lattice L --samples-ratio R "
           "--filter F` (cc-tricubic, prefiltered: the default), each kernel prefiltered where it does not "
           "interpolate (`bccvol prefilter`, default epsilon), then `bccvol eval --reference SCAN` (default "
@@ -143,6 +189,15 @@ def main():
             ", ".join("%s at %g (%.4f)" % x for x in losses))]
     else:
         md += ["Lowpass beats point in L2 for every kernel at every ratio measured."]
+    n_ls = sum(1 for r in rows if r["filter"] == "least-squares")
+    md += ["", "Least squares: %d of %d cells measured (%s)." % (
+        n_ls, len(table) * len(ratios), "`resample --filter least-squares`" if has_ls_filter and not a.quick else
+        "the exact separable solve, bccvol-bench-least-squares, on the same size and region: " +
+        ("--quick" if has_ls_filter else "resample has no --filter least-squares here"))]
+    if n_ls:
+        md += ["Least squares is below both point and lowpass in L2 in every cell measured." if not ls_losses else
+               "Least squares is not below both point and lowpass in: %s." % ", ".join(
+                   "%s at %g" % x for x in ls_losses)]
     md += ["", "## BCC/CC samples at equal RMSE", "",
            "The BCC sample count at which the BCC kernel's RMSE equals its CC counterpart's at that ratio "
            "(log-log between the BCC ratios measured), over the CC count.", ""]

@@ -68,7 +68,13 @@ for r in scan_rows:
     for key in ("rmse_point", "rmse_lowpass", "l2_point", "l2_lowpass"):
         assert float(r[key]) > 0, r
     assert abs(float(r["l2_point"]) - float(r["rmse_point"]) ** 2) <= 1e-4 * float(r["l2_point"]), r
+    # Least squares (where measured) minimises the error over every point of eval's region; quick
+    # mode evaluates a seeded subset of them, on which the CC kernels' gains (28-76% in L2) dwarf
+    # the subset's sampling error.
+    if r.get("l2_ls"):
+        assert float(r["l2_ls"]) < min(float(r["l2_point"]), float(r["l2_lowpass"])), r
     checked += 1
+assert any(r.get("l2_ls") for r in scan_rows), "scan_filters measured no least-squares cell"
 # Figures 9 and 10: every image but the reference has its RMSE and PSNR beside it.
 for name, images in (("figure9/figure9.md", 3), ("figure10/figure10.md", 6)):
     rows = [l for l in open(os.path.join(res, name)) if l.startswith("| ") and "![" in l]
