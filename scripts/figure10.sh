@@ -9,7 +9,8 @@
 # default: the low-pass to the target's zone and the cc-tricubic prefilter). Beside each
 # image its error against the dense scan (eval --reference: RMSE, PSNR, default margin),
 # and, for the lowpass volumes, the BCC/CC sample ratio at equal RMSE: the BCC volume made
-# again at 0.6, 0.8 and 1.25 times the ratio, interpolated log-log to the CC RMSE.
+# again at 0.6, 0.8 and 1.25 times the ratio, interpolated log-log to the CC RMSE; the same
+# with least squares on both lattices (resample --filter least-squares, not in --quick).
 #
 # usage: scripts/figure10.sh [--ct FILE.nrrd] [--ratio R] [--iso V] [--build DIR] [--out DIR]
 #                            [--quick] [--quiet]
@@ -132,5 +133,40 @@ echo "cc-tricubic $n $(error_of cc-lowpass-cc-tricubic cc-tricubic | cut -d' ' -
   echo
   python3 "$here/equal_error.py" --against cc-tricubic < "$curve"
 } >> "$dir/figure10.md.tmp"
+# Least squares on both lattices (issue 19): each kernel's own L2-best coefficients on the
+# scan's points (resample --filter least-squares --for K), the BCC volumes at the same four
+# ratios; not in --quick (a general solve each) nor where resample lacks the filter.
+if [ "$quick" = 1 ] || ! "$b" resample --help 2>/dev/null | grep -q least-squares; then
+  why="--quick"; [ "$quick" = 1 ] || why="this bccvol's resample has no --filter least-squares"
+  printf '\n**BCC/CC at equal RMSE with least squares on both lattices**: not measured (%s).\n' "$why" >> "$dir/figure10.md.tmp"
+else
+  step "least squares on both lattices: the BCC/CC sample ratio at equal RMSE"
+  ls_curve="$work/ls-curve.txt"
+  : > "$ls_curve"
+  # ls_point NAME KERNEL LATTICE RATIO: "KERNEL SAMPLES RMSE" of K's least squares there.
+  ls_point() {
+    "$b" resample "$ct" --lattice "$3" --samples-ratio "$4" --filter least-squares --for "$2" -q -o "$work/$1.vdb"
+    echo "$2 $("$b" info "$work/$1.vdb" --json | python3 "$here/json_get.py" samples) $(
+      "$b" eval "$work/$1.vdb" --kernel "$2" --reference "$ct" --json | python3 "$here/json_get.py" rmse)"
+  }
+  for k in bcc-quintic bcc-tricubic; do
+    for f in 0.6 0.8 1 1.25; do
+      r=$(awk -v a="$ratio" -v f="$f" 'BEGIN { printf "%.6g", a * f }')
+      ls_point "ls-$k-x$f" "$k" bcc "$r" >> "$ls_curve"
+    done
+  done
+  ls_point ls-cc-tricubic cc-tricubic cc "$ratio" >> "$ls_curve"
+  {
+    echo
+    echo "**BCC/CC at equal RMSE with least squares on both lattices** (\`resample --filter least-squares --for K\`,"
+    echo "eval's region and default margin): at the same ratio, RMSE BCC / CC least squares:"
+    echo
+    awk -v r="$ratio" '$1 == "cc-tricubic" { cc = $3 } { n[NR] = $1; s[NR] = $2; e[NR] = $3 }
+      END { for (i = 1; i <= NR; i++) if (n[i] != "cc-tricubic" && i % 4 == 3)
+              printf "- %s %d samples: RMSE %.3f against cc-tricubic %.3f, ratio %.4f\n", n[i], s[i], e[i], cc, e[i] / cc }' "$ls_curve"
+    echo
+    python3 "$here/equal_error.py" --against cc-tricubic < "$ls_curve"
+  } >> "$dir/figure10.md.tmp"
+fi
 mv "$dir/figure10.md.tmp" "$dir/figure10.md"
 step "wrote $dir/figure10.md and the images"
