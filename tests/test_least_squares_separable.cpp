@@ -4,7 +4,9 @@
 // coefficient, clamp-to-edge included, at the scan's points. Every kernel with a 1-D profile.
 #include <kernels/kernel.h>
 #include <kernels/reconstructor.h>
+#include <prefilter/prefilter.h>
 #include <resample/least_squares_separable.h>
+#include <resample/resample_volume.h>
 #include <util/error.h>
 
 #include <catch2/catch.hpp>
@@ -270,4 +272,43 @@ TEST_CASE("least squares separable: applies to cc samples, a cc target and a ten
     CHECK_FALSE(separable_least_squares_applies(coefficients, k, target, false));
     CHECK_THROWS_AS(least_squares_separable(scan, k, target, {3, 0, 0}, {2, 5, 5}, nullptr, 0, nullptr), Error);
     CHECK_THROWS_AS(least_squares_separable(scan, k, target, {0, 0, 0}, {5, 5, 5}, nullptr, -1.0, nullptr), Error);
+}
+
+TEST_CASE("least squares separable: no larger an error than resample's point and lowpass coefficients",
+          "[least-squares]") {
+    const Kernel* k = GENERATE(from_range(tensor_kernels()));
+    DYNAMIC_SECTION(k->name) {
+        // Smooth content plus noise: what the target can hold and what it cannot.
+        Volume scan(cc({24, 22, 20}, 0, kBox));
+        std::mt19937 rng(23);
+        std::normal_distribution<float> noise(0.0f, 0.3f);
+        for (int z = 0; z < 20; ++z)
+            for (int y = 0; y < 22; ++y)
+                for (int x = 0; x < 24; ++x)
+                    scan.at(0, x, y, z) = float(std::sin(0.4 * x) * std::cos(0.3 * y + 0.2 * z)) + noise(rng);
+        const LatticeSpec target = cc({13, 12, 11}, 0, kBox);
+        const std::array<int, 3> lo{2, 2, 2}, hi{21, 19, 17};
+        const std::vector<Vec3> pts = box_points(scan.spec, lo, hi);
+        const std::vector<double> b = samples_at(scan, lo, hi);
+        auto error2 = [&](const Volume& coef) {
+            const std::vector<double> r = reconstruct(coef, *k, pts);
+            double e = 0;
+            for (std::size_t i = 0; i < r.size(); ++i) e += (r[i] - b[i]) * (r[i] - b[i]);
+            return e;
+        };
+        const double ls = error2(least_squares_separable(scan, *k, target, lo, hi, nullptr, 0.0, nullptr));
+        for (Filter f : {Filter::Point, Filter::Lowpass}) {
+            ResampleOptions o;
+            o.filter = f;
+            Volume c = resample_volume(scan, *k, target, o);
+            if (!k->interpolating) {
+                PrefilterOptions po;
+                po.epsilon = default_epsilon(*k);
+                prefilter(c, *k, po);
+            }
+            INFO("filter " << to_string(f));
+            CHECK(ls <= error2(c) * (1 + 1e-9));
+            CHECK(ls < error2(c));  // strictly: neither is the projection
+        }
+    }
 }
