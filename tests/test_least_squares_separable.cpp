@@ -7,6 +7,7 @@
 #include <prefilter/prefilter.h>
 #include <resample/least_squares_separable.h>
 #include <resample/resample_volume.h>
+#include <eval/reference_error.h>
 #include <util/error.h>
 
 #include <catch2/catch.hpp>
@@ -310,5 +311,47 @@ TEST_CASE("least squares separable: no larger an error than resample's point and
             CHECK(ls <= error2(c) * (1 + 1e-9));
             CHECK(ls < error2(c));  // strictly: neither is the projection
         }
+    }
+}
+
+// A smooth function nearly in the space, fitted over eval --reference's default region: the
+// float coefficients must keep the fit (a per-axis pseudo-inverse once multiplied three
+// tiny eigenvalues here and came out 400 times worse than point sampling).
+TEST_CASE("least squares separable: a smooth function over eval's region stays below point sampling",
+          "[least-squares]") {
+    const Kernel* k = GENERATE(from_range(tensor_kernels()));
+    DYNAMIC_SECTION(k->name) {
+        Volume scan(cc({24, 24, 24}, 0));
+        for (int z = 0; z < 24; ++z)
+            for (int y = 0; y < 24; ++y)
+                for (int x = 0; x < 24; ++x) {
+                    const Vec3 w = scan.spec.sample_world(0, x, y, z);
+                    scan.at(0, x, y, z) = float(std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]));
+                }
+        const LatticeSpec target = cc({21, 21, 21}, 0);
+        const Box region = inner_box(target.box, default_margin(*k, target, scan.spec));
+        std::array<int, 3> lo, hi;
+        for (int a = 0; a < 3; ++a) {
+            const double h = scan.spec.step()[a];
+            lo[a] = int(std::ceil((region.lo[a] - scan.spec.box.lo[a]) / h - 1e-9));
+            hi[a] = int(std::floor((region.hi[a] - scan.spec.box.lo[a]) / h + 1e-9));
+        }
+        const std::vector<Vec3> pts = box_points(scan.spec, lo, hi);
+        const std::vector<double> b = samples_at(scan, lo, hi);
+        auto error2 = [&](const Volume& coef) {
+            const std::vector<double> r = reconstruct(coef, *k, pts);
+            double e = 0;
+            for (std::size_t i = 0; i < r.size(); ++i) e += (r[i] - b[i]) * (r[i] - b[i]);
+            return e;
+        };
+        ResampleOptions o;
+        o.filter = Filter::Point;
+        Volume point = resample_volume(scan, *k, target, o);
+        if (!k->interpolating) {
+            PrefilterOptions po;
+            po.epsilon = default_epsilon(*k);
+            prefilter(point, *k, po);
+        }
+        CHECK(error2(least_squares_separable(scan, *k, target, lo, hi, nullptr, 0.0, nullptr)) < error2(point));
     }
 }

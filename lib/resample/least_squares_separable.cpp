@@ -246,7 +246,7 @@ AxisEigen axis_eigen(const RunMatrix& a) {
 // The Cholesky factor of one axis's Gram restricted to the coefficients some point touches
 // (a contiguous run [t0, t1]: consecutive points' taps overlap), banded (half-width taps - 1).
 // ok is false where the run is not contiguous or a pivot falls below 1e-11 of the largest
-// diagonal entry (the threshold of the eigenvalue path): that axis then takes the eigen path.
+// diagonal entry: the solve then takes the eigen path.
 struct AxisCholesky {
     bool ok = false;
     int t0 = 0, t1 = -1, band = 0, n = 0;
@@ -334,24 +334,6 @@ void cholesky_solve(Grid& g, int axis, const AxisCholesky& c) {
     }
 }
 
-// pinv(G) = V Lambda^+ V^T as one dense pass (eigenvalues below 1e-11 of the largest count as
-// zero: sigma below about 3e-6 sigma_max).
-RunMatrix pseudo_inverse(const AxisEigen& e) {
-    const std::size_t n = e.lambda.size();
-    RunMatrix m = e.to_eigen;
-    std::fill(m.values.begin(), m.values.end(), 0.0);
-    for (std::size_t c = 0; c < n; ++c) {
-        const double l = e.lambda[c];
-        if (!(l > 1e-11 * e.max_lambda)) continue;
-        for (std::size_t i = 0; i < n; ++i) {
-            const double vic = e.to_eigen.values[i * n + c] / l;
-            if (vic == 0.0) continue;
-            for (std::size_t o = 0; o < n; ++o) m.values[i * n + o] += vic * e.to_eigen.values[o * n + c];
-        }
-    }
-    return m;
-}
-
 double norm2(const std::vector<double>& x) {
     double s = 0;
     for (double y : x) s += y * y;
@@ -395,14 +377,33 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
         A[a] = axis_matrix(p, scan.spec, target, a, lo[a], hi[a]);
         At[a] = transpose(A[a]);
     }
-    // lambda = 0 is pinv(A_a) along each axis: pinv(G_a) A_a^T, by the banded Cholesky factor of
-    // G_a on its touched run where that is well conditioned (the same solution, O(n taps) a
-    // line), else by the eigendecomposition. lambda > 0 couples the axes: eigen on every axis.
+    // lambda = 0, well conditioned: G_a^-1 A_a^T along each axis by the banded Cholesky factor of
+    // G_a on its touched run (O(n taps) a line; the untouched coefficients 0, minimum norm).
+    // Otherwise, and for lambda > 0, which couples the axes: each axis's eigendecomposition.
     auto prepare = [&](int a) {
         if (lambda == 0) C[a] = axis_cholesky(A[a], p.taps);
-        if (!C[a].ok) E[a] = axis_eigen(A[a]);
+        E[a] = axis_eigen(A[a]);
     };
     tbb::parallel_invoke([&] { prepare(0); }, [&] { prepare(1); }, [&] { prepare(2); });
+    // lambda = 0 truncates the spectrum of the 3-D normal matrix, not each axis's: an eigen
+    // product l_x l_y l_z below kRank of the largest counts as zero. Per-axis pseudo-inverses
+    // multiply small eigenvalues (three of 1e-11 make 1e-33: the distance from the centre on 24^3 fitted
+    // onto 21^3 then came out with 400 times point sampling's RMSE). 1e-14 leaves the fit exact (tests: the residual
+    // orthogonal to every basis function to 1e-6; 1e-12 already breaks that for cc-tricubic on a
+    // padded target). The Cholesky path serves when no product falls below it (then the
+    // solution is the same); otherwise the eigen path.
+    constexpr double kRank = 1e-14;
+    const double mu_max = E[0].max_lambda * E[1].max_lambda * E[2].max_lambda;
+    bool cholesky = lambda == 0;
+    double mu_min = 1;
+    for (int a = 0; a < 3; ++a) {
+        double m = E[a].max_lambda;
+        for (double l : E[a].lambda)
+            if (l > 1e-14 * E[a].max_lambda) m = std::min(m, l);
+        mu_min *= m;
+        cholesky = cholesky && C[a].ok;
+    }
+    cholesky = cholesky && mu_min >= kRank * mu_max;
 
     Grid b({hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1});
     for (int z = lo[2]; z <= hi[2]; ++z)
@@ -416,14 +417,9 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     const double rhs_norm = std::sqrt(norm2(r.v));
 
     Grid c;
-    if (lambda == 0) {
+    if (cholesky) {
         c = std::move(r);
-        for (int a = 0; a < 3; ++a) {
-            if (C[a].ok)
-                cholesky_solve(c, a, C[a]);
-            else
-                c = apply(c, a, pseudo_inverse(E[a]));
-        }
+        for (int a = 0; a < 3; ++a) cholesky_solve(c, a, C[a]);
     } else {
         // In the eigenbasis the normal matrix (x)G + lambda I is diagonal: l_x l_y l_z + lambda.
         // A coefficient no point touches has a zero row in some G_a, whose unit vector Jacobi
@@ -432,10 +428,15 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
         tbb::parallel_for(tbb::blocked_range<int>(0, y.n[2]), [&](const tbb::blocked_range<int>& rz) {
             for (int z = rz.begin(); z != rz.end(); ++z)
                 for (int j = 0; j < y.n[1]; ++j)
-                    for (int i = 0; i < y.n[0]; ++i)
-                        y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i] /=
-                            E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)] +
-                            lambda;
+                    for (int i = 0; i < y.n[0]; ++i) {
+                        const double mu =
+                            E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)];
+                        double& v = y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i];
+                        if (lambda > 0)
+                            v /= mu + lambda;
+                        else
+                            v = mu >= kRank * mu_max ? v / mu : 0.0;
+                    }
         });
         c = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
     }
