@@ -319,3 +319,31 @@ TEST_CASE("least squares: the adjoint is the forward product's transpose", "[lea
         }
     }
 }
+
+TEST_CASE("least squares: conjugate gradients and the exact separable solve agree on tensor kernels", "[least_squares]") {
+    const Volume scan = synthetic_scan();
+    for (const Kernel& k : kernels()) {
+        if (k.lattice != LatticeKind::CC || !k.tensor) continue;
+        DYNAMIC_SECTION(k.name) {
+            const LatticeSpec target = size_for_ratio(LatticeKind::CC, scan.spec.box, 0.5 * scan.spec.sample_count(), 0);
+            LeastSquaresOptions o;
+            o.max_iterations = 300;
+            LeastSquaresSummary exact, cg;
+            const Volume a = least_squares_volume(scan, find_kernel("cc-tricubic"), k, target, o, "scan", &exact);
+            o.separable = false;
+            const Volume b = least_squares_volume(scan, find_kernel("cc-tricubic"), k, target, o, "scan", &cg);
+            REQUIRE(exact.separable);
+            REQUIRE_FALSE(cg.separable);
+            INFO(cg.solve.iterations << " iterations, residual " << cg.solve.residual);
+            // The exact solve is the minimum (its pull is 1e-10 of the diagonal); conjugate
+            // gradients, with the weak pull on the coefficients the region barely sees and
+            // their slow convergence, stop above it (measured: 14% on this small scan, where
+            // the faces' coefficients are many; docs/results/2026-12-25-least-squares.md).
+            const double ea = rmse(a, k, scan), eb = rmse(b, k, scan);
+            INFO("exact " << ea << ", conjugate gradients " << eb);
+            CHECK(ea <= eb * (1 + 1e-6));
+            CHECK(eb <= ea * 1.25);
+            CHECK(ea == Approx(exact.solve.rmse).epsilon(1e-5));
+        }
+    }
+}

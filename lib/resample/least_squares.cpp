@@ -5,6 +5,7 @@
 #include <resample/resample.h>
 #include <resample/resample_volume.h>
 #include <resample/least_squares.h>
+#include <resample/least_squares_separable.h>
 #include <resample/nyquist_zone.h>
 #include <util/error.h>
 
@@ -477,10 +478,47 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
     const LeastSquaresProblem P(scan, k, target, o, scan_name);
     ResampleOptions ro;
     ro.source_name = scan_name;
+    auto it = scan.meta.find("bccvol:source");
+    const std::string chain = it != scan.meta.end() ? it->second : std::string("volume");
+    if (o.separable && P.grids().size() == 1 && separable_least_squares_applies(scan, k, target, bool(o.mask_above))) {
+        // The exact Kronecker solve on the target as given (it folds the clamp in); the pull
+        // toward the default coefficients is one scalar there: `floor` of the largest
+        // diagonal, which a tensor kernel's bound of 1 puts below points / unknowns.
+        Volume prior = resample_volume(scan, source_kernel, target, ro);
+        default_coefficients(prior, k);
+        const PointGrid& g = P.grids()[0];
+        std::array<int, 3> lo, hi;
+        for (int a = 0; a < 3; ++a) lo[a] = g.first[a], hi[a] = g.first[a] + g.dims[a] - 1;
+        const double lambda = o.floor * double(P.points()) / double(target.sample_count());
+        SeparableLeastSquaresReport rep;
+        Volume out = least_squares_separable(scan, k, target, lo, hi, &prior, lambda, &rep);
+        char t[400];
+        std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s), %llu points, normal residual %.3g, exact separable solve, rmse %.9g",
+                      k.name, box_text(P.region()).c_str(), P.margin(), P.default_margin() ? ", default" : "",
+                      (unsigned long long)P.points(), rep.relative_normal_residual, rep.residual_rms);
+        out.meta["bccvol:coefficients"] = k.name;
+        out.meta["bccvol:prefilter_method"] = "least-squares";
+        out.meta["bccvol:filter"] = t;
+        out.meta["bccvol:reconstruction"] = "least-squares coefficients for " + std::string(k.name);
+        out.meta["bccvol:source"] = chain + " fitted by least squares for " + k.name + " on " + to_string(target.kind) +
+                                    " " + target.size_string();
+        out.meta["bccvol:least_squares_residual"] = number(rep.relative_normal_residual);
+        out.meta["bccvol:least_squares_iterations"] = "0";
+        if (summary) {
+            summary->margin = P.margin();
+            summary->default_margin = P.default_margin();
+            summary->region = P.region();
+            summary->points = P.points();
+            summary->pad = target.pad;
+            summary->separable = true;
+            summary->solve.residual = rep.relative_normal_residual;
+            summary->solve.rmse = rep.residual_rms;
+        }
+        return out;
+    }
     Volume initial = resample_volume(scan, source_kernel, P.target(), ro);
     default_coefficients(initial, k);
-    auto it = scan.meta.find("bccvol:source");
-    return finish(P, initial, k, o, it != scan.meta.end() ? it->second : std::string("volume"), summary);
+    return finish(P, initial, k, o, chain, summary);
 }
 
 Volume least_squares_function(const Function& f, const Kernel& k, const LatticeSpec& target, int dense,

@@ -34,6 +34,9 @@ struct LeastSquaresOptions {
     // spectrum: z = S P P S r, P the periodic inverse of K's lattice spectrum (the prefilter,
     // with K's default epsilon) and S = (diag + lambda)^-1/2; jacobi: z = r / (diag + lambda).
     enum class Preconditioner { Spectrum, Jacobi } preconditioner = Preconditioner::Spectrum;
+    // least_squares_volume: the exact separable solve (least_squares_separable.h) where it
+    // applies (a tensor kernel, CC scan and target, no mask); false: conjugate gradients always.
+    bool separable = true;
 };
 
 // One axis-aligned grid of data points (a CC scan, one coset of a BCC scan, a dense
@@ -124,6 +127,7 @@ struct LeastSquaresSummary {
     Box region;
     std::uint64_t points = 0;
     int pad = 0;  // the output's pad (the target's, or more: LeastSquaresProblem)
+    bool separable = false;  // solved by least_squares_separable (solve.iterations 0)
 };
 
 // The whole conversion of a volume source: the problem; resample's default coefficients for
