@@ -366,7 +366,7 @@ TEST_CASE("cli: resample prefilters for a kernel that needs it, low-passes onto 
     } cases[] = {
         {"--function ml --lattice cc --size 8 --filter lowpass", "--filter lowpass is for a volume source", 2},
         {"--pattern coset-alternating --lattice bcc --size 4x4x8 --filter lowpass", "--filter lowpass is for a volume source", 2},
-        {t / "scan.vdb --lattice cc --size 8 --filter gauss", "--filter: expected point or lowpass, given 'gauss'", 2},
+        {t / "scan.vdb --lattice cc --size 8 --filter gauss", "--filter: expected point, lowpass or least-squares, given 'gauss'", 2},
         // Another kernel's coefficients: the rule eval and render follow.
         {t / "b.vdb --kernel bcc-linear --lattice cc --size 8", "", 0},
     };

@@ -25,7 +25,7 @@ const char* to_string(Filter f) {
 Filter parse_filter(const std::string& s) {
     if (s == "point") return Filter::Point;
     if (s == "lowpass") return Filter::Lowpass;
-    throw UsageError("--filter: expected point or lowpass, given '" + s + "'");
+    throw UsageError("--filter: expected point, lowpass or least-squares, given '" + s + "'");
 }
 
 Filter default_filter(const LatticeSpec& source, const LatticeSpec& target) {
