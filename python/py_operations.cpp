@@ -170,7 +170,7 @@ PrefilterOptions prefilter_options(const Kernel& k, const std::string& method, c
             if (v && !(*v >= 0 && *v <= 1)) throw UsageError(std::string(name) + ": expected a number in [0, 1], given " + num(*v));
         o.epsilon = epsilon ? *epsilon : default_epsilon(k);
         o.lambda = lambda ? *lambda : 0;
-        o.boundary = parse_boundary(boundary ? *boundary : "periodic");
+        o.boundary = boundary ? parse_boundary(*boundary) : PrefilterOptions{}.boundary;  // the CLI's default, from one place
         o.precision = precision ? parse_precision(*precision) : default_precision(k);
         if (fft_plan && *fft_plan != "estimate" && *fft_plan != "measure")
             throw UsageError("--fft-plan: expected estimate or measure, given '" + *fft_plan + "'");
@@ -325,7 +325,11 @@ pyb::dict eval(const PyVolume& p, const std::string& kernel, const std::optional
         d["peak"] = res->peak;
         return d;
     }
-    const Function& fn = find_function(function ? *function : "ml");
+    // No silent truth, as in the CLI: a statistic against a function nobody named measures nothing asked.
+    if (!function)
+        throw UsageError("eval: expected the truth to measure against, --function F (" + function_names() +
+                         ") or --reference SCAN; given neither");
+    const Function& fn = find_function(*function);
     EvalOptions o;
     o.form = f;
     o.samples = samples ? *samples : 100000;
@@ -480,7 +484,7 @@ box (default the source's); pad; noise (Gaussian sigma) with its seed.
 `bccvol prefilter` in process: a new Volume holding `kernel`'s coefficients for the samples.
 
 method 'fft' (generalized interpolation; epsilon: lift G by epsilon G(0), default the
-kernel's default_epsilon; lambda_: the Tikhonov term; boundary 'periodic' or 'mirror';
+kernel's default_epsilon; lambda_: the Tikhonov term; boundary 'clamp' (default: the samples extended past the faces), 'periodic' or 'mirror';
 precision 'double' or 'single', default the kernel's prefilter_precision; fft_plan
 'estimate' or 'measure') or 'quasi' (filter: one of the kernel's quasi_filters). The
 statistics (min_G, condition, noise_gain, ...) are recorded in the result's meta;
@@ -494,7 +498,7 @@ prefilter_report gives them without the work. force: prefilter coefficients as s
 filter's (filter, taps, noise_gain). Options as prefilter's.
 )doc");
     m.def("plan", &plan, "source"_a, pyb::kw_only(), "target"_a, "metric"_a = "l2", "samples"_a = pyb::none(),
-          "seed"_a = 1, "pad"_a = 4, "max_samples"_a = pyb::none(), "resample_kernel"_a = pyb::none(),
+          "seed"_a = 1, "pad"_a = kDefaultPad, "max_samples"_a = pyb::none(), "resample_kernel"_a = pyb::none(),
           "points"_a = pyb::none(), "margin"_a = pyb::none(), "mask_above"_a = pyb::none(), R"doc(
 `bccvol plan --no-frame --json` in process: for every kernel (on its samples, prefiltered,
 quasi-interpolated), the smallest isotropic lattice whose error meets `target`, one dict a
@@ -515,7 +519,7 @@ rmse, max or psnr (a scan only). pad: of every lattice tried.
 `bccvol eval --json` in process: the error of `volume` reconstructed with `kernel`, as a
 dict with the CLI's keys (l1_mean, l1_std, l2_mean, l2_std, max_error, seconds, ...).
 
-Against an analytic function (function, default 'ml'; samples random points, default
+Against an analytic function (function: a name from bccvol.functions(), no default; samples random points, default
 100000, with seed), or against a reference (a CC Volume of samples or a path: its own grid
 points inside the box less margin, optionally mask_above and a random subset of points;
 adds rmse, psnr, peak). profile: also the error in that many bins of distance from the

@@ -217,11 +217,19 @@ def test_prefilter_report_equals_the_cli(files, loaded):
 
 
 def test_eval_equals_the_cli(files, loaded):
-    _, out, _ = cli("eval", files["cc"], "--kernel", "cc-trilinear", "--samples", "5000", "--seed", "4", "--json")
+    _, out, _ = cli("eval", files["cc"], "--kernel", "cc-trilinear", "--function", "ml", "--samples", "5000", "--seed", "4", "--json")
     want = json.loads(out)
-    got = bccvol.eval(loaded["cc"], "cc-trilinear", samples=5000, seed=4)
+    got = bccvol.eval(loaded["cc"], "cc-trilinear", function="ml", samples=5000, seed=4)
     for key in ("l1_mean", "l1_std", "l2_mean", "l2_std", "max_error", "samples", "function", "size", "pad"):
         assert got[key] == (pytest.approx(want[key], rel=1e-12) if isinstance(want[key], float) else want[key]), key
+
+
+def test_eval_needs_a_truth_as_the_cli_does(files, loaded):
+    code, _, err = cli("eval", files["cc"], "--kernel", "cc-trilinear", check=False)
+    assert code == 2
+    with pytest.raises(ValueError) as e:
+        bccvol.eval(loaded["cc"], "cc-trilinear")
+    assert str(e.value) in err and "given neither" in str(e.value)
 
 
 def test_eval_against_a_reference_equals_the_cli(files, loaded, tmp_path):
