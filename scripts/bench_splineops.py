@@ -4,9 +4,10 @@ squares cubic resize against bccvol's cc-tricubic least squares, on the same CC 
 (default: the CT head) and by the same metric, `bccvol eval --reference SCAN` (RMSE over the
 scan's grid points inside the target's box less eval's default margin).
 
-- bccvol: `bccvol resample SCAN --lattice cc --samples-ratio R --filter least-squares --for
-  cc-tricubic` where the CLI has that filter, else build/bccvol-bench-least-squares (the
-  exact separable solve, lib/resample/least_squares_separable.h, on the same region).
+- bccvol: build/bccvol-bench-least-squares (the exact separable solve,
+  lib/resample/least_squares_separable.h, on eval's region) and, where the CLI has the filter,
+  `bccvol resample SCAN --lattice cc --samples-ratio R --filter least-squares --for cc-tricubic`
+  with --cli (the general matrix-free solver: minutes on the CT head, so not by default).
 - splineops: `resize_degrees(scan, output_size=..., interp_degree=3, analy_degree=3,
   synthe_degree=3)`, the equal-degree projection (the L2-orthogonal projection of the scan's
   interpolating cubic spline onto the coarse cubic spline space); its output is samples of
@@ -133,6 +134,9 @@ def main():
     ap.add_argument("--ratio", type=float, default=0.5)
     ap.add_argument("--venv", help="default: BUILD/bench-venv")
     ap.add_argument("--json", help="also write the rows to this file")
+    ap.add_argument("--cli", action="store_true",
+                    help="also resample --filter least-squares (the general solver; over 13 minutes on the CT head "
+                         "on 2 shared cores when this was written, so not by default)")
     ap.add_argument("--resize-child", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--size", help=argparse.SUPPRESS)
     ap.add_argument("--out", help=argparse.SUPPRESS)
@@ -151,21 +155,24 @@ def main():
     tmp = tempfile.mkdtemp(prefix="bench-splineops-")
     rows = []
     try:
+        # The exact separable solve always; resample's least squares (its general solver) too where
+        # the CLI has it. The first row is the reference of the ratios.
         ls = os.path.join(tmp, "bccvol-ls.nrrd")
-        if bccvol_has_least_squares(bccvol):
-            how = "bccvol resample --filter least-squares --for cc-tricubic"
-            _, wall, cpu = run([bccvol, "resample", args.scan, "--lattice", "cc", "--samples-ratio", str(args.ratio),
-                                "--filter", "least-squares", "--for", "cc-tricubic", "-o", ls, "-q"])
-            solve = None
-        else:
-            how = "bccvol-bench-least-squares (exact separable solve)"
-            out, wall, cpu = run([os.path.join(args.build, "bccvol-bench-least-squares"), args.scan, "--kernel",
-                                  "cc-tricubic", "--samples-ratio", str(args.ratio), "-o", ls])
-            solve = json.loads(out)
+        out, wall, cpu = run([os.path.join(args.build, "bccvol-bench-least-squares"), args.scan, "--kernel",
+                              "cc-tricubic", "--samples-ratio", str(args.ratio), "-o", ls])
+        solve = json.loads(out)
         ev = evaluate(bccvol, ls, args.scan)
         size = ev["size"]
-        rows.append({"method": how, "rmse": ev["rmse"], "points": ev["points"], "cpu": solve["solve_cpu_seconds"] if solve else None,
-                     "wall": solve["solve_seconds"] if solve else None, "process_cpu": cpu, "process_wall": wall})
+        rows.append({"method": "bccvol cc-tricubic least squares, exact separable solve (bccvol-bench-least-squares)",
+                     "rmse": ev["rmse"], "points": ev["points"], "cpu": solve["solve_cpu_seconds"],
+                     "wall": solve["solve_seconds"], "process_cpu": cpu, "process_wall": wall})
+        if args.cli and bccvol_has_least_squares(bccvol):
+            cli = os.path.join(tmp, "bccvol-ls-cli.nrrd")
+            _, wall, cpu = run([bccvol, "resample", args.scan, "--lattice", "cc", "--samples-ratio", str(args.ratio),
+                                "--filter", "least-squares", "--for", "cc-tricubic", "-o", cli, "-q"])
+            e = evaluate(bccvol, cli, args.scan)
+            rows.append({"method": "bccvol resample --filter least-squares --for cc-tricubic", "rmse": e["rmse"],
+                         "points": e["points"], "cpu": None, "wall": None, "process_cpu": cpu, "process_wall": wall})
         for name, extra in (("point", ["--filter", "point"]), ("lowpass (default)", [])):
             v = os.path.join(tmp, "bccvol-%s.nrrd" % name.split()[0])
             _, wall, cpu = run([bccvol, "resample", args.scan, "--lattice", "cc", "--samples-ratio", str(args.ratio)] +
