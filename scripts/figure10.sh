@@ -10,10 +10,10 @@
 # image its error against the dense scan (eval --reference: RMSE, PSNR, default margin),
 # and, for the lowpass volumes, the BCC/CC sample ratio at equal RMSE: the BCC volume made
 # again at 0.6, 0.8 and 1.25 times the ratio, interpolated log-log to the CC RMSE; the same
-# with least squares on both lattices (resample --filter least-squares, not in --quick).
+# with least squares on both lattices (resample --filter least-squares, with --least-squares).
 #
 # usage: scripts/figure10.sh [--ct FILE.nrrd] [--ratio R] [--iso V] [--build DIR] [--out DIR]
-#                            [--quick] [--quiet]
+#                            [--quick] [--least-squares] [--quiet]
 # Default scan: the invesalius head CT (datasets/fetch-ct-head.sh); any CC NRRD works.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -24,6 +24,7 @@ ct=""
 ratio=0.3
 iso=300   # Hounsfield units: bone
 quick=0
+least_squares=0
 quiet=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -33,8 +34,9 @@ while [ $# -gt 0 ]; do
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --quick) quick=1; shift ;;
+    --least-squares) least_squares=1; shift ;;
     --quiet|-q) quiet=1; shift ;;
-    *) echo "figure10.sh: unknown argument '$1' (expected --ct FILE, --ratio R, --iso V, --build DIR, --out DIR, --quick, --quiet)" >&2; exit 2 ;;
+    *) echo "figure10.sh: unknown argument '$1' (expected --ct FILE, --ratio R, --iso V, --build DIR, --out DIR, --quick, --least-squares, --quiet)" >&2; exit 2 ;;
   esac
 done
 . "$here/common.sh"
@@ -135,9 +137,10 @@ echo "cc-tricubic $n $(error_of cc-lowpass-cc-tricubic cc-tricubic | cut -d' ' -
 } >> "$dir/figure10.md.tmp"
 # Least squares on both lattices (issue 19): each kernel's own L2-best coefficients on the
 # scan's points (resample --filter least-squares --for K), the BCC volumes at the same four
-# ratios; not in --quick (a general solve each) nor where resample lacks the filter.
-if [ "$quick" = 1 ] || ! "$b" resample --help 2>/dev/null | grep -q least-squares; then
-  why="--quick"; [ "$quick" = 1 ] || why="this bccvol's resample has no --filter least-squares"
+# ratios; only with --least-squares (nine general solves: minutes each on the CT head when this
+# was written) and where resample has the filter.
+if [ "$least_squares" = 0 ] || ! "$b" resample --help 2>/dev/null | grep -q least-squares; then
+  why="run figure10.sh --least-squares"; [ "$least_squares" = 0 ] || why="this bccvol's resample has no --filter least-squares"
   printf '\n**BCC/CC at equal RMSE with least squares on both lattices**: not measured (%s).\n' "$why" >> "$dir/figure10.md.tmp"
 else
   step "least squares on both lattices: the BCC/CC sample ratio at equal RMSE"

@@ -7,11 +7,11 @@ interpolate) measured against the dense scan with `eval --reference` (default ma
 scan point). L2 is `l2_mean` (mu_2, the mean squared error) = RMSE^2, so the two rank alike.
 
 Least squares (issue 19): for every kernel, the coefficients on the same lattice that minimise
-its error at exactly the points eval measures: `bccvol resample SCAN --filter least-squares
---for K` where resample has that filter, else, for the kernels the exact separable solve serves
-(a tensor profile onto CC), build/bccvol-bench-least-squares on the same size and region; a
-kernel neither serves gets no least-squares cell (--quick: only the separable solve's cells, which
-take seconds, where the general solver's would take minutes). Its output holds K's coefficients: eval reads
+its error at exactly the points eval measures: for the kernels the exact separable solve serves
+(a tensor profile onto CC) build/bccvol-bench-least-squares on the same size and region
+(seconds), for the others `bccvol resample SCAN --filter least-squares --for K` where resample
+has that filter and not in --quick (its general solver takes minutes a kernel on the CT head); a
+kernel neither serves gets no least-squares cell. Its output holds K's coefficients: eval reads
 it as it is. ls/point is L2 least squares over L2 point (at most 1 up to the solver's tolerance).
 
 Also, from the same runs, the BCC/CC sample ratio at equal RMSE for each BCC kernel and its
@@ -62,16 +62,17 @@ def main():
     ls_bench = os.path.join(a.build, "bccvol-bench-least-squares")
 
     def least_squares(kernel, lattice, ratio, path):
-        """Makes K's least-squares coefficients on the lattice; False where nothing here can."""
+        """Makes K's least-squares coefficients on the lattice; False where nothing here can.
+        The exact separable solve where it serves (seconds; the same region, size and optimum),
+        else resample's general solver (minutes a kernel on the CT head; not in --quick)."""
+        if lattice == "cc" and os.access(ls_bench, os.X_OK) and lib.run([ls_bench, "--applies", kernel]).strip() == "true":
+            lib.run([ls_bench, a.ct, "--kernel", kernel, "--samples-ratio", str(ratio), "-o", path])
+            return "separable"
         if has_ls_filter and not a.quick:
             lib.run([b, "resample", a.ct, "--lattice", lattice, "--samples-ratio", str(ratio), "--filter",
                      "least-squares", "--for", kernel, "-q", "-o", path])
-            return True
-        if lattice != "cc" or not os.access(ls_bench, os.X_OK) or \
-                lib.run([ls_bench, "--applies", kernel]).strip() != "true":
-            return False
-        lib.run([ls_bench, a.ct, "--kernel", kernel, "--samples-ratio", str(ratio), "-o", path])
-        return True
+            return "resample"
+        return False
 
     registry = lib.kernels(b)
     by_name = {k["name"]: k for k in registry}
@@ -113,14 +114,15 @@ def main():
                     if k["lattice"] != lattice:
                         continue
                     vol = os.path.join(work, "ls.nrrd" if lattice == "cc" else "ls.vdb")
-                    if not least_squares(k["name"], lattice, ratio, vol):
+                    how = least_squares(k["name"], lattice, ratio, vol)
+                    if not how:
                         continue
                     info = json.loads(lib.run([b, "info", vol, "--json"]))
                     cmd = [b, "eval", vol, "--kernel", k["name"], "--reference", a.ct, "--json"]
                     if points:
                         cmd += ["--points", str(points)]
                     e = json.loads(lib.run(cmd))
-                    e.update(ratio=ratio, filter="least-squares", samples=info["samples"], prefiltered=False)
+                    e.update(ratio=ratio, filter="least-squares", samples=info["samples"], prefiltered=False, solver=how)
                     rows.append(e)
     lib.write_jsonl(os.path.join(a.out, "scan_filters.jsonl"), rows)
 
@@ -190,10 +192,12 @@ def main():
     else:
         md += ["Lowpass beats point in L2 for every kernel at every ratio measured."]
     n_ls = sum(1 for r in rows if r["filter"] == "least-squares")
+    solvers = sorted({r["solver"] for r in rows if r["filter"] == "least-squares"})
     md += ["", "Least squares: %d of %d cells measured (%s)." % (
-        n_ls, len(table) * len(ratios), "`resample --filter least-squares`" if has_ls_filter and not a.quick else
-        "the exact separable solve, bccvol-bench-least-squares, on the same size and region: " +
-        ("--quick" if has_ls_filter else "resample has no --filter least-squares here"))]
+        n_ls, len(table) * len(ratios), " and ".join(
+            {"separable": "the exact separable solve, bccvol-bench-least-squares, on the same size and region",
+             "resample": "`resample --filter least-squares`"}[x] for x in solvers) or "none" + (
+            "" if has_ls_filter else ": resample has no --filter least-squares here" if not a.quick else ": --quick"))]
     if n_ls:
         md += ["Least squares is below both point and lowpass in L2 in every cell measured." if not ls_losses else
                "Least squares is not below both point and lowpass in: %s." % ", ".join(
