@@ -395,15 +395,38 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     constexpr double kRank = 1e-14;
     const double mu_max = E[0].max_lambda * E[1].max_lambda * E[2].max_lambda;
     bool cholesky = lambda == 0;
-    double mu_min = 1;
+    double mu_min = 1, cond[3];
     for (int a = 0; a < 3; ++a) {
         double m = E[a].max_lambda;
         for (double l : E[a].lambda)
             if (l > 1e-14 * E[a].max_lambda) m = std::min(m, l);
         mu_min *= m;
+        cond[a] = E[a].max_lambda / m;
         cholesky = cholesky && C[a].ok;
     }
     cholesky = cholesky && mu_min >= kRank * mu_max;
+    // Mixed (lambda = 0, one axis without a Cholesky factor: a target finer than the scan along
+    // it makes its Gram singular): the two others by their factors, that one in its eigenbasis,
+    // an eigenvalue l dropped where l / max < kRank cond_1 cond_2. Every product kept is then
+    // above the 3-D bound, and where none of that axis's eigenvalues lies between 1e-14 of its
+    // largest and that bound, the products dropped are exactly the 3-D rule's: the same solution.
+    bool good[3];
+    int n_good = 0;
+    double good_cond = 1;
+    for (int a = 0; a < 3; ++a) {
+        good[a] = lambda == 0 && C[a].ok;
+        if (good[a]) {
+            ++n_good;
+            good_cond *= cond[a];
+        }
+    }
+    bool mixed = !cholesky && n_good == 2;
+    for (int a = 0; a < 3 && mixed; ++a)
+        if (!good[a])
+            for (double l : E[a].lambda) {
+                const double rel = l / E[a].max_lambda;
+                if (rel >= 1e-14 && rel < kRank * good_cond) mixed = false;
+            }
 
     Grid b({hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1});
     for (int z = lo[2]; z <= hi[2]; ++z)
@@ -420,6 +443,31 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     if (cholesky) {
         c = std::move(r);
         for (int a = 0; a < 3; ++a) cholesky_solve(c, a, C[a]);
+    } else if (mixed) {
+        c = std::move(r);
+        for (int a = 0; a < 3; ++a)
+            if (good[a]) cholesky_solve(c, a, C[a]);
+        for (int a = 0; a < 3; ++a)
+            if (!good[a]) c = apply(c, a, E[a].to_eigen);
+        const double bound = kRank * good_cond;
+        tbb::parallel_for(tbb::blocked_range<int>(0, c.n[2]), [&](const tbb::blocked_range<int>& rz) {
+            for (int z = rz.begin(); z != rz.end(); ++z)
+                for (int j = 0; j < c.n[1]; ++j)
+                    for (int i = 0; i < c.n[0]; ++i) {
+                        const int idx[3] = {i, j, z};
+                        double rel = 1, mu = 1;
+                        for (int a = 0; a < 3; ++a)
+                            if (!good[a]) {
+                                const double l = E[a].lambda[std::size_t(idx[a])];
+                                mu *= l;
+                                rel *= l / E[a].max_lambda;
+                            }
+                        double& v = c.v[(std::size_t(z) * c.n[1] + j) * c.n[0] + i];
+                        v = rel >= bound ? v / mu : 0.0;
+                    }
+        });
+        for (int a = 0; a < 3; ++a)
+            if (!good[a]) c = apply(c, a, E[a].from_eigen);
     } else {
         // In the eigenbasis the normal matrix (x)G + lambda I is diagonal: l_x l_y l_z + lambda.
         // A coefficient no point touches has a zero row in some G_a, whose unit vector Jacobi
