@@ -118,8 +118,10 @@ if(BCCVOL_SANITIZE)
   # reports keep their lines.
   target_compile_options(bccvol-tests PRIVATE -O1 -g1)
 endif()
-# The CLI and script tests run them (scripts.reproduce runs bccvol-bench through reproduce.sh).
-add_dependencies(bccvol-tests bccvol bccvol-bench bccvol-float32-loss bccvol-bench-quasi bccvol-vdb-reader)
+# The CLI and script tests run them (scripts.reproduce runs bccvol-bench and, through
+# scan_filters.py, bccvol-bench-least-squares).
+add_dependencies(bccvol-tests bccvol bccvol-bench bccvol-float32-loss bccvol-bench-quasi bccvol-bench-least-squares
+  bccvol-vdb-reader)
 # A GL test that could make no context WARNs "skipped on --gl ..." (tests/gl_helpers.h):
 # ctest then reports it skipped, never passed.
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
