@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -20,6 +21,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <sys/xattr.h>
 #include <thread>
 #include <unistd.h>
 #include <vector>
@@ -31,7 +33,7 @@ using namespace bcc::test;
 
 namespace {
 
-bool is_temporary(const std::string& n) { return n.find(".tmp.") != std::string::npos && n[0] == '.'; }
+bool is_temporary(const std::string& n) { return n.find(".bccvol.tmp.") != std::string::npos && n[0] == '.'; }
 
 std::vector<std::string> temporaries(const TempDir& t) {
     std::vector<std::string> v;
@@ -116,19 +118,57 @@ TEST_CASE("atomic file: a killed run's temporary file is removed by the next wri
     const std::vector<std::string> left = temporaries(t);
     REQUIRE(left.size() == 1);
     // A temporary that a writer holds (its flock) is not stale and stays.
-    const std::string held = t / ".other.vdb.tmp.Ab12Cd";
+    const std::string held = t / ".other.vdb.bccvol.tmp.Ab12Cd";
     const int fd = ::open(held.c_str(), O_CREAT | O_WRONLY, 0600);
     REQUIRE(fd >= 0);
     REQUIRE(::flock(fd, LOCK_EX) == 0);
+    // bccvol's mark where the file system can carry it (ext4, tmpfs, xfs can).
+    const bool marks = ::fsetxattr(fd, "user.bccvol", "temporary", 9, 0) == 0;
     // Names that only look similar are not ours.
-    for (const char* name : {"notes.tmp.Ab12Cd", ".x.tmp.Ab12", ".x.tmp.Ab12Cd.keep"})
+    for (const char* name : {"notes.bccvol.tmp.Ab12Cd", ".x.bccvol.tmp.Ab12", ".x.bccvol.tmp.Ab12Cd.keep"})
         std::ofstream(t / name) << "keep";
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 4 -q -o " + t / "small.vdb").code == 0);
-    CHECK(t.files() == std::vector<std::string>{".other.vdb.tmp.Ab12Cd", ".x.tmp.Ab12", ".x.tmp.Ab12Cd.keep",
-                                                "notes.tmp.Ab12Cd", "small.vdb"});
+    CHECK(t.files() == std::vector<std::string>{".other.vdb.bccvol.tmp.Ab12Cd", ".x.bccvol.tmp.Ab12", ".x.bccvol.tmp.Ab12Cd.keep",
+                                                "notes.bccvol.tmp.Ab12Cd", "small.vdb"});
     ::close(fd);  // the lock goes with it: now it is stale
     CHECK(remove_stale_temporaries(t.path) == 1);
-    CHECK(!t.has(".other.vdb.tmp.Ab12Cd"));
+    CHECK(!t.has(".other.vdb.bccvol.tmp.Ab12Cd"));
+    INFO("extended attributes here: " << marks);
+}
+
+TEST_CASE("atomic file: the cleanup leaves the user's own temporaries alone", "[io][atomic][cli][hostile]") {
+    // Issue 17: every write removed any `.*.tmp.XXXXXX` in the folder, a user's own
+    // `.thesis.tmp.Ab12Cd` or an editor's open file included. Only bccvol's mark counts.
+    TempDir t;
+    std::ofstream(t / ".thesis.tmp.Ab12Cd") << "chapter 1";
+    std::ofstream(t / ".out.vdb.tmp.Ab12Cd") << "another tool's";
+    // Named like ours but made by someone else: a different mode, or no attribute.
+    std::ofstream(t / ".a.vdb.bccvol.tmp.Ab12Cd") << "0644";
+    const std::string no_mark = t / ".b.vdb.bccvol.tmp.Ab12Cd";
+    const int fd = ::open(no_mark.c_str(), O_CREAT | O_WRONLY, 0600);
+    REQUIRE(fd >= 0);
+    const bool has_xattrs = ::fsetxattr(fd, "user.other", "1", 1, 0) == 0;
+    ::close(fd);
+    const auto before = t.files();
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 4 -q -o " + t / "out.vdb").code == 0);
+    CHECK(remove_stale_temporaries(t.path) == (has_xattrs ? 0 : 1));
+    std::vector<std::string> expect = before;
+    if (!has_xattrs) expect.erase(std::find(expect.begin(), expect.end(), ".b.vdb.bccvol.tmp.Ab12Cd"));
+    expect.push_back("out.vdb");
+    std::sort(expect.begin(), expect.end());
+    CHECK(t.files() == expect);
+    CHECK(slurp(t / ".thesis.tmp.Ab12Cd") == "chapter 1");
+}
+
+TEST_CASE("atomic file: an output name near NAME_MAX is written (its temporary name is cut)", "[io][atomic][cli][hostile]") {
+    // Issue 17 item 7: names of 244..255 bytes were refused because the temporary added 12.
+    TempDir t;
+    const std::string name = std::string(255 - 4, 'n') + ".vdb";
+    REQUIRE(name.size() == 255);
+    const auto r = bccvol(t, "resample --function ml --lattice cc --size 4 -q -o " + t / name);
+    INFO(r.err);
+    CHECK(r.code == 0);
+    CHECK(t.files() == std::vector<std::string>{name});
 }
 
 TEST_CASE("atomic file: an existing output keeps its mode", "[io][atomic][cli]") {

@@ -435,7 +435,7 @@ TEST_CASE("AtomicFile removes its temporary and leaves the target alone unless c
     write_file(dir / "out.vdb", "old contents");
     {
         AtomicFile f(dir / "out.vdb");
-        CHECK(f.path().rfind(dir.path + "/.out.vdb.tmp.", 0) == 0);
+        CHECK(f.path().rfind(dir.path + "/.out.vdb.bccvol.tmp.", 0) == 0);
         write_file(f.path(), "new contents");
         CHECK(dir.entries() == 2);
     }

@@ -18,6 +18,7 @@
 #include <sys/file.h>
 #include <sys/random.h>
 #include <sys/stat.h>
+#include <sys/xattr.h>
 #include <unistd.h>
 
 namespace bcc {
@@ -53,9 +54,16 @@ mode_t default_file_mode() {
     return 0644;
 }
 
-// `.<name>.tmp.XXXXXX`, as the constructor makes them (mkstemp's six letters and digits).
+// bccvol's mark on its temporaries (issue 17): the `.bccvol.tmp.` in the name, the 0600 they
+// keep until the rename, and, where the file system has extended attributes, this attribute.
+// A user's own `.thesis.tmp.Ab12Cd` carries none of them and is never touched.
+constexpr char kMid[] = ".bccvol.tmp.";
+constexpr char kMarkName[] = "user.bccvol";
+constexpr char kMarkValue[] = "temporary";
+
+// `.<name>.bccvol.tmp.XXXXXX`, as the constructor makes them (mkstemp's six letters and digits).
 bool is_temporary_name(const std::string& n) {
-    const std::string mid = ".tmp.";
+    const std::string mid = kMid;
     if (n.size() < 1 + 1 + mid.size() + 6 || n[0] != '.') return false;
     const std::size_t at = n.size() - 6 - mid.size();
     if (n.compare(at, mid.size(), mid) != 0) return false;
@@ -112,6 +120,15 @@ std::string random_suffix() {
     std::string s(6, 'X');
     for (int i = 0; i < 6; ++i) s[i] = kAlphabet[bytes[i] % 62];
     return s;
+}
+
+// Whether the open file carries the attribute the constructor set. A file system without
+// extended attributes cannot carry it, and there the name and mode are the whole mark.
+bool carries_mark(int fd) {
+    char v[sizeof kMarkValue] = {};
+    const ssize_t n = ::fgetxattr(fd, kMarkName, v, sizeof v);
+    if (n >= 0) return std::size_t(n) == sizeof kMarkValue - 1 && std::memcmp(v, kMarkValue, sizeof kMarkValue - 1) == 0;
+    return errno == ENOTSUP;
 }
 
 int register_temporary(const std::string& path) {
@@ -179,7 +196,7 @@ int remove_stale_temporaries(const std::string& folder) {
         // A writer holds its flock from creation to rename (the constructor checks that it
         // still has its name once it holds it), so a free lock means nobody will finish it.
         if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == ::geteuid() &&
-            ::flock(fd, LOCK_EX | LOCK_NB) == 0 && ::unlinkat(dfd, name.c_str(), 0) == 0)
+            (st.st_mode & 07777) == 0600 && carries_mark(fd) && ::flock(fd, LOCK_EX | LOCK_NB) == 0 && ::unlinkat(dfd, name.c_str(), 0) == 0)
             ++removed;
         ::close(fd);
     }
@@ -215,7 +232,12 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target) {
     remove_stale_temporaries(folder);
     struct stat old {};
     mode_ = ::stat(resolved_.c_str(), &old) == 0 ? (old.st_mode & 07777) : default_file_mode();
-    const std::string prefix = (folder == "/" ? "" : folder) + "/." + base_of(resolved_) + ".tmp.";
+    // A name near NAME_MAX would not take the 19 bytes the temporary adds: its temporary gets
+    // the name cut short (the rename gives the target its whole name).
+    std::string base = base_of(resolved_);
+    const std::size_t added = 1 + sizeof kMid - 1 + 6;
+    if (base.size() + added > NAME_MAX) base.resize(NAME_MAX - added);
+    const std::string prefix = (folder == "/" ? "" : folder) + "/." + base + kMid;
     // The name is registered with the signal handler before the file exists (mkstemp would
     // make it first, and a signal in between would leave it behind): a signal before the
     // open unlinks a name that is not there yet. Another run's stale-file sweep may see the
@@ -238,6 +260,8 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target) {
             ::close(fd);
             continue;
         }
+        // ENOTSUP (no extended attributes here) leaves name and mode as the mark.
+        (void)::fsetxattr(fd, kMarkName, kMarkValue, sizeof kMarkValue - 1, 0);
         fd_ = fd;
         slot_ = slot;
         tmp_ = name;

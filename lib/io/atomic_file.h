@@ -4,7 +4,8 @@
 // error never leaves a half-written file under the real name; and both ends are checked
 // up front, so a bad path fails before minutes of computation rather than after.
 //
-// The temporary file is `.<name>.tmp.XXXXXX` next to the target. While it is being written
+// The temporary file is `.<name>.bccvol.tmp.XXXXXX` next to the target (mode 0600, attribute
+// user.bccvol where the file system has them: bccvol's mark). While it is being written
 // the writer holds an flock on it, and SIGINT, SIGTERM, SIGHUP and SIGQUIT unlink it before
 // the process dies of the signal; a temporary file that nobody holds is what a killed or
 // crashed run left, and the next write to that folder removes it. A target that exists
@@ -46,8 +47,9 @@ std::string output_target(const std::string& path);
 // (folders and links resolved), or the same existing file (hard links included).
 bool same_output(const std::string& a, const std::string& b);
 
-// Removes every `.<name>.tmp.XXXXXX` in `folder` that is a regular file of this user and
-// not held by a writer (its flock can be taken). Returns how many it removed.
+// Removes every `.<name>.bccvol.tmp.XXXXXX` in `folder` that carries bccvol's mark (a regular
+// file of this user, mode 0600, the user.bccvol attribute unless the file system has none) and
+// is not held by a writer (its flock can be taken). Returns how many it removed.
 int remove_stale_temporaries(const std::string& folder);
 
 // Throws bcc::Error ("cannot write 'out/x.vdb': No such file or directory (folder 'out')")
