@@ -185,7 +185,7 @@ set_tests_properties(scripts.reproduce PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL
 
 # ---- fuzzing: tests/fuzz/fuzz_*.cpp, one libFuzzer program each (make fuzz) --------------
 if(BCCVOL_FUZZ)
-  foreach(target nrrd raw nifti vdb tf options)
+  foreach(target nrrd raw nifti vdb tf options wisdom)
     add_executable(bccvol-fuzz-${target} tests/fuzz/fuzz_${target}.cpp)
     target_link_libraries(bccvol-fuzz-${target} PRIVATE bccvol_lib)
     target_link_options(bccvol-fuzz-${target} PRIVATE -fsanitize=fuzzer)

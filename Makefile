@@ -68,7 +68,7 @@ sanitize: deps
 # crashes inside OpenVDB itself count when the guarded reader (build/bccvol) contains them.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS ?= nrrd raw nifti vdb tf options
+FUZZ_TARGETS ?= nrrd raw nifti vdb tf options wisdom
 fuzz: build
 	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBCCVOL_FUZZ=ON \
 	  $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)

@@ -11,10 +11,12 @@
 #include "report.h"
 
 #include <io/format.h>
+#include <io/input_file.h>
 #include <eval/error_stats.h>
 #include <eval/reference_error.h>
 #include <gl/eval_gl.h>
 #include <io/volume_file.h>
+#include <util/echo.h>
 #include <util/error.h>
 
 #include <cmath>
@@ -44,26 +46,26 @@ struct EvalArgs {
                       *points_opt = nullptr;
 };
 
-// World points "x y z", one a line; blank lines and '#' comments are skipped.
+// World points "x y z", one a line; blank lines and '#' comments are skipped. A file goes
+// through the checked open (a FIFO, a device or a folder is one line at once, issue 17), and
+// no line may pass 4 KiB, from a file or from standard input.
 std::vector<Vec3> read_points(const std::string& path) {
-    std::ifstream file;
-    if (path != "-") {
-        file.open(path);
-        if (!file) throw Error("cannot read points from '" + path + "'");
-    }
-    std::istream& in = path == "-" ? std::cin : file;
+    InputFile file;
+    if (path != "-") file = open_input_file(path);
+    std::FILE* in = path == "-" ? stdin : file.file.get();
     std::vector<Vec3> pts;
     std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
+    for (int n = 1; read_bounded_line(in, line, 4096, "--at " + echo(path) + ", line " + std::to_string(n)); ++n) {
         const std::string text = line.substr(0, line.find('#'));
         if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
         std::istringstream s(text);
         std::string extra;
         Vec3 p;
         if (!(s >> p[0] >> p[1] >> p[2]) || (s >> extra))
-            throw UsageError("--at " + path + ", line " + std::to_string(n) + ": expected 'x y z', given '" + line + "'");
+            throw UsageError("--at " + echo(path) + ", line " + std::to_string(n) + ": expected 'x y z', given '" + echo(line) + "'");
         pts.push_back(p);
     }
+    if (pts.empty()) throw UsageError("--at " + echo(path) + ": expected 'x y z' lines, given none");
     return pts;
 }
 
@@ -247,7 +249,7 @@ void add_eval(CLI::App& app) {
         s->add_option("-f,--function", a->function, "analytic truth: " + function_names())->capture_default_str();
     a->samples_opt = s->add_option("-n,--samples", a->samples, "random points (--function)")
                        ->capture_default_str()
-                       ->check(unsigned_in(1, kMaxPoints, "points"));
+                       ->check(unsigned_in(2, 100'000'000, "points"));  // what eval_points takes
     s->add_option("--seed", a->seed, "seed of the point generator (--function; --reference with --points)")
         ->capture_default_str()
         ->check(unsigned_in(0));

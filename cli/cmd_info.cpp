@@ -6,12 +6,14 @@
 
 #include <io/format.h>
 #include <io/volume_file.h>
+#include <util/echo.h>
 #include <util/error.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <set>
 #include <sstream>
 
 namespace bcc::cli {
@@ -83,10 +85,17 @@ Report volume_report(const std::string& file, const Volume& v) {
     r.add("step_x", h[0]).add("step_y", h[1]).add("step_z", h[2]);
     r.add("min", inside.lo).add("max", inside.hi).add("min_with_pad", all.lo).add("max_with_pad", all.hi);
     r.add("nonfinite", all.nonfinite).add("coefficients", v.coefficients());
-    for (const auto& [key, val] : v.meta) r.add(key, val);
+    // The file's keys after bccvol's own fields, never over them (issue 17: a file's `lattice`
+    // or `min` came after ours in the JSON, and a JSON reader took the file's).
+    static const std::set<std::string> own{"file", "lattice", "size", "samples", "stored", "pad", "box", "step_x",
+                                           "step_y", "step_z", "min", "max", "min_with_pad", "max_with_pad",
+                                           "nonfinite", "coefficients"};
+    for (const auto& [key, val] : v.meta)
+        if (!own.count(key)) r.add(key, val);
+    // Text lines quote metadata escaped: a newline in a file's value cannot forge a line.
     for (const char* key : {"source", "command", "version"}) {
         auto it = v.meta.find(std::string("bccvol:") + key);
-        r.text(std::string("text_") + key, it == v.meta.end() ? std::string("(none)") : it->second);
+        r.text(std::string("text_") + key, it == v.meta.end() ? std::string("(none)") : echo(it->second, 2000));
     }
     r.line("{file}");
     r.line("  lattice       {lattice} {size} ({samples} samples)");
@@ -106,14 +115,14 @@ Report volume_report(const std::string& file, const Volume& v) {
     const auto precision = v.meta.find("bccvol:prefilter_precision");
     if (method == v.meta.end()) r.line("  coefficients  {coefficients}");
     else
-        r.text("text_method", method->second +
-                                  (precision == v.meta.end() ? "" : ", " + precision->second + " precision"))
+        r.text("text_method", echo(method->second, 200) +
+                                  (precision == v.meta.end() ? "" : ", " + echo(precision->second, 200) + " precision"))
             .line("  coefficients  {coefficients} ({text_method})");
     r.line("  source        {text_source}");
     // How resample made the samples from a volume (absent for functions and older files).
     for (const char* key : {"filter", "reconstruction"}) {
         auto it = v.meta.find(std::string("bccvol:") + key);
-        if (it != v.meta.end()) r.literal(printf_string("  %-13s %s", key, it->second.c_str()));
+        if (it != v.meta.end()) r.literal(printf_string("  %-13s %s", key, echo(it->second, 2000).c_str()));
     }
     r.line("  command       {text_command}");
     r.line("  version       {text_version}");

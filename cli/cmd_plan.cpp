@@ -13,6 +13,7 @@
 #include <render/camera.h>
 #include <render/ray_caster_gl.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 #include <util/progress.h>
 
 #include <cmath>
@@ -220,6 +221,11 @@ PlanOptions options(const PlanArgs& a) {
     o.pad = a.pad;
     o.max_samples = a.max_samples;
     o.quiet = a.quiet;
+    // The largest lattice tried must fit before the search, not after it (issue 17: 1e308
+    // searched for 39 s at 3.85 GB first).
+    if (a.max_opt->count())
+        require_memory(8.0 * a.max_samples, "plan --max-samples " + printf_string("%.3g", a.max_samples),
+                       "its largest lattice, 4 B a sample and as much again for the file's copy");
     // Every usage check before the search, which takes seconds to minutes.
     if (a.frame) {
         parse_image_size(a.image, "--image", kMaxPlanImage);

@@ -268,7 +268,9 @@ void add_render(CLI::App& app) {
         ->check(real_in(0, Bound::Open, 100, Bound::Closed, "voxels"));
     s->add_option("--gradient-step", a->gradient_step, "central differences, lattice units (CC index; BCC doubled grid)")
         ->capture_default_str()
-        ->check(real_in(0, Bound::Open, 2, Bound::Closed, "lattice units"));
+        // The floor is float32's cube-root epsilon, where a central difference's rounding error
+        // overtakes its truncation error (issue 17: 1e-7 doubled the angle error silently).
+        ->check(real_in(0.005, Bound::Closed, 2, Bound::Closed, "lattice units"));
     s->add_option("--size", a->size, "image WxH")->capture_default_str();
     s->add_option("--background", a->background, "linear RGB")->capture_default_str();
     s->add_option("--color", a->color, "iso-surface colour, linear RGB")->capture_default_str();

@@ -7,6 +7,7 @@
 #include <io/input_file.h>
 #include <io/vdb_file.h>
 #include <io/volume_file.h>
+#include <util/echo.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
 
@@ -17,8 +18,10 @@
 #include <png.h>
 #include <tbb/version.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 namespace bcc::cli {
@@ -58,6 +61,28 @@ void write_output(Volume& v, const std::string& path) {
 }
 
 }  // namespace bcc::cli
+
+namespace {
+
+// The one error line: whatever a message quotes is escaped and cut once more here (a reader
+// that forgot echo() must still not reach the terminal raw or print a second line).
+int fail_line(const char* kind, const std::string& msg, const char* tail, int code) {
+    std::fprintf(stderr, "bccvol: %s%s%s\n", kind, bcc::echo(msg, 2000).c_str(), tail);
+    return code;
+}
+
+// Output that never arrived is a failure (issue 17): `info --json > /dev/full`, a full disk
+// or a closed stdout left no output and exit 0.
+int check_stdout(int code) {
+    std::cout.flush();
+    if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout.good()) return code;
+    const int err = errno;
+    std::fprintf(stderr, "bccvol: error: cannot write to standard output: %s\n",
+                 err && std::ferror(stdout) ? std::strerror(err) : "the write failed");
+    return code ? code : 1;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace bcc;
@@ -101,29 +126,35 @@ int main(int argc, char** argv) {
             known = known || sub->get_name() == argv[1];
         }
         if (!known) {
-            std::fprintf(stderr, "bccvol: usage error: unknown command '%s' (expected one of: %s)\n", argv[1], names.c_str());
+            std::fprintf(stderr, "bccvol: usage error: unknown command '%s' (expected one of: %s)\n", echo(argv[1]).c_str(), names.c_str());
             return 2;
         }
+    }
+    // An empty value acted as if the option were absent (issue 17: `--at ""`, `--reference ""`,
+    // `--tf ""`); no option or operand of bccvol takes an empty string.
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        const bool joined = arg.size() > 3 && arg.compare(0, 2, "--") == 0 && arg.back() == '=';
+        if (!arg.empty() && !joined) continue;
+        const std::string what = joined ? arg.substr(0, arg.size() - 1)
+                                 : i > 1 && argv[i - 1][0] == '-' ? std::string(argv[i - 1])
+                                                                  : "argument " + std::to_string(i);
+        return fail_line("usage error: ", what + ": expected a value, given an empty one", " (see --help)", 2);
     }
     try {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
-        return app.exit(e);
+        return check_stdout(app.exit(e));
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "bccvol: usage error: %s (see --help)\n", e.what());
-        return 2;
+        return fail_line("usage error: ", e.what(), " (see --help)", 2);
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "bccvol: usage error: %s\n", e.what());
-        return 2;
+        return fail_line("usage error: ", e.what(), "", 2);
     } catch (const Error& e) {
-        std::fprintf(stderr, "bccvol: error: %s\n", e.what());
-        return 1;
+        return fail_line("error: ", e.what(), "", 1);
     } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "bccvol: error: out of memory\n");
-        return 1;
+        return fail_line("error: ", "out of memory", "", 1);
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "bccvol: error: %s\n", e.what());
-        return 1;
+        return fail_line("error: ", e.what(), "", 1);
     }
-    return 0;
+    return check_stdout(0);
 }

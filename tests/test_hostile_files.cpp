@@ -6,6 +6,7 @@
 #include "file_helpers.h"
 #include "cli_helpers.h"
 #include "hostile_helpers.h"
+#include "fuzz/nifti_input.h"
 
 #include <io/input_file.h>
 #include <io/nifti.h>
@@ -248,11 +249,20 @@ TEST_CASE("fuzz seeds: every seed is a valid input of its target", "[hostile][io
         INFO(f);
         CHECK_NOTHROW(read_raw_input(bcc::test::slurp(f)));
     }
+    int damaged = 0;
     for (const auto& f : nifti) {
         INFO(f);
         const std::string b = bcc::test::slurp(f);
-        CHECK_NOTHROW(read_nifti_bytes(b.data(), b.size(), b.size() >= 2 && b[0] == '\x1f' && b[1] == '\x8b'));
+        const fuzz::NiftiInput in = fuzz::nifti_input(reinterpret_cast<const std::uint8_t*>(b.data()), b.size());
+        if (in.damage == fuzz::GzDamage::None) {
+            CHECK_NOTHROW(read_nifti_bytes(in.bytes.data(), in.bytes.size(), in.gz));
+        } else {
+            // A damaged stream is one error naming it, never a crash or a volume (issue 17).
+            ++damaged;
+            CHECK_THROWS_AS(read_nifti_bytes(in.bytes.data(), in.bytes.size(), in.gz), Error);
+        }
     }
+    CHECK(damaged >= 2);
     for (const auto& f : tf) {
         INFO(f);
         CHECK_NOTHROW(parse_transfer_function(bcc::test::slurp(f), f));

@@ -223,6 +223,35 @@ TEST_CASE("vdb guard: the parent trusts no size, length or byte count of the chi
     CHECK_THAT(message_of([&] { guarded(file, t / "missing"); }), Catch::Contains("cannot start the OpenVDB reader"));
 }
 
+TEST_CASE("vdb guard: output over a cap stops the reader at once, naming the cap", "[vdb][guard][hostile]") {
+    // Issue 17: receive() threw at its cap while the child blocked on the full pipe, and
+    // failure() waited for it: 60 s, then a message about the time limit.
+    TempDir t;
+    write_vdb(small_volume(LatticeKind::CC, "2x2x2"), t / "any.vdb");
+    const std::string h = header(2, 2, 2);
+    const std::string over = h.substr(0, h.size() - 16) + u32(70000);  // the metadata count
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string m = message_of(
+        [&] { guarded(t / "any.vdb", fake_reader(t, "meta", "printf '" + over + "' >&3; exec cat /dev/zero >&3"), 30); });
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    CHECK_THAT(m, Catch::Contains("malformed output: 70000 metadata entries"));
+    CHECK(s < 5);
+}
+
+TEST_CASE("vdb guard: no descriptor for the pipes is one line, not a damaged file", "[vdb][guard][hostile][cli]") {
+    // Issue 17: under a low open-files limit fcntl's -1 became the child's pipe.
+    TempDir t;
+    write_vdb(small_volume(LatticeKind::CC, "2x2x2"), t / "any.vdb");
+    const std::string cmd = "ulimit -n 10; exec " + std::string(BCCVOL_BINARY) + " info " + t / "any.vdb" +
+                            " >/dev/null 2>" + t / "err";
+    const int st = std::system(("bash -c '" + cmd + "'").c_str());
+    const std::string err = bcc::test::slurp(t / "err");
+    INFO(err);
+    CHECK((WIFEXITED(st) && WEXITSTATUS(st) == 1));
+    CHECK(bcc::test::lines(err) == 1);
+    CHECK_THAT(err, Catch::Contains("cannot start the OpenVDB reader: no file descriptor for its pipes"));
+}
+
 TEST_CASE("vdb guard: the reader is found next to the program and refuses to run by hand", "[vdb][guard]") {
     const std::string r = vdb_reader_path();
     CHECK(r.size() > 18);

@@ -1,6 +1,7 @@
 #include <eval/error_stats.h>
 #include <kernels/reconstructor.h>
 #include <util/error.h>
+#include <util/memory_budget.h>
 #include <util/random.h>
 
 #include <tbb/blocked_range.h>
@@ -31,6 +32,10 @@ Vec3 eval_point(std::uint64_t seed, std::uint64_t j, const Box& box) {
 EvalPoints eval_points(const Function& f, const EvalOptions& opt) {
     if (opt.samples < 2 || opt.samples > 100000000ULL)
         throw UsageError("samples: expected 2..100000000, given " + std::to_string(opt.samples));
+    // The points, their truths and the reconstructions (3 + 1 + 1 doubles), before any is
+    // made (issue 17: -n 1e8 took 3.94 GB past --max-memory).
+    require_memory(40.0 * double(opt.samples), "eval -n " + std::to_string(opt.samples),
+                   "40 B a point: the point, its truth and its reconstruction");
     const std::size_t n = opt.samples;
     EvalPoints pts{std::vector<Vec3>(n), std::vector<double>(n)};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -1,5 +1,6 @@
 #include <gl/embedded_shaders.h>
 #include <gl/shader_library.h>
+#include <io/input_file.h>
 #include <util/error.h>
 
 #include <fstream>
@@ -13,11 +14,13 @@ ShaderLibrary::ShaderLibrary(std::string dir) : dir_(std::move(dir)) {}
 
 std::string ShaderLibrary::text(const std::string& name) const {
     if (!dir_.empty()) {
-        std::ifstream in(dir_ + "/" + name, std::ios::binary);
-        if (!in) throw Error("shader '" + display_name(name) + "': cannot read it (--shader-dir " + dir_ + ")");
-        std::ostringstream s;
-        s << in.rdbuf();
-        return s.str();
+        // The checked open (issue 17): a FIFO or a link to /dev/zero among the shaders is one
+        // line at once, not a hang or an endless read.
+        try {
+            return read_small_file(dir_ + "/" + name, 1 << 20, "a GLSL shader");
+        } catch (const Error& e) {
+            throw Error(std::string(e.what()) + " (--shader-dir " + dir_ + ")");
+        }
     }
     for (std::size_t i = 0; i < kEmbeddedShaderCount; ++i)
         if (name == kEmbeddedShaders[i].name) return kEmbeddedShaders[i].text;

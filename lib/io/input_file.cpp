@@ -2,14 +2,17 @@
 #include <util/error.h>
 
 #include <fcntl.h>
+#include <zlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 namespace bcc {
 
@@ -62,6 +65,71 @@ InputFile open_input_file(const std::string& path) {
     }
     in.size = std::uint64_t(st.st_size);
     return in;
+}
+
+std::string read_small_file(const std::string& path, std::uint64_t most, const std::string& what) {
+    InputFile in = open_input_file(path);
+    auto too_big = [&](std::uint64_t given) {
+        fail(path, "expected at most " + std::to_string(most >> 10) + " KiB (" + what + "), given " +
+                       std::to_string(given) + " bytes");
+    };
+    if (in.size > most) too_big(in.size);
+    std::string text(std::size_t(in.size) + 1, '\0');
+    std::size_t got = 0;
+    for (;;) {
+        got += std::fread(&text[got], 1, text.size() - got, in.file.get());
+        if (got < text.size() || text.size() > most) break;
+        text.resize(std::min<std::size_t>(text.size() * 2, std::size_t(most) + 1));
+    }
+    if (std::ferror(in.file.get())) fail(path, std::strerror(errno));
+    if (got > most) too_big(got);
+    text.resize(got);
+    return text;
+}
+
+bool read_bounded_line(std::FILE* f, std::string& line, std::size_t most, const std::string& where) {
+    line.clear();
+    for (int c; (c = std::getc(f)) != EOF;) {
+        if (c == '\n') return true;
+        if (line.size() >= most)
+            throw Error(where + ": expected lines of at most " + std::to_string(most) + " bytes, given a longer one");
+        line += char(c);
+    }
+    if (std::ferror(f)) throw Error(where + ": " + std::strerror(errno));
+    return !line.empty();
+}
+
+std::uint64_t gzip_length_upto(std::FILE* f, std::uint64_t most) {
+    const long at = std::ftell(f);
+    z_stream z{};
+    if (at < 0 || inflateInit2(&z, 15 + 32) != Z_OK) return 0;
+    std::vector<unsigned char> in(1 << 18), out(1 << 20);
+    std::uint64_t total = 0;
+    bool stream_end = false;
+    while (total < most) {
+        if (z.avail_in == 0) {
+            z.avail_in = uInt(std::fread(in.data(), 1, in.size(), f));
+            z.next_in = in.data();
+            if (z.avail_in == 0) break;
+        }
+        if (stream_end) {
+            inflateReset(&z);
+            stream_end = false;
+        }
+        z.next_out = out.data();
+        z.avail_out = uInt(out.size());
+        const uInt in_before = z.avail_in;
+        const int rc = inflate(&z, Z_NO_FLUSH);
+        const std::size_t n = out.size() - z.avail_out;
+        total += n;
+        if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) break;
+        if (n == 0 && z.avail_in == in_before && rc != Z_STREAM_END) break;
+        if (rc == Z_STREAM_END) stream_end = true;
+    }
+    inflateEnd(&z);
+    std::clearerr(f);
+    std::fseek(f, at, SEEK_SET);
+    return std::min(total, most);
 }
 
 void check_input_file(const std::string& path) {

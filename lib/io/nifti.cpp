@@ -264,6 +264,10 @@ std::uint64_t check_size(const std::string& path, const Header& h, const Geometr
     return offset;
 }
 
+std::uint64_t check_bytes(const Geometry& g, const NiftiType& t) {
+    return std::uint64_t(g.n[0]) * std::uint64_t(g.n[1]) * std::uint64_t(g.n[2]) * std::uint64_t(t.bytes);
+}
+
 std::string xform_name(int code) {
     std::string s = nifti_xform_string(code);
     for (char& c : s) c = c == ' ' ? '_' : char(std::tolower((unsigned char)c));
@@ -424,10 +428,28 @@ Volume read_nifti(const std::string& path, bool warn) {
     const bool scaled = check_scaling(path, h);
     const std::uint64_t offset = check_size(path, h, g, t, gz);
 
-    // The checks above bound what nifticlib reads next (the header and its extensions, which
-    // lie before vox_offset): never more than the file holds.
-    std::unique_ptr<nifti_image, void (*)(nifti_image*)> nim(nifti_image_read(path.c_str(), 0), &nifti_image_free);
+    // A gzip file whose header claims far more than its bytes suggest is counted through first
+    // (issue 17): the volume is allocated only once the data are known to be there.
+    if (gz && gzip_claim_suspect(offset + check_bytes(g, t), file_size(path))) {
+        const std::uint64_t need = offset + check_bytes(g, t);
+        InputFile in = open_input_file(path);
+        const std::uint64_t found = gzip_length_upto(in.file.get(), need);
+        if (found < need)
+            fail(path, "expected " + std::to_string(check_bytes(g, t)) + " bytes of " + t.name +
+                           " data after vox_offset " + std::to_string(offset) + ", found " +
+                           std::to_string(found > offset ? found - offset : 0) + " in the gzip stream");
+    }
+    // The image description from the header alone: nifti_image_read would also read the
+    // extensions (bccvol uses none), up to vox_offset, 1 GiB of them past --max-memory.
+    int version = -1;
+    std::unique_ptr<void, void (*)(void*)> raw(nifti_read_header(path.c_str(), &version, 0), &std::free);
+    if (!raw) fail(path, "nifticlib refused the header on a second read (was the file changed?)");
+    std::unique_ptr<nifti_image, void (*)(nifti_image*)> nim(
+        version == 2 ? nifti_convert_n2hdr2nim(*static_cast<nifti_2_header*>(raw.get()), path.c_str())
+                     : nifti_convert_n1hdr2nim(*static_cast<nifti_1_header*>(raw.get()), path.c_str()),
+        &nifti_image_free);
     if (!nim) fail(path, "nifticlib refused the header (its dims, datatype or sizes are inconsistent)");
+    if (!nim->iname) nim->iname = nifti_strdup(path.c_str());
     if (std::uint64_t(nim->iname_offset) != offset || nim->nbyper != t.bytes)
         fail(path, "nifticlib reads data at byte " + std::to_string(nim->iname_offset) + " as " +
                        std::to_string(nim->nbyper) + "-byte samples, expected vox_offset " + std::to_string(offset) +

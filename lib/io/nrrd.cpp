@@ -1,6 +1,8 @@
 #include <io/nrrd.h>
 #include <io/atomic_file.h>
 #include <io/input_file.h>
+#include <io/vdb_guard.h>
+#include <util/echo.h>
 #include <io/raw.h>
 #include <util/error.h>
 
@@ -301,6 +303,16 @@ Layout parse_layout(const Header& h) {
         l.sizes[a] = int(n[a]);
     }
     parse_geometry(h, l);
+    // An axis of colour, vectors or a list is not space (issue 17: `kinds: RGB-color domain
+    // domain`, a 2-D colour image, was read as a 3-D volume). Unknown kinds (`???`, `none`) pass.
+    if (const std::string* kinds = optional_field(h, "kinds")) {
+        const auto k = words(*kinds);
+        if (k.size() != 3) fail(h, "kinds: expected 3 axis kinds, given " + std::to_string(k.size()));
+        for (int a = 0; a < 3; ++a)
+            if (k[a] != "domain" && k[a] != "space" && k[a] != "???" && k[a] != "none")
+                fail(h, "kinds: expected 3 spatial axes (domain or space), given '" + echo(k[a]) + "' on axis " +
+                            std::to_string(a) + " (not a scalar 3D volume)");
+    }
 
     const std::string& enc = required(h, "encoding", "raw");
     if (enc == "raw") l.encoding = Encoding::Raw;
@@ -506,6 +518,18 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
     // the message says how many were found, as it does for a file that runs out while reading.
     if (l.encoding == Encoding::Ascii && 2 * count - 1 > avail) read_ascii_data(f, count, nullptr, data_name);
     check_data_fits(l, count, avail, data_name);
+    // Far more claimed than the gzip bytes suggest (issue 17): counted through before the
+    // volume is allocated, so 100 bytes claiming 1000^3 samples never cost 4 GB.
+    if (l.encoding == Encoding::Gzip) {
+        const std::uint64_t bytes = count * sample_size(l.type), skip = l.byte_skip < 0 ? 0 : std::uint64_t(l.byte_skip);
+        if (gzip_claim_suspect(bytes + skip, avail)) {
+            const std::uint64_t found = gzip_length_upto(f, bytes + skip);
+            if (found < bytes + skip)
+                throw Error(data_name + ": expected " + std::to_string(bytes) + " bytes of " + sample_type_name(l.type) +
+                            " data" + (skip ? " after " + std::to_string(skip) + " skipped" : std::string()) +
+                            ", found " + std::to_string(found > skip ? found - skip : 0) + " in the gzip data");
+        }
+    }
 
     // Allocate only once the header is known good and the file can hold what it declares.
     const auto flip = make_directions_positive(l);
@@ -518,8 +542,13 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
         else read_gzip_data(f, l, dec, data_name);
     }
     flip_axes(v, flip);
+    // A volume's own lattice, size, pad and box are never metadata (docs/DESIGN.md §3): keys
+    // claiming them are the file's forgery and dropped (issue 17).
     for (const auto& [key, value] : h.keyvalues)
-        if (key.rfind("bccvol:", 0) == 0) v.meta[key] = value;
+        if (key.rfind("bccvol:", 0) == 0 && key != "bccvol:lattice" && key != "bccvol:size" && key != "bccvol:pad" &&
+            key != "bccvol:box")
+            v.meta[key] = value;
+    check_metadata_size(v.meta, path, 1);
     v.meta["bccvol:source"] = "nrrd:" + path;
     return v;
 }

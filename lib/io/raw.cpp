@@ -1,4 +1,5 @@
 #include <io/raw.h>
+#include <cstdio>
 #include <io/atomic_file.h>
 #include <io/input_file.h>
 #include <util/error.h>
@@ -154,15 +155,24 @@ void decode_from_file(std::FILE* f, SampleDecoder& dec) {
     }
 }
 
+namespace {
+std::string printf_g(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", x);
+    return b;
+}
+}  // namespace
+
 Volume make_cc_volume(const std::array<int, 3>& dims, const std::array<double, 3>& spacing,
                       const std::array<double, 3>& origin, const std::string& file) {
     LatticeSpec spec;
     spec.kind = LatticeKind::CC;
     spec.size = dims;
     for (int a = 0; a < 3; ++a) {
-        if (!(std::isfinite(spacing[a]) && spacing[a] > 0))
-            throw Error(file + ": expected a positive spacing on axis " + std::to_string(a) + ", given " +
-                        std::to_string(spacing[a]));
+        // Denormal spacings come from no scanner, and their reciprocals overflow (issue 17).
+        if (!(std::isfinite(spacing[a]) && spacing[a] >= 1e-30))
+            throw Error(file + ": expected a positive spacing of at least 1e-30 on axis " + std::to_string(a) +
+                        ", given " + printf_g(spacing[a]));
         if (!std::isfinite(origin[a]))
             throw Error(file + ": expected a finite origin, given " + std::to_string(origin[a]));
         spec.box.lo[a] = origin[a];

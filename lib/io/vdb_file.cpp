@@ -1,6 +1,7 @@
 #include <io/vdb_file.h>
 #include <io/input_file.h>
 #include <io/atomic_file.h>
+#include <io/vdb_guard.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
 
@@ -472,6 +473,7 @@ public:
 void write_vdb(const Volume& v, const std::string& path) {
     init_openvdb();
     validate_spec(v.spec);
+    check_metadata_size(v.meta, "cannot write '" + path + "'");  // what read_vdb would refuse
     AtomicFile out(path);  // first: a bad path fails before any work
     const auto bbox = coset_bbox(v.spec);
     const auto names = grid_names(v);

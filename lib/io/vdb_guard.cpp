@@ -77,8 +77,6 @@ ReaderLimit reader_limit(std::uint64_t file_bytes) {
 
 // Bounds on what the parent accepts, whatever the child says.
 constexpr std::uint32_t kMaxMessage = 64 * 1024;
-constexpr std::uint32_t kMaxMetaCount = 65536;
-constexpr std::uint64_t kMaxMetaBytes = 64ull << 20;
 
 // ---- the child ----
 
@@ -183,10 +181,20 @@ public:
             throw Error(std::string("cannot start the OpenVDB reader: ") + std::strerror(errno));
         // Above 3, so that no dup2 below maps a descriptor onto itself (which would keep
         // its close-on-exec flag).
+        int failed = 0;
         for (int* fd : {&out[0], &out[1], &err[0], &err[1]}) {
             const int moved = ::fcntl(*fd, F_DUPFD_CLOEXEC, 10);
+            if (moved < 0 && !failed) failed = errno;
             ::close(*fd);
             *fd = moved;
+        }
+        // No descriptor above 10 (a low RLIMIT_NOFILE): a -1 handed to the child as its
+        // pipe would leave its output on our terminal and the file called damaged (issue 17).
+        if (failed) {
+            for (int fd : {out[0], out[1], err[0], err[1]})
+                if (fd >= 0) ::close(fd);
+            throw Error(std::string("cannot start the OpenVDB reader: no file descriptor for its pipes (") +
+                        std::strerror(failed) + "; raise the open-files limit, ulimit -n)");
         }
         out_ = out[0];
         err_ = err[0];
@@ -274,9 +282,15 @@ public:
     // stderr line. A signal is the file's doing (OpenVDB crashed on it); an exit status or a
     // broken protocol is the reader's own failure.
     std::string failure(const std::string& path, const std::string& malformed = "") {
+        // Output refused before its end (a cap): the child would block on the full pipe
+        // until the time limit (issue 17), so it is stopped now and the cap named.
+        const bool stopped = !malformed.empty() && pid_ > 0;
+        if (stopped) ::kill(pid_, SIGKILL);
         reap();
         std::string s;
-        if (killed_for_time_ || (WIFSIGNALED(status_) && WTERMSIG(status_) == SIGXCPU))
+        if (stopped)
+            s = path + ": the OpenVDB reader failed (malformed output: " + malformed;
+        else if (killed_for_time_ || (WIFSIGNALED(status_) && WTERMSIG(status_) == SIGXCPU))
             s = path + ": damaged or oversized OpenVDB file (the reader ran past its time limit of " + seconds_text() +
                 " and was stopped";
         else if (WIFSIGNALED(status_) && !limit_.by_file)
@@ -426,6 +440,15 @@ std::string this_program_dir() {
 }
 
 }  // namespace
+
+void check_metadata_size(const std::map<std::string, std::string>& meta, const std::string& where, std::size_t more) {
+    std::uint64_t bytes = 0;
+    for (const auto& [k, v] : meta) bytes += k.size() + v.size();
+    if (meta.size() + more > kMaxMetaCount || bytes > kMaxMetaBytes)
+        throw Error(where + ": expected at most " + std::to_string(kMaxMetaCount) + " metadata entries of " +
+                    std::to_string(kMaxMetaBytes >> 20) + " MiB in all, given " + std::to_string(meta.size() + more) +
+                    " (" + std::to_string(bytes) + " bytes)");
+}
 
 std::string vdb_reader_path() {
     static const std::string here = this_program_dir() + "/bccvol-vdb-reader";

@@ -9,9 +9,19 @@
 #include <lattice/volume.h>
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace bcc {
+
+// What the guarded reader takes of a file's metadata: the first reader of any format and every
+// writer refuse more (check_metadata_size), so that bccvol never writes a file it then cannot
+// read (issue 17: an NRRD with 65,600 keys made a VDB that `info` could not open).
+constexpr std::uint32_t kMaxMetaCount = 65536;
+constexpr std::uint64_t kMaxMetaBytes = 64ull << 20;
+// Throws bcc::Error "WHERE: expected at most 65536 metadata entries of 64 MiB in all, given N
+// (B bytes)" when `meta`, with `more` entries a writer adds, is over either bound.
+void check_metadata_size(const std::map<std::string, std::string>& meta, const std::string& where, std::size_t more = 0);
 
 struct VdbGuard {
     std::string reader;         // the reader program; "" finds it (vdb_reader_path)

@@ -6,6 +6,7 @@
 #include <kernels/kernel.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace bcc {
@@ -22,11 +23,22 @@ struct Reconstructor {
         for (int a = 0; a < 3; ++a) {
             lo[a] = v.spec.box.lo[a];
             inv_step[a] = 1.0 / h[a];
+            q_hi[a] = (v.spec.box.hi[a] - v.spec.box.lo[a]) * inv_step[a];
         }
     }
-    double operator()(const Vec3& x) const {
-        return fn(cs, {(x[0] - lo[0]) * inv_step[0], (x[1] - lo[1]) * inv_step[1], (x[2] - lo[2]) * inv_step[2]});
+    // A point far outside the box reads only clamped edge samples, and those repeat with the
+    // lattice's period (2 steps: a period of CC and of BCC's doubled grid). Folded back by whole
+    // periods to within kFold steps of the box it gives the same value, and no kernel's integer
+    // arithmetic overflows (issue 17: x = 1e9 gave 4.95e12). Past 2^52 a coordinate has no
+    // fraction left to keep: it becomes the fold's edge.
+    static double fold(double q, double hi) {
+        constexpr double kFold = 160, kWhole = 4503599627370496.0;  // 2^52
+        if (q < -kFold) return q < -kWhole ? -kFold : q + 2 * std::ceil((-kFold - q) / 2);
+        if (q > hi + kFold) return q > kWhole ? hi + kFold : q - 2 * std::ceil((q - hi - kFold) / 2);
+        return q;
     }
+    double coordinate(const Vec3& x, int a) const { return fold((x[a] - lo[a]) * inv_step[a], q_hi[a]); }
+    double operator()(const Vec3& x) const { return fn(cs, {coordinate(x, 0), coordinate(x, 1), coordinate(x, 2)}); }
 
     // out[j] = (*this)(x[j]) for j < n, through the block path.
     void operator()(const Vec3* x, std::size_t n, double* out) const {
@@ -38,7 +50,7 @@ struct Reconstructor {
         for (std::size_t j0 = 0; j0 < n; j0 += kBlock) {
             const std::size_t m = std::min(kBlock, n - j0);
             for (std::size_t j = 0; j < m; ++j)
-                for (int a = 0; a < 3; ++a) q[a][j] = (x[j0 + j][a] - lo[a]) * inv_step[a];
+                for (int a = 0; a < 3; ++a) q[a][j] = coordinate(x[j0 + j], a);
             block(cs, q[0], q[1], q[2], m, out + j0);
         }
     }
@@ -46,7 +58,7 @@ struct Reconstructor {
     EvalFn fn;
     BlockEvaluator block;
     CosetView cs[2];
-    Vec3 lo, inv_step;
+    Vec3 lo, inv_step, q_hi;
 };
 
 }  // namespace bcc

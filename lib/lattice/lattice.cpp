@@ -2,6 +2,7 @@
 #include <util/error.h>
 #include <util/memory_budget.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -45,6 +46,15 @@ Box Box::parse(const std::string& s) {
     for (int a = 0; a < 3; ++a)
         if (!(std::isfinite(b.lo[a]) && std::isfinite(b.hi[a]) && b.lo[a] < b.hi[a]))
             throw UsageError("box '" + s + "': expected finite lo < hi on every axis");
+    // Past 1e12 a world coordinate leaves too few digits for a sample's place, and a box
+    // thinner than 1e-9 of its coordinates has steps below their rounding (issue 17: ±1e300
+    // wrote NaN samples).
+    for (int a = 0; a < 3; ++a) {
+        const double far = std::max(std::fabs(b.lo[a]), std::fabs(b.hi[a]));
+        if (far > 1e12) throw UsageError("box '" + s + "': expected coordinates within +-1e12");
+        if (b.hi[a] - b.lo[a] < 1e-9 * std::max(1.0, far))
+            throw UsageError("box '" + s + "': expected a width of at least 1e-9 of its coordinates on every axis");
+    }
     return b;
 }
 

@@ -4,12 +4,16 @@
 
 #include <fftw3.h>
 #include <io/atomic_file.h>
+#include <io/input_file.h>
+#include <util/echo.h>
 #include <util/error.h>
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -50,8 +54,8 @@ struct Fftw<double> {
     static void exec_r2c(Plan p, double* in, Cplx* out) { fftw_execute_dft_r2c(p, in, out); }
     static void exec_c2r(Plan p, Cplx* in, double* out) { fftw_execute_dft_c2r(p, in, out); }
     static constexpr const char* name = "double";
-    static void import_system_wisdom() { fftw_import_system_wisdom(); }
-    static int import_wisdom(const char* path) { return fftw_import_wisdom_from_filename(path); }
+    static constexpr const char* system_wisdom = "/etc/fftw/wisdom";
+    static int import_wisdom_text(const char* text) { return fftw_import_wisdom_from_string(text); }
     static int export_wisdom(const char* path) { return fftw_export_wisdom_to_filename(path); }
 };
 
@@ -74,8 +78,8 @@ struct Fftw<float> {
     static void exec_r2c(Plan p, float* in, Cplx* out) { fftwf_execute_dft_r2c(p, in, out); }
     static void exec_c2r(Plan p, Cplx* in, float* out) { fftwf_execute_dft_c2r(p, in, out); }
     static constexpr const char* name = "single";
-    static void import_system_wisdom() { fftwf_import_system_wisdom(); }
-    static int import_wisdom(const char* path) { return fftwf_import_wisdom_from_filename(path); }
+    static constexpr const char* system_wisdom = "/etc/fftw/wisdomf";
+    static int import_wisdom_text(const char* text) { return fftwf_import_wisdom_from_string(text); }
     static int export_wisdom(const char* path) { return fftwf_export_wisdom_to_filename(path); }
 };
 
@@ -93,12 +97,24 @@ struct PlanCache {
     int threads = F::init_threads();
     std::mutex mutex;  // FFTW's planner and the map
     PlanCache() {
-        F::import_system_wisdom();
-        const std::string path = fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double);
-        if (!path.empty() && access(path.c_str(), F_OK) == 0 && !F::import_wisdom(path.c_str()))
+        import_wisdom_file(F::system_wisdom);
+        import_wisdom_file(fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double));
+    }
+    // Read by bccvol, not by FFTW's fopen (issue 17): a FIFO or a link to /dev/zero in the
+    // cache is one warning at once, and the rest of the run goes on without that wisdom.
+    static void import_wisdom_file(const std::string& path) {
+        if (path.empty() || access(path.c_str(), F_OK) != 0) return;
+        std::string text;
+        try {
+            text = read_small_file(path, kMaxWisdomBytes, "FFTW wisdom");
+        } catch (const Error& e) {
+            std::fprintf(stderr, "bccvol: ignored FFTW wisdom: %s\n", echo(e.what(), 400).c_str());
+            return;
+        }
+        if (!import_fft_wisdom_text(std::is_same_v<T, float> ? Precision::Single : Precision::Double, text))
             std::fprintf(stderr, "bccvol: ignored '%s': expected FFTW %s-precision wisdom (delete it, or remake it "
                                  "with prefilter --fft-plan measure)\n",
-                         path.c_str(), F::name);
+                         echo(path, 400).c_str(), F::name);
     }
     ~PlanCache() {
         for (auto& entry : plans) F::destroy(entry.second);
@@ -195,6 +211,68 @@ void RealGridT<T>::inverse() {
     Fftw<T>::exec_c2r(plan_for<T>(dims_, false, x, data_.get()), spec, x);
 }
 
+namespace {
+
+// Whether `text` has the shape fftw(f)_export_wisdom writes: "(fftw-3.3.10 fftw_wisdom #x.. x4"
+// then entries "(solver reg_id #xL #xU #xT #x.. x4)" and ")". FFTW's own parser asserts
+// (abort) on a flag wider than its bit-field (planner.c: CK(flags.u == u); the wisdom fuzzer
+// found it), so bccvol checks the widths first: l and u 20 bits, the time limit 9.
+bool wisdom_shape(const std::string& text) {
+    std::size_t i = 0;
+    auto ws = [&] {
+        while (i < text.size() && std::isspace((unsigned char)text[i])) ++i;
+    };
+    auto word = [&] {
+        ws();
+        const std::size_t b = i;
+        while (i < text.size() && !std::isspace((unsigned char)text[i]) && text[i] != '(' && text[i] != ')') ++i;
+        return text.substr(b, i - b);
+    };
+    auto hex = [&](std::uint64_t most) {
+        const std::string w = word();
+        if (w.size() < 3 || w.size() > 10 || w[0] != '#' || w[1] != 'x') return false;
+        std::uint64_t v = 0;
+        for (std::size_t k = 2; k < w.size(); ++k) {
+            if (!std::isxdigit((unsigned char)w[k])) return false;
+            v = v * 16 + std::uint64_t(std::isdigit((unsigned char)w[k]) ? w[k] - '0' : std::tolower(w[k]) - 'a' + 10);
+        }
+        return v <= most;
+    };
+    auto open = [&] {
+        ws();
+        return i < text.size() && text[i++] == '(';
+    };
+    constexpr std::uint64_t kWord = 0xffffffffu;
+    if (!open() || word().rfind("fftw", 0) != 0 || word().find("wisdom") == std::string::npos) return false;
+    for (int k = 0; k < 4; ++k)
+        if (!hex(kWord)) return false;
+    for (;;) {
+        ws();
+        if (i < text.size() && text[i] == ')') {
+            ++i;
+            ws();
+            return i == text.size();
+        }
+        if (!open() || word().empty()) return false;
+        const std::string id = word();
+        if (id.empty() || id.size() > 9 || id.find_first_not_of("-0123456789") != std::string::npos) return false;
+        if (!hex(0xfffff) || !hex(0xfffff) || !hex(0x1ff)) return false;
+        for (int k = 0; k < 4; ++k)
+            if (!hex(kWord)) return false;
+        ws();
+        if (i >= text.size() || text[i++] != ')') return false;
+    }
+}
+
+}  // namespace
+
+bool import_fft_wisdom_text(Precision p, const std::string& text) {
+    // FFTW reads up to the first NUL: text with one inside is not what the file says.
+    if (text.empty() || text.find('\0') != std::string::npos || !wisdom_shape(text)) return false;
+    return p == Precision::Single ? Fftw<float>::import_wisdom_text(text.c_str()) != 0
+                                  : Fftw<double>::import_wisdom_text(text.c_str()) != 0;
+}
+
 std::string fft_wisdom_path(Precision p) {
     std::string base;
     if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg == '/')
@@ -240,8 +318,13 @@ std::string measure_fft(const std::array<int, 3>& d, const T* samples) {
     const std::string path = fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double);
     try {
         if (path.empty()) throw Error("no $XDG_CACHE_HOME or $HOME to keep it in");
-        for (std::size_t at = path.find('/', 1); at != std::string::npos; at = path.find('/', at + 1))
-            mkdir(path.substr(0, at).c_str(), 0755);  // the folders; an error shows in the write
+        // The folders; the first that cannot be made names the reason (a read-only mount is
+        // EROFS, not the ENOENT the write would report).
+        for (std::size_t at = path.find('/', 1); at != std::string::npos; at = path.find('/', at + 1)) {
+            const std::string folder = path.substr(0, at);
+            if (mkdir(folder.c_str(), 0755) != 0 && errno != EEXIST)
+                throw Error("cannot make the folder '" + folder + "': " + std::strerror(errno));
+        }
         AtomicFile out(path);
         std::lock_guard<std::mutex> lock(cache.mutex);
         if (!F::export_wisdom(out.path().c_str())) throw Error("cannot write '" + out.path() + "'");

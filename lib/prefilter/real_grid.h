@@ -9,6 +9,7 @@
 #include <array>
 #include <complex>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -85,6 +86,10 @@ class Progress;
 // The user's file: $XDG_CACHE_HOME/bccvol/fftw-wisdom-double|single ($HOME/.cache without
 // XDG_CACHE_HOME); "" when neither is an absolute path.
 std::string fft_wisdom_path(Precision p);
+// Wisdom files are read by bccvol (read_small_file, at most this much) and handed to FFTW as
+// text: whether FFTW took `text` as wisdom of precision p. Also the wisdom fuzzer's entry.
+constexpr std::uint64_t kMaxWisdomBytes = 4 << 20;
+bool import_fft_wisdom_text(Precision p, const std::string& text);
 template <class T>
 std::string measure_fft(const std::array<int, 3>& dims, const T* samples);
 // The scratch bytes measure_fft holds while it plans.

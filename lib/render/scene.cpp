@@ -25,6 +25,10 @@ double min_step_voxels(const LatticeSpec& spec) { return box_diagonal_voxels(spe
 void check_step(const LatticeSpec& spec, double step) {
     const double steps = box_diagonal_voxels(spec) / step;  // in double: no overflow
     if (steps <= kMaxStepsPerRay) return;
+    // A box whose diagonal overflows has no --step to advise (issue 17: "expected --step >= inf").
+    if (!std::isfinite(box_diagonal_voxels(spec)))
+        throw Error("the volume's box " + spec.box.to_string() + " is too large to cast rays across (its diagonal "
+                    "overflows a double)");
     char b[320];
     std::snprintf(b, sizeof b,
                   "--step: a ray across this volume's box (%.6g voxels) would take %.3g steps of %g voxels, more than "
