@@ -71,7 +71,7 @@ TEST_CASE("cli options: non-finite and out-of-range numbers are refused with the
                        {render + " --iso 1e999", "--iso: expected a finite number, given '1e999'"},
                        {render + " --step nan", "--step: expected a finite number > 0 and <= 100 (voxels), given 'nan'"},
                        {render + " --step 0.5x", "--step: expected a finite number > 0 and <= 100 (voxels), given '0.5x'"},
-                       {render + " --gradient-step 0", "--gradient-step: expected a finite number > 0 and <= 2"},
+                       {render + " --gradient-step 0", "--gradient-step: expected a finite number >= 0.005 and <= 2"},
                        {render + " --gl-device -5", "--gl-device: expected an integer -1..1023, given '-5'"},
                        {render + " --bench 0", "--bench: expected an integer 1..100000 (frames), given '0'"},
                        {render + " --size 99999999999x2", "--size: expected WxH (or N) with 1 <= W, H <= 65536, given '99999999999x2'"},
