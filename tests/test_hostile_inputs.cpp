@@ -311,6 +311,10 @@ TEST_CASE("hostile options: empty values, absurd boxes, colour axes and a gradie
     check_refused(t, {"resample", "--function", "ml", "--lattice", "cc", "--size", "4", "--box", "1e6,0,0,1.0000000001e6,1,1",
                       "-o", t / "o.vdb"},
                   "expected a width of at least 1e-9 of its coordinates");
+    // Steps OpenVDB calls a nearly singular transform: the file and the steps are named.
+    check_refused(t, {"resample", "--function", "ml", "--lattice", "cc", "--size", "8", "--box", "0,0,0,1e-9,1e-9,1e-9",
+                      "-q", "-o", t / "o.vdb"},
+                  "cannot write '" + (t / "o.vdb") + "': OpenVDB refuses the lattice's steps 1.42857e-10");
     check_refused(t, {"render", t / "v.vdb", "--kernel", "cc-tricubic", "--gradient-step", "1e-7", "-o", t / "x.png"},
                   "--gradient-step");
     std::ofstream(t / "rgb.nrrd", std::ios::binary) << "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 3 4 4\nkinds: RGB-color domain domain\n"

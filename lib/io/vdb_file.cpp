@@ -484,7 +484,15 @@ void write_vdb(const Volume& v, const std::string& path) {
                         " samples, given " + std::to_string(v.coset[c].size()));
         auto g = make_grid(v.coset[c].data(), bbox);
         g->setName(names[c]);
-        g->setTransform(coset_transform(v.spec, c));
+        try {
+            g->setTransform(coset_transform(v.spec, c));
+        } catch (const openvdb::Exception& e) {
+            // OpenVDB's own text ("nearly singular matrix") named no file and no step (issue 17).
+            const Vec3 h = v.spec.step();
+            char b[96];
+            std::snprintf(b, sizeof b, "%g x %g x %g", h[0], h[1], h[2]);
+            throw Error("cannot write '" + path + "': OpenVDB refuses the lattice's steps " + b + " (" + e.what() + ")");
+        }
         grids.push_back(g);
     }
     try {
