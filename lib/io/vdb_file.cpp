@@ -1,6 +1,7 @@
 #include <io/vdb_file.h>
 #include <io/input_file.h>
 #include <io/atomic_file.h>
+#include <io/vdb_guard.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
 
@@ -472,6 +473,7 @@ public:
 void write_vdb(const Volume& v, const std::string& path) {
     init_openvdb();
     validate_spec(v.spec);
+    check_metadata_size(v.meta, "cannot write '" + path + "'");  // what read_vdb would refuse
     AtomicFile out(path);  // first: a bad path fails before any work
     const auto bbox = coset_bbox(v.spec);
     const auto names = grid_names(v);
@@ -482,7 +484,15 @@ void write_vdb(const Volume& v, const std::string& path) {
                         " samples, given " + std::to_string(v.coset[c].size()));
         auto g = make_grid(v.coset[c].data(), bbox);
         g->setName(names[c]);
-        g->setTransform(coset_transform(v.spec, c));
+        try {
+            g->setTransform(coset_transform(v.spec, c));
+        } catch (const openvdb::Exception& e) {
+            // OpenVDB's own text ("nearly singular matrix") named no file and no step (issue 17).
+            const Vec3 h = v.spec.step();
+            char b[96];
+            std::snprintf(b, sizeof b, "%g x %g x %g", h[0], h[1], h[2]);
+            throw Error("cannot write '" + path + "': OpenVDB refuses the lattice's steps " + b + " (" + e.what() + ")");
+        }
         grids.push_back(g);
     }
     try {
