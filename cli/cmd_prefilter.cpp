@@ -95,7 +95,7 @@ void run(const PrefilterArgs& a) {
         const QuasiFilter& f = quasi_filter_for(k, o.filter);
         if (a.report) return print(quasi_report(k, v, f), a.json);
         quasi_prefilter(v, k, f.name, a.quiet);
-        write_output(v, a.output);
+        write_output(v, a.output, a.quiet);
         if (!a.quiet)
             std::fprintf(stderr, "wrote %s: %s coefficients by quasi-interpolation (%s), noise gain %.3g\n",
                          a.output.c_str(), k.name, f.name, noise_gain(f));
@@ -107,7 +107,7 @@ void run(const PrefilterArgs& a) {
         v.meta["bccvol:coefficients"] = "samples";
         v.meta.erase("bccvol:prefilter_method");
         v.meta.erase("bccvol:prefilter_precision");
-        write_output(v, a.output);
+        write_output(v, a.output, a.quiet);
         return;
     }
     if (a.report) return print(spectrum_report(k, v, o, spectrum_stats(k, v.spec.stored_dims(), o)), a.json);
@@ -115,7 +115,7 @@ void run(const PrefilterArgs& a) {
         std::fprintf(stderr, "measuring FFTW plans for %s (%s precision); later runs of this size reuse them\n",
                      v.spec.size_string().c_str(), to_string(o.precision));
     const SpectrumStats s = prefilter(v, k, o);
-    write_output(v, a.output);
+    write_output(v, a.output, a.quiet);
     if (!a.quiet)
         std::fprintf(stderr, "wrote %s: %s coefficients (%s precision), min |G| %.3g, condition %.3g, noise gain %.3g\n",
                      a.output.c_str(), k.name, to_string(o.precision), s.min_g, s.condition, s.noise_gain);

@@ -89,7 +89,7 @@ void run(const ResampleArgs& a) {
         if (!a.input.allow_nonfinite) check_finite(out, a.output, "--noise " + number_text(a.noise) + " took samples past the float range");
     }
     out.meta["bccvol:coefficients"] = "samples";
-    write_output(out, a.output);
+    write_output(out, a.output, a.quiet);
     if (a.quiet) return;
     std::fprintf(stderr, "wrote %s: %s %s, %llu samples (%llu stored with pad %d)\n", a.output.c_str(),
                  to_string(out.spec.kind), out.spec.size_string().c_str(), (unsigned long long)out.spec.sample_count(),

@@ -18,6 +18,7 @@ void add_eval(CLI::App& app);
 void add_info(CLI::App& app);
 void add_kernels(CLI::App& app);
 void add_plan(CLI::App& app);
+void add_slice(CLI::App& app);
 
 // The whole command line, recorded in every file written (bccvol:command).
 const std::string& command_line();
@@ -27,8 +28,12 @@ void check_output(const std::string& path, LatticeKind kind);
 // Before the work: no two of the (option, path) outputs name one file (an empty path is
 // an output not asked for); bcc::UsageError naming both options.
 void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
-// Stamps provenance (command, version) and writes the volume (write_volume).
-void write_output(Volume& v, const std::string& path);
+// Stamps provenance (command, version) and writes the volume (write_volume). Unless
+// `quiet`, an output of more than kLargeOutput bytes of samples gets a line on stderr
+// before (its size) and after (the file's size and the time), since writing it can take
+// seconds with nothing else to show.
+constexpr double kLargeOutput = 64.0 * 1024 * 1024;
+void write_output(Volume& v, const std::string& path, bool quiet = false);
 std::string version_string();
 
 }  // namespace bcc::cli

@@ -9,6 +9,7 @@
 #include <io/volume_file.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
+#include <util/suggest.h>
 
 #include <CLI/Version.hpp>
 #include <OpenEXR/OpenEXRConfig.h>
@@ -17,6 +18,11 @@
 #include <png.h>
 #include <tbb/version.h>
 
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -51,10 +57,70 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
                                  outputs[j].second + "' name the same file: expected two different outputs");
 }
 
-void write_output(Volume& v, const std::string& path) {
+void write_output(Volume& v, const std::string& path, bool quiet) {
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
+    const double bytes = double(v.spec.stored_count()) * sizeof(float);
+    const bool large = !quiet && bytes > kLargeOutput;
+    if (large) std::fprintf(stderr, "writing %s: %s of samples...\n", path.c_str(), format_bytes(bytes).c_str());
+    const auto t0 = std::chrono::steady_clock::now();
     write_volume(v, path);
+    if (!large) return;
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    struct stat st {};
+    const std::string size = ::stat(path.c_str(), &st) == 0 ? format_bytes(double(st.st_size)) : "?";
+    std::fprintf(stderr, "wrote %s: %s on disk in %.1f s\n", path.c_str(), size.c_str(), secs);
+}
+
+// The options a first run needs, listed first in each command's --help; the rest follow
+// under "Other options". Kept here, in one table, so each command's file stays about its work.
+void group_options(CLI::App& app) {
+    static const std::map<std::string, std::vector<std::string>> kMain = {
+        {"resample", {"--function", "--lattice", "--size", "--samples-ratio", "--kernel", "--output"}},
+        {"prefilter", {"--kernel", "--method", "--output"}},
+        {"render", {"--kernel", "--iso", "--tf", "--size", "--output"}},
+        {"eval", {"--kernel", "--function", "--reference", "--samples", "--at"}},
+        {"slice", {"--kernel", "--output", "--axis", "--position", "--index", "--reference", "--window"}},
+        {"plan", {"--target-error", "--function", "--reference", "--metric"}},
+    };
+    for (CLI::App* sub : app.get_subcommands({})) {
+        const auto main = kMain.find(sub->get_name());
+        if (main == kMain.end()) continue;
+        for (CLI::Option* o : sub->get_options()) {
+            if (o->get_positional()) continue;
+            const std::string name = o->get_name();
+            // The help flag opens the first group: CLI11 lists groups in the order of their first option.
+            const bool first = o == sub->get_help_ptr() ||
+                               std::find(main->second.begin(), main->second.end(), name) != main->second.end();
+            o->group(first ? "Main options" : "Other options");
+        }
+    }
+}
+
+// CLI11's "The following arguments were not expected: 0.7 --sampels-ratio" names the
+// value first and suggests nothing: name the unknown option and the closest ones of the
+// command (and the global options) instead; "" when no extra argument is an option.
+std::string unknown_option_message(CLI::App& app) {
+    CLI::App* sub = nullptr;
+    for (CLI::App* s : app.get_subcommands()) sub = s;
+    std::vector<std::string> names;
+    for (CLI::App* a : {&app, sub}) {
+        if (!a) continue;
+        for (const CLI::Option* o : a->get_options()) {
+            for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+            for (const std::string& n : o->get_snames()) names.push_back("-" + n);
+        }
+    }
+    std::vector<std::string> extras = sub ? sub->remaining() : app.remaining();
+    if (sub)
+        for (const std::string& e : app.remaining()) extras.push_back(e);
+    for (const std::string& e : extras) {
+        if (e.size() < 2 || e[0] != '-' || (e[1] >= '0' && e[1] <= '9') || e[1] == '.') continue;
+        const std::string name = e.substr(0, e.find('='));
+        return "unknown option '" + name + "'" + (sub ? " of " + sub->get_name() : std::string()) +
+               did_you_mean(name, names);
+    }
+    return "";
 }
 
 }  // namespace bcc::cli
@@ -93,15 +159,20 @@ int main(int argc, char** argv) {
     cli::add_info(app);
     cli::add_kernels(app);
     cli::add_plan(app);
+    cli::add_slice(app);
+    cli::group_options(app);
     if (argc > 1 && argv[1][0] != '-') {
         std::string names;
+        std::vector<std::string> list;
         bool known = false;
         for (const CLI::App* sub : app.get_subcommands({})) {
             names += (names.empty() ? "" : ", ") + sub->get_name();
+            list.push_back(sub->get_name());
             known = known || sub->get_name() == argv[1];
         }
         if (!known) {
-            std::fprintf(stderr, "bccvol: usage error: unknown command '%s' (expected one of: %s)\n", argv[1], names.c_str());
+            std::fprintf(stderr, "bccvol: usage error: unknown command '%s'%s (expected one of: %s)\n", argv[1],
+                         did_you_mean(argv[1], list).c_str(), names.c_str());
             return 2;
         }
     }
@@ -109,6 +180,10 @@ int main(int argc, char** argv) {
         app.parse(argc, argv);
     } catch (const CLI::Success& e) {
         return app.exit(e);
+    } catch (const CLI::ExtrasError& e) {
+        const std::string unknown = cli::unknown_option_message(app);
+        std::fprintf(stderr, "bccvol: usage error: %s (see --help)\n", unknown.empty() ? e.what() : unknown.c_str());
+        return 2;
     } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "bccvol: usage error: %s (see --help)\n", e.what());
         return 2;

@@ -19,6 +19,17 @@ const char* nonfinite_hint(VolumeUse u) {
                                : "the prefilter would spread a NaN or Inf over every coefficient";
 }
 
+// Whose reconstruction --kernel names, for a lattice mismatch: resample's kernel reads the
+// source, not the target, which a user can easily take it for.
+std::string kernel_role(VolumeUse u) {
+    switch (u) {
+        case VolumeUse::Resample: return "--kernel names the kernel that reconstructs the source, on its lattice";
+        case VolumeUse::Prefilter: return "--kernel names the kernel the coefficients are for, on the input's lattice";
+        case VolumeUse::Reconstruct: break;
+    }
+    return "--kernel names the kernel that reconstructs the input volume, on its lattice";
+}
+
 }  // namespace
 
 CLI::Option* add_volume_input(CLI::App& s, VolumeInput& in, const std::string& what, bool required) {
@@ -54,7 +65,11 @@ Volume open_volume(const VolumeInput& in, const Kernel& k) {
         raw = std::make_unique<RawLayout>(parse_raw_layout(in.dims, in.type, in.spacing.empty() ? "1" : in.spacing, in.endian));
     }
     Volume v = read_volume(in.path, raw.get());
-    check_lattice(k, v.spec, "'" + in.path + "'");
+    try {
+        check_lattice(k, v.spec, "'" + in.path + "'");
+    } catch (const Error& e) {
+        throw Error(std::string(e.what()) + " (" + kernel_role(in.use) + ")");
+    }
     if (!in.allow_nonfinite) check_finite(v, in.path, nonfinite_hint(in.use));
     if (in.use == VolumeUse::Reconstruct) check_coefficients(v, k, in.path, in.force);
     if (in.use == VolumeUse::Prefilter && v.coefficients() != "samples" && !in.force)

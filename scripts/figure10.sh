@@ -7,7 +7,8 @@
 # Two rows per image: `point` (pinned: --filter point --force, the raw samples' cubic
 # reconstruction point-sampled, so the images do not move) and `lowpass` (resample's
 # default: the low-pass to the target's zone and the cc-tricubic prefilter). Beside each
-# image its error against the dense scan (eval --reference: RMSE, PSNR, default margin),
+# image its error against the dense scan (eval --reference: RMSE, PSNR, default margin)
+# and a slice through the middle of the volume against the scan (bccvol slice --reference),
 # and, for the lowpass volumes, the BCC/CC sample ratio at equal RMSE: the BCC volume made
 # again at 0.6, 0.8 and 1.25 times the ratio, interpolated log-log to the CC RMSE.
 #
@@ -40,7 +41,7 @@ done
 b=$bccvol
 ct=$(ct_head "$ct")
 [ -f "$ct" ] || { echo "figure10.sh: expected a scan at $ct" >&2; exit 1; }
-size=512x512; [ "$quick" = 1 ] && size=128x128
+size=512x512; [ "$quick" = 1 ] && size=256x256
 dir="$out/figure10"
 mkdir -p "$dir"
 work=$(mktemp -d)
@@ -82,8 +83,8 @@ view=(--azimuth 90 --elevation 15 --size "$size" --iso "$iso" -q)
   echo "cc-tricubic prefilter). RMSE and PSNR: \`bccvol eval VOLUME --kernel K --reference SCAN\` (default margin,"
   echo "every scan point inside it)."
   echo
-  echo "| image | filter | lattice | samples | kernel (prefiltered) | RMSE | PSNR dB | render ms |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| image | slice: scan, reconstruction, error | filter | lattice | samples | kernel (prefiltered) | RMSE | PSNR dB | render ms |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 } > "$dir/figure10.md.tmp"
 rows="bcc-point-bcc-quintic:bcc-quintic:point bcc-point-bcc-tricubic:bcc-tricubic:point cc-point-cc-tricubic:cc-tricubic:point
 bcc-lowpass-bcc-quintic:bcc-quintic:lowpass bcc-lowpass-bcc-tricubic:bcc-tricubic:lowpass cc-lowpass-cc-tricubic:cc-tricubic:lowpass
@@ -105,7 +106,8 @@ for item in $rows; do
     rmse=$(printf '%.3f' "$4"); psnr=$(printf '%.2f' "$5")
   fi
   label=$filter; [ "$filter" = point ] && label="point, --force"; [ "$filter" = lowpass ] && label="lowpass (default)"
-  echo "| ![$image]($image.png) | $label | $1 $2 | $3 | $kernel | $rmse | $psnr | $ms |" >> "$dir/figure10.md.tmp"
+  "$b" slice "$work/$name.vdb" --kernel "$kernel" --reference "$ct" --axis z -o "$dir/slice-$image.png" > /dev/null
+  echo "| ![$image]($image.png) | ![slice-$image](slice-$image.png) | $label | $1 $2 | $3 | $kernel | $rmse | $psnr | $ms |" >> "$dir/figure10.md.tmp"
 done
 
 step "the BCC/CC sample ratio at equal RMSE (lowpass, the default)"

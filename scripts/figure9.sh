@@ -5,14 +5,16 @@
 # quintic box spline prefiltered. The BCC volume is made as `bccvol resample` makes it by
 # default (low-pass to the BCC zone, cc-tricubic prefilter). Beside each image its error
 # against the dense scan (eval --reference: RMSE, PSNR, max; default margin, every scan
-# point). The dense scan, cc-tricubic prefiltered, is the reference image.
+# point). The dense scan, cc-tricubic prefiltered, is the reference image. Beside each
+# render, an axial slice through the same volume (bccvol slice --reference: the scan, the
+# reconstruction and the error map) at the camera target's height.
 # Close-up camera: on the face's nasal bridge and orbits of the CT head (thin bone, the
 # most detail at the bone iso-value), given as fractions of the scan's box so that another
 # scan gets the same framing of its own box (--target, --eye).
 #
 # usage: scripts/figure9.sh [--ct FILE] [--samples N] [--iso V] [--target fx,fy,fz]
 #                           [--eye fx,fy,fz] [--fov DEG] [--build DIR] [--out DIR] [--quick] [--quiet]
-# --quick: 128x128 images. A scan with fewer than N / 0.3 samples is resampled to 0.3 of its
+# --quick: 256x256 images. A scan with fewer than N / 0.3 samples is resampled to 0.3 of its
 # own samples instead of N (the test's synthetic scans), and the page says so.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -49,7 +51,7 @@ ct=$(ct_head "$ct")
 [ -f "$ct" ] || { echo "figure9.sh: expected a scan at $ct" >&2; exit 1; }
 load_lattices
 for k in bcc-linear bcc-quintic cc-tricubic; do by_lattice "$k" x x >/dev/null; done
-size=512x512; [ "$quick" = 1 ] && size=128x128
+size=512x512; [ "$quick" = 1 ] && size=256x256
 dir="$out/figure9"
 mkdir -p "$dir"
 work=$(mktemp -d)
@@ -75,6 +77,7 @@ def world(f):
         sys.exit("figure9.sh: expected fx,fy,fz, given " + sys.argv[2])
     return [box[a] + f[a] * (box[a + 3] - box[a]) for a in range(3)]
 print(",".join("%.4f" % x for x in world(sys.argv[3]) + world(sys.argv[2])) + ",0,0,1")' "$box" "$target" "$eye")
+slice_z=$(echo "$lookat" | cut -d, -f6)
 
 step "resample $(basename "$ct") to BCC (${sizing[*]}), prefilter for bcc-quintic"
 "$b" resample "$ct" --lattice bcc "${sizing[@]}" -q -o "$work/bcc.vdb"
@@ -91,8 +94,8 @@ view=(--lookat "$lookat" --fov "$fov" --size "$size" --iso "$iso" -q)
   echo "default low-pass and cc-tricubic prefilter). Camera \`--lookat $lookat --fov $fov\`. Errors:"
   echo "\`bccvol eval VOLUME --kernel K --reference SCAN\` (default margin, every scan point inside it)."
   echo
-  echo "| panel | image | kernel | coefficients | RMSE | PSNR dB | max | render ms |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| panel | image | slice: scan, reconstruction, error | kernel | coefficients | RMSE | PSNR dB | max | render ms |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 } > "$dir/figure9.md.tmp"
 # panel, volume, kernel, coefficients, extra flags
 panels="9a bcc bcc-linear samples -
@@ -112,7 +115,10 @@ while read -r panel vol kernel coefficients flag; do
              python3 "$here/json_get.py" rmse psnr max_error)
     errors="$(printf '%.3f | %.2f | %.4g' "$1" "$2" "$3")"
   fi
-  echo "| $panel | ![fig$panel](fig$panel.png) | $kernel | $coefficients | $errors | $ms |" >> "$dir/figure9.md.tmp"
+  # The axial slice through the camera target, against the scan (the window: the scan's percentiles).
+  "$b" slice "$work/$vol.vdb" --kernel "$kernel" "${extra[@]}" --reference "$ct" --axis z --position "$slice_z" \
+    -o "$dir/slice$panel.png" > /dev/null
+  echo "| $panel | ![fig$panel](fig$panel.png) | ![slice$panel](slice$panel.png) | $kernel | $coefficients | $errors | $ms |" >> "$dir/figure9.md.tmp"
 done <<< "$panels"
 {
   echo

@@ -1,5 +1,6 @@
 #include <functions/function.h>
 #include <util/error.h>
+#include <util/suggest.h>
 
 #include <cmath>
 
@@ -36,7 +37,10 @@ std::string function_names() {
 const Function& find_function(const std::string& name) {
     for (const Function& f : functions())
         if (name == f.name) return f;
-    throw UsageError("unknown function '" + name + "' (expected one of: " + function_names() + ")");
+    std::vector<std::string> names;
+    for (const Function& f : functions()) names.push_back(f.name);
+    throw UsageError("unknown function '" + name + "'" + did_you_mean(name, names) + " (expected one of: " +
+                     function_names() + ")");
 }
 
 }  // namespace bcc

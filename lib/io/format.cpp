@@ -4,6 +4,7 @@
 #include <io/nrrd.h>
 #include <io/vdb_file.h>
 #include <util/error.h>
+#include <util/suggest.h>
 
 #include <algorithm>
 #include <cctype>
@@ -122,7 +123,16 @@ void check_volume_name(const std::string& path, LatticeKind kind) {
     const std::string expected = "expected a " + writable_formats_for(kind) + " file name (the formats that hold " +
                                  to_string(kind) + ")";
     const VolumeFormat* f = format_by_extension(path, true);
-    if (!f) throw UsageError("output '" + path + "': " + expected);
+    if (!f) {
+        // A mistyped extension (".nrd", ".vbd"): the writable one it is closest to.
+        const std::size_t slash = path.find_last_of('/'), dot = path.find('.', slash == std::string::npos ? 0 : slash + 1);
+        std::vector<std::string> exts;
+        for (const VolumeFormat& g : volume_formats())
+            if (g.write) exts.push_back(g.write_extension);
+        std::string hint = dot == std::string::npos ? "" : did_you_mean(path.substr(dot), exts);
+        if (!hint.empty()) hint = ";" + hint.substr(1);
+        throw UsageError("output '" + path + "': " + expected + hint);
+    }
     if (!f->holds(kind))
         throw UsageError("output '" + path + "': " + f->name + " cannot hold " + to_string(kind) + "; " + expected);
 }

@@ -154,6 +154,15 @@ void write_png_bytes(const std::vector<unsigned char>& bytes, int w, int h, int 
 
 }  // namespace
 
+void write_png_8bit(const std::vector<unsigned char>& bytes, int width, int height, int components,
+                    const std::string& path) {
+    if (width <= 0 || height <= 0 || (components != 1 && components != 3 && components != 4) ||
+        bytes.size() != std::size_t(width) * height * components)
+        throw Error("cannot write '" + path + "': expected " + std::to_string(width) + "x" + std::to_string(height) +
+                    " pixels of 1, 3 or 4 bytes, given " + std::to_string(bytes.size()) + " bytes");
+    write_png_bytes(bytes, width, height, components, path);
+}
+
 void write_png_rgb(const Image& img, const std::string& path) {
     check_size(img, path);
     const bool alpha = img.has("A");

@@ -31,6 +31,10 @@ void write_png_rgb(const Image& img, const std::string& path);
 // One channel mapped linearly from [lo, hi] to 0..255 (clamped), no gamma: for error
 // images whose grey level is a measurement (0 degrees black, >= 30 degrees white).
 void write_png_gray(const Image& img, const std::string& channel, float lo, float hi, const std::string& path);
+// 8-bit pixels as they are (1 grey, 3 RGB or 4 RGBA bytes a pixel, top row first): for
+// pictures whose bytes were chosen already (slice windows, colour scales).
+void write_png_8bit(const std::vector<unsigned char>& bytes, int width, int height, int components,
+                    const std::string& path);
 // 8-bit samples of a PNG (grey, RGB or RGBA), for tests: returns channels per pixel.
 std::vector<unsigned char> read_png(const std::string& path, int* width, int* height, int* components);
 

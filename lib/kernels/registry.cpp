@@ -6,6 +6,7 @@
 #include <kernels/kernel.h>
 #include <kernels/tensor_profile.h>
 #include <util/error.h>
+#include <util/suggest.h>
 
 namespace bcc {
 
@@ -14,7 +15,7 @@ const char* to_string(Form f) { return f == Form::PP ? "pp" : "b"; }
 Form parse_form(const std::string& s) {
     if (s == "pp") return Form::PP;
     if (s == "b") return Form::B;
-    throw UsageError("unknown form '" + s + "' (expected pp or b)");
+    throw UsageError("unknown form '" + s + "'" + did_you_mean(s, {"pp", "b"}) + " (expected pp or b)");
 }
 
 const char* to_string(Family f) {
@@ -144,7 +145,10 @@ std::string kernel_names() {
 const Kernel& find_kernel(const std::string& name) {
     for (const Kernel& k : kernels())
         if (name == k.name) return k;
-    throw UsageError("unknown kernel '" + name + "' (expected one of: " + kernel_names() + ")");
+    std::vector<std::string> names;
+    for (const Kernel& k : kernels()) names.push_back(k.name);
+    throw UsageError("unknown kernel '" + name + "'" + did_you_mean(name, names) + " (expected one of: " +
+                     kernel_names() + ")");
 }
 
 EvalFn evaluator(const Kernel& k, Form f) { return f == Form::PP ? k.pp : k.bform; }

@@ -1,5 +1,6 @@
 #include <lattice/lattice.h>
 #include <util/error.h>
+#include <util/suggest.h>
 #include <util/memory_budget.h>
 
 #include <cmath>
@@ -22,7 +23,7 @@ const char* to_string(LatticeKind k) { return k == LatticeKind::BCC ? "bcc" : "c
 LatticeKind parse_lattice(const std::string& s) {
     if (s == "cc") return LatticeKind::CC;
     if (s == "bcc") return LatticeKind::BCC;
-    throw UsageError("unknown lattice '" + s + "' (expected cc or bcc)");
+    throw UsageError("unknown lattice '" + s + "'" + did_you_mean(s, {"cc", "bcc"}) + " (expected cc or bcc)");
 }
 
 std::string Box::to_string() const {
