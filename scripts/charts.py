@@ -38,34 +38,86 @@ def save(fig, out, name):
     print("charts: wrote %s/%s.png and .svg" % (out, name))
 
 
-def label_of(r):
-    return "%s%s" % (r["kernel"], " (prefiltered)" if r.get("prefiltered") or r.get("coefficients", "samples") != "samples" else "")
+# One colour per kernel, told apart at a glance (no two blues), and one marker per form or
+# method; the lattice is the line style (BCC solid, CC dashed) or the fill (BCC filled, CC
+# hollow). A kernel's colour is fixed by its place among the chart's kernels in name order.
+PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+           "#bcbd22", "#7f7f7f", "#000000", "#daa520", "#008080", "#800000", "#000080", "#ff1493",
+           "#006400", "#4b0082", "#a0522d", "#00ced1"]
+MARKERS = ["o", "s", "^", "v", "D", "P", "X", "<", ">", "*", "h", "p"]
+
+
+# Every kernel of the run in name order (table4.jsonl has them all; main fills this), so a
+# kernel keeps its colour from chart to chart.
+KERNEL_ORDER = []
+
+
+def kernel_colors(kernels):
+    kernels = set(kernels)
+    order = KERNEL_ORDER + sorted(kernels - set(KERNEL_ORDER))
+    return {k: PALETTE[order.index(k) % len(PALETTE)] for k in sorted(kernels)}
+
+
+def variant_markers(variants):
+    return {v: MARKERS[i % len(MARKERS)] for i, v in enumerate(sorted(set(variants)))}
+
+
+def outside_legend(fig, handles, labels, title=None):
+    """The legend right of the axes, never over the data."""
+    fig.tight_layout()
+    fig.legend(handles, labels, loc="center left", bbox_to_anchor=(1.0, 0.5), fontsize=8, title=title,
+               title_fontsize=8, frameon=False)
+
+
+def legend_handles(colors, markers, lattice_by="line"):
+    """Handles for the kernels' colours, the variants' markers and the lattice's style."""
+    h, l = [], []
+    for k, c in colors.items():
+        h.append(plt.Line2D([], [], color=c, lw=3))
+        l.append(k)
+    for v, m in markers.items():
+        h.append(plt.Line2D([], [], color="0.3", marker=m, ls="none"))
+        l.append(v)
+    if lattice_by == "line":
+        h += [plt.Line2D([], [], color="0.3", ls="-"), plt.Line2D([], [], color="0.3", ls="--")]
+        l += ["BCC (solid)", "CC (dashed)"]
+    else:
+        h += [plt.Line2D([], [], color="0.3", marker="o", ls="none"),
+              plt.Line2D([], [], color="0.3", marker="o", ls="none", markerfacecolor="none")]
+        l += ["BCC (filled)", "CC (hollow)"]
+    return h, l
+
+
+def is_prefiltered(r):
+    return bool(r.get("prefiltered")) or r.get("coefficients", "samples") != "samples"
 
 
 def accuracy_chart(rows, out):
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
-    lattice = {label_of(r): r["lattice"] for r in rows}
+    colors = kernel_colors(r["kernel"] for r in rows)
+    variant = {False: "on the samples", True: "prefiltered"}
+    markers = variant_markers(variant[is_prefiltered(r)] for r in rows)
     for ax, metric, name in ((axes[0], "l1_mean", "L1 error $\\mu_1$"), (axes[1], "l2_mean", "L2 error $\\mu_2$")):
         series = {}
         for r in rows:
-            series.setdefault(label_of(r), []).append((r["lattice_samples"], r[metric]))
-        for lab, pts in sorted(series.items()):
+            series.setdefault((r["kernel"], is_prefiltered(r), r["lattice"]), []).append((r["lattice_samples"], r[metric]))
+        for (kernel, pre, lattice), pts in sorted(series.items()):
             pts.sort()
-            style = "-" if lattice[lab] == "bcc" else "--"
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3, label=lab)
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "-" if lattice == "bcc" else "--", color=colors[kernel],
+                    marker=markers[variant[pre]], ms=4, lw=1.4)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("samples (CC n$^3$; BCC nx$\\cdot$ny$\\cdot$nz)")
         ax.set_ylabel(name + " on Marschner-Lobb")
         ax.grid(True, which="both", alpha=0.3)
-    axes[1].legend(fontsize=8, loc="lower left")
     fig.suptitle("Accuracy against sample count (solid: BCC, dashed: CC)")
+    outside_legend(fig, *legend_handles(colors, markers), title="kernel (colour), coefficients (marker)")
     save(fig, out, "accuracy")
 
 
 def pareto(points):
-    """Points (cost, error, label): those no other point beats in both."""
-    front = [p for p in points if not any(q[0] <= p[0] and q[1] <= p[1] and q != p for q in points)]
+    """Points (cost, error, ...): those no other point beats in both."""
+    front = [p for p in points if not any(q[0] <= p[0] and q[1] <= p[1] and q[:2] != p[:2] for q in points)]
     return sorted(front)
 
 
@@ -82,23 +134,45 @@ def best_errors(runs, pad=None):
     return err
 
 
+def label_without_collisions(ax, fig, pts, labels):
+    """Labels at points, in order, each placed only where it overlaps no earlier label
+    (display pixels), so no text is drawn over another."""
+    fig.canvas.draw()
+    placed = []
+    for (x, y), text in zip(pts, labels):
+        px, py = ax.transData.transform((x, y))
+        w, h = 5.5 * len(text) + 4, 11
+        box = (px + 4, py + 2, px + 4 + w, py + 2 + h)
+        if any(box[0] < b[2] and b[0] < box[2] and box[1] < b[3] and b[1] < box[3] for b in placed):
+            continue
+        placed.append(box)
+        ax.annotate(text, (x, y), fontsize=7, xytext=(4, 2), textcoords="offset points")
+
+
 def speed_accuracy_plot(pts, lattice, xlabel, title, out, name):
-    """pts: (cost, error, label); lattice: label -> cc | bcc (the marker); one marker per
-    point, labelled, and the Pareto front."""
+    """pts: (cost, error, kernel, variant); lattice: kernel -> cc | bcc. Colour: the
+    kernel; marker: the variant (form, method, fetch); fill: the lattice. Only the Pareto
+    front is labelled, and only where labels do not collide."""
     fig, ax = plt.subplots(figsize=(9, 6))
-    colors = plt.get_cmap("tab20")
-    for i, (c, e, lab) in enumerate(sorted(pts, key=lambda p: p[2])):
-        ax.scatter(c, e, color=colors(i % 20), marker="o" if lattice[lab] == "bcc" else "s", label=lab)
-        ax.annotate(lab, (c, e), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    colors = kernel_colors(p[2] for p in pts)
+    markers = variant_markers(p[3] for p in pts)
+    for c, e, k, v in pts:
+        bcc = lattice[k] == "bcc"
+        ax.scatter(c, e, s=36, marker=markers[v], edgecolors=colors[k], facecolors=colors[k] if bcc else "none",
+                   linewidths=1.3, zorder=3)
     front = pareto(pts)
-    ax.plot([p[0] for p in front], [p[1] for p in front], "k:", label="Pareto front")
+    ax.plot([p[0] for p in front], [p[1] for p in front], "k:", lw=1, zorder=2)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("L2 error $\\mu_2$ (Marschner-Lobb; prefiltered where the kernel needs it)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
     ax.set_title(title)
+    label_without_collisions(ax, fig, [(p[0], p[1]) for p in front], ["%s %s" % (p[2], p[3]) for p in front])
+    h, l = legend_handles(colors, markers, lattice_by="fill")
+    h.append(plt.Line2D([], [], color="k", ls=":"))
+    l.append("Pareto front (labelled)")
+    outside_legend(fig, h, l, title="kernel (colour), variant (marker)")
     save(fig, out, name)
 
 
@@ -110,34 +184,30 @@ def quasi_errors(t4b, pad):
 
 def speed_accuracy_cpu(t4, bench, t4b, out):
     err = best_errors(t4, pad=4)
-    kernel_lattice = {r["kernel"]: r["lattice"] for r in t4}
+    lattice = {r["kernel"]: r["lattice"] for r in t4}
     # The error does not depend on the form (pp == B to 1e-12); the speed does.
-    pts = [(1e9 / eps, err[key.split("/")[0]], key.replace("/", " ")) for key, eps in bench.items()
+    pts = [(1e9 / eps, err[key.split("/")[0]], key.split("/")[0], key.split("/")[1]) for key, eps in bench.items()
            if "/" in key and key.split("/")[0] in err]
     if not pts:
         print("charts: no kernel has both an error and a speed; speed-accuracy chart skipped", file=sys.stderr)
         return
-    lattice = {key.replace("/", " "): kernel_lattice[key.split("/")[0]] for key in bench if "/" in key and key.split("/")[0] in err}
     # Quasi-interpolated coefficients cost the same per evaluation as the kernel's others.
     for (k, method), e in quasi_errors(t4b, 4).items():
         for form in ("pp", "b"):
-            if k + "/" + form in bench and k in kernel_lattice:
-                label = "%s %s %s" % (k, form, method)
-                pts.append((1e9 / bench[k + "/" + form], e, label))
-                lattice[label] = kernel_lattice[k]
+            if k + "/" + form in bench and k in lattice:
+                pts.append((1e9 / bench[k + "/" + form], e, k, "%s %s" % (form, method)))
     speed_accuracy_plot(pts, lattice, "CPU time per evaluation [ns] (one thread, bccvol-bench)",
                         "Speed against accuracy, CPU (CC 40^3 / BCC 31x31x62)", out, "speed_accuracy_cpu")
 
 
 def speed_accuracy_render(table3_rows, acc, out):
     err = best_errors(acc)
-    kernel_lattice = {r["kernel"]: r["lattice"] for r in acc}
+    lattice = {r["kernel"]: r["lattice"] for r in acc}
     rows = [r for r in table3_rows if r.get("dataset", "ml") == "ml" and r["kernel"] in err and float(r["ours_fps"]) > 0]
-    pts = [(1000.0 / float(r["ours_fps"]), err[r["kernel"]], "%s %s %s" % (r["kernel"], r["form"], r["fetch"])) for r in rows]
+    pts = [(1000.0 / float(r["ours_fps"]), err[r["kernel"]], r["kernel"], "%s %s" % (r["form"], r["fetch"])) for r in rows]
     if not pts:
         print("charts: no Table 3 row has an error; render speed-accuracy chart skipped", file=sys.stderr)
         return
-    lattice = {"%s %s %s" % (r["kernel"], r["form"], r["fetch"]): kernel_lattice[r["kernel"]] for r in rows}
     renderer = table3_rows[0].get("gl_renderer", "?")
     speed_accuracy_plot(pts, lattice, "render time per frame [ms] (%s, %s, scripts/table3.sh)" % (table3_rows[0].get("size", "?"), renderer),
                         "Speed against accuracy, ray casting (CC 40^3 / BCC 28x28x56)", out, "speed_accuracy_render")
@@ -145,20 +215,24 @@ def speed_accuracy_render(table3_rows, acc, out):
 
 def scaling_chart(rows, out):
     fig, ax = plt.subplots(figsize=(8, 6))
-    for step in ("resample", "prefilter", "eval", "render"):
-        for lat, style in (("cc", "--"), ("bcc", "-")):
+    steps = ("resample", "prefilter", "eval", "render")
+    colors = {s: PALETTE[i] for i, s in enumerate(steps)}
+    h, l = [], []
+    for step in steps:
+        for lat, style in (("bcc", "-"), ("cc", "--")):
             pts = sorted((r["samples"], r["seconds"]) for r in rows if r["step"] == step and r["lattice"] == lat and r["seconds"] > 0)
             if len(pts) < 2:
                 continue
             slope, _ = lib.fit_loglog(pts)
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, marker="o", ms=3,
-                    label="%s %s (a = %.2f)" % (step, lat, slope))
+            line, = ax.plot([p[0] for p in pts], [p[1] for p in pts], style, color=colors[step], marker="o", ms=3)
+            h.append(line)
+            l.append("%s %s (a = %.2f)" % (step, lat.upper(), slope))
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("samples")
     ax.set_ylabel("time [s]")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    outside_legend(fig, h, l, title="step (colour), BCC solid, CC dashed")
     ax.set_title("Cost scaling, t = c n^a (solid: BCC, dashed: CC)")
     save(fig, out, "scaling")
 
@@ -171,7 +245,7 @@ def stability_chart(rows, out):
     fig, axes = plt.subplots(2, 2, figsize=(12, 9), sharex="col")
     kernels = list(dict.fromkeys(r["eval"]["kernel"] for r in sw))
     sigmas = sorted({r["sigma"] for r in sw})
-    colors = {k: plt.get_cmap("tab10")(i) for i, k in enumerate(kernels)}
+    colors = kernel_colors(kernels)
     styles = ["-", "--", "-.", ":"]
     for col, name in enumerate(("epsilon", "lambda")):
         top, bottom = axes[0][col], axes[1][col]
@@ -187,7 +261,7 @@ def stability_chart(rows, out):
                 if 0 in at:
                     top.axhline(at[0], color=colors[k], lw=0.6, ls=":", alpha=0.7)
             gain = {r["report"][name]: r["report"]["noise_gain"] for r in rs}
-            bottom.plot(xs, [gain[x] for x in xs], "-", color=colors[k], marker="o", ms=3, label=k)
+            bottom.plot(xs, [gain[x] for x in xs], "-", color=colors[k], marker="o", ms=3)
         for ax in (top, bottom):
             ax.set_xscale("log")
             ax.set_yscale("log")
@@ -196,11 +270,13 @@ def stability_chart(rows, out):
         top.set_ylabel("L2 error $\\mu_2$ against the clean ML")
         bottom.set_ylabel("prefilter noise gain ||c|| / ||f||")
         bottom.set_xlabel(name)
-        # Colour is the kernel (legend below), line style the noise level (legend above).
-        top.legend([plt.Line2D([], [], color="k", ls=styles[i % len(styles)]) for i in range(len(sigmas))],
-                   ["noise sigma %g" % s for s in sigmas], fontsize=7, loc="upper left")
-        bottom.legend(fontsize=7)
+    # One legend for all four panels: colour is the kernel, line style the noise level.
+    h = [plt.Line2D([], [], color=colors[k], lw=3) for k in kernels]
+    l = list(kernels)
+    h += [plt.Line2D([], [], color="0.3", ls=styles[i % len(styles)]) for i in range(len(sigmas))]
+    l += ["noise sigma %g (top row)" % s for s in sigmas]
     fig.suptitle("Where prefiltering stops paying: L2 error and prefilter noise gain (ML, pad 4)")
+    outside_legend(fig, h, l, title="kernel (colour), noise (line style)")
     save(fig, out, "stability")
 
 
@@ -237,6 +313,9 @@ def main():
         if plt is None:
             print("charts: python3-matplotlib missing for %s (make deps installs it)" % sys.executable, file=sys.stderr)
         return 0 if plt else 1
+    t4 = os.path.join(a.results, "table4.jsonl")
+    if os.path.exists(t4):
+        KERNEL_ORDER.extend(sorted({r["kernel"] for r in lib.read_jsonl(t4)}))
     for name, (inputs, chart, source) in CHARTS.items():
         if a.only not in (None, name):
             continue
