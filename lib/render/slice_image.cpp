@@ -150,7 +150,9 @@ Rgb8 comparison_image(const std::vector<double>& ref, const std::vector<double>&
         }
     for (int p = 0; p < 3; ++p) {
         frame(img, l.x0[p], l.y0, pw, ph);
-        draw_text(img, l.x0[p], kGap, text.title[p], kTextScale, kBlack);
+        // A title wider than its panel is drawn at half size rather than over the next one.
+        const int scale = text_width(text.title[p], kTextScale) <= pw + kGap / 2 ? kTextScale : 1;
+        draw_text(img, l.x0[p], kGap + (kTextScale - scale) * 7, text.title[p], scale, kBlack);
     }
     // The colour bar: +range at the top, -range at the bottom, white in the middle.
     const int bx = l.x0[2] + pw + kGap;
