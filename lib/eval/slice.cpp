@@ -1,6 +1,7 @@
 #include "slice.h"
 
 #include <util/error.h>
+#include <util/memory_budget.h>
 
 #include <algorithm>
 #include <cmath>
@@ -91,6 +92,10 @@ SliceGrid volume_slice_grid(const LatticeSpec& spec, int axis, const SlicePositi
         if (s < 2 || s > kMaxSide)
             throw UsageError("slice size: expected 2.." + std::to_string(kMaxSide) + " pixels a side, given " +
                              std::to_string(s));
+    // The points (24 B), the values (8 B), the reference's values (8 B) and the picture (3 B
+    // for each of three panels) of every point.
+    require_memory(double(g.cols) * g.rows * 49, "a slice of " + std::to_string(g.cols) + "x" + std::to_string(g.rows),
+                   "49 B a point");
     g.u0 = b.lo[g.u];
     g.du = (b.hi[g.u] - b.lo[g.u]) / (g.cols - 1);
     g.v0 = b.lo[g.v];
