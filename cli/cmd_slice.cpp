@@ -108,7 +108,12 @@ void run(const SliceArgs& a) {
         o.add("zoom", img.zoom);
     } else {
         const SliceStats s = slice_error(truth, recon);
-        const double range = a.error_opt->count() ? a.error_range : s.max_abs;
+        // The 99th percentile of |error| by default: a few edge voxels (bone in a CT) would
+        // otherwise take the whole scale and leave the rest of the map white.
+        std::vector<double> abs_error(truth.size());
+        for (std::size_t j = 0; j < truth.size(); ++j) abs_error[j] = std::abs(recon[j] - truth[j]);
+        double range = a.error_opt->count() ? a.error_range : percentile(abs_error, kWindowHigh);
+        if (!(range > 0)) range = s.max_abs;
         ComparisonText t;
         t.title[0] = "reference";
         // 9b and 9c of the paper differ only here: say which coefficients are reconstructed.
@@ -148,7 +153,7 @@ void add_slice(CLI::App& app) {
                   "a cc scan: three panels (reference, reconstruction, error) on its own points inside the box");
     s->add_option("--window", a->window, "grey window LO,HI in the data's units (default: the 1st and 99th percentiles)");
     a->error_opt = s->add_option("--error-range", a->error_range,
-                                 "--reference: the error scale's end, +-E (default: the slice's max |error|)")
+                                 "--reference: the error scale's end, +-E (default: the 99th percentile of the slice's |error|)")
                        ->check(real_in(0, Bound::Open, 0, Bound::None, "data units"));
     s->add_option("--form", a->form, "pp or b")->capture_default_str();
     s->add_flag("--json", a->json, "one JSON object on stdout");
