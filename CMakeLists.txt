@@ -138,6 +138,13 @@ foreach(check vdb_print unu exrheader teem_nrrd)
   set_tests_properties(interop.${check} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
+# The world frame round trip (issue 20): NIfTI and NRRD scans -> BCC -> resample --like, read
+# back by nibabel (python3-nibabel) and teem-unu. Debian's python, which has nibabel and numpy.
+foreach(check nifti_sform nifti_qform nrrd_ras nrrd_lps)
+  add_test(NAME world_frame.${check} COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tests/test_world_frame.py $<TARGET_FILE_DIR:bccvol> ${check})
+  set_tests_properties(world_frame.${check} PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
+
 # ---- GL: lib/gl, shaders/ (docs/DESIGN.md §7) --------------------------------------------
 # Every GL call goes through a glad loader generated at build time by Debian's python3-glad
 # (--reproducible: from the Khronos XML it ships, no network); libEGL and libOSMesa are

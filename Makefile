@@ -9,7 +9,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release $(if $(shell command -v ccache),-DCMAK
 # (teem-apps), exrheader (openexr).
 # python3-imath: Debian's libimath-dev exports the PyImath target, whose library lives in
 # python3-imath; without it every configure prints a missing-file error for it.
-PACKAGES := build-essential cmake pkg-config python3-imath \
+PACKAGES := build-essential cmake pkg-config python3-imath python3-nibabel \
   libopenvdb-dev libopenvdb-tools libboost-iostreams-dev libtbb-dev zlib1g-dev \
   libopenexr-dev libfftw3-dev libcli11-dev catch2 libpng-dev libnifti2-dev \
   libegl-dev libgl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri python3-glad \

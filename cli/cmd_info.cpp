@@ -71,6 +71,23 @@ std::pair<Range, Range> value_ranges(const Volume& v) {
     return {inside, all};
 }
 
+// The world frame: box coordinates -> the source's scanner space, with its provenance.
+void frame_lines(Report& r, const WorldFrame& f) {
+    r.add("frame", f.affine_string()).add("frame_identity", f.is_identity()).add("frame_oblique", f.oblique());
+    r.add("frame_space", f.space).add("nifti_sform_code", f.sform_code).add("nifti_qform_code", f.qform_code);
+    std::string prov = f.space.empty() ? "no space named" : "space " + f.space;
+    if (f.sform_code || f.qform_code)
+        prov += printf_string(", NIfTI sform_code %d qform_code %d", f.sform_code, f.qform_code);
+    if (f.is_identity()) {
+        r.literal("  world frame   identity: scanner = box (" + prov + ")");
+        return;
+    }
+    r.literal(std::string("  world frame   scanner = M box + t") + (f.oblique() ? ", oblique" : "") + " (" + prov + ")");
+    for (int i = 0; i < 3; ++i)
+        r.literal(printf_string("                [%12.9g %12.9g %12.9g] + %.9g", f.matrix[i][0], f.matrix[i][1],
+                                f.matrix[i][2], f.offset[i]));
+}
+
 Report volume_report(const std::string& file, const Volume& v) {
     const LatticeSpec& s = v.spec;
     const auto [inside, all] = value_ranges(v);
@@ -99,6 +116,7 @@ Report volume_report(const std::string& file, const Volume& v) {
                             s.box.hi[1], s.box.lo[2], s.box.hi[2]));
     r.line(std::string("  step          {step_x:%.9g} {step_y:%.9g} {step_z:%.9g}") +
            (s.kind == LatticeKind::BCC ? " (doubled grid)" : ""));
+    frame_lines(r, v.frame);
     r.line("  value range   [{min:%.9g}, {max:%.9g}] inside, [{min_with_pad:%.9g}, {max_with_pad:%.9g}] with pad");
     if (all.nonfinite) r.line("  non-finite    {nonfinite} samples");
     // fft | quasi:<filter>, and the FFT's precision: "(fft, single precision)" (docs/DESIGN.md §3)

@@ -1,6 +1,7 @@
 // bccvol resample (INPUT [--kernel K] [--filter point|lowpass] [--force] | --function F | --pattern P)
 //                 --lattice cc|bcc (--size S | --samples-ratio R | --total-samples N) [--pad P]
 //                 [--noise SIGMA --seed S] -o OUT.vdb
+//         bccvol resample INPUT --like SCAN [--output-type T] [--compress] -o OUT.nii.gz (SCAN's grid and frame)
 #include "commands.h"
 #include "open_volume.h"
 #include "numeric_options.h"
@@ -13,6 +14,7 @@
 #include <resample/resample_volume.h>
 #include <util/error.h>
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -26,7 +28,9 @@ constexpr double kMaxNoise = 1e36;
 
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
-    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter;
+    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter, like, type;
+    bool compress = false;
+    const CLI::Option *kernel_opt = nullptr, *lattice_opt = nullptr, *pad_opt = nullptr;
     double ratio = 0, total = 0, noise = 0;
     unsigned long long seed = 1;
     int pad = 0;
@@ -34,11 +38,21 @@ struct ResampleArgs {
     const CLI::Option *ratio_opt = nullptr, *total_opt = nullptr;
 };
 
+void check_like_args(const ResampleArgs& a) {
+    if (a.input.path.empty()) throw UsageError("--like SCAN resamples a volume: expected an INPUT file");
+    if (!a.size.empty() || a.ratio_opt->count() || a.total_opt->count() || !a.box.empty() || a.lattice_opt->count() ||
+        a.pad_opt->count())
+        throw UsageError("--like SCAN takes SCAN's lattice, size, box and frame: expected none of --lattice, --size, "
+                         "--samples-ratio, --total-samples, --box or --pad with it");
+}
+
 void check_args(const ResampleArgs& a, LatticeKind kind) {
     if (int(!a.input.path.empty()) + int(!a.function.empty()) + int(!a.pattern.empty()) != 1)
         throw UsageError("resample: expected exactly one source: an INPUT file, --function NAME or --pattern NAME");
+    if (!a.type.empty()) check_output_type(a.type);
+    if (!a.like.empty()) check_like_args(a);
     const bool ratio = a.ratio_opt->count() > 0, total = a.total_opt->count() > 0;
-    if (int(!a.size.empty()) + int(ratio) + int(total) != 1)
+    if (a.like.empty() && int(!a.size.empty()) + int(ratio) + int(total) != 1)
         throw UsageError("resample: expected exactly one of --size, --samples-ratio or --total-samples");
     if (ratio && a.input.path.empty())
         throw UsageError("--samples-ratio is relative to a source volume; for --function or --pattern give --size or --total-samples");
@@ -46,6 +60,70 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
         throw UsageError("--filter lowpass is for a volume source: a function or pattern is sampled at every target "
                          "position as it is (expected --filter point or none)");
     check_output(a.output, kind);  // fail before the work, not after
+    WriteOptions o;
+    o.type = a.type;
+    o.compress = a.compress;
+    check_write_options(a.output, o);
+}
+
+// The kernel IN's coefficients are for; for samples, the registry's first kernel on IN's
+// lattice that does not interpolate (resample prefilters the samples for it, as for the
+// default cc-tricubic).
+const Kernel& like_kernel(const ResampleArgs& a, const Volume& src) {
+    if (a.kernel_opt->count()) return find_kernel(a.kernel);
+    if (src.coefficients() != "samples") return find_kernel(src.coefficients());
+    for (const Kernel& k : kernels())
+        if (k.lattice == src.spec.kind && !k.interpolating) return k;
+    return find_kernel(a.kernel);
+}
+
+// SCAN's box in IN's box coordinates: the two frames must differ by a positive scale and a
+// shift per axis (the same scan, or one resampled from it), so that the grid stays axis-aligned.
+Box box_in_source(const Volume& scan, const Volume& src, const std::string& like) {
+    const WorldFrame s = scan.frame.to_ras(), f = src.frame.to_ras();
+    const Vec3 lo = f.inverse(s.apply(scan.spec.box.lo)), hi = f.inverse(s.apply(scan.spec.box.hi));
+    for (int a = 0; a < 3; ++a) {
+        Vec3 e{0, 0, 0};
+        e[a] = scan.spec.box.hi[a] - scan.spec.box.lo[a];
+        const Vec3 d = f.inverse(s.apply({scan.spec.box.lo[0] + e[0], scan.spec.box.lo[1] + e[1], scan.spec.box.lo[2] + e[2]}));
+        for (int b = 0; b < 3; ++b)
+            if (b != a && std::fabs(d[b] - lo[b]) > 1e-6 * std::fabs(hi[a] - lo[a]))
+                throw Error("--like '" + like + "': its frame is rotated or permuted against the input's; expected "
+                            "the same axes (scanner frames " + s.affine_string() + " and " + f.affine_string() + ")");
+        if (!(hi[a] > lo[a]))
+            throw Error("--like '" + like + "': its axis " + std::to_string(a) + " runs the other way from the "
+                        "input's; expected the same axis directions");
+    }
+    return Box{lo, hi};
+}
+
+Volume resample_like(const ResampleArgs& a, WriteOptions& wo) {
+    const Volume scan = read_volume(a.like);
+    if (scan.spec.kind != LatticeKind::CC) throw Error("--like '" + a.like + "': expected a cc scan, given bcc");
+    Volume src = read_volume(a.input.path);
+    const Kernel& k = like_kernel(a, src);
+    VolumeInput in = a.input;
+    src = open_volume(in, k);
+    LatticeSpec spec = scan.spec;
+    spec.pad = 0;
+    spec.box = box_in_source(scan, src, a.like);
+    ResampleOptions o;
+    o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
+    o.force = a.input.force;
+    o.quiet = a.quiet;
+    o.source_name = a.input.path;
+    Volume out = resample_volume(std::move(src), k, spec, o);
+    out.spec.box = scan.spec.box;  // the same points, in SCAN's box coordinates
+    out.frame = scan.frame;
+    if (wo.type.empty()) {
+        const std::string t = scan.stored.type;
+        wo.type = t == "uint8" || t == "int16" || t == "uint16" ? t : "float32";
+    }
+    if (wo.type == scan.stored.type) {
+        wo.slope = scan.stored.slope;
+        wo.inter = scan.stored.inter;
+    }
+    return out;
 }
 
 // The target lattice over `box` from whichever sizing option was given; `source_samples`
@@ -79,9 +157,12 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
 }
 
 void run(const ResampleArgs& a) {
-    const LatticeKind kind = parse_lattice(a.lattice);
+    const LatticeKind kind = a.like.empty() ? parse_lattice(a.lattice) : LatticeKind::CC;
     check_args(a, kind);
-    Volume out = resample(a, kind);
+    WriteOptions wo;
+    wo.type = a.type;
+    wo.compress = a.compress;
+    Volume out = a.like.empty() ? resample(a, kind) : resample_like(a, wo);
     if (a.noise != 0) {
         add_white_noise(out, a.noise, a.seed);
         // The range of --noise keeps sigma times any draw finite; a sample near the float
@@ -89,7 +170,10 @@ void run(const ResampleArgs& a) {
         if (!a.input.allow_nonfinite) check_finite(out, a.output, "--noise " + number_text(a.noise) + " took samples past the float range");
     }
     out.meta["bccvol:coefficients"] = "samples";
-    write_output(out, a.output);
+    const std::uint64_t clamped = write_output(out, a.output, wo);
+    if (clamped)  // reported even with --quiet: values were changed
+        std::fprintf(stderr, "bccvol: warning: %s: %llu samples clamped to the %s range\n", a.output.c_str(),
+                     (unsigned long long)clamped, wo.type.c_str());
     if (a.quiet) return;
     std::fprintf(stderr, "wrote %s: %s %s, %llu samples (%llu stored with pad %d)\n", a.output.c_str(),
                  to_string(out.spec.kind), out.spec.size_string().c_str(), (unsigned long long)out.spec.sample_count(),
@@ -106,7 +190,7 @@ void add_resample(CLI::App& app) {
     auto* s = app.add_subcommand("resample", "sample an analytic function, or resample a CC or BCC volume, onto a CC or BCC lattice");
     add_volume_input(*s, a->input, "source volume, cc or bcc", false);
     s->add_option("-f,--function", a->function, "analytic source: " + function_names());
-    s->add_option("-l,--lattice", a->lattice, "target lattice: cc or bcc")->capture_default_str();
+    a->lattice_opt = s->add_option("-l,--lattice", a->lattice, "target lattice: cc or bcc")->capture_default_str();
     s->add_option("--pattern", a->pattern, "lattice pattern source: coset-alternating (bcc: primary 1, secondary 0)");
     s->add_option("-s,--size", a->size, "target size: cc n or nx x ny x nz; bcc paper notation nx x ny x nz (nz even)");
     a->ratio_opt = s->add_option("--samples-ratio", a->ratio,
@@ -117,10 +201,10 @@ void add_resample(CLI::App& app) {
                                  "nx x ny x nz, the same spacing on every axis, as --samples-ratio picks)")
                        ->type_name("N")
                        ->check(real_in(8, Bound::Closed, 0, Bound::None, "samples"));
-    s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")
+    a->pad_opt = s->add_option("-p,--pad", a->pad, "extra samples of the source on every side of each coset")
         ->capture_default_str()
         ->check(integer_in(0, 64, "samples"));
-    s->add_option("-k,--kernel", a->kernel,
+    a->kernel_opt = s->add_option("-k,--kernel", a->kernel,
                   "kernel reconstructing a volume source, on its lattice (samples are prefiltered for a kernel that "
                   "does not interpolate, unless --force): " + kernel_names())
         ->capture_default_str();
@@ -133,6 +217,16 @@ void add_resample(CLI::App& app) {
     s->add_option("--noise", a->noise, "add Gaussian white noise of this standard deviation to every sample")
         ->check(real_in(0, Bound::Closed, kMaxNoise, Bound::Closed));
     s->add_option("--seed", a->seed, "seed of the noise")->capture_default_str()->check(unsigned_in(0));
+    s->add_option("--like", a->like,
+                  "target = this scan's grid (lattice, size, box, world frame) and, unless --output-type, its sample type; "
+                  "the kernel is the one INPUT's coefficients are for (for samples, the first non-interpolating "
+                  "kernel on INPUT's lattice, prefiltered for)")
+        ->type_name("SCAN");
+    s->add_option("--output-type", a->type,
+                  "sample type of the output (.nrrd, .nii): rounded and clamped, the clamped count reported; "
+                  "default float32 (with --like: the scan's)")
+        ->type_name(output_type_names());
+    s->add_flag("--compress", a->compress, "NRRD: gzip encoding; VDB: OpenVDB's zlib compression (.nii.gz compresses by name)");
     s->add_option("-o,--output", a->output, "output volume " + writable_formats())->required();
     s->add_flag("-q,--quiet", a->quiet, "no progress or summary on stderr");
     s->callback([a] { run(*a); });

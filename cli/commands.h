@@ -3,6 +3,7 @@
 // bcc::UsageError (exit 2), and main turns either into one line on stderr.
 #include <CLI/CLI.hpp>
 
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
 #include <string>
@@ -28,7 +29,8 @@ void check_output(const std::string& path, LatticeKind kind);
 // an output not asked for); bcc::UsageError naming both options.
 void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
 // Stamps provenance (command, version) and writes the volume (write_volume).
-void write_output(Volume& v, const std::string& path);
+// Returns how many samples o.type clamped.
+std::uint64_t write_output(Volume& v, const std::string& path, const WriteOptions& o = {});
 std::string version_string();
 
 }  // namespace bcc::cli

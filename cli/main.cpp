@@ -51,10 +51,10 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
                                  outputs[j].second + "' name the same file: expected two different outputs");
 }
 
-void write_output(Volume& v, const std::string& path) {
+std::uint64_t write_output(Volume& v, const std::string& path, const WriteOptions& o) {
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
-    write_volume(v, path);
+    return write_volume(v, path, o);
 }
 
 }  // namespace bcc::cli

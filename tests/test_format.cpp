@@ -58,14 +58,14 @@ TEST_CASE("format table: each writer's files read back as written, for every lat
             }
             write_volume(v, path);
             ++written;
-            CHECK(format_by_content(path) == (f.magic.empty() ? nullptr : &f));
+            CHECK(format_by_content(path) == (f.magic.empty() && !f.detect ? nullptr : &f));
             const Volume back = read_volume(path);
             CHECK(back.spec.kind == k);
             CHECK(back.spec.stored_dims() == v.spec.stored_dims());
             for (int c = 0; c < v.spec.coset_count(); ++c) CHECK(back.coset[c] == v.coset[c]);
         }
     }
-    CHECK(written >= 3);  // VDB: cc and bcc, NRRD: cc
+    CHECK(written >= 4);  // VDB: cc and bcc, NRRD and NIfTI: cc
 }
 
 TEST_CASE("format table: names match case-insensitively, on reading and on writing", "[io][format]") {

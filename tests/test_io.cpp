@@ -350,8 +350,12 @@ TEST_CASE("NRRD spacings and space directions give the same box", "[io]") {
     CHECK(o.spec.box.hi == Vec3{13, 24, 30});
     CHECK(o.at(0, 1, 2, 0) == kRamp[12 + 4 * 2 + 1]);  // the z axis is flipped
 
+    // Permuted (or oblique) directions are carried as the world frame, the box from 0.
     write_file(dir / "r.nrrd", std::string(kRampHeader) + "space directions: (0,1,0) (1,0,0) (0,0,1)\n" + tail);
-    CHECK_THAT(message_of([&] { read_nrrd(dir / "r.nrrd"); }), Catch::Contains("axis-aligned"));
+    const Volume r = read_nrrd(dir / "r.nrrd");
+    CHECK(r.frame.oblique());
+    CHECK(r.frame.apply(r.spec.sample_world(0, 1, 0, 0)) == Vec3{0, 1, 0});
+    CHECK(r.frame.apply(r.spec.sample_world(0, 0, 1, 0)) == Vec3{1, 0, 0});
 }
 
 TEST_CASE("NRRD errors name the file, what was expected and what was found", "[io]") {

@@ -347,7 +347,14 @@ TEST_CASE("NIfTI: the qform and sform are recorded, and only an oblique one is c
     Volume v = read_nifti(t / "x.nii");
     CHECK(v.meta.at("bccvol:nifti_qform") == "scanner_anat 0.5 0 0 -10 0 2 0 20.5 0 0 1.5 3");
     CHECK(v.meta.at("bccvol:nifti_sform") == "mni_152 -0.5 0 0 90 0 2 0 -126 0 0 1.5 -72");
-    require_same(v, f, values, as_float);  // recorded, not applied: the grid is pixdim's
+    require_same(v, f, values, as_float);  // the grid is pixdim's; the sform is the world frame
+    CHECK(v.frame.sform_code == NIFTI_XFORM_MNI_152);
+    CHECK(v.frame.qform_code == NIFTI_XFORM_SCANNER_ANAT);
+    for (const auto& ijk : {std::array<int, 3>{0, 0, 0}, std::array<int, 3>{3, 1, 2}}) {
+        const Vec3 w = v.frame.apply(v.spec.sample_world(0, ijk[0], ijk[1], ijk[2]));
+        for (int r = 0; r < 3; ++r)
+            CHECK(w[r] == Approx(f.srow[r][0] * ijk[0] + f.srow[r][1] * ijk[1] + f.srow[r][2] * ijk[2] + f.srow[r][3]));
+    }
 
     f.qform_code = f.sform_code = 0;
     f.write(t / "none.nii", data);
@@ -355,16 +362,15 @@ TEST_CASE("NIfTI: the qform and sform are recorded, and only an oblique one is c
     CHECK(v.meta.count("bccvol:nifti_qform") == 0);
     CHECK(v.meta.count("bccvol:nifti_sform") == 0);
 
-    // Through the CLI, as a user sees it: one warning line for the oblique one, none otherwise.
+    // Through the CLI, as a user sees it: an oblique frame is carried (no warning), and info says so.
     f.sform_code = NIFTI_XFORM_SCANNER_ANAT;
     const double c = std::cos(0.3), s = std::sin(0.3);
     f.srow = {{{0.5 * c, -2 * s, 0, 0}, {0.5 * s, 2 * c, 0, 0}, {0, 0, 1.5, 0}}};
     f.write(t / "oblique.nii", data);
     auto r = bcc::test::bccvol(t, "info --json '" + (t / "oblique.nii") + "'");
     CHECK(r.code == 0);
-    CHECK(r.err == "bccvol: warning: " + (t / "oblique.nii") +
-                       ": the sform is oblique (not axis-aligned); the grid is used axis-aligned with pixdim spacing "
-                       "0.5 x 2 x 1.5\n");
+    CHECK(r.err.empty());
+    CHECK_THAT(r.out, Catch::Contains("\"frame_oblique\": true"));
     CHECK_THAT(r.out, Catch::Contains("\"bccvol:nifti_sform\""));
     r = bcc::test::bccvol(t, "info '" + (t / "x.nii") + "'");
     CHECK(r.code == 0);
@@ -555,10 +561,13 @@ TEST_CASE("NIfTI: the format table reads .nii and .nii.gz by name and by content
     CHECK(format_by_content(t / "junk.nii.gz") == nullptr);
     CHECK(nifti->magic.empty());
     CHECK(nifti->detect != nullptr);
-    CHECK(nifti->write == nullptr);
+    CHECK(nifti->write != nullptr);  // CC only (test_world_frame.cpp writes them)
     CHECK_THAT(readable_formats(false), Catch::Contains(".nii, .nii.gz"));
-    CHECK_THAT(writable_formats(), !Catch::Contains(".nii"));
-    CHECK_THROWS_AS(check_volume_name("out.nii", LatticeKind::CC), UsageError);
+    CHECK_THAT(writable_formats(), Catch::Contains(".nii/.nii.gz for cc"));
+    CHECK(format_by_extension("out.NII", true) == nifti);
+    CHECK(format_by_extension("out.nii.gz", true) == nifti);
+    CHECK_NOTHROW(check_volume_name("out.nii", LatticeKind::CC));
+    CHECK_THROWS_AS(check_volume_name("out.nii.gz", LatticeKind::BCC), UsageError);
     require_same(read_volume(t / "a.nii.gz"), f, values, as_float);
 }
 

@@ -15,7 +15,19 @@ namespace bcc {
 
 namespace {
 
-Volume read_vdb_file(const std::string& path, const RawLayout*) { return read_vdb(path); }
+// The frame travels as file metadata through the guarded reader's child (strings only).
+Volume read_vdb_file(const std::string& path, const RawLayout*) {
+    Volume v = read_vdb(path);
+    try {
+        v.frame = take_frame_keys(v.meta);
+    } catch (const Error& e) {
+        throw Error(path + ": " + e.what());
+    }
+    return v;
+}
+std::uint64_t write_vdb_file(const Volume& v, const std::string& path, const WriteOptions& o) { return write_vdb(v, path, o); }
+std::uint64_t write_nrrd_file(const Volume& v, const std::string& path, const WriteOptions& o) { return write_nrrd(v, path, o); }
+std::uint64_t write_nifti_file(const Volume& v, const std::string& path, const WriteOptions& o) { return write_nifti(v, path, o); }
 Volume read_nrrd_file(const std::string& path, const RawLayout*) { return read_nrrd(path); }
 Volume read_raw_file(const std::string& path, const RawLayout* layout) { return read_raw(path, *layout); }
 Volume read_nifti_file(const std::string& path, const RawLayout*) { return read_nifti(path); }
@@ -48,11 +60,13 @@ bool VolumeFormat::holds(LatticeKind k) const { return std::find(lattices.begin(
 const std::vector<VolumeFormat>& volume_formats() {
     // OpenVDB writes the int64 magic 0x56444220 ("VDB ") in little-endian order.
     static const std::vector<VolumeFormat> formats = {
-        {"VDB", {".vdb"}, std::string("\x20\x42\x44\x56\0\0\0\0", 8), read_vdb_file, write_vdb, ".vdb",
-         {LatticeKind::CC, LatticeKind::BCC}},
-        {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd, ".nrrd", {LatticeKind::CC}},
-        // Read only (a scan comes in; bccvol writes VDB and NRRD). Its magic is not at the start.
-        {"NIfTI", {".nii", ".nii.gz"}, "", read_nifti_file, nullptr, "", {LatticeKind::CC}, false, "", looks_like_nifti},
+        {"VDB", {".vdb"}, std::string("\x20\x42\x44\x56\0\0\0\0", 8), read_vdb_file, write_vdb_file, ".vdb",
+         {LatticeKind::CC, LatticeKind::BCC}, false, "", nullptr, false, false, true},
+        {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd_file, ".nrrd", {LatticeKind::CC}, false, "",
+         nullptr, false, true, true},
+        // Its magic is not at the start. Written by name: .nii.gz compressed, .nii not.
+        {"NIfTI", {".nii", ".nii.gz"}, "", read_nifti_file, write_nifti_file, ".nii.gz", {LatticeKind::CC}, false, "",
+         looks_like_nifti, true, true, false},
         {"raw", {}, "", read_raw_file, nullptr, "", {LatticeKind::CC}, true, "raw with --dims/--type"},
     };
     return formats;
@@ -75,6 +89,9 @@ const VolumeFormat* format_by_extension(const std::string& path, bool write) {
     for (const VolumeFormat& f : volume_formats()) {
         if (write) {
             if (f.write && ends_with_nocase(path, f.write_extension)) return &f;
+            if (f.write && f.writes_every_extension)
+                for (const std::string& e : f.extensions)
+                    if (ends_with_nocase(path, e)) return &f;
             continue;
         }
         for (const std::string& e : f.extensions)
@@ -98,14 +115,19 @@ std::string readable_formats(bool with_layout) {
     return s;
 }
 
+// ".nii/.nii.gz" for a format that writes every name it reads, else its write extension.
+std::string written_names(const VolumeFormat& f) {
+    return f.writes_every_extension ? join(f.extensions, "/", "/") : f.write_extension;
+}
+
 std::string writable_formats() {
     std::vector<std::string> all, limited;
     for (const VolumeFormat& f : volume_formats()) {
         if (!f.write) continue;
         if (holds_every_lattice(f))
-            all.push_back(f.write_extension);
+            all.push_back(written_names(f));
         else
-            limited.push_back(f.write_extension + " for " + lattice_list(f));
+            limited.push_back(written_names(f) + " for " + lattice_list(f));
     }
     all.insert(all.end(), limited.begin(), limited.end());
     return "(" + join(all, "; ", "; ") + ")";
@@ -114,8 +136,20 @@ std::string writable_formats() {
 std::string writable_formats_for(LatticeKind kind) {
     std::vector<std::string> names;
     for (const VolumeFormat& f : volume_formats())
-        if (f.write && f.holds(kind)) names.push_back(f.write_extension);
+        if (f.write && f.holds(kind)) names.push_back(written_names(f));
     return join(names, ", ", " or ");
+}
+
+void check_write_options(const std::string& path, const WriteOptions& o) {
+    if (!o.type.empty()) check_output_type(o.type);
+    const VolumeFormat* f = format_by_extension(path, true);
+    if (!f) return;  // check_volume_name says what is wrong with the name
+    if (!o.is_float() && !f->typed_output)
+        throw UsageError("output '" + path + "': " + f->name + " stores float32 samples; expected --output-type float32, given " +
+                         o.type + " (write .nrrd or .nii for integer samples)");
+    if (o.compress && !f->compress_option)
+        throw UsageError("output '" + path + "': --compress is for .nrrd and .vdb outputs; " + f->name +
+                         " is compressed by its name (expected a .nii.gz name)");
 }
 
 void check_volume_name(const std::string& path, LatticeKind kind) {
@@ -123,8 +157,13 @@ void check_volume_name(const std::string& path, LatticeKind kind) {
                                  to_string(kind) + ")";
     const VolumeFormat* f = format_by_extension(path, true);
     if (!f) throw UsageError("output '" + path + "': " + expected);
-    if (!f->holds(kind))
-        throw UsageError("output '" + path + "': " + f->name + " cannot hold " + to_string(kind) + "; " + expected);
+    if (!f->holds(kind)) {
+        std::string how;
+        if (kind == LatticeKind::BCC)
+            how = " (to make a cc one: bccvol resample IN.vdb --like SCAN -o " + path +
+                  ", or --lattice cc --size N -o " + path + ")";
+        throw UsageError("output '" + path + "': " + f->name + " cannot hold " + to_string(kind) + "; " + expected + how);
+    }
 }
 
 }  // namespace bcc

@@ -5,8 +5,10 @@
 // error message that lists formats is generated from it, so adding a format is one row
 // here plus its reader/writer file (docs/DESIGN.md, "Adding a format").
 #include <io/raw.h>
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,7 +20,8 @@ struct VolumeFormat {
     std::string magic;                    // leading bytes that identify a file; empty: none
     // Reads `path`; `layout` is set only for a format that needs one (needs_layout).
     Volume (*read)(const std::string& path, const RawLayout* layout);
-    void (*write)(const Volume& v, const std::string& path);  // nullptr: read only
+    // nullptr: read only. Returns how many samples were clamped to the type's range.
+    std::uint64_t (*write)(const Volume& v, const std::string& path, const WriteOptions& o);
     std::string write_extension;          // what write produces (one of extensions); "" if no writer
     std::vector<LatticeKind> lattices;    // the lattices a file of this format can hold
     // Headerless data: chosen only by an explicit layout (--dims/--type), never by name or content.
@@ -27,6 +30,9 @@ struct VolumeFormat {
     // Content test for a format whose signature is not its leading bytes (NIfTI-1's magic is
     // at byte 344, and a .nii.gz must be decompressed first); nullptr: `magic` alone decides.
     bool (*detect)(const std::string& path) = nullptr;
+    bool writes_every_extension = false;  // writes each name it reads (NIfTI: .nii and .nii.gz)
+    bool typed_output = false;  // writes WriteOptions::type other than float32
+    bool compress_option = false;  // honours WriteOptions::compress (a .nii.gz is compressed by its name)
 
     bool holds(LatticeKind k) const;
 };
@@ -54,5 +60,7 @@ std::string writable_formats_for(LatticeKind kind);
 // "output 'x.png': expected a .vdb or .nrrd file name (the formats that hold cc)" or
 // "output 'x.nrrd': NRRD cannot hold bcc; expected a .vdb file name (the formats that hold bcc)".
 void check_volume_name(const std::string& path, LatticeKind kind);
+// And the options: a type or --compress the format cannot write is a bcc::UsageError.
+void check_write_options(const std::string& path, const WriteOptions& o);
 
 }  // namespace bcc

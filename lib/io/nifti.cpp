@@ -305,13 +305,9 @@ void record_transforms(Volume& v, const nifti_image& nim, int version, const std
         v.meta["bccvol:nifti_sform"] = xform_text(nim.sform_code, nim.sto_xyz, version);
         if (oblique(nim.sto_xyz)) skewed.push_back("sform");
     }
-    if (!warn || skewed.empty()) return;
-    const std::string which = skewed.size() == 2 ? "qform and sform are" : skewed[0] + " is";
-    std::fprintf(stderr,
-                 "bccvol: warning: %s: the %s oblique (not axis-aligned); the grid is used axis-aligned with "
-                 "pixdim spacing %g x %g x %g\n",
-                 path.c_str(), which.c_str(), std::fabs(g.spacing[0]), std::fabs(g.spacing[1]),
-                 std::fabs(g.spacing[2]));
+    // An oblique transform is no longer dropped: it becomes the volume's world frame
+    // (nifti_frame), so there is nothing to warn about.
+    (void)path, (void)g, (void)warn, (void)skewed;
 }
 
 // Where file sample 0, 1, 2, ... (x fastest) goes in the volume: axes with a negative pixdim
@@ -400,7 +396,106 @@ void read_samples(const std::string& path, const nifti_image& nim, const NiftiTy
                     std::to_string(nim.iname_offset) + ", found " + std::to_string(got));
 }
 
+// The box is file index times the signed pixdim (the flips above), so the sform (else the
+// qform) is that box scaled back to indices, then the file's matrix. Neither: pixdim only,
+// the box is the world already.
+WorldFrame nifti_frame(const nifti_image& nim, const Geometry& g) {
+    WorldFrame f;
+    f.sform_code = nim.sform_code;
+    f.qform_code = nim.qform_code;
+    if (nim.sform_code <= 0 && nim.qform_code <= 0) return f;
+    const nifti_dmat44& m = nim.sform_code > 0 ? nim.sto_xyz : nim.qto_xyz;
+    f.space = "right-anterior-superior";
+    for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) f.matrix[r][c] = m.m[r][c] / g.spacing[c];
+        f.offset[r] = m.m[r][3];
+    }
+    return f;
+}
+
+int nifti_datatype(const std::string& type) {
+    if (type == "uint8") return DT_UINT8;
+    if (type == "int16") return DT_INT16;
+    if (type == "uint16") return DT_UINT16;
+    return DT_FLOAT32;
+}
+
 }  // namespace
+
+std::uint64_t write_nifti(const Volume& v, const std::string& path, const WriteOptions& o) {
+    if (v.spec.kind != LatticeKind::CC)
+        throw Error(path + ": NIfTI output expected a cc volume, given " + std::string(to_string(v.spec.kind)) +
+                    " (bccvol resample IN --like SCAN -o " + path + " makes one)");
+    configure_nifticlib();
+    const auto d = v.spec.stored_dims();
+    const std::int64_t dims[8] = {3, d[0], d[1], d[2], 1, 1, 1, 1};
+    const int dtype = nifti_datatype(o.is_float() ? "float32" : o.type);
+    std::unique_ptr<nifti_1_header, void (*)(void*)> h(nifti_make_new_n1_header(dims, dtype), &std::free);
+    if (!h) throw Error("cannot write '" + path + "': nifticlib could not make a header");
+
+    // Stored sample (0,0,0) is at index -pad; NIfTI is RAS whatever space the frame names.
+    const WorldFrame ras = v.frame.to_ras();
+    const IndexMap im = index_to_scanner(ras, v.spec, 0);
+    const int p = v.spec.pad;
+    nifti_dmat44 m{};
+    for (int r = 0; r < 3; ++r) {
+        double o0 = im.origin[r];
+        for (int c = 0; c < 3; ++c) {
+            m.m[r][c] = im.matrix[r][c];
+            o0 -= p * im.matrix[r][c];
+        }
+        m.m[r][3] = o0;
+    }
+    m.m[3][3] = 1;
+    double qb, qc, qd, qx, qy, qz, dx, dy, dz, qfac;
+    nifti_dmat44_to_quatern(m, &qb, &qc, &qd, &qx, &qy, &qz, &dx, &dy, &dz, &qfac);
+    // A frame from anything but NIfTI has no codes: it is the scanner's own space.
+    int scode = v.frame.sform_code, qcode = v.frame.qform_code;
+    if (scode <= 0 && qcode <= 0) scode = qcode = NIFTI_XFORM_SCANNER_ANAT;
+    h->pixdim[0] = float(qfac);
+    h->pixdim[1] = float(dx);
+    h->pixdim[2] = float(dy);
+    h->pixdim[3] = float(dz);
+    h->qform_code = short(std::max(qcode, 0));
+    h->sform_code = short(std::max(scode, 0));
+    h->quatern_b = float(qb);
+    h->quatern_c = float(qc);
+    h->quatern_d = float(qd);
+    h->qoffset_x = float(qx);
+    h->qoffset_y = float(qy);
+    h->qoffset_z = float(qz);
+    for (int c = 0; c < 4; ++c) {
+        h->srow_x[c] = float(m.m[0][c]);
+        h->srow_y[c] = float(m.m[1][c]);
+        h->srow_z[c] = float(m.m[2][c]);
+    }
+    h->xyzt_units = NIFTI_UNITS_MM;
+    WriteOptions enc = o;
+    if (o.is_float()) enc.slope = enc.inter = 0;
+    h->scl_slope = float(enc.slope);
+    h->scl_inter = float(enc.slope != 0 ? enc.inter : 0);
+    std::snprintf(h->descrip, sizeof h->descrip, "bccvol");
+    h->vox_offset = 352;
+
+    std::uint64_t clamped = 0;
+    const std::vector<unsigned char> data = encode_samples(v.coset[0], enc, clamped);
+    AtomicFile out(path);
+    // gzip by name, as nifticlib and every other NIfTI reader decide it.
+    gzFile f = gzopen(out.path().c_str(), ends_with_nocase(path, ".gz") ? "wb6" : "wbT");
+    if (!f) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+    const char extender[4] = {0, 0, 0, 0};
+    bool ok = gzwrite(f, h.get(), sizeof(nifti_1_header)) == int(sizeof(nifti_1_header)) &&
+              gzwrite(f, extender, 4) == 4;
+    for (std::size_t at = 0; ok && at < data.size();) {
+        const unsigned n = unsigned(std::min<std::size_t>(data.size() - at, std::size_t(1) << 30));
+        ok = gzwrite(f, data.data() + at, n) == int(n);
+        at += n;
+    }
+    ok = gzclose(f) == Z_OK && ok;
+    if (!ok) throw Error("cannot write '" + path + "': " + std::strerror(errno ? errno : EIO));
+    out.commit();
+    return clamped;
+}
 
 bool looks_like_nifti(const std::string& path) {
     configure_nifticlib();
@@ -442,6 +537,12 @@ Volume read_nifti(const std::string& path, bool warn) {
     Volume v = make_cc_volume(g.n, spacing, origin, path);
     read_samples(path, *nim, t, h, scaled, g, v);
     record_transforms(v, *nim, h.version, path, g, warn);
+    v.frame = nifti_frame(*nim, g);
+    v.stored.type = t.name;
+    if (scaled) {
+        v.stored.slope = h.slope;
+        v.stored.inter = h.inter;
+    }
     v.meta["bccvol:source"] = "nifti:" + path;
     return v;
 }

@@ -3,6 +3,7 @@
 // (libnifti2): scalar 3-D data (or 4-D with one volume) of any real datatype, as a CC volume.
 // docs/DESIGN.md §3 says what is read, what is refused and why the samples do not go
 // through nifticlib's own data reader.
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
 #include <cstddef>
@@ -17,6 +18,12 @@ namespace bcc {
 // unless `warn` is false. Throws bcc::Error "PATH: ..." (expected vs given) for everything
 // else, before allocating anything the file's size cannot back.
 Volume read_nifti(const std::string& path, bool warn = true);
+
+// CC only: NIfTI-1 (.nii, or gzip for a name ending .gz) of the stored samples (padding
+// included), sform and qform from the frame in RAS with the frame's codes (both scanner_anat
+// when it has none), o.type with o.slope/o.inter as scl_slope/scl_inter. Atomic. Returns the
+// samples clamped to the type's range.
+std::uint64_t write_nifti(const Volume& v, const std::string& path, const WriteOptions& o);
 
 // The fuzzing entry point: the same reader over bytes in memory. nifticlib opens files by
 // name only (and decides on gzip by the name), so the bytes go to a temporary

@@ -41,6 +41,7 @@ struct Layout {
     std::string data_path;  // empty: inline
     long long line_skip = 0;
     long long byte_skip = 0;  // -1: the data are the last bytes of the file
+    WorldFrame frame;         // space as given; an oblique frame's box starts at 0
 };
 
 [[noreturn]] void fail(const Header& h, const std::string& what) { throw Error(h.path + ": " + what); }
@@ -261,6 +262,14 @@ long long parse_skip(const Header& h, const std::string& field, long long min) {
     return n;
 }
 
+// An axis of an oblique frame: its unit direction is column `a` of the frame, its length the
+// box's spacing (positive: nothing is flipped).
+double oblique_axis(const std::array<double, 3>& d, int a, WorldFrame& f) {
+    const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int r = 0; r < 3; ++r) f.matrix[r][a] = n > 0 ? d[r] / n : 0;
+    return n;
+}
+
 void parse_geometry(const Header& h, Layout& l) {
     const std::string* spacings = optional_field(h, "spacings");
     const std::string* directions = optional_field(h, "space directions");
@@ -271,12 +280,12 @@ void parse_geometry(const Header& h, Layout& l) {
     if (directions) {
         const auto d = parse_vectors(h, "space directions", *directions);
         if (d.size() != 3) fail(h, "space directions: expected 3 vectors, given '" + *directions + "'");
+        bool diagonal = true;
         for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b)
-                if (a != b && d[a][b] != 0)
-                    fail(h, "space directions: expected axis-aligned (diagonal) directions, given '" + *directions + "'");
-        for (int a = 0; a < 3; ++a) l.spacing[a] = d[a][a];
+            for (int b = 0; b < 3; ++b) diagonal = diagonal && (a == b || d[a][b] == 0);
+        for (int a = 0; a < 3; ++a) l.spacing[a] = diagonal ? d[a][a] : oblique_axis(d[a], a, l.frame);
     }
+    if (const std::string* sp = optional_field(h, "space")) l.frame.space = *sp;
     for (int a = 0; a < 3; ++a)
         if (l.spacing[a] == 0) fail(h, "expected a non-zero spacing on every axis, given 0 on axis " + std::to_string(a));
     if (const std::string* o = optional_field(h, "space origin")) {
@@ -284,6 +293,10 @@ void parse_geometry(const Header& h, Layout& l) {
         if (v.size() != 1) fail(h, "space origin: expected one vector '(x,y,z)', given '" + *o + "'");
         l.origin = v[0];
     }
+    if (l.frame.is_identity()) return;
+    // Oblique: the box is index times |direction| from 0; the origin goes to the frame.
+    l.frame.offset = l.origin;
+    l.origin = {0, 0, 0};
 }
 
 Layout parse_layout(const Header& h) {
@@ -520,6 +533,13 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
     flip_axes(v, flip);
     for (const auto& [key, value] : h.keyvalues)
         if (key.rfind("bccvol:", 0) == 0) v.meta[key] = value;
+    v.frame = l.frame;
+    try {
+        take_code_keys(v.meta, v.frame);
+    } catch (const Error& e) {
+        fail(h, e.what());
+    }
+    v.stored.type = sample_type_name(l.type);
     v.meta["bccvol:source"] = "nrrd:" + path;
     return v;
 }
@@ -538,45 +558,77 @@ Volume read_nrrd_bytes(const void* data, std::size_t size, const std::string& na
     return read_nrrd_from(f.get(), size, name, true);
 }
 
-void write_nrrd(const Volume& v, const std::string& path) {
+namespace {
+
+// The header's geometry: each stored axis's step and the position of stored sample 0 in the
+// frame's space (named by a `space` line when it has one), oblique or not.
+std::string geometry_lines(const Volume& v) {
+    const IndexMap m = index_to_scanner(v.frame, v.spec, 0);
+    const int p = v.spec.pad;
+    Vec3 o = m.origin;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) o[r] -= p * m.matrix[r][c];
+    char buf[512];
+    std::string s = v.frame.space.empty() ? "space dimension: 3\n" : "space: " + v.frame.space + "\n";
+    s += "space directions:";
+    for (int c = 0; c < 3; ++c) {
+        std::snprintf(buf, sizeof buf, " (%.17g,%.17g,%.17g)", m.matrix[0][c], m.matrix[1][c], m.matrix[2][c]);
+        s += buf;
+    }
+    std::snprintf(buf, sizeof buf, "\nspace origin: (%.17g,%.17g,%.17g)\n", o[0], o[1], o[2]);
+    return s + buf;
+}
+
+const char* nrrd_type(const WriteOptions& o) {
+    if (o.type == "uint8") return "uchar";
+    if (o.type == "int16") return "short";
+    if (o.type == "uint16") return "ushort";
+    return "float";
+}
+
+}  // namespace
+
+std::uint64_t write_nrrd(const Volume& v, const std::string& path, const WriteOptions& o) {
     if (v.spec.kind != LatticeKind::CC)
         throw Error(path + ": NRRD output expected a cc volume, given " + std::string(to_string(v.spec.kind)) +
                     " (write BCC volumes as .vdb)");
+    WriteOptions enc = o;
+    enc.slope = enc.inter = 0;  // NRRD has no scaling: integer samples are the values
+    std::uint64_t clamped = 0;
+    const std::vector<unsigned char> data = encode_samples(v.coset[0], enc, clamped);
     AtomicFile out(path);
     FilePtr f(std::fopen(out.path().c_str(), "wb"), &std::fclose);
     if (!f) throw Error("cannot write '" + path + "': " + std::strerror(errno));
 
     const auto d = v.spec.stored_dims();
-    const Vec3 h = v.spec.step();
-    const Vec3 o = v.spec.sample_world(0, -v.spec.pad, -v.spec.pad, -v.spec.pad);
     char buf[512];
-    std::string head = "NRRD0005\n# written by bccvol\ntype: float\ndimension: 3\nspace dimension: 3\n";
+    std::string head = std::string("NRRD0005\n# written by bccvol\ntype: ") + nrrd_type(enc) + "\ndimension: 3\n";
     std::snprintf(buf, sizeof buf, "sizes: %d %d %d\n", d[0], d[1], d[2]);
     head += buf;
-    std::snprintf(buf, sizeof buf, "space directions: (%.17g,0,0) (0,%.17g,0) (0,0,%.17g)\n", h[0], h[1], h[2]);
-    head += buf;
-    std::snprintf(buf, sizeof buf, "space origin: (%.17g,%.17g,%.17g)\n", o[0], o[1], o[2]);
-    head += buf;
-    head += "encoding: raw\nendian: little\n";
-    for (const auto& [key, value] : v.meta) head += escape(key) + ":=" + escape(value) + "\n";
+    head += geometry_lines(v);
+    head += std::string("encoding: ") + (o.compress ? "gzip" : "raw") + "\nendian: little\n";
+    std::map<std::string, std::string> keys = v.meta;
+    put_code_keys(v.frame, keys);
+    for (const auto& [key, value] : keys) head += escape(key) + ":=" + escape(value) + "\n";
     head += "\n";
 
     bool ok = std::fwrite(head.data(), 1, head.size(), f.get()) == head.size();
-    const std::vector<float>& data = v.coset[0];
-    if (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__) {
-        for (std::size_t i = 0; ok && i < data.size(); ++i) {
-            unsigned char b[4];
-            std::memcpy(b, &data[i], 4);
-            std::swap(b[0], b[3]);
-            std::swap(b[1], b[2]);
-            ok = std::fwrite(b, 1, 4, f.get()) == 4;
-        }
-    } else {
-        ok = ok && std::fwrite(data.data(), sizeof(float), data.size(), f.get()) == data.size();
-    }
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "encode_samples writes the host's byte order");
+    if (!o.compress) ok = ok && std::fwrite(data.data(), 1, data.size(), f.get()) == data.size();
     ok = (std::fclose(f.release()) == 0) && ok;
-    if (!ok) throw Error("cannot write '" + path + "': " + std::strerror(errno));
+    if (ok && o.compress) {  // one gzip member after the header, as teem writes it
+        gzFile g = gzopen(out.path().c_str(), "ab6");
+        ok = g != nullptr;
+        for (std::size_t at = 0; ok && at < data.size();) {
+            const unsigned n = unsigned(std::min<std::size_t>(data.size() - at, std::size_t(1) << 30));
+            ok = gzwrite(g, data.data() + at, n) == int(n);
+            at += n;
+        }
+        ok = g && gzclose(g) == Z_OK && ok;
+    }
+    if (!ok) throw Error("cannot write '" + path + "': " + std::strerror(errno ? errno : EIO));
     out.commit();
+    return clamped;
 }
 
 }  // namespace bcc

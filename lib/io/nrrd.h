@@ -1,6 +1,7 @@
 #pragma once
 // NRRD (teem's "nearly raw raster data") for CC scalar 3D volumes: attached .nrrd and
 // detached .nhdr headers, raw/gzip/ascii encodings, axis-aligned geometry only.
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
 #include <cstddef>
@@ -23,6 +24,6 @@ Volume read_nrrd_bytes(const void* data, std::size_t size, const std::string& na
 
 // CC only: attached header, raw little-endian float, padding stored as ordinary samples
 // (the origin moves out by pad steps), Volume::meta as "key:=value" lines. Atomic.
-void write_nrrd(const Volume& v, const std::string& path);
+std::uint64_t write_nrrd(const Volume& v, const std::string& path, const WriteOptions& o = {});
 
 }  // namespace bcc

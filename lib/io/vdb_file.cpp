@@ -42,15 +42,16 @@ std::vector<std::string> grid_names(const Volume& v) {
     return {"primary", "secondary"};
 }
 
-// Coset c's index -> world map: a scale by the coset's own step and a translation to its
-// first sample. OpenVDB matrices act on row vectors, so the translation is the last row.
-openvdb::math::Transform::Ptr coset_transform(const LatticeSpec& s, int c) {
-    const Vec3 h = s.step();
-    const double m = s.kind == LatticeKind::BCC ? 2.0 : 1.0;
-    const Vec3 o = s.sample_world(c, 0, 0, 0);
-    const openvdb::Mat4d mat(m * h[0], 0.0, 0.0, 0.0,  //
-                             0.0, m * h[1], 0.0, 0.0,  //
-                             0.0, 0.0, m * h[2], 0.0,  //
+// Coset c's index -> scanner map: the coset's own step and first sample, then the world
+// frame (identity: the box). OpenVDB matrices act on row vectors: row a is the image of
+// index step a, and the translation is the last row.
+openvdb::math::Transform::Ptr coset_transform(const LatticeSpec& s, const WorldFrame& f, int c) {
+    const IndexMap m = index_to_scanner(f, s, c);
+    const auto& a = m.matrix;
+    const Vec3& o = m.origin;
+    const openvdb::Mat4d mat(a[0][0], a[1][0], a[2][0], 0.0,  //
+                             a[0][1], a[1][1], a[2][1], 0.0,  //
+                             a[0][2], a[1][2], a[2][2], 0.0,  //
                              o[0], o[1], o[2], 1.0);
     return openvdb::math::Transform::createLinearTransform(mat);
 }
@@ -91,7 +92,9 @@ openvdb::FloatGrid::Ptr make_grid(const float* data, const openvdb::CoordBBox& b
 
 openvdb::MetaMap file_metadata(const Volume& v) {
     openvdb::MetaMap meta;
-    for (const auto& [key, value] : v.meta)
+    std::map<std::string, std::string> keys = v.meta;
+    put_frame_keys(v.frame, keys);
+    for (const auto& [key, value] : keys)
         if (!is_spec_key(key)) meta.insertMeta(key, openvdb::StringMetadata(value));
     meta.insertMeta(kLattice, openvdb::StringMetadata(to_string(v.spec.kind)));
     meta.insertMeta(kSize, openvdb::StringMetadata(v.spec.size_string()));
@@ -286,7 +289,8 @@ std::string extent_string(const openvdb::CoordBBox& b) {
 
 // The grid must be the coset the metadata describe: same index box, all of it active,
 // and the transform the spec implies (else an edited file would be silently misplaced).
-void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, int c, const std::string& path) {
+void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, const WorldFrame& f, int c,
+                      const std::string& path) {
     const auto want = coset_bbox(s);
     const Extent have = active_extent(g.tree());
     const std::string what = path + ": grid '" + g.getName() + "'";
@@ -296,10 +300,12 @@ void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, int c, 
         throw Error(what + ": expected " + std::to_string(want.volume()) + " active voxels over " + extent_string(want) +
                     " for " + to_string(s.kind) + " " + s.size_string() + " pad " + std::to_string(s.pad) +
                     ", found " + std::to_string(have.count) + " over " + have.str());
-    const Vec3 h = s.step();
+    const Vec3 step = s.step();
+    const Vec3 fh = f.apply_linear(step);
+    const Vec3 h{std::hypot(fh[0], fh[1], fh[2]), std::hypot(fh[0], fh[1], fh[2]), std::hypot(fh[0], fh[1], fh[2])};
     for (const auto& ijk : {openvdb::Coord(0, 0, 0), openvdb::Coord(1, 1, 1)}) {
         const openvdb::Vec3d w = g.indexToWorld(ijk);
-        const Vec3 e = s.sample_world(c, ijk.x(), ijk.y(), ijk.z());
+        const Vec3 e = f.apply(s.sample_world(c, ijk.x(), ijk.y(), ijk.z()));
         bool at = true;
         for (int a = 0; a < 3; ++a)  // rounding in the map only, relative to step and position
             at = at && std::abs(w[a] - e[a]) <= 1e-9 * std::abs(h[a]) + 1e-12 * std::abs(e[a]);
@@ -323,6 +329,7 @@ struct VdbFile::Impl {
     std::string path;
     FileContents contents;
     LatticeSpec spec;
+    WorldFrame frame;
     std::map<std::string, std::string> meta;
     openvdb::FloatGrid::ConstPtr grid[2];
     openvdb::CoordBBox bbox[2];  // the stored index box of each coset
@@ -333,6 +340,17 @@ struct VdbFile::Impl {
 
 void VdbFile::Impl::open_bccvol() {
     spec = spec_from_metadata(*contents.meta, path);
+    {
+        std::map<std::string, std::string> keys;  // the frame's, to place the grids with
+        for (auto it = contents.meta->beginMeta(); it != contents.meta->endMeta(); ++it)
+            if (auto str = openvdb::DynamicPtrCast<const openvdb::StringMetadata>(it->second))
+                keys[it->first] = str->value();
+        try {
+            frame = take_frame_keys(keys);
+        } catch (const Error& e) {
+            throw Error(path + ": " + e.what());
+        }
+    }
     const std::vector<std::string> names =
         spec.kind == LatticeKind::CC ? std::vector<std::string>{"cc"} : std::vector<std::string>{"primary", "secondary"};
     for (int i = 0; i < int(names.size()); ++i) {
@@ -344,7 +362,7 @@ void VdbFile::Impl::open_bccvol() {
                         " volume, found " + describe_grids(*contents.grids));
         auto g = openvdb::GridBase::grid<openvdb::FloatGrid>(base);
         if (!g) throw Error(path + ": expected grid '" + names[i] + "' to be a FloatGrid, found " + base->type());
-        check_coset_grid(*g, spec, i, path);
+        check_coset_grid(*g, spec, frame, i, path);
         grid[i] = g;
         bbox[i] = coset_bbox(spec);
     }
@@ -450,6 +468,7 @@ Volume read_vdb_unguarded(const std::string& path, bool densify) {
     const VdbFile f(path, densify);
     Volume v(f.spec());
     v.meta = f.meta();
+    v.frame = take_frame_keys(v.meta);  // parsed once already, by the grids' check
     for (int c = 0; c < v.spec.coset_count(); ++c) f.copy_slab(c, 0, v.spec.stored_dims()[2], v.coset[c].data());
     return v;
 }
@@ -460,6 +479,11 @@ Volume read_vdb_unguarded(const std::string& path, bool densify) {
 // through Archive) into a stream that throws on any failure.
 class CheckedWriter : public openvdb::io::Archive {
 public:
+    // compress: zlib (deflate) and the active mask; else OpenVDB's default (blosc when built with
+    // it, which is fast but weaker on float data).
+    explicit CheckedWriter(bool compress) {
+        if (compress) setCompression(openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK);
+    }
     void write_file(const std::string& path, const openvdb::GridCPtrVec& grids, const openvdb::MetaMap& meta) const {
         std::ofstream os;
         os.exceptions(std::ios::failbit | std::ios::badbit);
@@ -469,7 +493,9 @@ public:
     }
 };
 
-void write_vdb(const Volume& v, const std::string& path) {
+std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOptions& o) {
+    if (!o.is_float())
+        throw UsageError("output '" + path + "': VDB stores float32 samples; expected --output-type float32, given " + o.type);
     init_openvdb();
     validate_spec(v.spec);
     AtomicFile out(path);  // first: a bad path fails before any work
@@ -482,16 +508,17 @@ void write_vdb(const Volume& v, const std::string& path) {
                         " samples, given " + std::to_string(v.coset[c].size()));
         auto g = make_grid(v.coset[c].data(), bbox);
         g->setName(names[c]);
-        g->setTransform(coset_transform(v.spec, c));
+        g->setTransform(coset_transform(v.spec, v.frame, c));
         grids.push_back(g);
     }
     try {
-        CheckedWriter().write_file(out.path(), grids, file_metadata(v));
+        CheckedWriter(o.compress).write_file(out.path(), grids, file_metadata(v));
     } catch (const std::exception& e) {
         const int err = errno;
         throw Error("cannot write '" + path + "': " + (err ? std::strerror(err) : e.what()));
     }
     out.commit();
+    return 0;
 }
 
 }  // namespace bcc

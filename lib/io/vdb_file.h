@@ -6,6 +6,7 @@
 // (h = spec.step(), the doubled-grid step). Indices span [-pad, dims-1+pad], all active.
 // File metadata: bccvol:lattice, bccvol:size, bccvol:box (strings), bccvol:pad (int32),
 // and every Volume::meta entry as a string.
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
 #include <map>
@@ -15,7 +16,7 @@
 namespace bcc {
 
 // Atomic (temporary name, then rename); values are stored bit-exactly, NaN included.
-void write_vdb(const Volume& v, const std::string& path);
+std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOptions& o = {});
 
 // A bccvol file comes back exactly as written. A foreign file (no bccvol:lattice) gives its
 // first FloatGrid as a CC volume over the grid's active bounding box, with bccvol:source =

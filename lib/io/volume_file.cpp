@@ -23,9 +23,13 @@ Volume read_volume(const std::string& path, const RawLayout* raw) {
                 layout_format().layout_help + ")");
 }
 
-void write_volume(const Volume& v, const std::string& path) {
+std::uint64_t write_volume(const Volume& v, const std::string& path, const WriteOptions& o) {
     check_volume_name(path, v.spec.kind);
-    format_by_extension(path, true)->write(v, path);
+    check_write_options(path, o);
+    if (!o.is_float() && v.coefficients() != "samples")
+        throw UsageError("output '" + path + "': --output-type " + o.type + " is for samples; expected float32 for '" +
+                         v.coefficients() + "' coefficients (rounding them changes every reconstructed value)");
+    return format_by_extension(path, true)->write(v, path, o);
 }
 
 void check_finite(const Volume& v, const std::string& what, const std::string& hint) {

@@ -2,8 +2,10 @@
 // One entry point for reading and one for writing volumes, whatever the format (the table
 // in io/format.h), and the finiteness check every command applies to what it reads.
 #include <io/raw.h>
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
+#include <cstdint>
 #include <string>
 
 namespace bcc {
@@ -17,7 +19,8 @@ Volume read_volume(const std::string& path, const RawLayout* raw = nullptr);
 // Writes by extension (case-insensitive) in the format that writes it, atomically.
 // Throws bcc::UsageError (check_volume_name) when no format writes that name or the
 // format cannot hold v's lattice.
-void write_volume(const Volume& v, const std::string& path);
+// Returns how many samples were clamped to WriteOptions::type's range (0 for float32).
+std::uint64_t write_volume(const Volume& v, const std::string& path, const WriteOptions& o = {});
 
 // The hint of a command that accepts non-finite data when asked.
 extern const char* const kAllowNonfiniteHint;  // "use --allow-nonfinite to accept"

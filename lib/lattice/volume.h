@@ -2,6 +2,7 @@
 // Sampled data on a lattice: one dense float array per coset (x fastest), padding
 // included, plus the provenance metadata that travels with the file.
 #include <lattice/lattice.h>
+#include <lattice/world_frame.h>
 
 #include <algorithm>
 #include <map>
@@ -25,9 +26,18 @@ struct CosetView {
     }
 };
 
+// How the file a volume was read from stored its samples: what an export "like" that file
+// (resample --like) writes unless told otherwise. Readers set it; no writer reads it.
+struct StoredSamples {
+    std::string type = "float32";  // uint8, int16, ... as io/raw.h names them
+    double slope = 0, inter = 0;   // NIfTI scl_slope/scl_inter; slope 0: unscaled
+};
+
 struct Volume {
     LatticeSpec spec;
     std::vector<float> coset[2];
+    WorldFrame frame;      // box coordinates -> the source's scanner space (identity: none)
+    StoredSamples stored;
     // Provenance and coefficient state: bccvol:coefficients, bccvol:source,
     // bccvol:command, bccvol:version and anything a later step adds.
     std::map<std::string, std::string> meta;

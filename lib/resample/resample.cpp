@@ -58,6 +58,7 @@ Volume resample_function(const Function& f, const LatticeSpec& target, bool quie
 namespace {
 
 void describe(Volume& out, const Volume& src, const Kernel& k) {
+    out.frame = src.frame;  // the same box coordinates, so the same scanner map
     auto it = src.meta.find("bccvol:source");
     out.meta["bccvol:source"] = (it != src.meta.end() ? it->second : std::string("volume")) +
                                 " reconstructed with " + k.name + " on " + to_string(src.spec.kind) + " " +

@@ -56,6 +56,8 @@ Volume extended(const Volume& src, int extra) {
     s.pad += extra;
     Volume out(s);
     out.meta = src.meta;
+    out.frame = src.frame;
+    out.stored = src.stored;
     const auto d = s.stored_dims();
     const int p = s.pad;
     for (int c = 0; c < s.coset_count(); ++c) {
