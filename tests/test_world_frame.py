@@ -4,8 +4,8 @@ comes back with `resample --like SCAN`, and lands where it was.
 
   nifti_sform   NIfTI with a RAS sform (oblique, codes 2/1) -> BCC -> --like -> .nii.gz
   nifti_qform   NIfTI with a qform only (sform_code 0)       -> BCC -> --like -> .nii.gz
-  nrrd_ras      NRRD with space right-anterior-superior      -> BCC -> --like --compress -> .nrrd
-  nrrd_lps      NRRD with space left-posterior-superior      -> BCC -> --like -> .nrrd
+  nrrd_ras      NRRD, space right-anterior-superior, oblique  -> BCC -> --like --compress -> .nrrd
+  nrrd_lps      NRRD, space left-posterior-superior, x and y reversed -> BCC -> --like -> .nrrd
 
 Read back by nibabel (Debian's python3-nibabel) and teem-unu (teem-apps) and by bccvol: the
 affine equals the input's to 1e-5 mm, the codes and sample type are the input's, and the values
@@ -59,6 +59,13 @@ def oblique_affine():
     a = np.eye(4)
     a[:3, :3] = rot @ np.diag([-0.9, 1.1, 1.3])  # a flipped x, as radiological files have
     a[:3, 3] = [40.0, -125.5, -71.25]
+    return a
+
+
+def flipped_affine():
+    """Axis-aligned with reversed x and y, as an LPS export of a RAS scan has it."""
+    a = np.diag([-0.95, -0.95, 1.5, 1.0])
+    a[:3, 3] = [122.0, 120.5, -80.25]
     return a
 
 
@@ -138,7 +145,7 @@ def nrrd_case(bccvol, tmp, space):
         print("test_world_frame: skipped: teem-unu is missing (teem-apps; make deps installs it)", file=sys.stderr)
         sys.exit(SKIP)
     data = phantom()
-    a = oblique_affine()
+    a = oblique_affine() if space.startswith("right") else flipped_affine()
     directions = [a[:3, c] for c in range(3)]
     src = os.path.join(tmp, "scan.nrrd")
     with open(src, "wb") as f:

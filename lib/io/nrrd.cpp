@@ -280,9 +280,12 @@ void parse_geometry(const Header& h, Layout& l) {
     if (directions) {
         const auto d = parse_vectors(h, "space directions", *directions);
         if (d.size() != 3) fail(h, "space directions: expected 3 vectors, given '" + *directions + "'");
+        // A named space is a scanner frame: a reversed axis goes into the frame as well, so the
+        // samples keep the file's order and an export like this file has its very grid.
+        const bool scanner = optional_field(h, "space") != nullptr;
         bool diagonal = true;
         for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) diagonal = diagonal && (a == b || d[a][b] == 0);
+            for (int b = 0; b < 3; ++b) diagonal = diagonal && (a == b || d[a][b] == 0) && (!scanner || d[a][a] >= 0);
         for (int a = 0; a < 3; ++a) l.spacing[a] = diagonal ? d[a][a] : oblique_axis(d[a], a, l.frame);
     }
     if (const std::string* sp = optional_field(h, "space")) l.frame.space = *sp;
