@@ -223,7 +223,8 @@ void add_resample(CLI::App& app) {
                   "kernel on INPUT's lattice, prefiltered for)")
         ->type_name("SCAN");
     s->add_option("--output-type", a->type,
-                  "sample type of the output (.nrrd, .nii): rounded and clamped, the clamped count reported; "
+                  "sample type of the output (.nrrd, .nii; .vdb keeps float grids of the rounded values): rounded and "
+                  "clamped, the clamped count reported; "
                   "default float32 (with --like: the scan's)")
         ->type_name(output_type_names());
     s->add_flag("--compress", a->compress, "NRRD: gzip encoding; VDB: OpenVDB's zlib compression (.nii.gz compresses by name)");

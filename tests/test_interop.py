@@ -265,8 +265,9 @@ def check_teem(bccvol, tmp):
         "spacings.nrrd": ([0, 0, 0], [2, 6, 3]),
         "gzip.nrrd": ([0, 0, 0], [2, 6, 3]),
         "detached.nhdr": ([0, 0, 0], [2, 6, 3]),
-        # y runs from 2 downwards: bccvol flips it, so the box is [2 - 3*2, 2].
-        "dirs.nrrd": ([1, -4, 3], [3, 2, 6]),
+        # y runs from 2 downwards in a named space: the reversal is the world frame's (the box
+        # from 0, the samples in the file's order), and bccvol writes the same directions back.
+        "dirs.nrrd": ([0, 0, 0], [2, 6, 3]),
     }
     for name, (lo, hi) in expect.items():
         info = bccvol.info(t(name))
@@ -282,10 +283,11 @@ def check_teem(bccvol, tmp):
         bccvol("resample", t(name), "--kernel", "cc-nearest", "--lattice", "cc", "--size", "5x4x3", "-o", back, "--quiet")
         ref = t(name)
         if name == "dirs.nrrd":
-            ref = t("flipped.nrrd")
-            run("teem-unu", "flip", "-i", t(name), "-a", "1", "-o", ref)
-            o = vectors(parse_nrrd_header(run("teem-unu", "head", ref))[0]["space origin"])[0]
-            check(o == lo, f"unu flip puts the origin at {o}, bccvol's box starts at {lo}")
+            f_in = parse_nrrd_header(run("teem-unu", "head", ref))[0]
+            f_out = parse_nrrd_header(run("teem-unu", "head", back))[0]
+            for field in ("space", "space directions", "space origin"):
+                check(f_out.get(field, "").replace(" ", "") == f_in.get(field, "").replace(" ", ""),
+                      f"{name}: bccvol wrote {field} '{f_out.get(field)}', Teem's file has '{f_in.get(field)}'")
         diff = t("diff.nrrd")
         run("teem-unu", "2op", "-", ref, back, "-t", "float", "-o", diff)
         mm = dict(line.split(": ", 1) for line in run("teem-unu", "minmax", diff).splitlines() if ": " in line)

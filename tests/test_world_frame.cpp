@@ -198,7 +198,15 @@ TEST_CASE("NIfTI output: refused for BCC with the command that makes CC; types r
     v.meta["bccvol:coefficients"] = "cc-tricubic";
     o.type = "int16";
     CHECK_THROWS_AS(write_volume(v, t / "k.nrrd", o), UsageError);
-    o.type = "int16";
-    o.compress = false;
     CHECK_THROWS_AS(write_volume(v, t / "k.vdb", o), UsageError);
+    // VDB's float grids hold the rounded, clamped values an integer file would.
+    v.meta.erase("bccvol:coefficients");
+    o = WriteOptions{};
+    o.type = "uint8";
+    o.compress = true;
+    CHECK(write_volume(v, t / "q.vdb", o) == 3);  // -3.4, 300 and the -1000 above
+    const Volume q = read_volume(t / "q.vdb");
+    CHECK(q.coset[0][0] == 0.0f);
+    CHECK(q.coset[0][1] == 255.0f);
+    CHECK(q.coset[0][2] == 42.0f);
 }

@@ -61,7 +61,7 @@ const std::vector<VolumeFormat>& volume_formats() {
     // OpenVDB writes the int64 magic 0x56444220 ("VDB ") in little-endian order.
     static const std::vector<VolumeFormat> formats = {
         {"VDB", {".vdb"}, std::string("\x20\x42\x44\x56\0\0\0\0", 8), read_vdb_file, write_vdb_file, ".vdb",
-         {LatticeKind::CC, LatticeKind::BCC}, false, "", nullptr, false, false, true},
+         {LatticeKind::CC, LatticeKind::BCC}, false, "", nullptr, false, true, true},
         {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd_file, ".nrrd", {LatticeKind::CC}, false, "",
          nullptr, false, true, true},
         // Its magic is not at the start. Written by name: .nii.gz compressed, .nii not.
@@ -146,7 +146,7 @@ void check_write_options(const std::string& path, const WriteOptions& o) {
     if (!f) return;  // check_volume_name says what is wrong with the name
     if (!o.is_float() && !f->typed_output)
         throw UsageError("output '" + path + "': " + f->name + " stores float32 samples; expected --output-type float32, given " +
-                         o.type + " (write .nrrd or .nii for integer samples)");
+                         o.type + " (write .nrrd, .nii or .vdb for integer samples)");
     if (o.compress && !f->compress_option)
         throw UsageError("output '" + path + "': --compress is for .nrrd and .vdb outputs; " + f->name +
                          " is compressed by its name (expected a .nii.gz name)");

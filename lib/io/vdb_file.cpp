@@ -494,19 +494,20 @@ public:
 };
 
 std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOptions& o) {
-    if (!o.is_float())
-        throw UsageError("output '" + path + "': VDB stores float32 samples; expected --output-type float32, given " + o.type);
+
     init_openvdb();
     validate_spec(v.spec);
     AtomicFile out(path);  // first: a bad path fails before any work
     const auto bbox = coset_bbox(v.spec);
     const auto names = grid_names(v);
     openvdb::GridCPtrVec grids;
+    std::uint64_t clamped = 0;
     for (int c = 0; c < v.spec.coset_count(); ++c) {
         if (v.coset[c].size() != std::size_t(bbox.volume()))
             throw Error(path + ": coset " + std::to_string(c) + ": expected " + std::to_string(bbox.volume()) +
                         " samples, given " + std::to_string(v.coset[c].size()));
-        auto g = make_grid(v.coset[c].data(), bbox);
+        const std::vector<float> q = o.is_float() ? std::vector<float>() : quantize_samples(v.coset[c], o, clamped);
+        auto g = make_grid(o.is_float() ? v.coset[c].data() : q.data(), bbox);
         g->setName(names[c]);
         g->setTransform(coset_transform(v.spec, v.frame, c));
         grids.push_back(g);
@@ -518,7 +519,7 @@ std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOpt
         throw Error("cannot write '" + path + "': " + (err ? std::strerror(err) : e.what()));
     }
     out.commit();
-    return 0;
+    return clamped;
 }
 
 }  // namespace bcc

@@ -38,6 +38,27 @@ void check_output_type(const std::string& t) {
 
 int sample_bytes(const std::string& type) { return type == "uint8" ? 1 : type == "int16" || type == "uint16" ? 2 : 4; }
 
+std::vector<float> quantize_samples(const std::vector<float>& x, const WriteOptions& o, std::uint64_t& clamped) {
+    if (o.is_float()) return x;
+    const std::vector<unsigned char> bytes = encode_samples(x, o, clamped);
+    std::vector<float> out(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        double v = 0;
+        if (o.type == "uint8") v = bytes[i];
+        else if (o.type == "int16") {
+            std::int16_t t;
+            std::memcpy(&t, &bytes[2 * i], 2);
+            v = t;
+        } else {
+            std::uint16_t t;
+            std::memcpy(&t, &bytes[2 * i], 2);
+            v = t;
+        }
+        out[i] = float(o.slope != 0 ? o.slope * v + o.inter : v);
+    }
+    return out;
+}
+
 std::vector<unsigned char> encode_samples(const std::vector<float>& x, const WriteOptions& o, std::uint64_t& clamped) {
     std::vector<unsigned char> out(x.size() * std::size_t(sample_bytes(o.type)));
     if (o.is_float()) {

@@ -22,5 +22,8 @@ void check_output_type(const std::string& t);
 // half away from zero, clamped to the type's range; NaN stores 0. `clamped` counts both.
 std::vector<unsigned char> encode_samples(const std::vector<float>& x, const WriteOptions& o, std::uint64_t& clamped);
 int sample_bytes(const std::string& type);  // 1, 2 or 4
+// The same rounding and clamping, kept as float (a format whose grids are float, VDB): the
+// values an integer file would hold, whose zero low mantissa bits then compress.
+std::vector<float> quantize_samples(const std::vector<float>& x, const WriteOptions& o, std::uint64_t& clamped);
 
 }  // namespace bcc
