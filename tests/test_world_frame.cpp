@@ -15,6 +15,7 @@
 #include <util/error.h>
 
 #include <catch2/catch.hpp>
+#include <openvdb/openvdb.h>
 
 #include <cmath>
 
@@ -209,4 +210,31 @@ TEST_CASE("NIfTI output: refused for BCC with the command that makes CC; types r
     CHECK(q.coset[0][0] == 0.0f);
     CHECK(q.coset[0][1] == 255.0f);
     CHECK(q.coset[0][2] == 42.0f);
+}
+
+TEST_CASE("world frame: a foreign VDB grid with a rotated transform is read with that frame, not refused", "[frame][vdb]") {
+    TempDir t;
+    openvdb::initialize();
+    const WorldFrame f = oblique_frame();
+    const Vec3 voxel{0.5, 0.8, 1.25};
+    openvdb::Mat4d m = openvdb::Mat4d::identity();
+    for (int a = 0; a < 3; ++a) {
+        for (int r = 0; r < 3; ++r) m(a, r) = f.matrix[r][a] * voxel[a];  // row a: index step a's image
+        m(3, a) = f.offset[a];
+    }
+    auto g = openvdb::FloatGrid::create(0.0f);
+    g->setName("density");
+    g->setTransform(openvdb::math::Transform::createLinearTransform(m));
+    auto acc = g->getAccessor();
+    for (int k = 2; k < 7; ++k)
+        for (int j = 1; j < 5; ++j)
+            for (int i = 3; i < 9; ++i) {
+                const openvdb::Vec3d w = g->indexToWorld(openvdb::Coord(i, j, k));
+                acc.setValueOn(openvdb::Coord(i, j, k), float(field({w.x(), w.y(), w.z()})));
+            }
+    openvdb::io::File(t / "rot.vdb").write({g});
+    const Volume v = read_volume(t / "rot.vdb");
+    CHECK(v.spec.size == std::array<int, 3>{6, 4, 5});
+    CHECK(v.frame.oblique());
+    CHECK(worst_misplacement(v) < 1e-3);
 }

@@ -389,9 +389,21 @@ void VdbFile::Impl::open_foreign(bool densify) {
     bool axis_aligned = xf.isLinear();
     for (int r = 0; r < 3; ++r)
         for (int col = 0; col < 3; ++col) axis_aligned = axis_aligned && (r == col ? m(r, col) > 0 : m(r, col) == 0);
-    if (!axis_aligned)
-        throw Error(what + ": expected an axis-aligned linear transform with positive voxel sizes, found " +
-                    xf.mapType() + " " + xf.baseMap()->str());
+    // Any other linear map is the world frame: the box is index times each axis's voxel size,
+    // the directions and the translation go to the frame (OpenVDB's row a: index step a's image).
+    WorldFrame frame;
+    Vec3 voxel{1, 1, 1};
+    if (!axis_aligned) {
+        const double det = m.getMat3().det();
+        if (!xf.isLinear() || !std::isfinite(det) || det == 0)
+            throw Error(what + ": expected a linear, invertible transform, found " + xf.mapType() + " " +
+                        xf.baseMap()->str());
+        for (int a = 0; a < 3; ++a) {
+            voxel[a] = std::sqrt(m(a, 0) * m(a, 0) + m(a, 1) * m(a, 1) + m(a, 2) * m(a, 2));
+            for (int r = 0; r < 3; ++r) frame.matrix[r][a] = m(a, r) / voxel[a];
+            frame.offset[a] = m(3, a);
+        }
+    }
     const std::string dims = std::to_string(e.dim(0)) + "x" + std::to_string(e.dim(1)) + "x" + std::to_string(e.dim(2));
     const long double fill = (long double)e.count / e.volume();
     if (fill < kMinFill && !densify) {
@@ -413,9 +425,16 @@ void VdbFile::Impl::open_foreign(bool densify) {
     s.kind = LatticeKind::CC;
     s.size = {int(e.dim(0)), int(e.dim(1)), int(e.dim(2))};
     const openvdb::CoordBBox b = e.bbox();
-    const openvdb::Vec3d lo = xf.indexToWorld(b.min()), hi = xf.indexToWorld(b.max());
-    s.box.lo = {lo.x(), lo.y(), lo.z()};
-    s.box.hi = {hi.x(), hi.y(), hi.z()};
+    if (axis_aligned) {
+        const openvdb::Vec3d lo = xf.indexToWorld(b.min()), hi = xf.indexToWorld(b.max());
+        s.box.lo = {lo.x(), lo.y(), lo.z()};
+        s.box.hi = {hi.x(), hi.y(), hi.z()};
+    } else {
+        for (int a = 0; a < 3; ++a) {
+            s.box.lo[a] = b.min()[a] * voxel[a];
+            s.box.hi[a] = b.max()[a] * voxel[a];
+        }
+    }
     try {
         validate_spec(s);
     } catch (const Error& ex) {
@@ -425,6 +444,7 @@ void VdbFile::Impl::open_foreign(bool densify) {
     grid[0] = g;
     bbox[0] = b;
     meta["bccvol:source"] = "vdb:" + path + ":" + g->getName();
+    put_frame_keys(frame, meta);  // to the Volume through the guarded reader's strings
 }
 
 VdbFile::VdbFile(const std::string& path, bool densify) : impl_(std::make_unique<Impl>()) {
