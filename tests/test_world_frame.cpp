@@ -157,7 +157,7 @@ TEST_CASE("world frame: resampling onto BCC keeps every sample at its scanner po
     CHECK(worst_misplacement(again, 2) < 1e-3);
 }
 
-TEST_CASE("NIfTI output: refused for BCC with the command that makes CC; types round, clamp and count", "[frame]") {
+TEST_CASE("NIfTI output: refused for BCC with the command that makes CC, and integer types round, clamp and count", "[frame]") {
     TempDir t;
     const LatticeSpec b = parse_lattice_size(LatticeKind::BCC, "4x4x4", Box{}, 0);
     Volume bv(b);
