@@ -17,7 +17,7 @@ PACKAGES := build-essential cmake pkg-config python3-imath \
   pybind11-dev python3-dev python3-numpy python3-pytest python3-nibabel
 
 # pybind11-dev, python3-numpy and python3-pytest build and test the Python module (python/);
-# python3-nibabel runs its README example.
+# python3-nibabel runs its README example and the world-frame round trips (tests/test_world_frame.py).
 # clang, libfuzzer-14-dev and libclang-rt-14-dev (the sanitizer runtimes) build the libFuzzer
 # targets of `make fuzz` (build-fuzz/ only).
 .PHONY: all deps build test sanitize fuzz demo bench tables clean

@@ -3,6 +3,7 @@
 // bcc::UsageError (exit 2), and main turns either into one line on stderr.
 #include <CLI/CLI.hpp>
 
+#include <io/write_options.h>
 #include <lattice/volume.h>
 
 #include <string>
@@ -28,12 +29,15 @@ void check_output(const std::string& path, LatticeKind kind);
 // Before the work: no two of the (option, path) outputs name one file (an empty path is
 // an output not asked for); bcc::UsageError naming both options.
 void check_distinct_outputs(const std::vector<std::pair<std::string, std::string>>& outputs);
-// Stamps provenance (command, version) and writes the volume (write_volume). Unless
-// `quiet`, an output of more than kLargeOutput bytes of samples gets a line on stderr
-// before (its size) and after (the file's size and the time), since writing it can take
-// seconds with nothing else to show.
+// Stamps provenance (command, version) and writes the volume (write_volume); returns how
+// many samples o.type clamped. Unless `quiet`, an output of more than kLargeOutput bytes of
+// samples gets a line on stderr before (its size) and after (the file's size and the time),
+// since writing it can take seconds with nothing else to show.
 constexpr double kLargeOutput = 64.0 * 1024 * 1024;
-void write_output(Volume& v, const std::string& path, bool quiet = false);
+std::uint64_t write_output(Volume& v, const std::string& path, const WriteOptions& o = {}, bool quiet = false);
+inline std::uint64_t write_output(Volume& v, const std::string& path, bool quiet) {
+    return write_output(v, path, WriteOptions{}, quiet);
+}
 std::string version_string();
 
 }  // namespace bcc::cli

@@ -60,19 +60,20 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
                                  outputs[j].second + "' name the same file: expected two different outputs");
 }
 
-void write_output(Volume& v, const std::string& path, bool quiet) {
+std::uint64_t write_output(Volume& v, const std::string& path, const WriteOptions& o, bool quiet) {
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
     const double bytes = double(v.spec.stored_count()) * sizeof(float);
     const bool large = !quiet && bytes > kLargeOutput;
     if (large) std::fprintf(stderr, "writing %s: %s of samples...\n", path.c_str(), format_bytes(bytes).c_str());
     const auto t0 = std::chrono::steady_clock::now();
-    write_volume(v, path);
-    if (!large) return;
+    const std::uint64_t clamped = write_volume(v, path, o);
+    if (!large) return clamped;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     struct stat st {};
     const std::string size = ::stat(path.c_str(), &st) == 0 ? format_bytes(double(st.st_size)) : "?";
     std::fprintf(stderr, "wrote %s: %s on disk in %.1f s\n", path.c_str(), size.c_str(), secs);
+    return clamped;
 }
 
 // The options a first run needs, listed first in each command's --help; the rest follow

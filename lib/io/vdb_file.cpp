@@ -43,15 +43,16 @@ std::vector<std::string> grid_names(const Volume& v) {
     return {"primary", "secondary"};
 }
 
-// Coset c's index -> world map: a scale by the coset's own step and a translation to its
-// first sample. OpenVDB matrices act on row vectors, so the translation is the last row.
-openvdb::math::Transform::Ptr coset_transform(const LatticeSpec& s, int c) {
-    const Vec3 h = s.step();
-    const double m = s.kind == LatticeKind::BCC ? 2.0 : 1.0;
-    const Vec3 o = s.sample_world(c, 0, 0, 0);
-    const openvdb::Mat4d mat(m * h[0], 0.0, 0.0, 0.0,  //
-                             0.0, m * h[1], 0.0, 0.0,  //
-                             0.0, 0.0, m * h[2], 0.0,  //
+// Coset c's index -> scanner map: the coset's own step and first sample, then the world
+// frame (identity: the box). OpenVDB matrices act on row vectors: row a is the image of
+// index step a, and the translation is the last row.
+openvdb::math::Transform::Ptr coset_transform(const LatticeSpec& s, const WorldFrame& f, int c) {
+    const IndexMap m = index_to_scanner(f, s, c);
+    const auto& a = m.matrix;
+    const Vec3& o = m.origin;
+    const openvdb::Mat4d mat(a[0][0], a[1][0], a[2][0], 0.0,  //
+                             a[0][1], a[1][1], a[2][1], 0.0,  //
+                             a[0][2], a[1][2], a[2][2], 0.0,  //
                              o[0], o[1], o[2], 1.0);
     return openvdb::math::Transform::createLinearTransform(mat);
 }
@@ -92,7 +93,9 @@ openvdb::FloatGrid::Ptr make_grid(const float* data, const openvdb::CoordBBox& b
 
 openvdb::MetaMap file_metadata(const Volume& v) {
     openvdb::MetaMap meta;
-    for (const auto& [key, value] : v.meta)
+    std::map<std::string, std::string> keys = v.meta;
+    put_frame_keys(v.frame, keys);
+    for (const auto& [key, value] : keys)
         if (!is_spec_key(key)) meta.insertMeta(key, openvdb::StringMetadata(value));
     meta.insertMeta(kLattice, openvdb::StringMetadata(to_string(v.spec.kind)));
     meta.insertMeta(kSize, openvdb::StringMetadata(v.spec.size_string()));
@@ -287,7 +290,8 @@ std::string extent_string(const openvdb::CoordBBox& b) {
 
 // The grid must be the coset the metadata describe: same index box, all of it active,
 // and the transform the spec implies (else an edited file would be silently misplaced).
-void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, int c, const std::string& path) {
+void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, const WorldFrame& f, int c,
+                      const std::string& path) {
     const auto want = coset_bbox(s);
     const Extent have = active_extent(g.tree());
     const std::string what = path + ": grid '" + g.getName() + "'";
@@ -297,10 +301,12 @@ void check_coset_grid(const openvdb::FloatGrid& g, const LatticeSpec& s, int c, 
         throw Error(what + ": expected " + std::to_string(want.volume()) + " active voxels over " + extent_string(want) +
                     " for " + to_string(s.kind) + " " + s.size_string() + " pad " + std::to_string(s.pad) +
                     ", found " + std::to_string(have.count) + " over " + have.str());
-    const Vec3 h = s.step();
+    const Vec3 step = s.step();
+    const Vec3 fh = f.apply_linear(step);
+    const Vec3 h{std::hypot(fh[0], fh[1], fh[2]), std::hypot(fh[0], fh[1], fh[2]), std::hypot(fh[0], fh[1], fh[2])};
     for (const auto& ijk : {openvdb::Coord(0, 0, 0), openvdb::Coord(1, 1, 1)}) {
         const openvdb::Vec3d w = g.indexToWorld(ijk);
-        const Vec3 e = s.sample_world(c, ijk.x(), ijk.y(), ijk.z());
+        const Vec3 e = f.apply(s.sample_world(c, ijk.x(), ijk.y(), ijk.z()));
         bool at = true;
         for (int a = 0; a < 3; ++a)  // rounding in the map only, relative to step and position
             at = at && std::abs(w[a] - e[a]) <= 1e-9 * std::abs(h[a]) + 1e-12 * std::abs(e[a]);
@@ -324,6 +330,7 @@ struct VdbFile::Impl {
     std::string path;
     FileContents contents;
     LatticeSpec spec;
+    WorldFrame frame;
     std::map<std::string, std::string> meta;
     openvdb::FloatGrid::ConstPtr grid[2];
     openvdb::CoordBBox bbox[2];  // the stored index box of each coset
@@ -334,6 +341,17 @@ struct VdbFile::Impl {
 
 void VdbFile::Impl::open_bccvol() {
     spec = spec_from_metadata(*contents.meta, path);
+    {
+        std::map<std::string, std::string> keys;  // the frame's, to place the grids with
+        for (auto it = contents.meta->beginMeta(); it != contents.meta->endMeta(); ++it)
+            if (auto str = openvdb::DynamicPtrCast<const openvdb::StringMetadata>(it->second))
+                keys[it->first] = str->value();
+        try {
+            frame = take_frame_keys(keys);
+        } catch (const Error& e) {
+            throw Error(path + ": " + e.what());
+        }
+    }
     const std::vector<std::string> names =
         spec.kind == LatticeKind::CC ? std::vector<std::string>{"cc"} : std::vector<std::string>{"primary", "secondary"};
     for (int i = 0; i < int(names.size()); ++i) {
@@ -345,7 +363,7 @@ void VdbFile::Impl::open_bccvol() {
                         " volume, found " + describe_grids(*contents.grids));
         auto g = openvdb::GridBase::grid<openvdb::FloatGrid>(base);
         if (!g) throw Error(path + ": expected grid '" + names[i] + "' to be a FloatGrid, found " + base->type());
-        check_coset_grid(*g, spec, i, path);
+        check_coset_grid(*g, spec, frame, i, path);
         grid[i] = g;
         bbox[i] = coset_bbox(spec);
     }
@@ -372,9 +390,21 @@ void VdbFile::Impl::open_foreign(bool densify) {
     bool axis_aligned = xf.isLinear();
     for (int r = 0; r < 3; ++r)
         for (int col = 0; col < 3; ++col) axis_aligned = axis_aligned && (r == col ? m(r, col) > 0 : m(r, col) == 0);
-    if (!axis_aligned)
-        throw Error(what + ": expected an axis-aligned linear transform with positive voxel sizes, found " +
-                    xf.mapType() + " " + xf.baseMap()->str());
+    // Any other linear map is the world frame: the box is index times each axis's voxel size,
+    // the directions and the translation go to the frame (OpenVDB's row a: index step a's image).
+    WorldFrame frame;
+    Vec3 voxel{1, 1, 1};
+    if (!axis_aligned) {
+        const double det = m.getMat3().det();
+        if (!xf.isLinear() || !std::isfinite(det) || det == 0)
+            throw Error(what + ": expected a linear, invertible transform, found " + xf.mapType() + " " +
+                        xf.baseMap()->str());
+        for (int a = 0; a < 3; ++a) {
+            voxel[a] = std::sqrt(m(a, 0) * m(a, 0) + m(a, 1) * m(a, 1) + m(a, 2) * m(a, 2));
+            for (int r = 0; r < 3; ++r) frame.matrix[r][a] = m(a, r) / voxel[a];
+            frame.offset[a] = m(3, a);
+        }
+    }
     const std::string dims = std::to_string(e.dim(0)) + "x" + std::to_string(e.dim(1)) + "x" + std::to_string(e.dim(2));
     const long double fill = (long double)e.count / e.volume();
     if (fill < kMinFill && !densify) {
@@ -396,9 +426,16 @@ void VdbFile::Impl::open_foreign(bool densify) {
     s.kind = LatticeKind::CC;
     s.size = {int(e.dim(0)), int(e.dim(1)), int(e.dim(2))};
     const openvdb::CoordBBox b = e.bbox();
-    const openvdb::Vec3d lo = xf.indexToWorld(b.min()), hi = xf.indexToWorld(b.max());
-    s.box.lo = {lo.x(), lo.y(), lo.z()};
-    s.box.hi = {hi.x(), hi.y(), hi.z()};
+    if (axis_aligned) {
+        const openvdb::Vec3d lo = xf.indexToWorld(b.min()), hi = xf.indexToWorld(b.max());
+        s.box.lo = {lo.x(), lo.y(), lo.z()};
+        s.box.hi = {hi.x(), hi.y(), hi.z()};
+    } else {
+        for (int a = 0; a < 3; ++a) {
+            s.box.lo[a] = b.min()[a] * voxel[a];
+            s.box.hi[a] = b.max()[a] * voxel[a];
+        }
+    }
     try {
         validate_spec(s);
     } catch (const Error& ex) {
@@ -408,6 +445,7 @@ void VdbFile::Impl::open_foreign(bool densify) {
     grid[0] = g;
     bbox[0] = b;
     meta["bccvol:source"] = "vdb:" + path + ":" + g->getName();
+    put_frame_keys(frame, meta);  // to the Volume through the guarded reader's strings
 }
 
 VdbFile::VdbFile(const std::string& path, bool densify) : impl_(std::make_unique<Impl>()) {
@@ -451,6 +489,7 @@ Volume read_vdb_unguarded(const std::string& path, bool densify) {
     const VdbFile f(path, densify);
     Volume v(f.spec());
     v.meta = f.meta();
+    v.frame = take_frame_keys(v.meta);  // parsed once already, by the grids' check
     for (int c = 0; c < v.spec.coset_count(); ++c) f.copy_slab(c, 0, v.spec.stored_dims()[2], v.coset[c].data());
     return v;
 }
@@ -461,6 +500,11 @@ Volume read_vdb_unguarded(const std::string& path, bool densify) {
 // through Archive) into a stream that throws on any failure.
 class CheckedWriter : public openvdb::io::Archive {
 public:
+    // compress: zlib (deflate) and the active mask; else OpenVDB's default (blosc when built with
+    // it, which is fast but weaker on float data).
+    explicit CheckedWriter(bool compress) {
+        if (compress) setCompression(openvdb::io::COMPRESS_ZIP | openvdb::io::COMPRESS_ACTIVE_MASK);
+    }
     void write_file(const std::string& path, const openvdb::GridCPtrVec& grids, const openvdb::MetaMap& meta) const {
         std::ofstream os;
         os.exceptions(std::ios::failbit | std::ios::badbit);
@@ -470,7 +514,8 @@ public:
     }
 };
 
-void write_vdb(const Volume& v, const std::string& path) {
+std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOptions& o) {
+
     init_openvdb();
     validate_spec(v.spec);
     check_metadata_size(v.meta, "cannot write '" + path + "'");  // what read_vdb would refuse
@@ -478,14 +523,16 @@ void write_vdb(const Volume& v, const std::string& path) {
     const auto bbox = coset_bbox(v.spec);
     const auto names = grid_names(v);
     openvdb::GridCPtrVec grids;
+    std::uint64_t clamped = 0;
     for (int c = 0; c < v.spec.coset_count(); ++c) {
         if (v.coset[c].size() != std::size_t(bbox.volume()))
             throw Error(path + ": coset " + std::to_string(c) + ": expected " + std::to_string(bbox.volume()) +
                         " samples, given " + std::to_string(v.coset[c].size()));
-        auto g = make_grid(v.coset[c].data(), bbox);
+        const std::vector<float> q = o.is_float() ? std::vector<float>() : quantize_samples(v.coset[c], o, clamped);
+        auto g = make_grid(o.is_float() ? v.coset[c].data() : q.data(), bbox);
         g->setName(names[c]);
         try {
-            g->setTransform(coset_transform(v.spec, c));
+            g->setTransform(coset_transform(v.spec, v.frame, c));
         } catch (const openvdb::Exception& e) {
             // OpenVDB's own text ("nearly singular matrix") named no file and no step (issue 17).
             const Vec3 h = v.spec.step();
@@ -496,12 +543,13 @@ void write_vdb(const Volume& v, const std::string& path) {
         grids.push_back(g);
     }
     try {
-        CheckedWriter().write_file(out.path(), grids, file_metadata(v));
+        CheckedWriter(o.compress).write_file(out.path(), grids, file_metadata(v));
     } catch (const std::exception& e) {
         const int err = errno;
         throw Error("cannot write '" + path + "': " + (err ? std::strerror(err) : e.what()));
     }
     out.commit();
+    return clamped;
 }
 
 }  // namespace bcc

@@ -58,6 +58,8 @@ Volume extended(const Volume& src, int extra) {
     s.pad += extra;
     Volume out(s);
     out.meta = src.meta;
+    out.frame = src.frame;
+    out.stored = src.stored;
     const auto d = s.stored_dims();
     const int p = s.pad;
     for (int c = 0; c < s.coset_count(); ++c) {
@@ -79,6 +81,8 @@ Volume cropped(const Volume& w, int pad) {
     s.pad = pad;
     Volume out(s);
     out.meta = w.meta;
+    out.frame = w.frame;
+    out.stored = w.stored;
     const auto d = s.stored_dims();
     for (int c = 0; c < s.coset_count(); ++c)
         tbb::parallel_for(tbb::blocked_range<int>(-pad, d[2] - pad), [&](const tbb::blocked_range<int>& r) {

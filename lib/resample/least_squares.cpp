@@ -445,6 +445,7 @@ Volume finish(const LeastSquaresProblem& P, const Volume& initial, const Kernel&
               const std::string& chain, LeastSquaresSummary* summary) {
     LeastSquaresResult r = solve_least_squares(P, initial, o);
     Volume out = std::move(r.coefficients);
+    out.frame = initial.frame;  // the scan's box coordinates, so its scanner map
     char t[400];
     std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s%s), %llu points, normal residual %.3g after %d iterations, rmse %.9g",
                   k.name, box_text(P.region()).c_str(), P.margin(), P.default_margin() ? ", default" : "",
@@ -492,6 +493,7 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
         const double lambda = o.floor * double(P.points()) / double(target.sample_count());
         SeparableLeastSquaresReport rep;
         Volume out = least_squares_separable(scan, k, target, lo, hi, &prior, lambda, &rep);
+        out.frame = scan.frame;
         char t[400];
         std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s), %llu points, normal residual %.3g, exact separable solve, rmse %.9g",
                       k.name, box_text(P.region()).c_str(), P.margin(), P.default_margin() ? ", default" : "",
