@@ -196,6 +196,9 @@ TEST_CASE("least squares: data made from known coefficients is recovered", "[lea
             LeastSquaresOptions o;
             o.margin = 0.0;
             o.max_iterations = 1000;
+            // The coefficients' error is up to the condition number times the normal
+            // residual: a tighter stop than the default, so that 1e-3 below is the data's.
+            o.tolerance = 1e-8;
             // The problem first, for the pad it needs and which coefficients the points see;
             // random coefficients where they do, the start (0) where they barely do (those are
             // pulled toward it), and their reconstruction as the data.

@@ -2,6 +2,8 @@
 #include <functions/function.h>
 #include <prefilter/prefilter.h>
 #include <prefilter/real_grid.h>
+#include <prefilter/bcc_dft.h>
+#include <util/progress.h>
 #include <resample/resample.h>
 #include <resample/resample_volume.h>
 #include <resample/least_squares.h>
@@ -319,7 +321,146 @@ Volume LeastSquaresProblem::to_volume(const std::vector<double>& c) const {
     return v;
 }
 
-LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o) {
+namespace {
+
+// A circulant's symbol over the stored array, in FFTW's half spectrum: CC one array,
+// BCC a[k] = C(k) and b[k] = C(k + Mx e_x) as bcc_filter hands them out.
+struct GramSymbol {
+    std::vector<double> sym[2];
+    double d_ref = 1;  // the circulant's diagonal: what the diagonal correction scales to
+};
+
+std::size_t half_index(const std::array<int, 3>& dims, int ky, int kz, int kx) {
+    return (std::size_t(kz) * dims[1] + ky) * std::size_t(dims[0] / 2 + 1) + kx;
+}
+
+// g <- C^-1 g, C the circulant of symbol s (periodic over the stored array).
+void divide_by_symbol(LatticeKind kind, std::vector<RealGrid>& g, const GramSymbol& s) {
+    using C = std::complex<double>;
+    const auto dims = g[0].dims();
+    Progress progress("least squares", 5, true);
+    if (kind == LatticeKind::CC) {
+        cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
+            for (int kx = 0; kx < n; ++kx) a[kx] /= s.sym[0][half_index(dims, ky, kz, kx)];
+        }, progress);
+        return;
+    }
+    bcc_filter(g[0], g[1], [&](int ky, int kz, C* a, C* b, int n) {
+        for (int kx = 0; kx < n; ++kx) {
+            const std::size_t h = half_index(dims, ky, kz, kx);
+            a[kx] /= s.sym[0][h];
+            b[kx] /= s.sym[1][h];
+        }
+    }, progress);
+}
+// s <- the DFT of g, which holds a symmetric stencil (so the spectrum is real).
+void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s) {
+    using C = std::complex<double>;
+    const auto dims = g[0].dims();
+    const std::size_t half = std::size_t(dims[0] / 2 + 1) * dims[1] * dims[2];
+    Progress progress("least squares", 5, true);
+    for (int c = 0; c < int(g.size()); ++c) s.sym[c].assign(half, 0.0);
+    if (kind == LatticeKind::CC) {
+        cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
+            for (int kx = 0; kx < n; ++kx) s.sym[0][half_index(dims, ky, kz, kx)] = a[kx].real();
+        }, progress);
+        return;
+    }
+    bcc_filter(g[0], g[1], [&](int ky, int kz, C* a, C* b, int n) {
+        for (int kx = 0; kx < n; ++kx) {
+            const std::size_t h = half_index(dims, ky, kz, kx);
+            s.sym[0][h] = a[kx].real();
+            s.sym[1][h] = b[kx].real();
+        }
+    }, progress);
+}
+
+// The symbol is raised to this fraction of its largest value. The interior of A^T A is the
+// continuous Gram only on average: at about two points per unknown the scan aliases
+// high-frequency coefficient patterns, so A^T A is larger there than the Gram says, and
+// where the Gram nearly vanishes (bcc-tricubic, bcc-trilinear: 0 at the coset-alternating
+// frequency) its inverse would amplify them without bound. 5e-2 measured best of 1e-8, 1e-2,
+// 5e-2 over the BCC kernels on a CT head crop (docs/results/2026-12-25-least-squares.md).
+constexpr double kSymbolFloor = 5e-2;
+
+void floor_symbol(GramSymbol& s) {
+    double top = 0;
+    for (const auto& v : s.sym)
+        for (double x : v) top = std::max(top, std::fabs(x));
+    for (auto& v : s.sym)
+        for (double& x : v) x = std::max(x, kSymbolFloor * top);
+}
+
+// The Gram of K's shifts on the target lattice, G(q) = integral of K(x) K(x - q) dx (the
+// normal matrix's interior for points of uniform density, up to that density, which the
+// diagonal correction's d_ref cancels), by a midpoint sum on a grid m to the lattice unit:
+// the kernel sampled once, each q a shift of that array. Its DFT is the symbol.
+GramSymbol continuous_gram(const LeastSquaresProblem& P) {
+    const LatticeSpec& t = P.target();
+    const auto dims = t.stored_dims();
+    const bool bcc = t.kind == LatticeKind::BCC;
+    const Kernel& k = P.kernel();
+    const double R = k.support_radius;
+    constexpr int m = 4;
+    const int h = int(std::ceil(R * m));  // samples -h..h-1 per axis, at (j + 1/2) / m
+    const int n = 2 * h;
+    std::vector<double> kv(std::size_t(n) * n * n);
+    for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+            for (int x = 0; x < n; ++x)
+                kv[(std::size_t(z) * n + y) * n + x] =
+                    k.value({(x - h + 0.5) / m, (y - h + 0.5) / m, (z - h + 0.5) / m});
+    const int qr = int(std::floor(2 * R));  // |q_a| <= 2R
+    auto gram_at = [&](int qx, int qy, int qz) {
+        const int sx = qx * m, sy = qy * m, sz = qz * m;
+        double sum = 0;
+        for (int z = std::max(0, sz); z < std::min(n, n + sz); ++z)
+            for (int y = std::max(0, sy); y < std::min(n, n + sy); ++y) {
+                const double* a = &kv[(std::size_t(z) * n + y) * n];
+                const double* b = &kv[(std::size_t(z - sz) * n + (y - sy)) * n];
+                for (int x = std::max(0, sx); x < std::min(n, n + sx); ++x) sum += a[x] * b[x - sx];
+            }
+        return sum / (double(m) * m * m);
+    };
+    std::vector<RealGrid> grids;
+    for (int c = 0; c < t.coset_count(); ++c) {
+        grids.emplace_back(dims, RealGrid::Uninitialized{});
+        for (int kk = 0; kk < dims[2]; ++kk)
+            for (int j = 0; j < dims[1]; ++j)
+                for (int i = 0; i < dims[0]; ++i) grids[c](i, j, kk) = 0;
+    }
+    auto wrap = [&](int d, int a) { return ((d % dims[a]) + dims[a]) % dims[a]; };
+    GramSymbol s;
+    // Every kernel is symmetric under axis reflections: one q per orbit, q >= 0.
+    for (int qz = 0; qz <= qr; ++qz)
+        for (int qy = 0; qy <= qr; ++qy)
+            for (int qx = 0; qx <= qr; ++qx) {
+                if (bcc && !((qx % 2 == qy % 2) && (qy % 2 == qz % 2))) continue;  // not a BCC point
+                const double v = gram_at(qx, qy, qz);
+                if (qx == 0 && qy == 0 && qz == 0) s.d_ref = v;
+                if (v == 0) continue;
+                const int c = bcc ? qx % 2 : 0;
+                for (int fz = -1; fz <= 1; fz += 2)
+                    for (int fy = -1; fy <= 1; fy += 2)
+                        for (int fx = -1; fx <= 1; fx += 2) {
+                            if ((fx < 0 && qx == 0) || (fy < 0 && qy == 0) || (fz < 0 && qz == 0)) continue;
+                            const int ux = fx * qx, uy = fy * qy, uz = fz * qz;
+                            // coset c's index of doubled point u: (u - c) / 2
+                            const int ix = bcc ? (ux - c) / 2 - ((ux - c) < 0 && (ux - c) % 2 ? 1 : 0) : ux;
+                            const int iy = bcc ? (uy - c) / 2 - ((uy - c) < 0 && (uy - c) % 2 ? 1 : 0) : uy;
+                            const int iz = bcc ? (uz - c) / 2 - ((uz - c) < 0 && (uz - c) % 2 ? 1 : 0) : uz;
+                            grids[c](wrap(ix, 0), wrap(iy, 1), wrap(iz, 2)) += v;
+                        }
+            }
+    record_symbol(t.kind, grids, s);
+    floor_symbol(s);
+    return s;
+}
+
+}  // namespace
+
+LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o_in) {
+    const LeastSquaresOptions& o = o_in;
     const std::size_t n = P.unknowns();
     const std::vector<double> c0 = P.flatten(initial), b = P.data();
     std::vector<double> atb;
@@ -329,21 +470,18 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
     double dmax = 0;
     for (double x : diag) dmax = std::max(dmax, x);
     if (!(dmax > 0)) dmax = 1;
-    std::vector<double> lam(n), scale_s(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        lam[i] = (diag[i] < o.weak_below * dmax ? o.weak : o.floor) * dmax;
-        scale_s[i] = 1.0 / std::sqrt(diag[i] + lam[i]);
-    }
-    const bool spectral = o.preconditioner == LeastSquaresOptions::Preconditioner::Spectrum;
-    const Kernel& k = P.kernel();
+    std::vector<double> lam(n);
+    for (std::size_t i = 0; i < n; ++i) lam[i] = (diag[i] < o.weak_below * dmax ? o.weak : o.floor) * dmax;
     const LatticeSpec& t = P.target();
     const auto dims = t.stored_dims();
     const std::size_t per = std::size_t(dims[0]) * dims[1] * dims[2];
-    PrefilterOptions po;
-    po.epsilon = default_epsilon(k);
-    po.precision = Precision::Double;
-    // x <- P x: K's periodic prefilter of the coefficient array, in double.
-    auto inverse_spectrum = [&](std::vector<double>& x) {
+    const GramSymbol gram =
+        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P);
+    const bool spectral = !gram.sym[0].empty();
+    std::vector<double> scale_s(n);
+    for (std::size_t i = 0; i < n; ++i) scale_s[i] = std::sqrt((spectral ? gram.d_ref : 1.0) / (diag[i] + lam[i]));
+    // x <- C^-1 x, C the circulant (periodic over the stored array) with the symbol.
+    auto inverse_symbol = [&](std::vector<double>& x) {
         std::vector<RealGrid> g;
         for (int c = 0; c < t.coset_count(); ++c) {
             g.emplace_back(dims, RealGrid::Uninitialized{});
@@ -351,7 +489,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
                 for (int j = 0; j < dims[1]; ++j)
                     for (int i = 0; i < dims[0]; ++i) g[c](i, j, kk) = x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i];
         }
-        prefilter(k, g, po);
+        divide_by_symbol(t.kind, g, gram);
         for (int c = 0; c < t.coset_count(); ++c)
             for (int kk = 0; kk < dims[2]; ++kk)
                 for (int j = 0; j < dims[1]; ++j)
@@ -364,8 +502,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
             return;
         }
         parallel_each(n, [&](std::size_t i) { tmp[i] = scale_s[i] * r[i]; });
-        inverse_spectrum(tmp);
-        inverse_spectrum(tmp);
+        inverse_symbol(tmp);
         parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * tmp[i]; });
     };
 

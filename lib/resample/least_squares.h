@@ -31,9 +31,10 @@ struct LeastSquaresOptions {
     // and would drift), `floor` for every other (it only keeps the system definite: the
     // normal residual moves by about floor x |c - c0| / |c|, far below the tolerance).
     double weak = 1e-3, weak_below = 0.01, floor = 1e-10;
-    // spectrum: z = S P P S r, P the periodic inverse of K's lattice spectrum (the prefilter,
-    // with K's default epsilon) and S = (diag + lambda)^-1/2; jacobi: z = r / (diag + lambda).
-    enum class Preconditioner { Spectrum, Jacobi } preconditioner = Preconditioner::Spectrum;
+    // gram: z = S C^-1 S r, C the circulant with the kernel's continuous Gram on the target
+    // lattice (its symbol floored), S = (d_ref / (diag + lambda))^1/2 with d_ref = C's
+    // diagonal: C^-1 in the interior, Jacobi's scale at the faces; jacobi: z = r / (diag + lambda).
+    enum class Preconditioner { Gram, Jacobi } preconditioner = Preconditioner::Gram;
     // least_squares_volume: the exact separable solve (least_squares_separable.h) where it
     // applies (a tensor kernel, CC scan and target, no mask); false: conjugate gradients always.
     bool separable = true;
