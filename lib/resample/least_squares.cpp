@@ -378,9 +378,9 @@ void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s) {
 // The symbol is raised to this fraction of its largest value. The interior of A^T A is the
 // continuous Gram only on average: at about two points per unknown the scan aliases
 // high-frequency coefficient patterns, so A^T A is larger there than the Gram says, and
-// where the Gram nearly vanishes (bcc-tricubic, bcc-trilinear: 0 at the coset-alternating
-// frequency) its inverse would amplify them without bound. 5e-2 measured best of 1e-8, 1e-2,
-// 5e-2 over the BCC kernels on a CT head crop (docs/results/2026-12-25-least-squares.md).
+// where the Gram nearly vanishes (bcc-tricubic's reaches 0) its inverse would amplify them
+// without bound. 5e-2 measured best of 1e-8, 1e-2, 5e-2 over the BCC kernels on a CT head
+// crop (docs/results/2026-12-25-least-squares.md).
 constexpr double kSymbolFloor = 5e-2;
 
 void floor_symbol(GramSymbol& s) {
