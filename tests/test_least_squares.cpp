@@ -187,8 +187,9 @@ TEST_CASE("least squares: the residual is orthogonal to every basis function of 
 }
 
 TEST_CASE("least squares: data made from known coefficients is recovered", "[least_squares]") {
-    // As above: the kernels whose solve reaches the tolerance within the cap.
-    for (const char* name : {"cc-trilinear", "cc-tricubic", "bcc-linear"}) {
+    // The kernels whose solve reaches the tolerance here within a few hundred iterations
+    // (every kernel does within about 2000: docs/results/2026-12-25-least-squares.md).
+    for (const char* name : {"cc-trilinear", "cc-tricubic", "bcc-linear", "bcc-quartic", "bcc-trilinear", "bcc-dc"}) {
         DYNAMIC_SECTION(name) {
             const Kernel& k = find_kernel(name);
             Volume scan(parse_lattice_size(LatticeKind::CC, "16x15x14", Box{}, 0));
