@@ -187,6 +187,21 @@ samples are: 'samples', or the kernel whose coefficients they are.
                                "((x0, y0, z0), (x1, y1, z1)): the world box the samples span (padding outside it)")
         .def_property_readonly("steps", [](const PyVolume& p) { return vec3(p.v.spec.step()); },
                                "world distance between neighbouring lattice coordinates (BCC: the doubled grid)")
+        .def_property_readonly("frame", [](const PyVolume& p) {
+            const WorldFrame& f = p.v.frame;
+            pyb::list rows;
+            for (int r = 0; r < 3; ++r)
+                rows.append(pyb::make_tuple(f.matrix[r][0], f.matrix[r][1], f.matrix[r][2], f.offset[r]));
+            rows.append(pyb::make_tuple(0.0, 0.0, 0.0, 1.0));
+            pyb::dict d;
+            d["affine"] = rows;
+            d["space"] = f.space;
+            d["sform_code"] = f.sform_code;
+            d["qform_code"] = f.qform_code;
+            return d;
+        }, "the world frame (DESIGN §2): 'affine', 4 rows mapping box coordinates (x, y, z, 1) to the "
+           "scanner space the source came from, the NRRD 'space' it is in ('' for none) and the NIfTI "
+           "sform/qform codes; the identity for a volume with none (functions, from_numpy)")
         .def_property_readonly("pad", [](const PyVolume& p) { return p.v.spec.pad; }, "samples of padding on every side of each coset")
         .def_property_readonly("coset_count", [](const PyVolume& p) { return p.v.spec.coset_count(); }, "1 (cc) or 2 (bcc)")
         .def_property_readonly("stored_dims", [](const PyVolume& p) { auto d = p.v.spec.stored_dims(); return pyb::make_tuple(d[0], d[1], d[2]); },

@@ -224,6 +224,28 @@ def test_eval_equals_the_cli(files, loaded):
         assert got[key] == (pytest.approx(want[key], rel=1e-12) if isinstance(want[key], float) else want[key]), key
 
 
+def test_the_world_frame_is_the_files(tmp_path):
+    """A NIfTI scan's sform comes through as the volume's frame: voxel (i, j, k) of the scan at
+    affine @ (box coordinates), box coordinates being index times spacing."""
+    nib = pytest.importorskip("nibabel")
+    aff = np.array([[0.9, 0, 0, -90.0], [0, 1.1, 0, -125.0], [0, 0, 1.2, -71.0], [0, 0, 0, 1]])
+    img = nib.Nifti1Image(np.arange(6 * 7 * 8, dtype=np.int16).reshape(6, 7, 8), aff)
+    img.set_sform(aff, code=1)
+    img.set_qform(aff, code=1)
+    path = tmp_path / "scan.nii.gz"
+    nib.save(img, str(path))
+    v = bccvol.read(str(path))
+    f = v.frame
+    assert f["sform_code"] == 1
+    m = np.array(f["affine"])
+    steps = np.array(v.steps)
+    lo = np.array(v.box[0])
+    for ijk in ((0, 0, 0), (5, 6, 7), (2, 3, 4)):
+        world = m @ np.append(lo + steps * np.array(ijk), 1.0)
+        np.testing.assert_allclose(world[:3], (aff @ np.append(ijk, 1.0))[:3], atol=1e-5)
+    assert bccvol.from_numpy(np.zeros((4, 4, 4), np.float32)).frame["affine"][0] == (1.0, 0.0, 0.0, 0.0)
+
+
 def test_eval_needs_a_truth_as_the_cli_does(files, loaded):
     code, _, err = cli("eval", files["cc"], "--kernel", "cc-trilinear", check=False)
     assert code == 2
