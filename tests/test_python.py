@@ -61,6 +61,12 @@ def random_volume(kind, pad, rng):
     return bccvol.from_numpy(cosets, spacing=0.125, origin=(0, -1, 0.5), pad=pad, coefficients="bcc-quintic")
 
 
+def scanner(v, pts):
+    """Box coordinates (..., 3) to the volume's scanner space through its world frame."""
+    m = np.array(v.frame["affine"])
+    return pts @ m[:3, :3].T + m[:3, 3]
+
+
 def writable():
     for f in bccvol.formats():
         if f["writable"]:
@@ -74,6 +80,12 @@ def test_numpy_round_trip_every_writable_format(tmp_path, ext, kind, pad):
     rng = np.random.default_rng(7)
     v = random_volume(kind, pad, rng)
     path = tmp_path / f"v{ext}"
+    nifti = ext in (".nii", ".nii.gz")
+    if nifti:  # NIfTI holds samples only: coefficients are refused, not silently made samples
+        with pytest.raises(bccvol.Error, match="NIfTI output expected samples"):
+            v.write(str(path))
+        assert not path.exists()
+        v = bccvol.from_numpy(v.coset(0).copy(), spacing=v.steps, origin=v.box[0], pad=pad)
     v.write(str(path))
     w = bccvol.read(str(path))
     assert (w.kind, w.stored_dims) == (v.kind, v.stored_dims)
@@ -82,7 +94,10 @@ def test_numpy_round_trip_every_writable_format(tmp_path, ext, kind, pad):
         np.testing.assert_allclose(np.array(w.box), np.array(v.box), rtol=1e-12, atol=1e-12)
     for c in range(v.coset_count):
         assert np.array_equal(w.coset(c), v.coset(c))  # float32 in, float32 out: bit for bit
-        np.testing.assert_allclose(w.world_points(c), v.world_points(c), rtol=0, atol=1e-12)  # at the same places
+        # at the same places in the scanner's space (a NIfTI box starts at 0, its frame holds the rest)
+        np.testing.assert_allclose(scanner(w, w.world_points(c)), scanner(v, v.world_points(c)), rtol=0, atol=1e-9)
+    if nifti:  # no key/value metadata in NIfTI
+        return
     assert w.meta["bccvol:version"] == bccvol.__version__
     assert w.coefficients == v.coefficients != "samples"  # what the values are travels with them
 
@@ -344,7 +359,8 @@ def test_wrong_lattice_is_an_error_with_the_cli_message(files, loaded, tmp_path)
     assert rc == 1
     with pytest.raises(bccvol.Error) as e:
         loaded["bcc"].reconstruct([(0, 0, 0)], "cc-trilinear")
-    assert str(e.value) == msg
+    # The CLI's line, less the hint about its --kernel option that it appends.
+    assert msg.startswith(str(e.value)) and "--kernel" in msg[len(str(e.value)):]
 
 
 def test_unwritable_name_is_a_value_error_with_the_cli_message(files, tmp_path):

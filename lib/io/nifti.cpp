@@ -430,6 +430,12 @@ std::uint64_t write_nifti(const Volume& v, const std::string& path, const WriteO
     if (v.spec.kind != LatticeKind::CC)
         throw Error(path + ": NIfTI output expected a cc volume, given " + std::string(to_string(v.spec.kind)) +
                     " (bccvol resample IN --like SCAN -o " + path + " makes one)");
+    // NIfTI has no place for what the values are: coefficients written there would come back
+    // as samples and be reconstructed, or prefiltered again, as if they were the scan.
+    if (v.coefficients() != "samples")
+        throw Error(path + ": NIfTI output expected samples, given " + v.coefficients() +
+                    " coefficients (keep them as .vdb or .nrrd, or make samples: bccvol resample IN --like SCAN -o " +
+                    path + ")");
     configure_nifticlib();
     const auto d = v.spec.stored_dims();
     const std::int64_t dims[8] = {3, d[0], d[1], d[2], 1, 1, 1, 1};

@@ -569,7 +569,22 @@ void default_coefficients(Volume& v, const Kernel& k) {
     PrefilterOptions po;
     po.epsilon = default_epsilon(k);
     po.precision = default_precision(k);
+    const LatticeSpec spec = v.spec;
     prefilter(v, k, po);
+    // The clamp boundary keeps the coefficients beyond the faces as padding (docs/DESIGN.md
+    // §5); the solve's unknowns are the target's own stored coefficients, so the start and
+    // the prior are cut back to the target's pad.
+    if (v.spec.pad == spec.pad) return;
+    Volume c(spec);
+    c.meta = v.meta;
+    c.frame = v.frame;
+    const auto d = spec.stored_dims();
+    const int p = spec.pad;
+    for (int cs = 0; cs < spec.coset_count(); ++cs)
+        for (int kk = -p; kk < d[2] - p; ++kk)
+            for (int j = -p; j < d[1] - p; ++j)
+                for (int i = -p; i < d[0] - p; ++i) c.at(cs, i, j, kk) = v.at(cs, i, j, kk);
+    v = std::move(c);
 }
 
 std::string box_text(const Box& b) {
