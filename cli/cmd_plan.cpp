@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "gl_options.h"
 #include "numeric_options.h"
+#include "progress_line.h"
 #include "report.h"
 
 #include <eval/plan.h>
@@ -18,6 +19,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
@@ -60,10 +62,13 @@ std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const
     *renderer = context.info().renderer;
     const auto [w, h] = parse_image_size(a.image, "--image", kMaxPlanImage);
     const ShaderLibrary lib = shader_library(a.gl);
+    std::uint64_t total = 0, done = 0;
+    for (const PlanRow& r : p.rows) total += r.reached && !r.untouched;
+    ProgressLine line("plan: frames", "frames", a.quiet);
     for (std::size_t i = 0; i < p.rows.size(); ++i) {
         const PlanRow& r = p.rows[i];
-        if (!r.reached) continue;
-        if (!a.quiet && Progress::stderr_is_terminal()) std::fprintf(stderr, "plan: frame for %s\n", r.kernel->name);
+        if (!r.reached || r.untouched) continue;
+        line.update(done++, total, candidate_label(r));
         const Volume v = candidate_volume(src, r);
         Scene s;
         s.width = w;
@@ -82,10 +87,7 @@ std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const
     return out;
 }
 
-std::string label(const PlanRow& r) {
-    if (r.quasi) return std::string(r.kernel->name) + " (quasi " + r.quasi->name + ")";
-    return std::string(r.kernel->name) + (r.prefiltered ? " (prefiltered)" : "");
-}
+std::string label(const PlanRow& r) { return candidate_label(r); }
 std::string lattice_label(const PlanRow& r) { return std::string(to_string(r.spec.kind)) + " " + r.spec.size_string(); }
 
 // The samples at the target error, or why there is no such number.
@@ -106,12 +108,13 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
     j.add("error", r.error).add("target", o.target).add("ns_per_eval", r.ns_per_eval);
     j.add("fewest_samples", p.fewest == int(i)).add("fastest", p.fastest == int(i));
     j.add("lattices_tried", r.lattices_tried).add("samples_at_target", r.samples_at_target);
+    j.add("untouched", r.untouched);
     for (const EqualError& e : p.pairs)
         if (e.bcc == int(i)) j.add("compared_with", label(p.rows[e.cc])).add("bcc_over_cc", e.ratio);
     if (p.best.bcc == int(i) || p.best.cc == int(i))
         j.add(p.best.bcc == int(i) ? "best_bcc" : "best_cc", true).add("best_bcc_over_cc", p.best.ratio);
     std::string frame;
-    if (frames && r.reached) {
+    if (frames && r.reached && !r.untouched) {
         const Frame& f = (*frames)[i];
         j.add("ms_per_frame", f.ms).add("frame_fetch", to_string(f.fetch));
         j.add("fastest_frame", fastest_frame).add("gl_renderer", renderer);
@@ -120,7 +123,7 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
     j.text("label", label(r)).text("lattice_size", lattice_label(r)).text("frame", frame);
     j.text("at_target", at_target_text(r));
     j.text("note", r.reached ? "" : "  (not reached up to this size)");
-    j.line("  {label:%-28s} {lattice_size:%-18s} {samples:%10u} {error:%12.6g} {at_target:%12s} {ns_per_eval:%9.1f} "
+    j.line("  {label:%-32s} {lattice_size:%-18s} {samples:%10u} {error:%12.6g} {at_target:%12s} {ns_per_eval:%9.1f} "
            "{frame:%10s}{note}");
     return j;
 }
@@ -138,21 +141,23 @@ const char* const kHowScan =
     "the last miss and the first hit (the error is taken to fall with resolution); the lattices of the\n"
     "doubling are shared by every kernel of a lattice. Ties in samples go to the better error.";
 const char* const kHowCommon =
-    "candidates: every kernel on the samples; prefiltered (the exact prefilter, default epsilon) where it\n"
+    "candidates: every kernel on the samples; prefiltered (the exact prefilter, default epsilon and precision) where it\n"
     "does not interpolate; quasi-interpolated (prefilter --method quasi, its default filter) where it has a\n"
     "quasi filter.\n"
     "'at target' is the sample count at exactly the target error, interpolated log-log (PSNR: linear in\n"
     "dB) between the last miss and the first hit; BCC/CC compares those counts. Speed is the measured CPU\n"
     "cost of one reconstruction on that lattice (200000 points, best of 3); the frame is bccvol render's\n"
     "default view of that lattice (iso at mid-range, median of 3 frames, the faster of NN and LIN fetches)\n"
-    "on this machine's GL renderer (--no-frame skips it).";
+    "on this machine's GL renderer (--no-frame skips it). The fastest reconstruction and frame are chosen among\n"
+    "the candidates that meet the target, never the scan's own samples on its own grid (that is no conversion).\n"
+    "The pick is the candidate with the fewest samples; its commands, pasted, make it and print its error.";
 
 // BCC against CC at the target error: each BCC candidate against its registry counterpart,
 // then the best of each lattice.
 void add_equal_error(Report& t, const PlanResult& p) {
     t.literal("BCC/CC samples at the target error (BCC samples at target / CC samples at target):");
     for (const EqualError& e : p.pairs)
-        t.literal(printf_string("  %-28s vs %-28s %s", label(p.rows[e.bcc]).c_str(), label(p.rows[e.cc]).c_str(),
+        t.literal(printf_string("  %-32s vs %-32s %s", label(p.rows[e.bcc]).c_str(), label(p.rows[e.cc]).c_str(),
                                 std::isfinite(e.ratio) ? printf_string("%.3f", e.ratio).c_str() : "n/a (not bracketed)"));
     if (p.best.bcc >= 0 && p.best.cc >= 0)
         t.literal(printf_string("BCC/CC sample ratio at equal error: %.3f (%s, %.0f samples, against %s, %.0f samples)",
@@ -162,10 +167,75 @@ void add_equal_error(Report& t, const PlanResult& p) {
         t.literal("BCC/CC sample ratio at equal error: n/a (a lattice has no candidate whose search bracketed the target)");
 }
 
+// A word the shell passes through unchanged, quoted when it needs to be.
+std::string shell_word(const std::string& w) {
+    if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=:,+") ==
+                          std::string::npos)
+        return w;
+    std::string q = "'";
+    for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// The shortest text that reads back as x exactly.
+std::string exact_number(double x) {
+    for (int digits = 6; digits < 17; ++digits) {
+        const std::string t = printf_string("%.*g", digits, x);
+        if (std::strtod(t.c_str(), nullptr) == x) return t;
+    }
+    return printf_string("%.17g", x);
+}
+
+// The commands that make row r as plan made it and measure it as plan measured it: the
+// same lattice (size, pad), the same resample kernel, prefilter (default epsilon) or quasi
+// filter, and the same points, seed, margin and mask. Pasted, eval prints plan's error.
+std::vector<std::string> pick_commands(const PlanArgs& a, const PlanOptions& o, const PlanRow& r) {
+    const std::string samples = "plan-pick-samples.vdb", coefs = "plan-pick.vdb";
+    const bool made = r.prefiltered || r.quasi;
+    const std::string lattice = printf_string("--lattice %s --size %s --pad %d", to_string(r.spec.kind),
+                                              r.spec.size_string().c_str(), r.spec.pad);
+    std::vector<std::string> out;
+    if (a.reference.empty())
+        out.push_back("bccvol resample --function " + shell_word(a.function) + " " + lattice + " -o " + samples);
+    else
+        out.push_back("bccvol resample " + shell_word(a.reference) + " " + lattice + " --kernel " + a.source_kernel + " -o " +
+                      samples);
+    if (made)
+        out.push_back("bccvol prefilter " + samples + " --kernel " + r.kernel->name +
+                      (r.quasi ? std::string(" --method quasi --filter ") + r.quasi->name : std::string()) + " -o " + coefs);
+    std::string eval = "bccvol eval " + (made ? coefs : samples) + " --kernel " + r.kernel->name;
+    if (a.reference.empty()) {
+        eval += printf_string(" --function %s --samples %llu --seed %llu", shell_word(a.function).c_str(),
+                              (unsigned long long)o.eval_samples, (unsigned long long)o.seed);
+    } else {
+        eval += printf_string(" --reference %s --points %llu --seed %llu", shell_word(a.reference).c_str(), a.points,
+                              (unsigned long long)o.seed);
+        if (a.margin_opt->count()) eval += " --margin " + exact_number(a.margin);
+        if (a.mask_opt->count()) eval += " --mask-above " + exact_number(a.mask_above);
+    }
+    out.push_back(eval);
+    return out;
+}
+
+// Why the pick: what it meets, against what, and what it saves.
+std::string pick_reason(const PlanResult& p, const PlanOptions& o, const PlanRow& r, double source_samples) {
+    int met = 0;
+    for (const PlanRow& x : p.rows) met += x.reached;
+    std::string s = printf_string("pick: %s on %s: %s %.17g %s %g with %llu samples, the fewest of the %d candidates "
+                                  "that meet the target",
+                                  label(r).c_str(), lattice_label(r).c_str(), to_string(o.metric), r.error,
+                                  higher_is_better(o.metric) ? ">=" : "<=", o.target,
+                                  (unsigned long long)r.spec.sample_count(), met);
+    if (source_samples > 0)
+        s += printf_string(" (%.3g of the scan's %.0f samples)", double(r.spec.sample_count()) / source_samples,
+                           source_samples);
+    return s;
+}
+
 // The text: the table, then the choices and how they were made.
 Report plan_report(const PlanArgs& a, const PlanSource& src, const PlanResult& p, const PlanOptions& o,
                    std::vector<Report> rows, const std::vector<Frame>& frames, int fastest_frame,
-                   const std::string& renderer) {
+                   const std::string& renderer, double source_samples) {
     Report t;
     const std::string per_eval = a.reference.empty()
                                      ? printf_string("%llu points per evaluation", (unsigned long long)o.eval_samples)
@@ -173,7 +243,7 @@ Report plan_report(const PlanArgs& a, const PlanSource& src, const PlanResult& p
     t.literal(printf_string("target: %s %s %g on %s (pad %d, %s)", to_string(o.metric),
                             higher_is_better(o.metric) ? ">=" : "<=", o.target, src.describe().c_str(), o.pad,
                             per_eval.c_str()));
-    t.literal(printf_string("  %-28s %-18s %10s %12s %12s %9s %10s", "kernel", "lattice", "samples", "error",
+    t.literal(printf_string("  %-32s %-18s %10s %12s %12s %9s %10s", "kernel", "lattice", "samples", "error",
                             "at target", "ns/eval", a.frame ? "ms/frame" : ""));
     t.list("rows", std::move(rows));
     if (p.fewest < 0) {
@@ -181,11 +251,18 @@ Report plan_report(const PlanArgs& a, const PlanSource& src, const PlanResult& p
         return t;
     }
     const PlanRow& few = p.rows[p.fewest];
-    const PlanRow& fast = p.rows[p.fastest];
+    t.literal(pick_reason(p, o, few, source_samples));
+    t.literal("  to make it and measure it (eval prints the error above):");
+    for (const std::string& c : pick_commands(a, o, few)) t.literal("    " + c);
     t.literal(printf_string("fewest samples: %s on %s (%llu samples)", label(few).c_str(), lattice_label(few).c_str(),
                             (unsigned long long)few.spec.sample_count()));
-    t.literal(printf_string("fastest reconstruction: %s on %s (%.1f ns per evaluation on this CPU)", label(fast).c_str(),
-                            lattice_label(fast).c_str(), fast.ns_per_eval));
+    if (p.fastest >= 0) {
+        const PlanRow& fast = p.rows[p.fastest];
+        t.literal(printf_string("fastest reconstruction: %s on %s (%.1f ns per evaluation on this CPU)",
+                                label(fast).c_str(), lattice_label(fast).c_str(), fast.ns_per_eval));
+    } else {
+        t.literal("fastest reconstruction: none but the untouched scan meets the target");
+    }
     if (fastest_frame >= 0) {
         const PlanRow& ff = p.rows[fastest_frame];
         t.literal(printf_string("fastest frame: %s on %s (%.1f ms per %s frame, %s fetches, on %s)", label(ff).c_str(),
@@ -220,7 +297,6 @@ PlanOptions options(const PlanArgs& a) {
     o.seed = a.seed;
     o.pad = a.pad;
     o.max_samples = a.max_samples;
-    o.quiet = a.quiet;
     // The largest lattice tried must fit before the search, not after it (issue 17: 1e308
     // searched for 39 s at 3.85 GB first).
     if (a.max_opt->count())
@@ -235,26 +311,34 @@ PlanOptions options(const PlanArgs& a) {
     return o;
 }
 
-void run_plan(const PlanArgs& a, const PlanSource& src, const PlanOptions& o) {
+// source_samples: the scan's sample count (0 for a function), for the pick's saving.
+void run_plan(const PlanArgs& a, const PlanSource& src, PlanOptions o, double source_samples) {
+    ProgressLine line("plan", "candidates", a.quiet);
+    o.progress = &line;
     const PlanResult p = plan(src, o);
+    line.end();
+    o.progress = nullptr;
     std::vector<Frame> frames(p.rows.size());
     std::string renderer;
     int fastest_frame = -1;
     if (a.frame) {
         frames = time_frames(src, p, a, &renderer);
         for (int i = 0; i < int(p.rows.size()); ++i)
-            if (p.rows[i].reached && (fastest_frame < 0 || frames[i].ms < frames[fastest_frame].ms)) fastest_frame = i;
+            if (p.rows[i].reached && !p.rows[i].untouched &&
+                (fastest_frame < 0 || frames[i].ms < frames[fastest_frame].ms))
+                fastest_frame = i;
     }
     std::vector<Report> rows;
     for (std::size_t i = 0; i < p.rows.size(); ++i)
         rows.push_back(row_report(p, o, i, a.frame ? &frames : nullptr, int(i) == fastest_frame, renderer));
-    if (!a.json) return print(plan_report(a, src, p, o, std::move(rows), frames, fastest_frame, renderer), false);
+    if (!a.json) return print(plan_report(a, src, p, o, std::move(rows), frames, fastest_frame, renderer, source_samples),
+                                    false);
     for (const Report& r : rows) print(r, true);
 }
 
 void run(const PlanArgs& a) {
     PlanOptions o = options(a);
-    if (a.reference.empty()) return run_plan(a, FunctionSource(find_function(a.function), o.eval_samples, o.seed), o);
+    if (a.reference.empty()) return run_plan(a, FunctionSource(find_function(a.function), o.eval_samples, o.seed), o, 0);
     const Kernel& k = find_kernel(a.source_kernel);
     const Volume scan = read_volume(a.reference);
     ReferenceOptions ro;
@@ -266,7 +350,7 @@ void run(const PlanArgs& a) {
     // No lattice beyond the scan's own sample count unless asked: that stores more than the scan.
     if (!a.max_opt->count()) o.max_samples = std::max(4096.0, double(scan.spec.sample_count()));
     const ScanSource src(scan, a.reference, k, ro);
-    run_plan(a, src, o);
+    run_plan(a, src, o, double(scan.spec.sample_count()));
 }
 
 }  // namespace

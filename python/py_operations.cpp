@@ -360,7 +360,7 @@ pyb::dict plan_row(const PlanResult& p, const PlanOptions& o, std::size_t i) {
                 "samples"_a = r.spec.sample_count(), "metric"_a = to_string(o.metric), "error"_a = r.error,
                 "target"_a = o.target, "ns_per_eval"_a = r.ns_per_eval, "fewest_samples"_a = p.fewest == int(i),
                 "fastest"_a = p.fastest == int(i), "lattices_tried"_a = r.lattices_tried,
-                "samples_at_target"_a = r.samples_at_target, "trials"_a = trials);
+                "samples_at_target"_a = r.samples_at_target, "untouched"_a = r.untouched, "trials"_a = trials);
     for (const EqualError& e : p.pairs)
         if (e.bcc == int(i)) {
             d["compared_with"] = pyb::make_tuple(p.rows[e.cc].kernel->name, method_string(p.rows[e.cc]));

@@ -1,5 +1,6 @@
 // plan against a scan (ScanSource): every candidate made from the scan and measured
 // against it, and the BCC/CC sample ratio at the target error.
+#include "cli_helpers.h"
 #include "test_helpers.h"
 
 #include <eval/plan.h>
@@ -12,6 +13,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <regex>
+#include <sstream>
 
 using namespace bcc;
 
@@ -142,4 +145,131 @@ TEST_CASE("samples_at_error interpolates log-log between a miss and a hit (PSNR 
     CHECK(samples_at_error(1000, 20, 10000, 30, 25, ErrorMetric::PSNR) == Approx(std::sqrt(1e7)));
     // An exact hit (error 0) has no logarithm: the hit itself.
     CHECK(samples_at_error(1000, 1e-2, 2000, 0, 1e-3, ErrorMetric::L1) == 2000);
+}
+
+namespace {
+
+// Every update the planner sends, as the CLI's progress line would get it.
+struct Recorder final : ProgressSink {
+    struct Update {
+        std::uint64_t done, total;
+        std::string what;
+    };
+    std::vector<Update> updates;
+    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
+        updates.push_back({done, total, what});
+    }
+};
+
+// A scan of 16^3 samples over ml's box: the doubling starts at 4096 samples, so every CC
+// kernel's first lattice is the scan's own grid.
+Volume cube_scan() {
+    const Function& ml = find_function("ml");
+    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "16x16x16", ml.box, 0), true);
+}
+
+}  // namespace
+
+TEST_CASE("plan reports progress to the caller's sink and never chooses the untouched scan as fastest",
+          "[eval][plan][reference]") {
+    const Volume scan = cube_scan();
+    ReferenceOptions ro;
+    ro.points = 1000;
+    const ScanSource src(scan, "scan", find_kernel("cc-tricubic"), ro);
+    Recorder rec;
+    PlanOptions o;
+    o.metric = ErrorMetric::RMSE;
+    o.target = 10;  // every candidate meets it on its first lattice
+    o.max_samples = 4096;
+    o.progress = &rec;
+    const PlanResult p = plan(src, o);
+    // Progress: one total, done never falling, ending at the total; every line under way
+    // names its candidate's variant.
+    REQUIRE(!rec.updates.empty());
+    std::uint64_t trials = 0;
+    for (const PlanRow& r : p.rows) trials += r.trials.size();
+    CHECK(rec.updates.size() >= trials + p.rows.size());
+    for (std::size_t i = 0; i < rec.updates.size(); ++i) {
+        const auto& u = rec.updates[i];
+        CHECK(u.total == std::uint64_t(plan_candidate_total()));
+        CHECK(u.done <= u.total);
+        if (i) CHECK(u.done >= rec.updates[i - 1].done);
+        if (!u.what.empty())
+            CHECK((u.what.find("(samples)") != std::string::npos || u.what.find("(prefiltered)") != std::string::npos ||
+                   u.what.find("(quasi ") != std::string::npos));
+    }
+    CHECK(rec.updates.back().done == rec.updates.back().total);
+    // Labels tell every variant of a kernel apart.
+    for (std::size_t i = 0; i < p.rows.size(); ++i)
+        for (std::size_t j = i + 1; j < p.rows.size(); ++j) CHECK(candidate_label(p.rows[i]) != candidate_label(p.rows[j]));
+    // Untouched: exactly the rows of samples on the scan's own grid.
+    int untouched = 0;
+    for (const PlanRow& r : p.rows) {
+        INFO(candidate_label(r));
+        REQUIRE(r.reached);
+        const bool own = r.spec.kind == LatticeKind::CC && r.spec.size == scan.spec.size && r.spec.box == scan.spec.box;
+        CHECK(r.untouched == (own && !r.prefiltered && !r.quasi));
+        untouched += r.untouched;
+    }
+    REQUIRE(untouched > 0);
+    REQUIRE(p.fastest >= 0);
+    CHECK(!p.rows[p.fastest].untouched);
+    for (const PlanRow& r : p.rows)
+        if (!r.untouched) CHECK(r.ns_per_eval >= p.rows[p.fastest].ns_per_eval);
+}
+
+namespace {
+
+// The value of a number key in one JSON line.
+double json_number(const std::string& json, const std::string& key) {
+    std::smatch m;
+    const std::regex re("\"" + key + "\": ?([-+0-9.eEinfa]+)");
+    REQUIRE(std::regex_search(json, m, re));
+    return std::stod(m[1]);
+}
+
+// What `eval --json` calls each plan metric.
+std::string eval_key(const std::string& metric) {
+    if (metric == "l1") return "l1_mean";
+    if (metric == "l2") return "l2_mean";
+    if (metric == "max") return "max_error";
+    return metric;  // rmse, psnr
+}
+
+// Runs plan, then the commands it printed for its pick (in the temporary folder, as a user
+// pastes them), and checks that the last one, eval, measures plan's error.
+void check_pick_commands(const test::TempDir& t, const std::string& plan_args, const std::string& metric) {
+    const test::Run r = test::bccvol(t, "plan " + plan_args + " --metric " + metric + " --no-frame -q");
+    REQUIRE(r.code == 0);
+    std::smatch m;
+    REQUIRE(std::regex_search(r.out, m, std::regex("pick: .*: " + metric + " ([-+0-9.e]+) ")));
+    const double plan_error = std::stod(m[1]);
+    std::vector<std::string> commands;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("    bccvol ", 0) == 0) commands.push_back(line.substr(std::string("    bccvol ").size()));
+    INFO(r.out);
+    REQUIRE(commands.size() >= 2);
+    REQUIRE(commands.back().rfind("eval ", 0) == 0);
+    for (std::size_t i = 0; i + 1 < commands.size(); ++i) {
+        INFO(commands[i]);
+        REQUIRE(test::bccvol(t, commands[i] + " -q", "cd '" + t.path + "' && ").code == 0);
+    }
+    const test::Run e = test::bccvol(t, commands.back() + " --json", "cd '" + t.path + "' && ");
+    INFO(commands.back() << "\n" << e.err);
+    REQUIRE(e.code == 0);
+    CHECK(json_number(e.out, eval_key(metric)) == Approx(plan_error).epsilon(1e-9).margin(0));
+}
+
+}  // namespace
+
+TEST_CASE("cli: plan's pick comes with the commands that make it, and pasted they measure its error",
+          "[cli][plan][reference]") {
+    const test::TempDir t;
+    // A scan on an anisotropic grid, then plan against it, with a margin and the default one.
+    REQUIRE(test::bccvol(t, "resample --function ml --lattice cc --size 24x24x16 -q -o '" + (t / "scan.nrrd") + "'").code == 0);
+    check_pick_commands(t, "--reference '" + (t / "scan.nrrd") + "' --target-error 0.05 --points 3000 --seed 3", "rmse");
+    check_pick_commands(t, "--reference '" + (t / "scan.nrrd") + "' --target-error 0.12 --points 3000 --margin 0.1", "max");
+    // An analytic source: the function's random points, the same count and seed.
+    check_pick_commands(t, "--function ml --target-error 3e-3 --samples 2000 --seed 5 --max-samples 100000", "l2");
 }

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
 #include <utility>
@@ -64,8 +63,11 @@ void coefficients_for(Volume& v, const Kernel& k, const Variant& how) {
         quasi_prefilter(v, k, how.quasi->name);
         return;
     }
+    // As `bccvol prefilter --kernel K` makes them by default (epsilon and precision from the
+    // registry), so that the pick's printed commands make what was measured.
     PrefilterOptions po;
     po.epsilon = default_epsilon(k);
+    po.precision = default_precision(k);
     prefilter(v, k, po);
 }
 
@@ -78,15 +80,22 @@ std::vector<Variant> variants(const Kernel& k) {
     return out;
 }
 
-std::string variant_label(const Variant& how) {
-    if (how.quasi) return std::string(" (quasi ") + how.quasi->name + ")";
-    return how.prefiltered ? " (prefiltered)" : "";
+std::string variant_label(const Kernel& k, const Variant& how) {
+    if (how.quasi) return std::string(k.name) + " (quasi " + how.quasi->name + ")";
+    return std::string(k.name) + (how.prefiltered ? " (prefiltered)" : " (samples)");
 }
 
-bool progress_shown(const PlanOptions& opt) { return !opt.quiet && Progress::stderr_is_terminal(); }
+// Where the search stands, for PlanOptions::progress.
+struct Tally {
+    const PlanOptions& opt;
+    std::uint64_t done = 0, total = 0;
+    void tell(const std::string& what) const {
+        if (opt.progress) opt.progress->update(done, total, what);
+    }
+};
 
 Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, const Variant& how, double samples,
-              const PlanOptions& opt) {
+              const PlanOptions& opt, const Tally& tally) {
     Trial t;
     t.spec = size_for_ratio(k.lattice, src.box(), samples, opt.pad);
     t.volume = cache.get(t.spec);
@@ -96,10 +105,7 @@ Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, const 
         t.volume = std::move(v);
     }
     t.error = src.error(*t.volume, k, opt.metric);
-    if (progress_shown(opt))
-        std::fprintf(stderr, "plan:   %s %s (%llu samples): %s %.6g\n", to_string(t.spec.kind),
-                     t.spec.size_string().c_str(), (unsigned long long)t.spec.sample_count(), to_string(opt.metric),
-                     t.error);
+    tally.tell(variant_label(k, how) + " " + t.spec.size_string());
     return t;
 }
 
@@ -125,7 +131,8 @@ bool better(double a, double b, ErrorMetric m) {
 
 // Doubling the sample count until the target is met, then bisecting (in log samples)
 // between the last miss and the first hit: the error is taken to fall with resolution.
-PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const Variant& how, const PlanOptions& opt) {
+PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const Variant& how, const PlanOptions& opt,
+               const Tally& tally) {
     PlanRow row;
     row.kernel = &k;
     row.prefiltered = how.prefiltered;
@@ -138,7 +145,7 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const
     double lo = 0, hi = 0;
     Trial best;
     for (double n = std::min(4096.0, opt.max_samples);;) {
-        Trial t = measure(src, cache, k, how, n, opt);
+        Trial t = measure(src, cache, k, how, n, opt, tally);
         const bool hit = tried(t);
         best = std::move(t);
         if (hit) {
@@ -157,7 +164,7 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const
     row.reached = hi > 0;
     for (int it = 0; row.reached && it < opt.bisections && lo > 0; ++it) {
         const double mid = std::sqrt(lo * hi);
-        Trial t = measure(src, cache, k, how, mid, opt);
+        Trial t = measure(src, cache, k, how, mid, opt, tally);
         if (tried(t)) {
             hi = mid;
             best = std::move(t);
@@ -167,6 +174,7 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const
     }
     row.spec = best.spec;
     row.error = best.error;
+    row.untouched = how.samples() && src.is_source_grid(row.spec);
     row.ns_per_eval = ns_per_eval(src.box(), k, *best.volume);
     // The bracket: the largest miss below the lattice chosen.
     row.samples_at_target = std::nan("");
@@ -192,7 +200,7 @@ void rank(PlanResult& res, const PlanOptions& opt) {
         if (!f0 || r.spec.sample_count() < f0->spec.sample_count() ||
             (r.spec.sample_count() == f0->spec.sample_count() && better(r.error, f0->error, opt.metric)))
             res.fewest = i;
-        if (res.fastest < 0 || r.ns_per_eval < res.rows[res.fastest].ns_per_eval) res.fastest = i;
+        if (!r.untouched && (res.fastest < 0 || r.ns_per_eval < res.rows[res.fastest].ns_per_eval)) res.fastest = i;
     }
 }
 
@@ -252,6 +260,14 @@ std::string method_string(const PlanRow& row) {
     return row.prefiltered ? "fft" : "samples";
 }
 
+std::string candidate_label(const PlanRow& row) { return variant_label(*row.kernel, {row.prefiltered, row.quasi}); }
+
+int plan_candidate_total() {
+    int n = 0;
+    for (const Kernel& k : kernels()) n += int(variants(k).size());
+    return n;
+}
+
 Volume candidate_volume(const Function& f, const PlanRow& row) {
     return candidate_volume(FunctionSource(f, 2, 1), row);
 }
@@ -264,11 +280,14 @@ PlanResult plan(const PlanSource& src, const PlanOptions& opt) {
     src.check_metric(opt.metric);
     PlanResult res;
     SampleCache cache(src);
+    Tally tally{opt, 0, std::uint64_t(plan_candidate_total())};
     for (const Kernel& k : kernels())
         for (const Variant& how : variants(k)) {
-            if (progress_shown(opt)) std::fprintf(stderr, "plan: %s%s\n", k.name, variant_label(how).c_str());
-            res.rows.push_back(search(src, cache, k, how, opt));
+            tally.tell(variant_label(k, how));
+            res.rows.push_back(search(src, cache, k, how, opt, tally));
+            ++tally.done;
         }
+    tally.tell("");
     rank(res, opt);
     compare_lattices(res);
     return res;

@@ -7,6 +7,7 @@
 #include <eval/error_metric.h>
 #include <eval/plan_source.h>
 #include <prefilter/quasi_filter.h>
+#include <util/progress.h>
 
 #include <cstdint>
 #include <string>
@@ -22,7 +23,9 @@ struct PlanOptions {
     int pad = kDefaultPad;
     double max_samples = 16.8e6;  // the largest lattice tried (about 256^3)
     int bisections = 4;           // between the last miss and the first hit
-    bool quiet = true;
+    // Told after every lattice measured: candidates done of all candidates, and the one
+    // under way (candidate_label and the lattice). nullptr: nothing is reported.
+    ProgressSink* progress = nullptr;
 };
 
 // One lattice measured: its sample count and error (NaN: not measurable there).
@@ -33,11 +36,14 @@ struct PlanTrial {
 
 struct PlanRow {
     const Kernel* kernel = nullptr;
-    bool prefiltered = false;  // the exact (FFT) prefilter, default epsilon
+    bool prefiltered = false;  // the exact (FFT) prefilter, default epsilon and precision (as bccvol prefilter)
     // Quasi-interpolated with this filter (the kernel's default quasi filter) instead; then
     // prefiltered is false. nullptr: the samples, or the exact prefilter.
     const QuasiFilter* quasi = nullptr;
     bool reached = false;
+    // On the source's own grid from its samples: the source itself, not a conversion of it,
+    // so never the fastest answer (it is the fastest only because nothing was done).
+    bool untouched = false;
     LatticeSpec spec;     // the smallest lattice tried that meets the target (or the largest tried)
     double error = 0;     // its error in the chosen metric
     double ns_per_eval = 0;  // CPU reconstruction cost on that lattice, all threads
@@ -62,7 +68,7 @@ struct EqualError {
 struct PlanResult {
     std::vector<PlanRow> rows;
     int fewest = -1;   // index into rows, -1 when nothing reaches the target
-    int fastest = -1;
+    int fastest = -1;  // the fastest reconstruction among those that reach, untouched rows aside
     std::vector<EqualError> pairs;  // one per BCC candidate that has a CC counterpart
     // The BCC candidate and the CC candidate with the fewest samples at the target error,
     // and their ratio (NaN, indices -1 when a lattice has no bracketed candidate).
@@ -73,6 +79,11 @@ PlanResult plan(const PlanSource& src, const PlanOptions& opt);
 // "samples" | "fft" | "quasi:<filter>": how the row's coefficients are made (the
 // bccvol:prefilter_method of its volume when it has one).
 std::string method_string(const PlanRow& row);
+// The kernel and how its coefficients are made, so that variants of one kernel are told
+// apart in every line: "bcc-quintic (samples)", "(prefiltered)", "(quasi n8)".
+std::string candidate_label(const PlanRow& row);
+// How many candidates plan() measures: every kernel's variants.
+int plan_candidate_total();
 // The analytic planner: FunctionSource(f, opt.eval_samples, opt.seed).
 PlanResult plan(const Function& f, const PlanOptions& opt);
 

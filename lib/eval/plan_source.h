@@ -22,6 +22,8 @@ public:
     virtual double error(const Volume& v, const Kernel& k, ErrorMetric m) const = 0;
     // Before any work: throws when the source cannot give metric m.
     virtual void check_metric(ErrorMetric m) const = 0;
+    // Whether spec is the source's own grid: its samples there are the source untouched.
+    virtual bool is_source_grid(const LatticeSpec&) const { return false; }
 };
 
 class FunctionSource final : public PlanSource {
@@ -53,6 +55,9 @@ public:
     Volume samples(const LatticeSpec& spec) const override;
     double error(const Volume& v, const Kernel& k, ErrorMetric m) const override;
     void check_metric(ErrorMetric m) const override;  // Error for PSNR on a constant scan
+    bool is_source_grid(const LatticeSpec& spec) const override {
+        return spec.kind == scan_.spec.kind && spec.size == scan_.spec.size && spec.box == scan_.spec.box;
+    }
     double peak() const { return ref_.peak; }
 
 private:

@@ -1,11 +1,19 @@
 #pragma once
-// Progress on stderr for long work, only when stderr is a terminal and not --quiet.
-// Thread-safe: workers call add() from TBB tasks.
+// Progress of long work. ProgressSink: what the library reports to its caller, which owns
+// the terminal (the library never prints). Progress: a percentage on stderr, only when
+// stderr is a terminal and not --quiet; thread-safe: workers call add() from TBB tasks.
 #include <atomic>
 #include <cstdint>
 #include <string>
 
 namespace bcc {
+
+class ProgressSink {
+public:
+    virtual ~ProgressSink() = default;
+    // `done` of `total` units finished; `what` names the one under way ("" when none).
+    virtual void update(std::uint64_t done, std::uint64_t total, const std::string& what) = 0;
+};
 
 class Progress {
 public:

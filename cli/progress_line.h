@@ -1,0 +1,51 @@
+#pragma once
+// The terminal side of a ProgressSink: one line on stderr, rewritten in place, with
+// done/total, the item under way and the time left (the mean time of a finished unit so
+// far times the units left). Shown only when stderr is a terminal and not --quiet.
+#include <util/progress.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace bcc::cli {
+
+class ProgressLine final : public ProgressSink {
+public:
+    ProgressLine(std::string label, std::string unit, bool quiet)
+        : label_(std::move(label)), unit_(std::move(unit)), shown_(!quiet && Progress::stderr_is_terminal()),
+          start_(std::chrono::steady_clock::now()) {}
+    ~ProgressLine() override { end(); }
+
+    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
+        if (!shown_) return;
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        const std::string left =
+            done == 0 ? "time left: estimating" : "about " + duration(secs / double(done) * double(total - done)) + " left";
+        std::fprintf(stderr, "\r%s: %llu/%llu %s, %s%s%s\033[K", label_.c_str(), (unsigned long long)done,
+                     (unsigned long long)total, unit_.c_str(), left.c_str(), what.empty() ? "" : " - ", what.c_str());
+        std::fflush(stderr);
+        used_ = true;
+    }
+    // Ends the line with the time taken; nothing when nothing was shown.
+    void end() {
+        if (!shown_ || !used_) return;
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        std::fprintf(stderr, "\r%s: done in %s\033[K\n", label_.c_str(), duration(secs).c_str());
+        used_ = false;
+    }
+
+    static std::string duration(double s) {
+        char b[32];
+        if (s < 60) std::snprintf(b, sizeof b, "%.0f s", s);
+        else std::snprintf(b, sizeof b, "%d min %02d s", int(s / 60), int(s) % 60);
+        return b;
+    }
+
+private:
+    std::string label_, unit_;
+    bool shown_, used_ = false;
+    std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace bcc::cli
