@@ -9,6 +9,8 @@
 
 #include <functions/function.h>
 #include <io/format.h>
+#include <io/vdb_file.h>
+#include <io/vdb_transform.h>
 #include <io/volume_file.h>
 #include <kernels/kernel.h>
 #include <resample/least_squares.h>
@@ -146,9 +148,13 @@ Volume resample_like(const ResampleArgs& a, WriteOptions& wo) {
 
 // The target lattice over `box` from whichever sizing option was given; `source_samples`
 // is what --samples-ratio is relative to.
+// A VDB output's transform is checked here, before the work, not at write time.
 LatticeSpec target_spec(const ResampleArgs& a, LatticeKind kind, const Box& box, double source_samples) {
-    if (!a.size.empty()) return parse_lattice_size(kind, a.size, box, a.pad);
-    return size_for_ratio(kind, box, a.total_opt->count() ? a.total : a.ratio * source_samples, a.pad);
+    LatticeSpec s = !a.size.empty() ? parse_lattice_size(kind, a.size, box, a.pad)
+                                    : size_for_ratio(kind, box, a.total_opt->count() ? a.total : a.ratio * source_samples, a.pad);
+    const VolumeFormat* f = format_by_extension(a.output, true);
+    if (f && f->write == write_vdb) check_vdb_transform(s, WorldFrame{}, a.output);
+    return s;
 }
 
 Box box_or(const ResampleArgs& a, const Box& dflt) { return a.box.empty() ? dflt : Box::parse(a.box); }

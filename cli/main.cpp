@@ -20,7 +20,9 @@
 #include <tbb/version.h>
 
 #include <cerrno>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +30,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <iostream>
 
 namespace bcc::cli {
@@ -151,8 +154,38 @@ int check_stdout(int code) {
 
 }  // namespace
 
+// Failures no catch in main can see: log4cplus (loaded with OpenVDB) starts a thread in its
+// static initializer, so under `prlimit --as=100000000` std::system_error reached the
+// default terminate handler, two lines and SIGABRT (issue 17). This handler is installed
+// from .preinit_array, which runs before any shared library's initializers.
+static bool g_in_main = false;
+
+[[noreturn]] static void terminate_in_one_line() {
+    std::string what = "an exception nothing caught";
+    if (const std::exception_ptr e = std::current_exception()) {
+        try {
+            std::rethrow_exception(e);
+        } catch (const std::exception& x) {
+            what = x.what();
+        } catch (...) {
+        }
+    }
+    std::string limit;
+    rlimit as{};
+    if (::getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY)
+        limit = ", under an address-space limit (ulimit -v) of " + std::to_string(as.rlim_cur >> 20) + " MiB";
+    std::fprintf(stderr, "bccvol: error: %s (%s%s)\n", bcc::echo(what).c_str(),
+                 g_in_main ? "uncaught" : "before main, while its libraries loaded", limit.c_str());
+    std::fflush(stderr);
+    ::_exit(1);
+}
+
+static void install_terminate(int, char**, char**) { std::set_terminate(terminate_in_one_line); }
+[[gnu::section(".preinit_array"), gnu::used]] static void (*g_preinit)(int, char**, char**) = install_terminate;
+
 int main(int argc, char** argv) {
     using namespace bcc;
+    g_in_main = true;
     // A file-size limit (RLIMIT_FSIZE) then fails the write with EFBIG, one line naming it,
     // instead of killing the process with SIGXFSZ.
     std::signal(SIGXFSZ, SIG_IGN);

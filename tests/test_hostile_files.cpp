@@ -20,6 +20,9 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <dirent.h>
 #include <fstream>
@@ -33,6 +36,9 @@ using bcc::test::write_bytes;
 using bcc::test::gzip;
 using bcc::test::check_refused;
 using bcc::test::TempDir;
+using bcc::test::Run;
+using bcc::test::bccvol;
+using bcc::test::lines;
 
 namespace {
 
@@ -266,5 +272,111 @@ TEST_CASE("fuzz seeds: every seed is a valid input of its target", "[hostile][io
     for (const auto& f : tf) {
         INFO(f);
         CHECK_NOTHROW(parse_transfer_function(bcc::test::slurp(f), f));
+    }
+}
+
+// Issue 17 item 5: Mesa told to hide an extension it needs crashed inside eglCreateContext
+// (swrast_dri, SIGSEGV) before any check of ours could run; every context attempt is now
+// probed in a child, so the crash is one line naming the variable. Only where a GL context
+// exists without the override: elsewhere there is nothing to crash.
+TEST_CASE("hostile environment: MESA_EXTENSION_OVERRIDE that crashes Mesa is one line", "[hostile][cli][gl]") {
+    TempDir t;
+    const Run plain = bccvol(t, "info --gl");
+    if (plain.code != 0) {
+        WARN("skipped: no GL context here: " << plain.err);
+        return;
+    }
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 8 -q -o " + t / "v.vdb").code == 0);
+    for (const char* ext : {"-GL_ARB_texture_rg", "-GL_ARB_texture_float"}) {
+        for (const std::string args : {std::string("info --gl"), "eval " + t / "v.vdb" + " --kernel cc-trilinear --function ml -n 64 --backend gl",
+                                       "render " + t / "v.vdb" + " --kernel cc-trilinear --size 16 -q -o " + t / "r.png"}) {
+            INFO(ext << ": " << args);
+            const auto start = std::chrono::steady_clock::now();
+            const Run r = bccvol(t, args, std::string("MESA_EXTENSION_OVERRIDE=") + ext + " ");
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            INFO(r.err);
+            // Either Mesa made a context after all (a Mesa that copes) or it refused in one line.
+            if (r.code == 0) continue;
+            CHECK(r.code == 1);
+            CHECK(lines(r.err) == 1);
+            CHECK_THAT(r.err, Catch::StartsWith("bccvol: error: no OpenGL context") &&
+                                  Catch::Contains(std::string("MESA_EXTENSION_OVERRIDE=") + ext));
+            CHECK(seconds < 4.0);
+            CHECK_FALSE(t.has("r.png"));
+        }
+    }
+}
+
+// Issue 17 item 5: log4cplus (loaded with OpenVDB) starts a thread in its static initializer;
+// under a low address-space limit that std::system_error aborted before main, two lines.
+TEST_CASE("hostile environment: an address-space limit too low to start is one line", "[hostile][cli]") {
+    TempDir t;
+    for (const char* args : {"--version", "info --gl", "kernels"}) {
+        INFO(args);
+        const Run r = bccvol(t, args, "prlimit --as=100000000 ");
+        INFO(r.err);
+        if (r.code == 0) {
+            WARN("this build starts under 100 MB of address space: nothing to refuse");
+            continue;
+        }
+        CHECK(r.code == 1);
+        CHECK(lines(r.err) == 1);
+        CHECK_THAT(r.err, Catch::StartsWith("bccvol: error: ") && Catch::Contains("address-space limit"));
+    }
+}
+
+// Issue 17 item 7: steps OpenVDB calls a nearly singular transform were refused at write
+// time, after the work; now before it. 300^3 samples of ml take many seconds here, so a
+// refusal within 2 s came before them.
+TEST_CASE("hostile vdb: a transform OpenVDB would refuse is refused before the work", "[hostile][cli][vdb]") {
+    TempDir t;
+    const bcc::test::Measured m = bcc::test::measured(
+        t, {"resample", "--function", "ml", "--lattice", "cc", "--size", "300", "--box", "0,0,0,1e-9,1e-9,1e-9", "-q", "-o",
+            t / "o.vdb"});
+    INFO(m.err);
+    CHECK(m.code == 1);
+    CHECK(lines(m.err) == 1);
+    CHECK_THAT(m.err, Catch::Contains("cannot write '" + (t / "o.vdb") + "': OpenVDB refuses the lattice's steps 3.34448e-12"));
+    CHECK(m.seconds < 2.0);
+    CHECK(m.max_rss_mb < 200);
+    CHECK_FALSE(t.has("o.vdb"));
+}
+
+// Issue 17 item 7: a wisdom cache that cannot be written was reported as "No such file or
+// directory". A folder without write permission stands in for a read-only mount (EROFS is
+// the same path with another errno). Root writes anywhere, so as root bccvol runs as
+// nobody through setpriv; without setpriv there is no unwritable folder to test.
+TEST_CASE("hostile wisdom: an unwritable cache names its real errno", "[hostile][cli]") {
+    TempDir t;
+    std::string as_user;
+    if (::geteuid() == 0) {
+        if (std::system("command -v setpriv >/dev/null 2>&1") != 0) {
+            WARN("skipped: running as root, where every folder is writable, and no setpriv to drop it");
+            return;
+        }
+        as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    }
+    REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 8 -q -o " + t / "v.vdb").code == 0);
+    REQUIRE(::chmod(t.path.c_str(), 0755) == 0);
+    REQUIRE(::chmod((t / "v.vdb").c_str(), 0644) == 0);
+    REQUIRE(::mkdir((t / "out").c_str(), 0777) == 0);
+    REQUIRE(::chmod((t / "out").c_str(), 0777) == 0);
+    REQUIRE(::mkdir((t / "made").c_str(), 0755) == 0);
+    REQUIRE(::mkdir((t / "made/bccvol").c_str(), 0555) == 0);  // the cache folder exists, unwritable
+    REQUIRE(::mkdir((t / "bare").c_str(), 0555) == 0);         // the cache folder cannot be made
+    const std::string denied = std::strerror(EACCES);
+    for (const char* cache : {"made", "bare"}) {
+        INFO(cache);
+        const Run r = bccvol(t, "prefilter " + t / "v.vdb" + " --kernel cc-tricubic --boundary periodic --fft-plan measure -q -o " +
+                                   t / "out/o.vdb",
+                             "XDG_CACHE_HOME=" + t / cache + " " + as_user);
+        INFO(r.err);
+        // Wisdom is an optimisation: the run goes on, and says once why it was not kept.
+        CHECK(r.code == 0);
+        CHECK(lines(r.err) == 1);
+        CHECK_THAT(r.err, Catch::StartsWith("bccvol: warning: FFTW wisdom not saved") && Catch::Contains(denied) &&
+                              !Catch::Contains(std::strerror(ENOENT)));
+        CHECK(t.has("out/o.vdb"));
+        std::remove((t / "out/o.vdb").c_str());
     }
 }

@@ -192,8 +192,23 @@ std::unique_ptr<GlContext::Platform> open_display(EGLDisplay dpy, const std::str
     return p;
 }
 
+// Every display is probed (DESIGN §7): swrast_dri segfaults inside eglCreateContext under
+// MESA_EXTENSION_OVERRIDE=-GL_ARB_texture_rg (issue 17), as OSMesa does under a bad driver.
+// The child's display and context die with it; the parent's display is still uninitialized.
 std::unique_ptr<GlContext::Platform> attempt(EGLDisplay dpy, const std::string& path, std::vector<std::string>& log) {
     std::string why;
+    if (dpy != EGL_NO_DISPLAY) {
+        const ProbeResult probe = probe_in_child(
+            [&] {
+                std::string ignored;
+                return open_display(dpy, path, ignored) != nullptr;
+            },
+            "eglInitialize/eglCreateContext", kProbeSeconds);
+        if (!probe.safe) {
+            log.push_back(path + ": " + probe.why);
+            return nullptr;
+        }
+    }
     auto p = open_display(dpy, path, why);
     log.push_back(path + ": " + (p ? "ok" : why));
     return p;

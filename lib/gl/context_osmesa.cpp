@@ -11,16 +11,10 @@
 #include <GL/osmesa.h>
 
 #include <dlfcn.h>
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <type_traits>
 
 namespace bcc {
@@ -68,52 +62,10 @@ OSMesaContext create(const OSMesa& o) {
     return nullptr;
 }
 
-// A broken Mesa (GALLIUM_DRIVER=bogus, a driver that cannot start) crashes inside
-// OSMesaCreateContextAttribs rather than returning null, so a child process tries first:
-// "" if it made a context, else why not. Once per process. The child's output goes to
-// /dev/null (Mesa's own complaints would break the one-line error), and one that hangs is
-// killed after kProbeSeconds.
-constexpr int kProbeSeconds = 30;
-constexpr int kProbeNoContext = 3;
-
-std::string probe(const OSMesa& o) {
-    std::fflush(nullptr);
-    const pid_t pid = ::fork();
-    if (pid < 0) return std::string("cannot fork the probe: ") + std::strerror(errno);
-    if (pid == 0) {
-        const int null = ::open("/dev/null", O_WRONLY);
-        if (null >= 0) {
-            ::dup2(null, 1);
-            ::dup2(null, 2);
-        }
-        ::_exit(create(o) ? 0 : kProbeNoContext);
-    }
-    int status = 0;
-    const timespec tick{0, 5'000'000};
-    for (int waited = 0;; ++waited) {
-        const pid_t r = ::waitpid(pid, &status, WNOHANG);
-        if (r == pid) break;
-        if (r < 0 && errno != EINTR) return std::string("cannot wait for the probe: ") + std::strerror(errno);
-        if (waited * 5 > kProbeSeconds * 1000) {
-            ::kill(pid, SIGKILL);
-            ::waitpid(pid, &status, 0);
-            return "OSMesaCreateContextAttribs did not return in " + std::to_string(kProbeSeconds) + " s (a probe process)";
-        }
-        ::nanosleep(&tick, nullptr);
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
-    if (WIFEXITED(status) && WEXITSTATUS(status) == kProbeNoContext)
-        return "OSMesaCreateContextAttribs failed for 4.5 and 3.3 core";
-    const char* driver = std::getenv("GALLIUM_DRIVER");
-    const std::string env = driver ? std::string(", GALLIUM_DRIVER=") + driver : std::string();
-    if (WIFSIGNALED(status))
-        return std::string("OSMesaCreateContextAttribs crashed (SIG") + sigabbrev_np(WTERMSIG(status)) +
-               " in a probe process" + env + "): Mesa cannot make a context here";
-    return "OSMesaCreateContextAttribs: the probe process exited with " + std::to_string(WEXITSTATUS(status)) + env;
-}
-
+// Once per process (docs/DESIGN.md §7): "" if a child made a context or failed cleanly.
 const std::string& probe_once(const OSMesa& o) {
-    static const std::string why = probe(o);
+    static const std::string why =
+        probe_in_child([&o] { return create(o) != nullptr; }, "OSMesaCreateContextAttribs", kProbeSeconds).why;
     return why;
 }
 

@@ -6,6 +6,7 @@
 
 #include <glad/gl.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,5 +30,18 @@ struct GlVersion {
     int major, minor;
 };
 inline constexpr GlVersion kGlVersions[] = {{4, 5}, {3, 3}};
+
+// A broken Mesa (GALLIUM_DRIVER=bogus, MESA_EXTENSION_OVERRIDE=-GL_ARB_texture_rg) crashes
+// inside context creation rather than failing, before any check of ours could run, so the
+// attempt is made first in a forked child with its output on /dev/null (Mesa's complaints
+// would break the one-line error); one that hangs is killed after `seconds`. safe: the child
+// made a context or failed cleanly (the caller's own attempt then says why); else why (a
+// crash, a hang), naming `what`.
+struct ProbeResult {
+    bool safe;
+    std::string why;
+};
+ProbeResult probe_in_child(const std::function<bool()>& attempt, const std::string& what, int seconds);
+inline constexpr int kProbeSeconds = 30;
 
 }  // namespace bcc

@@ -1,4 +1,5 @@
 #include <io/vdb_file.h>
+#include <io/vdb_transform.h>
 #include <io/input_file.h>
 #include <io/atomic_file.h>
 #include <io/vdb_guard.h>
@@ -514,11 +515,27 @@ public:
     }
 };
 
+void check_vdb_transform(const LatticeSpec& s, const WorldFrame& f, const std::string& path) {
+    init_openvdb();
+    for (int c = 0; c < s.coset_count(); ++c) {
+        try {
+            coset_transform(s, f, c);
+        } catch (const openvdb::Exception& e) {
+            // OpenVDB's own text ("nearly singular matrix") named no file and no step (issue 17).
+            const Vec3 h = s.step();
+            char b[96];
+            std::snprintf(b, sizeof b, "%g x %g x %g", h[0], h[1], h[2]);
+            throw Error("cannot write '" + path + "': OpenVDB refuses the lattice's steps " + b + " (" + e.what() + ")");
+        }
+    }
+}
+
 std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOptions& o) {
 
     init_openvdb();
     validate_spec(v.spec);
     check_metadata_size(v.meta, "cannot write '" + path + "'");  // what read_vdb would refuse
+    check_vdb_transform(v.spec, v.frame, path);
     AtomicFile out(path);  // first: a bad path fails before any work
     const auto bbox = coset_bbox(v.spec);
     const auto names = grid_names(v);
@@ -531,15 +548,7 @@ std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOpt
         const std::vector<float> q = o.is_float() ? std::vector<float>() : quantize_samples(v.coset[c], o, clamped);
         auto g = make_grid(o.is_float() ? v.coset[c].data() : q.data(), bbox);
         g->setName(names[c]);
-        try {
-            g->setTransform(coset_transform(v.spec, v.frame, c));
-        } catch (const openvdb::Exception& e) {
-            // OpenVDB's own text ("nearly singular matrix") named no file and no step (issue 17).
-            const Vec3 h = v.spec.step();
-            char b[96];
-            std::snprintf(b, sizeof b, "%g x %g x %g", h[0], h[1], h[2]);
-            throw Error("cannot write '" + path + "': OpenVDB refuses the lattice's steps " + b + " (" + e.what() + ")");
-        }
+        g->setTransform(coset_transform(v.spec, v.frame, c));
         grids.push_back(g);
     }
     try {
