@@ -380,3 +380,19 @@ TEST_CASE("hostile wisdom: an unwritable cache names its real errno", "[hostile]
         std::remove((t / "out/o.vdb").c_str());
     }
 }
+
+// Issue 17 item 7: nifticlib prints its own line for a NIfTI-2 header cut short, whatever
+// its debug level; the length is checked before nifticlib reads the header.
+TEST_CASE("hostile nifti: a short NIfTI-2 header is bccvol's line alone", "[hostile][io][cli]") {
+    TempDir t;
+    std::string h(400, '\0');
+    const std::int32_t sizeof_hdr = 540;
+    std::memcpy(&h[0], &sizeof_hdr, 4);
+    std::memcpy(&h[4], "n+2\0\r\n\032\n", 8);
+    for (const bool gz : {false, true}) {
+        const std::string name = t / (gz ? "short.nii.gz" : "short.nii");
+        write_bytes(name, gz ? gzip(h) : h);
+        INFO(name);
+        check_refused(t, {"info", name}, "expected a NIfTI-2 header of 540 bytes (sizeof_hdr 540), found 400 bytes");
+    }
+}

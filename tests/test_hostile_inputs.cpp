@@ -229,7 +229,7 @@ TEST_CASE("hostile metadata: more keys than the VDB reader takes are refused at 
 TEST_CASE("hostile memory: eval -n and plan --max-samples meet --max-memory before the work", "[hostile][cli]") {
     TempDir t;
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 8 -q -o " + t / "v.vdb").code == 0);
-    check_refused(t, {"--max-memory", "100M", "eval", t / "v.vdb", "--kernel", "cc-tricubic", "--force", "-n", "100000000"},
+    check_refused(t, {"--max-memory", "100M", "eval", t / "v.vdb", "--kernel", "cc-tricubic", "--force", "--function", "ml", "-n", "100000000"},
                   "eval -n 100000000: needs");
     check_refused(t, {"plan", "-e", "0.01", "--function", "ml", "--max-samples", "1e308", "--no-frame", "-q"},
                   "plan --max-samples 1e+308: needs");

@@ -143,17 +143,18 @@ std::uint64_t file_size(const std::string& path) {
 // Reads and identifies the header through nifticlib; anything but a single-file NIfTI-1 or
 // NIfTI-2 header is refused here, with what was found.
 Header read_header(const std::string& path) {
+    // The length first: nifticlib prints its own line, whatever the debug level, for a
+    // NIfTI-2 header cut short ("** ERROR (nifti_read_header): short NIFTI-2 header read").
+    const std::string head = leading_bytes(path, 540);
+    const char* found = starts_gzip(path) ? " bytes after decompression (a truncated or corrupt gzip file?)" : " bytes";
+    if (head.size() < 348)
+        fail(path, "expected a NIfTI header of 348 (NIfTI-1) or 540 (NIfTI-2) bytes, found " + std::to_string(head.size()) +
+                       found);
+    if (head.size() < 540 && nifti_header_version(head.data(), head.size()) == 2)
+        fail(path, "expected a NIfTI-2 header of 540 bytes (sizeof_hdr 540), found " + std::to_string(head.size()) + found);
     int version = -1;
     std::unique_ptr<void, void (*)(void*)> raw(nifti_read_header(path.c_str(), &version, 0), &std::free);
-    if (!raw) {
-        const std::string head = leading_bytes(path, 540);
-        if (head.size() < 348)
-            fail(path, "expected a NIfTI header of 348 (NIfTI-1) or 540 (NIfTI-2) bytes, found " +
-                           std::to_string(head.size()) +
-                           (starts_gzip(path) ? " bytes after decompression (a truncated or corrupt gzip file?)"
-                                              : " bytes"));
-        fail(path, "expected a NIfTI-1 or NIfTI-2 header (sizeof_hdr 348 or 540, either byte order), found neither");
-    }
+    if (!raw) fail(path, "expected a NIfTI-1 or NIfTI-2 header (sizeof_hdr 348 or 540, either byte order), found neither");
     // nifti_read_header leaves a big-endian header as it is; the per-version readers swap it.
     Header h;
     int swapped = 0;
