@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 namespace bcc::cli {
@@ -153,7 +154,7 @@ LatticeSpec target_spec(const ResampleArgs& a, LatticeKind kind, const Box& box,
     LatticeSpec s = !a.size.empty() ? parse_lattice_size(kind, a.size, box, a.pad)
                                     : size_for_ratio(kind, box, a.total_opt->count() ? a.total : a.ratio * source_samples, a.pad);
     const VolumeFormat* f = format_by_extension(a.output, true);
-    if (f && f->write == write_vdb) check_vdb_transform(s, WorldFrame{}, a.output);
+    if (f && std::strcmp(f->name, "VDB") == 0) check_vdb_transform(s, WorldFrame{}, a.output);
     return s;
 }
 

@@ -326,17 +326,17 @@ TEST_CASE("hostile environment: an address-space limit too low to start is one l
 }
 
 // Issue 17 item 7: steps OpenVDB calls a nearly singular transform were refused at write
-// time, after the work; now before it. 300^3 samples of ml take many seconds here, so a
+// time, after the work; now before it. 400^3 samples of ml take 5 s and 560 MB here, so a
 // refusal within 2 s came before them.
 TEST_CASE("hostile vdb: a transform OpenVDB would refuse is refused before the work", "[hostile][cli][vdb]") {
     TempDir t;
     const bcc::test::Measured m = bcc::test::measured(
-        t, {"resample", "--function", "ml", "--lattice", "cc", "--size", "300", "--box", "0,0,0,1e-9,1e-9,1e-9", "-q", "-o",
+        t, {"resample", "--function", "ml", "--lattice", "cc", "--size", "400", "--box", "0,0,0,1e-9,1e-9,1e-9", "-q", "-o",
             t / "o.vdb"});
     INFO(m.err);
     CHECK(m.code == 1);
     CHECK(lines(m.err) == 1);
-    CHECK_THAT(m.err, Catch::Contains("cannot write '" + (t / "o.vdb") + "': OpenVDB refuses the lattice's steps 3.34448e-12"));
+    CHECK_THAT(m.err, Catch::Contains("cannot write '" + (t / "o.vdb") + "': OpenVDB refuses the lattice's steps 2.50627e-12"));
     CHECK(m.seconds < 2.0);
     CHECK(m.max_rss_mb < 200);
     CHECK_FALSE(t.has("o.vdb"));
