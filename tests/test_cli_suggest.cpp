@@ -84,7 +84,7 @@ TEST_CASE("cli: a lattice mismatch says whose reconstruction --kernel names", "[
     CHECK_THAT(r.err, Catch::Contains("expects a bcc lattice") &&
                           Catch::Contains("--kernel names the kernel that reconstructs the source"));
     CHECK(lines(r.err) == 1);
-    r = bccvol(t, "eval " + t / "cc.nrrd --kernel bcc-quintic");
+    r = bccvol(t, "eval " + t / "cc.nrrd --kernel bcc-quintic --function ml");
     CHECK_THAT(r.err, Catch::Contains("reconstructs the input volume"));
     r = bccvol(t, "prefilter " + t / "cc.nrrd --kernel bcc-quintic -q -o " + t / "p.vdb");
     CHECK_THAT(r.err, Catch::Contains("the coefficients are for"));
