@@ -7,6 +7,7 @@
 #include <io/input_file.h>
 #include <io/vdb_file.h>
 #include <io/volume_file.h>
+#include <prefilter/real_grid.h>
 #include <util/echo.h>
 #include <util/error.h>
 #include <util/memory_budget.h>
@@ -136,7 +137,14 @@ namespace {
 
 // The one error line: whatever a message quotes is escaped and cut once more here (a reader
 // that forgot echo() must still not reach the terminal raw or print a second line).
+// The library's warnings about what it went on without (FFTW wisdom), as the CLI's lines:
+// the library does not print (docs/DESIGN.md §11).
+void print_library_warnings() {
+    for (const std::string& w : bcc::take_fft_wisdom_warnings()) std::fprintf(stderr, "bccvol: warning: %s\n", w.c_str());
+}
+
 int fail_line(const char* kind, const std::string& msg, const char* tail, int code) {
+    print_library_warnings();
     std::fprintf(stderr, "bccvol: %s%s%s\n", kind, bcc::echo(msg, 2000).c_str(), tail);
     return code;
 }
@@ -264,5 +272,6 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         return fail_line("error: ", e.what(), "", 1);
     }
+    print_library_warnings();
     return check_stdout(0);
 }

@@ -2,4 +2,10 @@
 // untrusted file (docs/DESIGN.md §3). Not for users: bccvol starts it with a pipe on fd 3.
 #include <io/vdb_guard.h>
 
-int main(int argc, char** argv) { return bcc::vdb_reader_main(argc, argv); }
+#include <cstdio>
+
+int main(int argc, char** argv) {
+    const int rc = bcc::vdb_reader_main(argc, argv);
+    if (rc == bcc::kVdbReaderUsage) std::fprintf(stderr, "%s\n", bcc::vdb_reader_usage().c_str());
+    return rc;
+}

@@ -504,6 +504,12 @@ Volume read_vdb(const std::string& path) {
     return read_vdb_guarded(path, g);
 }
 
+std::string vdb_reader_usage() {
+    return std::string("bccvol-vdb-reader: the child of bccvol's VDB reader (docs/DESIGN.md §3), not for use by "
+                       "hand; expected --protocol ") + kProtocol +
+           " [--max-memory B] [--cpu-seconds S] [--densify] FILE and a pipe on fd 3";
+}
+
 int vdb_reader_main(int argc, char** argv) {
     // Die with the parent, and write no core file of a crash into someone's folder.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -522,10 +528,7 @@ int vdb_reader_main(int argc, char** argv) {
         else path = a;
     }
     if (!protocol || ::fcntl(kOutFd, F_GETFD) < 0 || path.empty()) {
-        std::fprintf(stderr, "bccvol-vdb-reader: the child of bccvol's VDB reader (docs/DESIGN.md §3), not for use by "
-                             "hand; expected --protocol %s [--max-memory B] [--cpu-seconds S] [--densify] FILE and a "
-                             "pipe on fd 3\n", kProtocol);
-        return 2;
+        return kVdbReaderUsage;
     }
     // The address space this program has now (its libraries) plus what reading may need:
     // the budget, and never more than the tree a file of this size can describe (see

@@ -38,7 +38,11 @@ std::string vdb_reader_path();
 
 // The child: `bccvol-vdb-reader --protocol bccvol-vdb-1 [--max-memory BYTES] [--cpu-seconds S]
 // [--densify] FILE`,
-// writing the protocol of vdb_guard.cpp to file descriptor 3. Returns the exit status.
+// writing the protocol of vdb_guard.cpp to file descriptor 3. Returns the exit status:
+// kVdbReaderUsage when the arguments or fd 3 are not what bccvol gives it (the program
+// prints vdb_reader_usage() then: the library does not talk to the terminal).
+constexpr int kVdbReaderUsage = 2;
 int vdb_reader_main(int argc, char** argv);
+std::string vdb_reader_usage();
 
 }  // namespace bcc

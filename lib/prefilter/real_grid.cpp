@@ -20,6 +20,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <utility>
 #include <new>
 #include <thread>
 #include <sys/stat.h>
@@ -90,6 +91,14 @@ struct Fftw<float> {
 // (/etc/fftw/wisdom, /etc/fftw/wisdomf: Debian's fftw-wisdom tool writes them), then the
 // user's file that measure_fft() adds to. ESTIMATE planning takes a measured plan from
 // wisdom where one matches, at no planning cost.
+std::mutex g_wisdom_warnings_mutex;
+std::vector<std::string> g_wisdom_warnings;
+
+void wisdom_warning(const std::string& line) {
+    std::lock_guard<std::mutex> lock(g_wisdom_warnings_mutex);
+    g_wisdom_warnings.push_back(line);
+}
+
 template <class T>
 struct PlanCache {
     using F = Fftw<T>;
@@ -108,13 +117,12 @@ struct PlanCache {
         try {
             text = read_small_file(path, kMaxWisdomBytes, "FFTW wisdom");
         } catch (const Error& e) {
-            std::fprintf(stderr, "bccvol: ignored FFTW wisdom: %s\n", echo(e.what(), 400).c_str());
+            wisdom_warning("ignored FFTW wisdom: " + echo(e.what(), 400));
             return;
         }
         if (!import_fft_wisdom_text(std::is_same_v<T, float> ? Precision::Single : Precision::Double, text))
-            std::fprintf(stderr, "bccvol: ignored '%s': expected FFTW %s-precision wisdom (delete it, or remake it "
-                                 "with prefilter --fft-plan measure)\n",
-                         echo(path, 400).c_str(), F::name);
+            wisdom_warning("ignored '" + echo(path, 400) + "': expected FFTW " + F::name +
+                           "-precision wisdom (delete it, or remake it with prefilter --fft-plan measure)");
     }
     ~PlanCache() {
         for (auto& entry : plans) F::destroy(entry.second);
@@ -330,7 +338,7 @@ std::string measure_fft(const std::array<int, 3>& d, const T* samples) {
         if (!F::export_wisdom(out.path().c_str())) throw Error("cannot write '" + out.path() + "'");
         out.commit();
     } catch (const Error& e) {
-        std::fprintf(stderr, "bccvol: warning: FFTW wisdom not saved: %s\n", e.what());
+        wisdom_warning(std::string("FFTW wisdom not saved: ") + e.what());
         return "";
     }
     return path;
@@ -368,5 +376,10 @@ template class RealGridT<double>;
 template class RealGridT<float>;
 template void cc_filter<double>(RealGrid&, const CcRowFilterT<double>&, Progress&);
 template void cc_filter<float>(RealGridF&, const CcRowFilterT<float>&, Progress&);
+
+std::vector<std::string> take_fft_wisdom_warnings() {
+    std::lock_guard<std::mutex> lock(g_wisdom_warnings_mutex);
+    return std::exchange(g_wisdom_warnings, {});
+}
 
 }  // namespace bcc

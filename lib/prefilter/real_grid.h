@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 #include <type_traits>
 
 namespace bcc {
@@ -82,7 +83,7 @@ class Progress;
 // samples a grid will be given, whose alignment the plan is keyed by, or nullptr for in
 // place) with FFTW_MEASURE on scratch arrays, which takes seconds to minutes once per size
 // on a machine, and writes all wisdom of that precision to the user's file (atomically).
-// Returns that file, or "" when it could not be saved (warned on stderr).
+// Returns that file, or "" when it could not be saved (a warning, below).
 // The user's file: $XDG_CACHE_HOME/bccvol/fftw-wisdom-double|single ($HOME/.cache without
 // XDG_CACHE_HOME); "" when neither is an absolute path.
 std::string fft_wisdom_path(Precision p);
@@ -90,6 +91,10 @@ std::string fft_wisdom_path(Precision p);
 // text: whether FFTW took `text` as wisdom of precision p. Also the wisdom fuzzer's entry.
 constexpr std::uint64_t kMaxWisdomBytes = 4 << 20;
 bool import_fft_wisdom_text(Precision p, const std::string& text);
+// What the wisdom handling could not do and went on without (a damaged or unreadable wisdom
+// file ignored, wisdom not saved), one line each, oldest first; taking them empties the list.
+// The library does not print: the CLI writes them as `bccvol: warning:` lines.
+std::vector<std::string> take_fft_wisdom_warnings();
 template <class T>
 std::string measure_fft(const std::array<int, 3>& dims, const T* samples);
 // The scratch bytes measure_fft holds while it plans.
