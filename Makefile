@@ -47,8 +47,9 @@ test: build
 # only what the tests run. Any report fails the test that caused it.
 SANITIZE_BUILD ?= build-asan
 # Excluded, with the reasons in docs/testing.md ("Sanitizers"): the paper scripts end to end, the interop
-# tools, the Python module, a configure, and the one test that needs operator new to throw (ASan's never does).
-SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|python\.|build\.configure_clean|vdb: a damaged length field)
+# tools, the Python module, a configure, the one test that needs operator new to throw (ASan's never does)
+# and the one that starts bccvol under a 100 MB address-space limit (ASan's shadow memory needs terabytes).
+SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|python\.|build\.configure_clean|vdb: a damaged length field|hostile environment: an address-space limit)
 # Run with ASan and UBSan but without leak detection (docs/DESIGN.md §8): Mesa made to fail
 # leaks in a driver it has already dlclose()d by exit, so no suppression can name it.
 SANITIZE_NO_LEAKS ?= ^(cli options: a Mesa that crashes|plan times a rendered frame)
