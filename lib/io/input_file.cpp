@@ -1,8 +1,8 @@
 #include <io/input_file.h>
+#include <io/gzip_stream.h>
 #include <util/error.h>
 
 #include <fcntl.h>
-#include <zlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -101,32 +101,10 @@ bool read_bounded_line(std::FILE* f, std::string& line, std::size_t most, const 
 
 std::uint64_t gzip_length_upto(std::FILE* f, std::uint64_t most) {
     const long at = std::ftell(f);
-    z_stream z{};
-    if (at < 0 || inflateInit2(&z, 15 + 32) != Z_OK) return 0;
-    std::vector<unsigned char> in(1 << 18), out(1 << 20);
+    if (at < 0) return 0;
     std::uint64_t total = 0;
-    bool stream_end = false;
-    while (total < most) {
-        if (z.avail_in == 0) {
-            z.avail_in = uInt(std::fread(in.data(), 1, in.size(), f));
-            z.next_in = in.data();
-            if (z.avail_in == 0) break;
-        }
-        if (stream_end) {
-            inflateReset(&z);
-            stream_end = false;
-        }
-        z.next_out = out.data();
-        z.avail_out = uInt(out.size());
-        const uInt in_before = z.avail_in;
-        const int rc = inflate(&z, Z_NO_FLUSH);
-        const std::size_t n = out.size() - z.avail_out;
-        total += n;
-        if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR) break;
-        if (n == 0 && z.avail_in == in_before && rc != Z_STREAM_END) break;
-        if (rc == Z_STREAM_END) stream_end = true;
-    }
-    inflateEnd(&z);
+    // Damaged data end the count: the reader then reports the damage where it meets it.
+    inflate_gzip(f, [&](const unsigned char*, std::size_t n) { return (total += n) < most; });
     std::clearerr(f);
     std::fseek(f, at, SEEK_SET);
     return std::min(total, most);

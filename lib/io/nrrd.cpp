@@ -1,5 +1,6 @@
 #include <io/nrrd.h>
 #include <io/atomic_file.h>
+#include <io/gzip_stream.h>
 #include <io/input_file.h>
 #include <io/vdb_guard.h>
 #include <util/echo.h>
@@ -424,37 +425,18 @@ void read_raw_data(std::FILE* f, const Layout& l, SampleDecoder& dec, std::uint6
 
 // Byte skip with gzip applies to the decompressed stream (as in teem).
 void read_gzip_data(std::FILE* f, const Layout& l, SampleDecoder& dec, const std::string& data_name) {
-    z_stream z{};
-    if (inflateInit2(&z, 15 + 32) != Z_OK) throw Error(data_name + ": cannot start gzip decompression");
-    std::unique_ptr<z_stream, int (*)(z_stream*)> guard(&z, &inflateEnd);
-    std::vector<unsigned char> in(1 << 18), out(1 << 20);
     std::uint64_t to_skip = std::uint64_t(l.byte_skip);
-    bool stream_end = false;
-    while (!dec.done()) {
-        if (z.avail_in == 0) {
-            z.avail_in = uInt(std::fread(in.data(), 1, in.size(), f));
-            z.next_in = in.data();
-            if (z.avail_in == 0) break;  // compressed data ended early
-        }
-        if (stream_end) {  // concatenated gzip members form one stream
-            inflateReset(&z);
-            stream_end = false;
-        }
-        z.next_out = out.data();
-        z.avail_out = uInt(out.size());
-        const uInt in_before = z.avail_in;
-        const int rc = inflate(&z, Z_NO_FLUSH);
-        if (rc != Z_OK && rc != Z_STREAM_END && rc != Z_BUF_ERROR)
-            throw Error(data_name + ": expected gzip-compressed data, found corrupt data (zlib: " +
-                        (z.msg ? z.msg : zError(rc)) + ")");
-        std::size_t n = out.size() - z.avail_out;
-        if (n == 0 && z.avail_in == in_before && rc != Z_STREAM_END)  // no progress with input left: never ends
+    if (!dec.done()) {
+        const InflateResult r = inflate_gzip(f, [&](const unsigned char* p, std::size_t n) {
+            const std::size_t skipped = std::size_t(std::min<std::uint64_t>(to_skip, n));
+            to_skip -= skipped;
+            dec.feed(p + skipped, n - skipped);
+            return !dec.done();
+        });
+        if (r.end == InflateEnd::Corrupt)
+            throw Error(data_name + ": expected gzip-compressed data, found corrupt data (zlib: " + r.message + ")");
+        if (r.end == InflateEnd::Stuck)
             throw Error(data_name + ": expected gzip-compressed data, found data zlib cannot continue");
-        const unsigned char* p = out.data();
-        const std::size_t skipped = std::size_t(std::min<std::uint64_t>(to_skip, n));
-        to_skip -= skipped;
-        dec.feed(p + skipped, n - skipped);
-        if (rc == Z_STREAM_END) stream_end = true;
     }
     if (!dec.done()) throw Error(dec.truncation_message(data_name));
 }
