@@ -145,7 +145,7 @@ add_test(NAME docs.kernel_table COMMAND ${CMAKE_SOURCE_DIR}/tests/test_kernel_ta
 # Interop (issue 10): files bccvol writes, read by vdb_print, teem-unu and exrheader; Teem's
 # NRRDs read by bccvol. Skipped (77) only when the tool is missing (make deps installs it) or,
 # for exrheader, when no GL context can be made.
-foreach(check vdb_print unu exrheader teem_nrrd)
+foreach(check vdb_print unu unu_bcc exrheader teem_nrrd)
   add_test(NAME interop.${check} COMMAND ${CMAKE_SOURCE_DIR}/tests/test_interop.py $<TARGET_FILE_DIR:bccvol> ${check})
   set_tests_properties(interop.${check} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()

@@ -258,18 +258,18 @@ TEST_CASE("cli: a non-finite input's hint names an option of that command, and f
     }
 }
 
-TEST_CASE("cli: output names follow the format table, case-insensitively, and a bcc volume to NRRD fails first", "[cli]") {
+TEST_CASE("cli: output names follow the format table, case-insensitively, and a bcc volume to NIfTI fails first", "[cli]") {
     TempDir t;
     // Refused before the input is even read (it does not exist), so before any work.
-    Run r = bccvol(t, "resample " + t / "missing.vdb --lattice bcc --size 4x4x8 -o " + t / "x.nrrd");
+    Run r = bccvol(t, "resample " + t / "missing.vdb --lattice bcc --size 4x4x8 -o " + t / "x.nii.gz");
     CHECK(r.code == 2);
-    CHECK_THAT(r.err, Catch::Contains("NRRD cannot hold bcc") && Catch::Contains("expected a .vdb file name"));
+    CHECK_THAT(r.err, Catch::Contains("NIfTI cannot hold bcc") && Catch::Contains("expected a .vdb or .nrrd file name"));
     CHECK(lines(r.err) == 1);
     REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 4x4x8 -q -o " + t / "b.vdb").code == 0);
-    r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quintic -q -o " + t / "q.nrrd");
+    r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quintic -q -o " + t / "q.nii.gz");
     CHECK(r.code == 2);
-    CHECK_THAT(r.err, Catch::Contains("NRRD cannot hold bcc"));
-    CHECK(!t.has("q.nrrd"));
+    CHECK_THAT(r.err, Catch::Contains("NIfTI cannot hold bcc"));
+    CHECK(!t.has("q.nii.gz"));
     // Upper-case names write the format they name.
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 5 -q -o " + t / "C.NRRD").code == 0);
     CHECK(slurp(t / "C.NRRD").rfind("NRRD000", 0) == 0);

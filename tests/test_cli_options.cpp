@@ -107,13 +107,13 @@ TEST_CASE("cli options: non-finite and out-of-range numbers are refused with the
 TEST_CASE("cli options: usage checks come before the work", "[cli][options]") {
     TempDir t;
     // Before the search, which takes seconds even for a loose target (check_refusals: < 2 s).
-    // Before the volume is computed: a bcc volume to NRRD, at a size that takes a while.
+    // Before the volume is computed: a bcc volume to NIfTI, at a size that takes a while.
     check_refusals(t,
                    {
                        {"plan --target-error 1e-2 --samples 2000 --image 0x0 -q", "--image: expected WxH (or N) with 1 <= W, H <= 4096, given '0x0'"},
                        {"plan --target-error 1e-2 --samples 2000 --gl bogus -q", "unknown GL backend 'bogus' (expected auto, egl or osmesa)"},
                        {"plan --target-error 1e-2 --reference x.nrrd --resample-kernel bogus -q", "unknown kernel 'bogus'"},
-                       {"resample --function ml --lattice bcc --size 400x400x800 -q -o " + t / "x.nrrd", "NRRD cannot hold bcc"},
+                       {"resample --function ml --lattice bcc --size 400x400x800 -q -o " + t / "x.nii.gz", "NIfTI cannot hold bcc"},
                    },
                    {});
 }

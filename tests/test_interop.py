@@ -6,6 +6,8 @@ Teem writes is read by bccvol (one check per ctest test, interop.NAME).
              boxes and counts, transforms, and every bccvol:* key with its value
   unu        teem-unu head / save / minmax (teem-apps) on an NRRD bccvol wrote: sizes, space
              directions and origin as Teem parses them, the key/value lines, min and max
+  unu_bcc    the same on a BCC NRRD (uint8, gzip): the cosets as the fourth axis, coset 1 sliced
+             out by unu slice, and Teem's own re-save read back by bccvol sample for sample
   exrheader  exrheader (openexr) on EXR images bccvol render wrote: channel names, types, size
   teem_nrrd  NRRDs Teem wrote (unu make, save -e gzip, flip, resample) read by bccvol with the
              sizes, spacing, box and samples Teem gives them
@@ -215,6 +217,40 @@ def check_nrrd(bccvol, tmp):
           f"unu minmax {mm}, bccvol info min {info['min']!r} max {info['max']!r}")
 
 
+def check_nrrd_bcc(bccvol, tmp):
+    require("teem-unu", "teem-apps")
+    t = lambda name: os.path.join(tmp, name)
+    bccvol("resample", "--function", "ml", "--lattice", "bcc", "--size", "8x6x10", "--pad", "1",
+           "--output-type", "uint8", "--compress", "-o", t("b.nrrd"), "--quiet")
+    info = bccvol.info(t("b.nrrd"))
+    check(info["lattice"] == "bcc" and info["size"] == "8x6x10" and info["pad"] == 1,
+          f"bccvol info of its own BCC NRRD: {info['lattice']} {info['size']} pad {info['pad']}")
+    fields, kv = parse_nrrd_header(run("teem-unu", "head", t("b.nrrd")))
+    check(fields["dimension"] == "4" and fields["sizes"].split() == ["10", "8", "7", "2"],
+          f"unu head: dimension {fields['dimension']} sizes {fields['sizes']}, expected 4 and 10 8 7 2")
+    check(kv.get("bccvol_lattice") == "bcc" and fields["space directions"].split()[-1] == "none",
+          f"unu head: bccvol_lattice {kv.get('bccvol_lattice')!r}, directions {fields['space directions']}")
+    step = [info["step_x"], info["step_y"], info["step_z"]]  # the doubled grid's: a coset's is twice
+    d = vectors(fields["space directions"])
+    check(all(close(d[a][b], 2 * step[a] if a == b else 0, 1e-12) for a in range(3) for b in range(3)),
+          f"unu head: space directions {d}, expected coset steps {[2 * s for s in step]}")
+    mm = dict(line.split(": ", 1) for line in run("teem-unu", "minmax", t("b.nrrd")).splitlines() if ": " in line)
+    check(float(mm["min"]) == info["min"] and float(mm["max"]) == info["max"] and info["min"] < info["max"],
+          f"unu minmax {mm}, bccvol info min {info['min']!r} max {info['max']!r}")
+    # Teem decodes the whole gzip stream: its raw re-save holds coset 0 then coset 1, and slicing
+    # the fourth axis at 1 gives coset 1's bytes.
+    run("teem-unu", "save", "-i", t("b.nrrd"), "-f", "nrrd", "-e", "raw", "-o", t("raw.nrrd"))
+    run("teem-unu", "slice", "-a", "3", "-p", "1", "-i", t("b.nrrd"), "-o", t("c1.nrrd"))
+    data = lambda p: open(p, "rb").read().split(b"\n\n", 1)[1]
+    whole, c1 = data(t("raw.nrrd")), data(t("c1.nrrd"))
+    check(len(whole) == 2 * 10 * 8 * 7 and whole[len(whole) // 2:] == c1,
+          f"unu slice -a 3 -p 1: {len(c1)} bytes, expected the second half of the {len(whole)} unu save wrote")
+    # bccvol reads the file Teem wrote (its own header, the key/values kept) as the same volume.
+    again = bccvol.info(t("raw.nrrd"))
+    check(all(again[k] == info[k] for k in ("lattice", "size", "pad", "box", "min", "max", "min_with_pad", "max_with_pad")),
+          f"bccvol info of Teem's re-save: {again}, expected {info}")
+
+
 # ---- exrheader --------------------------------------------------------------------------------
 
 def parse_exrheader(text):
@@ -314,7 +350,7 @@ def check_teem(bccvol, tmp):
     check(all(close(lo[a], o[a], 1e-12) for a in range(3)), f"unu resample origin {o}, bccvol box {info['box']}")
 
 
-CHECKS = {"vdb_print": check_vdb, "unu": check_nrrd, "exrheader": check_exr, "teem_nrrd": check_teem}
+CHECKS = {"vdb_print": check_vdb, "unu": check_nrrd, "unu_bcc": check_nrrd_bcc, "exrheader": check_exr, "teem_nrrd": check_teem}
 
 
 def main():

@@ -422,8 +422,68 @@ TEST_CASE("write_nrrd and read_nrrd round trip", "[io]") {
         CHECK(line.find(':') == line.find(":="));
     }
     CHECK(keys == int(v.meta.size()));
-    CHECK_THROWS_AS(write_nrrd(random_bits_volume(LatticeKind::BCC, "3x3x4", 0, 9), dir / "b.nrrd"), Error);
     CHECK(dir.entries() == 1);
+}
+
+TEST_CASE("BCC NRRD: both cosets bit-exact, uint8 gzip sample-exact, metadata, pad and frame kept", "[io]") {
+    TempDir dir;
+    // Float bits, padding and every metadata string, through raw and gzip.
+    Volume v = random_bits_volume(LatticeKind::BCC, "5x4x6", 2, 9);
+    v.frame.matrix = {{{0, -1.5, 0}, {1.5, 0, 0}, {0, 0, 2}}};  // a rotation and scale: not the box's
+    v.frame.offset = {-90, 125.5, -71.25};
+    v.frame.space = "left-posterior-superior";
+    v.frame.sform_code = 1;
+    for (const bool gz : {false, true}) {
+        INFO("gzip " << gz);
+        WriteOptions o;
+        o.compress = gz;
+        const std::string path = dir / (gz ? "bz.nrrd" : "b.nrrd");
+        write_nrrd(v, path, o);
+        const Volume r = read_volume(path);
+        CHECK(r.spec == v.spec);
+        CHECK(same_bits(r.coset[0], v.coset[0]));
+        CHECK(same_bits(r.coset[1], v.coset[1]));
+        CHECK(r.frame == v.frame);
+        CHECK(r.frame.space == v.frame.space);
+        CHECK(r.frame.sform_code == 1);
+        for (const auto& [key, value] : v.meta)  // bccvol's keys: an NRRD reader keeps only those
+            if (key.rfind("bccvol:", 0) == 0 && key != "bccvol:source") CHECK(r.meta.at(key) == value);
+        CHECK(r.meta.count("bccvol:frame") == 0);  // the frame is Volume::frame, not metadata
+        CHECK(r.meta.count("bccvol:lattice") == 0);
+    }
+    // uint8 samples (a scan's levels) come back as the very values, and gzip makes them small.
+    Volume u = v;
+    std::mt19937 rng(3);
+    for (int c = 0; c < 2; ++c)
+        for (float& x : u.coset[c]) x = float(rng() % 40 + (c ? 100 : 0));  // the cosets differ
+    u.meta["bccvol:coefficients"] = "samples";
+    WriteOptions o;
+    o.type = "uint8";
+    o.compress = true;
+    write_volume(u, dir / "u.nrrd", o);
+    const Volume r = read_volume(dir / "u.nrrd");
+    CHECK(r.coset[0] == u.coset[0]);
+    CHECK(r.coset[1] == u.coset[1]);
+    CHECK(r.stored.type == "uint8");
+    CHECK(std::filesystem::file_size(dir / "u.nrrd") < std::filesystem::file_size(dir / "bz.nrrd"));
+    // An edited header is refused, not misplaced: coset 0's geometry must be the keys' lattice.
+    const std::string text = read_file(dir / "b.nrrd");
+    const auto at = text.find("bccvol_size:=5x4x6");
+    REQUIRE(at != std::string::npos);
+    std::string edited = text;
+    edited.replace(at, 18, "bccvol_size:=5x4x8");
+    write_file(dir / "e.nrrd", edited);
+    CHECK_THAT(message_of([&] { read_volume(dir / "e.nrrd"); }), Catch::Contains("sizes: expected"));
+    edited = text;
+    const auto origin = edited.find("space origin: (");
+    REQUIRE(origin != std::string::npos);
+    edited.insert(edited.find_first_of("0123456789", origin), "9");  // a digit more: another origin
+    write_file(dir / "o.nrrd", edited);
+    CHECK_THAT(message_of([&] { read_volume(dir / "o.nrrd"); }), Catch::Contains("space origin: expected coset 0's"));
+    edited = text;
+    edited.replace(edited.find("dimension: 4"), 12, "dimension: 5");
+    write_file(dir / "d.nrrd", edited);
+    CHECK_THAT(message_of([&] { read_volume(dir / "d.nrrd"); }), Catch::Contains("dimension: expected 3"));
 }
 
 // ---- raw ----

@@ -364,7 +364,7 @@ def test_wrong_lattice_is_an_error_with_the_cli_message(files, loaded, tmp_path)
 
 
 def test_unwritable_name_is_a_value_error_with_the_cli_message(files, tmp_path):
-    bad = tmp_path / "x.nrrd"
+    bad = tmp_path / "x.nii.gz"  # NIfTI holds CC only
     rc, _, msg = cli("resample", "--function", "ml", "--lattice", "bcc", "--size", "4x4x4", "-o", bad, check=False)
     assert rc == 2
     with pytest.raises(ValueError) as e:

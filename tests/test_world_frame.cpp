@@ -151,6 +151,12 @@ TEST_CASE("world frame: resampling onto BCC keeps every sample at its scanner po
     CHECK(worst_misplacement(back) < 1e-3);
     const Volume guarded = read_volume(t / "b.vdb");
     CHECK(guarded.frame == cc.frame);
+    // The BCC NRRD: both cosets where they were (coset 1 placed by the keys, not by NRRD).
+    write_volume(b, t / "b.nrrd");
+    const Volume nrrd = read_volume(t / "b.nrrd");
+    CHECK(nrrd.frame == cc.frame);
+    CHECK(nrrd.spec == b.spec);
+    CHECK(worst_misplacement(nrrd) < 1e-3);
     // And back onto the CC grid: the values of the original, where the original had them.
     Volume again = resample_volume(back, find_kernel("bcc-linear"), cc.spec, true);
     CHECK(again.frame == cc.frame);

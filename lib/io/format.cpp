@@ -63,7 +63,8 @@ const std::vector<VolumeFormat>& volume_formats() {
     static const std::vector<VolumeFormat> formats = {
         {"VDB", {".vdb"}, std::string("\x20\x42\x44\x56\0\0\0\0", 8), read_vdb_file, write_vdb_file, ".vdb",
          {LatticeKind::CC, LatticeKind::BCC}, false, "", nullptr, false, true, true},
-        {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd_file, ".nrrd", {LatticeKind::CC}, false, "",
+        {"NRRD", {".nrrd", ".nhdr"}, "NRRD000", read_nrrd_file, write_nrrd_file, ".nrrd",
+         {LatticeKind::CC, LatticeKind::BCC}, false, "",
          nullptr, false, true, true},
         // Its magic is not at the start. Written by name: .nii.gz compressed, .nii not.
         {"NIfTI", {".nii", ".nii.gz"}, "", read_nifti_file, write_nifti_file, ".nii.gz", {LatticeKind::CC}, false, "",

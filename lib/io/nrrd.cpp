@@ -45,6 +45,12 @@ struct Layout {
     long long line_skip = 0;
     long long byte_skip = 0;  // -1: the data are the last bytes of the file
     WorldFrame frame;         // space as given; an oblique frame's box starts at 0
+    // A BCC file (dimension 4, bccvol_lattice:=bcc): sizes are one coset's stored dims, the
+    // two cosets the fourth, slowest axis; the lattice comes from the keys, and the geometry
+    // fields, coset 0's, are checked against it instead of read (docs/formats.md).
+    bool bcc = false;
+    std::vector<std::array<double, 3>> directions;  // as given, for that check
+    std::optional<std::array<double, 3>> given_origin;
 };
 
 [[noreturn]] void fail(const Header& h, const std::string& what) { throw Error(h.path + ": " + what); }
@@ -322,26 +328,52 @@ Layout parse_layout(const Header& h) {
     Layout l;
     l.type = parse_type(h);
     const std::string& dim = required(h, "dimension", "3");
-    if (dim != "3") fail(h, "dimension: expected 3 (a scalar 3D volume), given " + dim);
+    const auto lattice = h.keyvalues.find(nrrd_key("bccvol:lattice"));
+    l.bcc = dim == "4" && lattice != h.keyvalues.end() && lattice->second == "bcc";
+    if (dim != "3" && !l.bcc)
+        fail(h, "dimension: expected 3 (a scalar 3D volume), or 4 with bccvol_lattice:=bcc (a BCC volume's cosets), given " +
+                    dim);
+    const std::size_t axes = l.bcc ? 4 : 3;
     const std::string& sizes = required(h, "sizes", "256 256 108");
     const auto w = words(sizes);
-    long long n[3] = {0, 0, 0};
-    if (w.size() != 3 || !parse_integer(w[0], n[0]) || !parse_integer(w[1], n[1]) || !parse_integer(w[2], n[2]))
-        fail(h, "sizes: expected 3 integers, given '" + sizes + "'");
+    long long n[4] = {0, 0, 0, 0};
+    bool ok = w.size() == axes;
+    for (std::size_t a = 0; ok && a < axes; ++a) ok = parse_integer(w[a], n[a]);
+    if (!ok) fail(h, "sizes: expected " + std::to_string(axes) + " integers, given '" + sizes + "'");
     for (int a = 0; a < 3; ++a) {
         if (n[a] < 2 || n[a] > 1000000) fail(h, "sizes: expected 2..1000000 per axis, given '" + sizes + "'");
         l.sizes[a] = int(n[a]);
     }
-    parse_geometry(h, l);
+    if (l.bcc && n[3] != 2) fail(h, "sizes: expected 2 cosets on the fourth axis of a BCC volume, given '" + sizes + "'");
+    if (l.bcc) {
+        if (optional_field(h, "spacings")) fail(h, "expected 'space directions' for a BCC volume, given 'spacings'");
+        std::string d = required(h, "space directions", "(2,0,0) (0,2,0) (0,0,2) none");
+        const auto none = d.rfind("none");
+        if (none == std::string::npos || trim(d.substr(none + 4)) != "")
+            fail(h, "space directions: expected 3 vectors and 'none' (the cosets' axis), given '" + d + "'");
+        l.directions = parse_vectors(h, "space directions", d.substr(0, none));
+        if (l.directions.size() != 3) fail(h, "space directions: expected 3 vectors and 'none', given '" + d + "'");
+        if (const std::string* o = optional_field(h, "space origin")) {
+            const auto v = parse_vectors(h, "space origin", *o);
+            if (v.size() != 1) fail(h, "space origin: expected one vector '(x,y,z)', given '" + *o + "'");
+            l.given_origin = v[0];
+        }
+        if (const std::string* sp = optional_field(h, "space")) l.frame.space = *sp;
+    } else {
+        parse_geometry(h, l);
+    }
     // An axis of colour, vectors or a list is not space (issue 17: `kinds: RGB-color domain
-    // domain`, a 2-D colour image, was read as a 3-D volume). Unknown kinds (`???`, `none`) pass.
+    // domain`, a 2-D colour image, was read as a 3-D volume). Unknown kinds (`???`, `none`) pass;
+    // a BCC volume's fourth axis, its cosets, is a list.
     if (const std::string* kinds = optional_field(h, "kinds")) {
         const auto k = words(*kinds);
-        if (k.size() != 3) fail(h, "kinds: expected 3 axis kinds, given " + std::to_string(k.size()));
+        if (k.size() != axes) fail(h, "kinds: expected " + std::to_string(axes) + " axis kinds, given " + std::to_string(k.size()));
         for (int a = 0; a < 3; ++a)
             if (k[a] != "domain" && k[a] != "space" && k[a] != "???" && k[a] != "none")
                 fail(h, "kinds: expected 3 spatial axes (domain or space), given '" + echo(k[a]) + "' on axis " +
                             std::to_string(a) + " (not a scalar 3D volume)");
+        if (l.bcc && k[3] != "list" && k[3] != "???" && k[3] != "none")
+            fail(h, "kinds: expected 'list' (the cosets) on axis 3 of a BCC volume, given '" + echo(k[3]) + "'");
     }
 
     const std::string& enc = required(h, "encoding", "raw");
@@ -522,6 +554,66 @@ void flip_axes(Volume& v, const std::array<bool, 3>& flip) {
     }
 }
 
+const std::string& bcc_key(const Header& h, const char* meta) {
+    const auto it = h.keyvalues.find(nrrd_key(meta));
+    if (it == h.keyvalues.end()) fail(h, std::string("expected the key ") + nrrd_key(meta) + ":= of a BCC volume, found none");
+    return it->second;
+}
+
+// A BCC file's lattice, from its bccvol_size, _box and _pad keys (as a VDB file's metadata
+// gives it), and its frame from bccvol_frame; the file's own sizes and geometry fields must be
+// what they imply for coset 0, so that a reader that knows only NRRD places coset 0 right and
+// an edited header is refused rather than misplaced.
+LatticeSpec bcc_spec(const Header& h, Layout& l, std::map<std::string, std::string>& keys) {
+    LatticeSpec s;
+    long long pad = 0;
+    const std::string& pad_text = bcc_key(h, "bccvol:pad");
+    try {
+        s = parse_lattice_size(LatticeKind::BCC, bcc_key(h, "bccvol:size"), Box::parse(bcc_key(h, "bccvol:box")), 0, false);
+    } catch (const Error& e) {
+        fail(h, std::string("unparsable BCC keys: ") + e.what());
+    }
+    if (!parse_integer(pad_text, pad) || pad < 0 || pad > 64)
+        fail(h, nrrd_key("bccvol:pad") + ": expected 0..64, given '" + pad_text + "'");
+    s.pad = int(pad);
+    if (s.stored_dims() != l.sizes)
+        fail(h, "sizes: expected " + std::to_string(s.stored_dims()[0]) + " " + std::to_string(s.stored_dims()[1]) + " " +
+                    std::to_string(s.stored_dims()[2]) + " 2 for BCC " + s.size_string() + " pad " + pad_text +
+                    ", given " + std::to_string(l.sizes[0]) + " " + std::to_string(l.sizes[1]) + " " +
+                    std::to_string(l.sizes[2]) + " 2");
+    const std::string space = l.frame.space;
+    try {
+        l.frame = take_frame_keys(keys);
+    } catch (const Error& e) {
+        fail(h, e.what());
+    }
+    if (space != l.frame.space)
+        fail(h, "space: expected '" + l.frame.space + "' (" + nrrd_key("bccvol:frame_space") + "), given '" + space + "'");
+    const IndexMap m = index_to_scanner(l.frame, s, 0);
+    Vec3 o = m.origin;
+    double scale = 0;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            o[r] -= s.pad * m.matrix[r][c];
+            scale = std::max(scale, std::fabs(m.matrix[r][c]));
+        }
+    // %.17g both ways: only an edit (or another writer's rounding) differs by more than this.
+    const double tol = 1e-9 * scale;
+    bool same = true;
+    for (int a = 0; a < 3; ++a)
+        for (int r = 0; r < 3; ++r) same = same && std::fabs(l.directions[a][r] - m.matrix[r][a]) <= tol;
+    if (!same) fail(h, "space directions: expected coset 0's index steps of the bccvol_* lattice and frame, given others");
+    if (l.given_origin) {
+        double scale_o = 0;
+        for (int r = 0; r < 3; ++r) scale_o = std::max(scale_o, std::fabs(o[r]));
+        for (int r = 0; r < 3; ++r)
+            if (std::fabs((*l.given_origin)[r] - o[r]) > tol + 1e-12 * scale_o)
+                fail(h, "space origin: expected coset 0's first stored sample of the bccvol_* lattice and frame, given another");
+    }
+    validate_spec(s);
+    return s;
+}
+
 // The reader over an open header: `hsize` bytes from position 0. `in_memory`: the header came
 // from bytes (the fuzzer's entry point), so a detached data file is refused after its checks.
 Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& path, bool in_memory) {
@@ -543,7 +635,13 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
     skip_lines(f, l.line_skip, data_name);
     const long long here = ftello(f);
     const std::uint64_t avail = here < 0 || std::uint64_t(here) > size ? 0 : size - std::uint64_t(here);
-    const std::uint64_t count = std::uint64_t(l.sizes[0]) * std::uint64_t(l.sizes[1]) * std::uint64_t(l.sizes[2]);
+    std::map<std::string, std::string> keys;  // the bccvol:* pairs, as Volume::meta names them
+    for (const auto& [key, value] : h.keyvalues)
+        if (auto meta = meta_key(key)) keys[*meta] = value;
+    LatticeSpec bcc;
+    if (l.bcc) bcc = bcc_spec(h, l, keys);
+    const std::uint64_t count =
+        std::uint64_t(l.sizes[0]) * std::uint64_t(l.sizes[1]) * std::uint64_t(l.sizes[2]) * (l.bcc ? 2 : 1);
     // Too short for ascii samples: count what is there (no allocation; it cannot be enough), so
     // the message says how many were found, as it does for a file that runs out while reading.
     if (l.encoding == Encoding::Ascii && 2 * count - 1 > avail) read_ascii_data(f, count, nullptr, data_name);
@@ -562,22 +660,35 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
     }
 
     // Allocate only once the header is known good and the file can hold what it declares.
-    const auto flip = make_directions_positive(l);
-    Volume v = make_cc_volume(l.sizes, l.spacing, l.origin, path);
-    if (l.encoding == Encoding::Ascii) {
-        read_ascii_data(f, count, v.coset[0].data(), data_name);
+    const auto flip = l.bcc ? std::array<bool, 3>{false, false, false} : make_directions_positive(l);
+    Volume v;
+    std::vector<float> samples;
+    if (l.bcc) {
+        samples.resize(count);  // both cosets, split below
+        v.spec = bcc;
     } else {
-        SampleDecoder dec(l.type, l.big_endian, v.coset[0].data(), count);
+        v = make_cc_volume(l.sizes, l.spacing, l.origin, path);
+    }
+    float* out = l.bcc ? samples.data() : v.coset[0].data();
+    if (l.encoding == Encoding::Ascii) {
+        read_ascii_data(f, count, out, data_name);
+    } else {
+        SampleDecoder dec(l.type, l.big_endian, out, count);
         if (l.encoding == Encoding::Raw) read_raw_data(f, l, dec, size, data_name);
         else read_gzip_data(f, l, dec, data_name);
     }
+    if (l.bcc) {
+        v.coset[1].assign(samples.begin() + std::ptrdiff_t(count / 2), samples.end());
+        samples.resize(count / 2);
+        samples.shrink_to_fit();
+        v.coset[0] = std::move(samples);
+    }
     flip_axes(v, flip);
     // A volume's own lattice, size, pad and box are never metadata (docs/DESIGN.md §3): keys
-    // claiming them are the file's forgery and dropped (issue 17).
-    for (const auto& [key, value] : h.keyvalues)
-        if (auto meta = meta_key(key);
-            meta && *meta != "bccvol:lattice" && *meta != "bccvol:size" && *meta != "bccvol:pad" && *meta != "bccvol:box")
-            v.meta[*meta] = value;
+    // claiming them are the file's forgery and dropped (issue 17), and a BCC file's were read.
+    for (const auto& [key, value] : keys)
+        if (key != "bccvol:lattice" && key != "bccvol:size" && key != "bccvol:pad" && key != "bccvol:box")
+            v.meta[key] = value;
     check_metadata_size(v.meta, path, 1);
     v.frame = l.frame;
     try {
@@ -607,7 +718,8 @@ Volume read_nrrd_bytes(const void* data, std::size_t size, const std::string& na
 namespace {
 
 // The header's geometry: each stored axis's step and the position of stored sample 0 in the
-// frame's space (named by a `space` line when it has one), oblique or not.
+// frame's space (named by a `space` line when it has one), oblique or not; of coset 0 for BCC,
+// whose fourth axis (the cosets) has no direction.
 std::string geometry_lines(const Volume& v) {
     const IndexMap m = index_to_scanner(v.frame, v.spec, 0);
     const int p = v.spec.pad;
@@ -621,6 +733,7 @@ std::string geometry_lines(const Volume& v) {
         std::snprintf(buf, sizeof buf, " (%.17g,%.17g,%.17g)", m.matrix[0][c], m.matrix[1][c], m.matrix[2][c]);
         s += buf;
     }
+    if (v.spec.kind == LatticeKind::BCC) s += " none";
     std::snprintf(buf, sizeof buf, "\nspace origin: (%.17g,%.17g,%.17g)\n", o[0], o[1], o[2]);
     return s + buf;
 }
@@ -635,26 +748,41 @@ const char* nrrd_type(const WriteOptions& o) {
 }  // namespace
 
 std::uint64_t write_nrrd(const Volume& v, const std::string& path, const WriteOptions& o) {
-    if (v.spec.kind != LatticeKind::CC)
-        throw Error(path + ": NRRD output expected a cc volume, given " + std::string(to_string(v.spec.kind)) +
-                    " (write BCC volumes as .vdb)");
+    const bool bcc = v.spec.kind == LatticeKind::BCC;
+    validate_spec(v.spec);
+    check_metadata_size(v.meta, "cannot write '" + path + "'");  // what the readers would refuse
     WriteOptions enc = o;
     enc.slope = enc.inter = 0;  // NRRD has no scaling: integer samples are the values
     std::uint64_t clamped = 0;
-    const std::vector<unsigned char> data = encode_samples(v.coset[0], enc, clamped);
+    std::vector<unsigned char> data = encode_samples(v.coset[0], enc, clamped);
+    if (bcc) {  // coset 1 after coset 0: one gzip stream of both (docs/formats.md)
+        const std::vector<unsigned char> second = encode_samples(v.coset[1], enc, clamped);
+        data.insert(data.end(), second.begin(), second.end());
+    }
     AtomicFile out(path);
     FilePtr f(std::fopen(out.path().c_str(), "wb"), &std::fclose);
     if (!f) throw Error("cannot write '" + path + "': " + std::strerror(errno));
 
     const auto d = v.spec.stored_dims();
     char buf[512];
-    std::string head = std::string("NRRD0005\n# written by bccvol\ntype: ") + nrrd_type(enc) + "\ndimension: 3\n";
-    std::snprintf(buf, sizeof buf, "sizes: %d %d %d\n", d[0], d[1], d[2]);
+    std::string head = std::string("NRRD0005\n# written by bccvol\ntype: ") + nrrd_type(enc) + "\ndimension: " +
+                       (bcc ? "4" : "3") + "\n";
+    std::snprintf(buf, sizeof buf, "sizes: %d %d %d%s\n", d[0], d[1], d[2], bcc ? " 2" : "");
     head += buf;
+    if (bcc) head += "kinds: space space space list\n";
     head += geometry_lines(v);
     head += std::string("encoding: ") + (o.compress ? "gzip" : "raw") + "\nendian: little\n";
     std::map<std::string, std::string> keys = v.meta;
-    put_code_keys(v.frame, keys);
+    if (bcc) {  // the lattice, as a VDB file's metadata gives it, and the whole frame
+        for (const char* k : {"bccvol:lattice", "bccvol:size", "bccvol:box", "bccvol:pad"}) keys.erase(k);
+        keys["bccvol:lattice"] = "bcc";
+        keys["bccvol:size"] = v.spec.size_string();
+        keys["bccvol:box"] = v.spec.box.to_string();
+        keys["bccvol:pad"] = std::to_string(v.spec.pad);
+        put_frame_keys(v.frame, keys);
+    } else {
+        put_code_keys(v.frame, keys);
+    }
     for (const auto& [key, value] : keys) head += escape(nrrd_key(key)) + ":=" + escape(value) + "\n";
     head += "\n";
 
