@@ -1,4 +1,4 @@
-// bccvol prefilter IN --kernel K [--method fft] [--epsilon E] [--lambda L] [--boundary clamp|periodic|mirror]
+// bccvol prefilter IN --kernel K [--method fft] [--epsilon E] [--lambda L] [--boundary reflect|clamp|periodic|mirror]
 //                  [--precision double|single] [--force] [--report [--json]] [--quiet] -o OUT.vdb
 // bccvol prefilter IN --kernel K --method quasi [--filter NAME] [--force] [--report [--json]] -o OUT.vdb
 #include "commands.h"
@@ -21,7 +21,7 @@ namespace {
 
 struct PrefilterArgs {
     VolumeInput input{VolumeUse::Prefilter};
-    std::string kernel, boundary = to_string(Boundary::Clamp), output, method = "fft", filter, precision, fft_plan;
+    std::string kernel, boundary = to_string(PrefilterOptions{}.boundary), output, method = "fft", filter, precision, fft_plan;
     double epsilon = 0, lambda = 0;
     bool epsilon_given = false, lambda_given = false, boundary_given = false;
     bool report = false, json = false, quiet = false;
@@ -145,10 +145,11 @@ void add_prefilter(CLI::App& app) {
                       ->check(real_in(0, Bound::Closed, 1, Bound::Closed, "G(0)^2 = 1"));
     auto* boundary =
         s->add_option("--boundary", a->boundary,
-                      "clamp (the samples extended past each face by their edge value before the FFT, so the "
+                      "reflect (the samples extended past each face by their mirror image before the FFT, so the "
                       "periodic seam falls outside the data; the output keeps the coefficients beyond the faces that "
-                      "reconstruction reads as padding), periodic (the FFT over the stored samples as they are, "
-                      "each face wrapping into the opposite one: the paper's), or mirror (recursive, cc-tricubic)")
+                      "reconstruction reads as padding), clamp (the same, extended by each coset's edge value), "
+                      "periodic (the FFT over the stored samples as they are, each face wrapping into the opposite "
+                      "one: the paper's), or mirror (recursive, cc-tricubic)")
             ->capture_default_str();
     s->add_option("--precision", a->precision,
                   "double or single: the FFT's real type (default: the kernel's prefilter_precision in `bccvol "

@@ -484,7 +484,7 @@ box (default the source's); pad; noise (Gaussian sigma) with its seed.
 `bccvol prefilter` in process: a new Volume holding `kernel`'s coefficients for the samples.
 
 method 'fft' (generalized interpolation; epsilon: lift G by epsilon G(0), default the
-kernel's default_epsilon; lambda_: the Tikhonov term; boundary 'clamp' (default: the samples extended past the faces), 'periodic' or 'mirror';
+kernel's default_epsilon; lambda_: the Tikhonov term; boundary 'reflect' (default: the samples mirrored past the faces), 'clamp' (extended by the edge value), 'periodic' or 'mirror';
 precision 'double' or 'single', default the kernel's prefilter_precision; fft_plan
 'estimate' or 'measure') or 'quasi' (filter: one of the kernel's quasi_filters). The
 statistics (min_G, condition, noise_gain, ...) are recorded in the result's meta;

@@ -528,7 +528,7 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     CHECK(q.meta.at("bccvol:coefficients") == "bcc-quintic");
     CHECK(q.meta.at("bccvol:epsilon") == "0");
     CHECK(q.meta.at("bccvol:lambda") == "0");
-    CHECK(q.meta.at("bccvol:boundary") == "clamp");  // the default
+    CHECK(q.meta.at("bccvol:boundary") == "reflect");  // the default
     CHECK(q.meta.at("bccvol:source") == "function:ml");
     CHECK_THAT(q.meta.at("bccvol:command"), Catch::Contains("prefilter"));
     for (const char* key : {"bccvol:min_G", "bccvol:max_G", "bccvol:condition"}) CHECK(std::atof(q.meta.at(key).c_str()) > 0);
@@ -654,7 +654,7 @@ TEST_CASE("cli prefilter refusals: one line, the right exit code, nothing writte
         {"prefilter " + b + " --kernel bcc-quintic --epsilon -0.1" + out, 2, "--epsilon: expected a finite number >= 0"},
         {"prefilter " + b + " --kernel bcc-quintic --lambda -1" + out, 2, "--lambda: expected a finite number >= 0"},
         {"prefilter " + b + " --kernel bcc-quintic --boundary mirror" + out, 2, "expected --kernel cc-tricubic"},
-        {"prefilter " + b + " --kernel bcc-quintic --boundary wrap" + out, 2, "expected clamp, periodic or mirror"},
+        {"prefilter " + b + " --kernel bcc-quintic --boundary wrap" + out, 2, "expected reflect, clamp, periodic or mirror"},
         {"prefilter " + b + " --kernel bcc-quintic", 2, "--output is required"},
         {"prefilter " + b + " --kernel bcc-quintic --report" + out, 2, "--report writes nothing"},
         {"prefilter " + b + " --kernel bcc-quintic --json" + out, 2, "--json goes with --report"},

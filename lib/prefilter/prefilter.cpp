@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <limits>
 #include <type_traits>
 
@@ -23,6 +24,7 @@ const char* to_string(Boundary b) {
     switch (b) {
         case Boundary::Mirror: return "mirror";
         case Boundary::Periodic: return "periodic";
+        case Boundary::Reflect: return "reflect";
         default: return "clamp";
     }
 }
@@ -36,11 +38,14 @@ Method parse_method(const std::string& s) {
 }
 
 Boundary parse_boundary(const std::string& s) {
+    if (s == "reflect") return Boundary::Reflect;
     if (s == "clamp") return Boundary::Clamp;
     if (s == "periodic") return Boundary::Periodic;
     if (s == "mirror") return Boundary::Mirror;
-    throw UsageError("unknown boundary '" + s + "' (expected clamp, periodic or mirror)");
+    throw UsageError("unknown boundary '" + s + "' (expected reflect, clamp, periodic or mirror)");
 }
+
+bool extends_samples(Boundary b) { return b == Boundary::Reflect || b == Boundary::Clamp; }
 
 int coefficient_reach(const Kernel& k) {
     const double per_coset = k.lattice == LatticeKind::BCC ? 2.0 : 1.0;
@@ -49,11 +54,12 @@ int coefficient_reach(const Kernel& k) {
 
 int prefilter_extension(const Kernel& k) { return coefficient_reach(k) + 8; }
 
-Volume extended(const Volume& src, int extra) {
-    // Clamped, not reflected through the edge (2 f(e) - f(e + t), which continues a linear
-    // trend): on the CT head a cut through bone at the bottom face reflected into values
-    // 390 HU below the scan's minimum, and the round trip's RMSE grew 5% (docs/results/
-    // 2026-12-25-faces.md).
+Volume extended(const Volume& src, int extra, Boundary how) {
+    // Mirrored (an even extension: values the data hold, never beyond their range), not
+    // reflected through the edge (2 f(e) - f(e + t), which continues a linear trend): on the CT
+    // head a cut through bone at the bottom face went that way to values 390 HU below the
+    // scan's minimum, and the round trip's RMSE grew 5% (docs/results/2026-12-25-faces.md).
+    if (!extends_samples(how)) throw Error(std::string("extended: expected reflect or clamp, given ") + to_string(how));
     LatticeSpec s = src.spec;
     s.pad += extra;
     Volume out(s);
@@ -62,12 +68,29 @@ Volume extended(const Volume& src, int extra) {
     out.stored = src.stored;
     const auto d = s.stored_dims();
     const int p = s.pad;
+    const bool mirror = how == Boundary::Reflect;
+    const bool bcc = s.kind == LatticeKind::BCC;
+    const int m = bcc ? 2 : 1, sp = src.spec.pad;
+    const auto cd = src.spec.coset_dims();
     for (int c = 0; c < s.coset_count(); ++c) {
         const CosetView v = src.view(c);
+        const int off = bcc ? c : 0;
+        // Index i of coset c on axis a is doubled-grid coordinate m i + c; reflected about the
+        // outermost planes lo and hi of either coset (period 2 (hi - lo)), its parity, and so
+        // its coset, stays. Clamp: the view clamps per coset.
+        auto reflect = [&](int i, int a) {
+            if (!mirror) return i;
+            const int lo = -m * sp, hi = m * (cd[a] - 1 + sp) + (bcc ? 1 : 0), period = 2 * (hi - lo);
+            if (period == 0) return lo;  // one CC sample across: it is the whole axis
+            int r = ((m * i + off - lo) % period + period) % period;
+            if (r > hi - lo) r = period - r;
+            return (lo + r - off) / m;
+        };
         tbb::parallel_for(tbb::blocked_range<int>(-p, d[2] - p), [&](const tbb::blocked_range<int>& r) {
             for (int k = r.begin(); k != r.end(); ++k)
                 for (int j = -p; j < d[1] - p; ++j)
-                    for (int i = -p; i < d[0] - p; ++i) out.at(c, i, j, k) = float(v(i, j, k));
+                    for (int i = -p; i < d[0] - p; ++i)
+                        out.at(c, i, j, k) = float(v(reflect(i, 0), reflect(j, 1), reflect(k, 2)));
         });
     }
     return out;
@@ -216,9 +239,9 @@ void apply_sheared(const Kernel& k, const SpectrumStats& st, const PrefilterOpti
 
 template <class T>
 SpectrumStats prefilter_grids(const Kernel& k, std::vector<RealGridT<T>>& cosets, const PrefilterOptions& o) {
-    if (o.boundary == Boundary::Clamp)
+    if (extends_samples(o.boundary))
         throw Error("prefilter: the grid core filters the grids as given, expected Boundary::Periodic or Mirror "
-                    "(the Volume overload extends them for Boundary::Clamp)");
+                    "(the Volume overload extends them for Boundary::Reflect and Clamp)");
     const int expected = k.lattice == LatticeKind::BCC ? 2 : 1;
     if (int(cosets.size()) != expected)
         throw Error(std::string("prefilter: kernel '") + k.name + "' expects " + std::to_string(expected) +
@@ -286,7 +309,7 @@ void validate(const Kernel& k, const PrefilterOptions& o) {
     if (o.method == Method::Quasi) {
         quasi_filter_for(k, o.filter);  // throws for a kernel without it
         // The quasi filter clamps past the edge by its nature (§5): the default boundary only.
-        if (o.epsilon != 0 || o.lambda != 0 || o.boundary != Boundary::Clamp)
+        if (o.epsilon != 0 || o.lambda != 0 || o.boundary != PrefilterOptions{}.boundary)
             throw UsageError("--method quasi is a fixed local filter; --epsilon, --lambda and --boundary go with "
                              "--method fft");
         return;
@@ -299,7 +322,7 @@ void validate(const Kernel& k, const PrefilterOptions& o) {
     if (o.boundary == Boundary::Mirror && !k.mirror_boundary)
         throw UsageError("--boundary mirror: the recursive filter is the cubic B-spline's; expected --kernel " +
                          mirror_kernels() + ", given " + std::string(k.name) +
-                         " (the default, clamp, keeps the faces for every kernel)");
+                         " (the default, reflect, keeps the faces for every kernel)");
     if (o.boundary == Boundary::Mirror && (o.epsilon > 0 || o.lambda > 0))
         throw UsageError("--boundary mirror is the exact recursive inverse; expected --epsilon 0 and --lambda 0");
 }
@@ -320,7 +343,7 @@ SpectrumStats spectrum_stats(const Kernel& k, const std::array<int, 3>& dims, co
     SpectrumStats st;
     std::array<int, 3> freqs = dims;  // coset frequencies per axis
     for (int a = 0; a < 3; ++a) {
-        if (o.boundary == Boundary::Clamp) freqs[a] = dims[a] + 2 * prefilter_extension(k);
+        if (extends_samples(o.boundary)) freqs[a] = dims[a] + 2 * prefilter_extension(k);
         if (o.boundary == Boundary::Mirror) freqs[a] = std::max(1, 2 * (dims[a] - 1));
         st.period[a] = k.lattice == LatticeKind::BCC ? 2 * freqs[a] : freqs[a];
     }
@@ -373,25 +396,25 @@ SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const P
 
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     check_lattice(k, v.spec, "the volume");
-    if (o.boundary == Boundary::Clamp && o.method == Method::Fft) {
+    if (extends_samples(o.boundary) && o.method == Method::Fft) {
         // Refuse on the options, the spectrum and the memory while v is still whole.
         require_admissible(k, spectrum_stats(k, v.spec.stored_dims(), o), o);
         LatticeSpec ext = v.spec;
         ext.pad += prefilter_extension(k);
         const double per_sample = prefilter_bytes_per_sample(o.precision);
         require_memory(per_sample * double(ext.stored_count()), "prefilter " + v.spec.size_string(),
-                       num(per_sample, "%.1f") + " B a sample of the clamped extension: the float volume and its " +
+                       num(per_sample, "%.1f") + " B a sample of the extension past the faces: the float volume and its " +
                            to_string(o.precision) + " working copy");
-        // The periodic filter over the clamped extension, then only the padding the box's
+        // The periodic filter over the extension, then only the padding the box's
         // reconstruction reads: the seam and its decay stay outside the data.
         const int keep = std::max(v.spec.pad, coefficient_reach(k));
-        Volume w = extended(v, prefilter_extension(k));
+        Volume w = extended(v, prefilter_extension(k), o.boundary);
         v = Volume();  // the extension replaces it: one float volume held, not two
         PrefilterOptions periodic = o;
         periodic.boundary = Boundary::Periodic;
         const SpectrumStats st = prefilter(w, k, periodic);
         v = cropped(w, keep);
-        v.meta["bccvol:boundary"] = to_string(Boundary::Clamp);
+        v.meta["bccvol:boundary"] = to_string(o.boundary);
         return st;
     }
     // Fail on the options and the spectrum before the working copy is allocated.

@@ -1,12 +1,12 @@
 #pragma once
 // Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; docs/DESIGN.md §5): the
 // coefficients c with sum_k c_k K(x_j - k) = f_j at every stored sample, padding included,
-// so that reconstructing c with K interpolates f. By default (Boundary::Clamp) the samples
-// are first extended past every face by their edge value, so that the periodic FFT's seam
+// so that reconstructing c with K interpolates f. By default (Boundary::Reflect) the samples
+// are first extended past every face by their mirror image, so that the periodic FFT's seam
 // (C = F / G with the lattice's DFT) falls outside the data instead of wrapping each face
-// into the opposite one; Boundary::Periodic is the paper's filter over the stored array as
-// it is (with --pad the wrap-around error lands in the pad); Boundary::Mirror, for the cubic
-// B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
+// into the opposite one (Boundary::Clamp extends by the edge value instead); Boundary::Periodic
+// is the paper's filter over the stored array as it is (with --pad the wrap-around error lands
+// in the pad); Boundary::Mirror, for the cubic B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
 // the kernel's default is its registry trait).
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
@@ -18,21 +18,29 @@
 
 namespace bcc {
 
-enum class Boundary { Clamp, Periodic, Mirror };
+enum class Boundary { Clamp, Periodic, Mirror, Reflect };
 const char* to_string(Boundary b);
-Boundary parse_boundary(const std::string& s);  // "clamp" | "periodic" | "mirror", else UsageError
+// "reflect" | "clamp" | "periodic" | "mirror", else UsageError
+Boundary parse_boundary(const std::string& s);
+// Reflect and Clamp: the Volume overload extends the samples past the faces before the FFT.
+bool extends_samples(Boundary b);
 
-// Boundary::Clamp: samples of the working copy beyond the stored ones on every side, per
-// coset, clamped to the edge (docs/DESIGN.md §2): the kernel's support in coset samples, so
-// that reconstructing at a stored sample never reaches the clamp, plus 8 for the seam, whose
-// effect on the coefficients decays geometrically (for the cubic B-spline by 0.268 a sample,
-// 2.6e-5 after 8). resample's in-run prefilter extends by the same.
+// Reflect and Clamp: samples of the working copy beyond the stored ones on every side
+// (docs/DESIGN.md §2): the kernel's support in coset samples, so that reconstructing at a
+// stored sample never reaches the extension's end, plus 8 for the seam, whose effect on the
+// coefficients decays geometrically (for the cubic B-spline by 0.268 a sample, 2.6e-5 after
+// 8). resample's in-run prefilter extends by the same.
 int prefilter_extension(const Kernel& k);
-// The padding Boundary::Clamp keeps of that extension (at least the volume's own): the
+// The padding Reflect and Clamp keep of that extension (at least the volume's own): the
 // coefficients that reconstruction anywhere in the box reads, the support in coset samples.
 int coefficient_reach(const Kernel& k);
-// v with `extra` more samples of padding on every side, clamped to its edge per coset.
-Volume extended(const Volume& v, int extra);
+// v with `extra` more samples of padding on every side. Reflect: whole-sample symmetric about
+// the outermost lattice plane on each side, the doubled grid's for BCC (one coset's face, the
+// other's half a coset step inside), so that both cosets continue one field; Clamp: each
+// coset's edge value, which on BCC puts a step of the normal gradient between the cosets
+// beyond a face, at the coset-alternating frequency the B-splines' spectra nearly vanish at
+// (docs/results/2026-12-25-faces2.md).
+Volume extended(const Volume& v, int extra, Boundary how = Boundary::Reflect);
 
 // fft: generalized interpolation, below (the default). quasi: one pass of a short filter
 // for the kernels whose registry row names one (quasi.h); epsilon, lambda and the boundary
@@ -47,7 +55,7 @@ Method parse_method(const std::string& s);  // else UsageError
 struct PrefilterOptions {
     double epsilon = 0;
     double lambda = 0;
-    Boundary boundary = Boundary::Clamp;
+    Boundary boundary = Boundary::Reflect;
     bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
     Method method = Method::Fft;
     const char* filter = "";  // quasi: one of the kernel's quasi_filters (quasi_filter.h); "" = its default
@@ -73,7 +81,7 @@ Precision default_precision(const Kernel& k);
 void validate(const Kernel& k, const PrefilterOptions& o);
 
 // The spectrum of the problem the prefilter solves, over all its frequencies: periodic,
-// the stored dims (BCC: doubled grid, twice the coset dims); clamp, those dims extended by
+// the stored dims (BCC: doubled grid, twice the coset dims); reflect and clamp, those dims extended by
 // prefilter_extension on every side; mirror, the period 2(n-1) of the whole-sample
 // symmetric extension. Frequencies are integers modulo `period`.
 struct SpectrumStats {
@@ -100,15 +108,15 @@ void require_admissible(const Kernel& k, const SpectrumStats& s, const Prefilter
 
 // The core, in the grids' precision (double or float; o.precision is not read): cosets[c]
 // holds coset c's stored samples (x fastest, padding included) and is overwritten by its
-// coefficients. Periodic or mirror over the grids as given: Boundary::Clamp, which grows
-// the array, is the Volume overload's (an Error here). Throws before any work when the options are invalid or the spectrum has a
+// coefficients. Periodic or mirror over the grids as given: Reflect and Clamp, which grow
+// the array, are the Volume overload's (an Error here). Throws before any work when the options are invalid or the spectrum has a
 // zero that nothing stabilizes. The FFT method only (this, spectrum_stats and the Volume
 // overload refuse Method::Quasi: quasi.h). G and the stabilized inverse are computed in
 // double either way; only the transforms and the working copy are in the grids' type.
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGrid>& cosets, const PrefilterOptions& o);
 SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const PrefilterOptions& o);
 
-// The float volume in place, through the core in o.precision; with Boundary::Clamp the
+// The float volume in place, through the core in o.precision; with Reflect or Clamp the
 // result keeps max(pad, coefficient_reach(k)) samples of padding, the coefficients beyond
 // the faces that reconstruction in the box reads (so the faces interpolate exactly). Records
 // bccvol:coefficients

@@ -80,8 +80,8 @@ Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, c
         PrefilterOptions po;
         po.epsilon = default_epsilon(k);
         po.quiet = o.quiet;
-        // The clamp boundary, extended here and kept whole: a padded target reads beyond the
-        // coefficients the library's Boundary::Clamp would keep.
+        // The default boundary (reflect), extended here and kept whole: a padded target reads beyond the
+        // coefficients the library's Boundary::Reflect would keep.
         po.boundary = Boundary::Periodic;
         src = extended(src, prefilter_extension(k));
         prefilter(src, k, po);
