@@ -481,6 +481,13 @@ TEST_CASE("BCC NRRD: both cosets bit-exact, uint8 gzip sample-exact, metadata, p
     write_file(dir / "o.nrrd", edited);
     CHECK_THAT(message_of([&] { read_volume(dir / "o.nrrd"); }), Catch::Contains("space origin: expected coset 0's"));
     edited = text;
+    const auto dirs = edited.find("space directions: (");
+    REQUIRE(dirs != std::string::npos);
+    edited.insert(edited.find_first_of("123456789", dirs), "2");
+    write_file(dir / "s.nrrd", edited);
+    CHECK_THAT(message_of([&] { read_volume(dir / "s.nrrd"); }),
+               Catch::Contains("space directions: expected coset 0's index steps") && Catch::Contains(", given ("));
+    edited = text;
     edited.replace(edited.find("dimension: 4"), 12, "dimension: 5");
     write_file(dir / "d.nrrd", edited);
     CHECK_THAT(message_of([&] { read_volume(dir / "d.nrrd"); }), Catch::Contains("dimension: expected 3"));

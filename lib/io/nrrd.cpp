@@ -599,16 +599,25 @@ LatticeSpec bcc_spec(const Header& h, Layout& l, std::map<std::string, std::stri
         }
     // %.17g both ways: only an edit (or another writer's rounding) differs by more than this.
     const double tol = 1e-9 * scale;
-    bool same = true;
+    auto vec = [](double x, double y, double z) {
+        char b[96];
+        std::snprintf(b, sizeof b, "(%.9g,%.9g,%.9g)", x, y, z);
+        return std::string(b);
+    };
     for (int a = 0; a < 3; ++a)
-        for (int r = 0; r < 3; ++r) same = same && std::fabs(l.directions[a][r] - m.matrix[r][a]) <= tol;
-    if (!same) fail(h, "space directions: expected coset 0's index steps of the bccvol_* lattice and frame, given others");
+        for (int r = 0; r < 3; ++r)
+            if (std::fabs(l.directions[a][r] - m.matrix[r][a]) > tol)
+                fail(h, "space directions: expected coset 0's index steps of the bccvol_* lattice and frame, " +
+                            vec(m.matrix[0][a], m.matrix[1][a], m.matrix[2][a]) + " on axis " + std::to_string(a) +
+                            ", given " + vec(l.directions[a][0], l.directions[a][1], l.directions[a][2]));
     if (l.given_origin) {
+        const auto& g = *l.given_origin;
         double scale_o = 0;
         for (int r = 0; r < 3; ++r) scale_o = std::max(scale_o, std::fabs(o[r]));
         for (int r = 0; r < 3; ++r)
-            if (std::fabs((*l.given_origin)[r] - o[r]) > tol + 1e-12 * scale_o)
-                fail(h, "space origin: expected coset 0's first stored sample of the bccvol_* lattice and frame, given another");
+            if (std::fabs(g[r] - o[r]) > tol + 1e-12 * scale_o)
+                fail(h, "space origin: expected coset 0's first stored sample of the bccvol_* lattice and frame, " +
+                            vec(o[0], o[1], o[2]) + ", given " + vec(g[0], g[1], g[2]));
     }
     validate_spec(s);
     return s;
