@@ -38,8 +38,8 @@ int coefficient_reach(const Kernel& k);
 // the outermost lattice plane on each side, the doubled grid's for BCC (one coset's face, the
 // other's half a coset step inside), so that both cosets continue one field; Clamp: each
 // coset's edge value, which on BCC puts a step of the normal gradient between the cosets
-// beyond a face, at the coset-alternating frequency the B-splines' spectra nearly vanish at
-// (docs/results/2026-12-25-faces2.md).
+// beyond a face, at the coset-alternating frequency, where BCC spectra are smallest (the
+// quintic's min |G| = 0.2: a gain of 5) or vanish (docs/results/2026-12-25-faces2.md).
 Volume extended(const Volume& v, int extra, Boundary how = Boundary::Reflect);
 
 // fft: generalized interpolation, below (the default). quasi: one pass of a short filter
