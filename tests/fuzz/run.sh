@@ -23,8 +23,16 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 limits=(-timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=1024 -detect_leaks=1)
 
 # The first frame of a reproducer's report that is neither the sanitizer nor libstdc++.
+# An out-of-memory by resident size (-rss_limit_mb) reports libFuzzer's own live buffers,
+# not the frames that grew; run once more with a higher resident limit so that the first
+# single allocation over -malloc_limit_mb names where the growth was (OpenVDB's topology
+# reader, in the cases seen).
 first_frame() {
-  "$build/bccvol-fuzz-vdb" "${limits[@]}" "$1" 2>&1 | grep -E '^ +#[0-9]+ ' |
+  local run=("${limits[@]}")
+  if "$build/bccvol-fuzz-vdb" "${limits[@]}" "$1" 2>&1 | grep -q 'out-of-memory (used: '; then
+    run=("${limits[@]/-rss_limit_mb=*/-rss_limit_mb=6144}")
+  fi
+  "$build/bccvol-fuzz-vdb" "${run[@]}" "$1" 2>&1 | grep -E '^ +#[0-9]+ ' |
     grep -vE ' in (operator new|operator delete|malloc|calloc|realloc|free|__asan|__sanitizer|__interceptor|__cxa|abort|raise|fuzzer::|std::|__gnu_cxx::|__libc|__GI_)' |
     grep -vE '\((/usr/lib/llvm|/lib/x86_64-linux-gnu/libstdc|/lib/x86_64-linux-gnu/libc\.)' | head -1
 }
