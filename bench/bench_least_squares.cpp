@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
         Volume out = least_squares_separable(scan, k, target, lo, hi, nullptr, lambda, &report);
         const double cpu = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-        out.meta["bccvol:coefficients"] = k.name;
+        out.holds = Holds::coefficients(k.name, UnknownMethod{});
         out.meta["bccvol:source"] = "least squares for " + std::string(k.name) + " (exact separable solve) of " + scan_path;
         write_volume(out, out_path);
         JsonObject j;

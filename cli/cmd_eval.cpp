@@ -167,7 +167,7 @@ void add_timing(Report& o, const EvalResult& r) {
 Report eval_report(const EvalArgs& a, const Volume& v, const Kernel& k, const Function& f, const EvalPlan& p,
                    const EvalResult& r, const GlInfo* gl) {
     Report o = head_report(a, v, k, p.opt.form);
-    o.add("function", f.name).add("coefficients", v.coefficients());
+    o.add("function", f.name).add("coefficients", v.holds.name());
     o.add("samples", (unsigned long long)r.samples).add("seed", (unsigned long long)p.opt.seed);
     o.line("{kernel} on {lattice} {size} (pad {pad}, {coefficients}), {form}-form, {backend} backend, function {function}");
     if (gl) {
@@ -190,7 +190,7 @@ Report reference_report(const EvalArgs& a, const Volume& v, const Kernel& k, con
                         const ReferenceResult& r) {
     const bool subset = r.stats.samples < r.eligible;
     Report o = head_report(a, v, k, p.opt.form);
-    o.add("reference", a.reference).add("coefficients", v.coefficients());
+    o.add("reference", a.reference).add("coefficients", v.holds.name());
     o.add("points", (unsigned long long)r.stats.samples).add("eligible_points", (unsigned long long)r.eligible);
     if (subset) o.add("seed", (unsigned long long)p.opt.seed);
     o.add("margin", r.margin).add("margin_default", r.default_margin);

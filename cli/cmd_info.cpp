@@ -5,6 +5,7 @@
 #include "report.h"
 
 #include <io/format.h>
+#include <io/holds_keys.h>
 #include <io/volume_file.h>
 #include <util/echo.h>
 #include <util/error.h>
@@ -101,13 +102,17 @@ Report volume_report(const std::string& file, const Volume& v) {
     r.add("pad", s.pad).add("box", s.box.to_string());
     r.add("step_x", h[0]).add("step_y", h[1]).add("step_z", h[2]);
     r.add("min", inside.lo).add("max", inside.hi).add("min_with_pad", all.lo).add("max_with_pad", all.hi);
-    r.add("nonfinite", all.nonfinite).add("coefficients", v.coefficients());
+    r.add("nonfinite", all.nonfinite).add("coefficients", v.holds.name());
     // The file's keys after bccvol's own fields, never over them (issue 17: a file's `lattice`
     // or `min` came after ours in the JSON, and a JSON reader took the file's).
     static const std::set<std::string> own{"file", "lattice", "size", "samples", "stored", "pad", "box", "step_x",
                                            "step_y", "step_z", "min", "max", "min_with_pad", "max_with_pad",
                                            "nonfinite", "coefficients"};
-    for (const auto& [key, val] : v.meta)
+    // What the volume holds as the keys a file stores it under (docs/formats.md), so the JSON
+    // says what the file says.
+    std::map<std::string, std::string> keys = v.meta;
+    put_holds_keys(v.holds, keys);
+    for (const auto& [key, val] : keys)
         if (!own.count(key)) r.add(key, val);
     // Text lines quote metadata escaped: a newline in a file's value cannot forge a line.
     for (const char* key : {"source", "command", "version"}) {
@@ -129,12 +134,12 @@ Report volume_report(const std::string& file, const Volume& v) {
     r.line("  value range   [{min:%.9g}, {max:%.9g}] inside, [{min_with_pad:%.9g}, {max_with_pad:%.9g}] with pad");
     if (all.nonfinite) r.line("  non-finite    {nonfinite} samples");
     // fft | quasi:<filter>, and the FFT's precision: "(fft, single precision)" (docs/DESIGN.md §3)
-    const auto method = v.meta.find("bccvol:prefilter_method");
-    const auto precision = v.meta.find("bccvol:prefilter_precision");
-    if (method == v.meta.end()) r.line("  coefficients  {coefficients}");
+    const auto method = keys.find("bccvol:prefilter_method");
+    const auto precision = keys.find("bccvol:prefilter_precision");
+    if (method == keys.end()) r.line("  coefficients  {coefficients}");
     else
         r.text("text_method", echo(method->second, 200) +
-                                  (precision == v.meta.end() ? "" : ", " + echo(precision->second, 200) + " precision"))
+                                  (precision == keys.end() ? "" : ", " + echo(precision->second, 200) + " precision"))
             .line("  coefficients  {coefficients} ({text_method})");
     r.line("  source        {text_source}");
     // How resample made the samples from a volume (absent for functions and older files).

@@ -104,9 +104,7 @@ void run(const PrefilterArgs& a) {
     if (k.interpolating) {
         if (!a.quiet) std::fprintf(stderr, "%s interpolates already; no prefilter needed\n", k.name);
         if (a.output.empty()) return;
-        v.meta["bccvol:coefficients"] = "samples";
-        v.meta.erase("bccvol:prefilter_method");
-        v.meta.erase("bccvol:prefilter_precision");
+        v.holds = Holds::samples();  // whole: nothing of an earlier prefilter survives
         write_output(v, a.output, a.quiet);
         return;
     }

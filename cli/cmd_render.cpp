@@ -164,7 +164,7 @@ Report render_report(const RenderArgs& a, const Volume& v, const KernelVariant& 
                      const Rendered& r, const GlInfo& gl) {
     Report o;
     o.add("kernel", kv.kernel.name).add("lattice", to_string(v.spec.kind)).add("size", v.spec.size_string());
-    o.add("pad", v.spec.pad).add("coefficients", v.coefficients()).add("form", to_string(kv.form));
+    o.add("pad", v.spec.pad).add("coefficients", v.holds.name()).add("form", to_string(kv.form));
     o.add("fetch", to_string(kv.fetch)).add("variant", to_string(kv)).add("width", s.width).add("height", s.height);
     s.transfer ? o.add("tf", a.tf) : o.add("iso", s.iso);
     o.add("step", s.step).add("step_world", world_step(v.spec, s.step)).add("gradient_step", s.gradient_step);

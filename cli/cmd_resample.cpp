@@ -92,7 +92,7 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
 // default cc-tricubic).
 const Kernel& like_kernel(const ResampleArgs& a, const Volume& src) {
     if (a.kernel_opt->count()) return find_kernel(a.kernel);
-    if (src.coefficients() != "samples") return find_kernel(src.coefficients());
+    if (!src.holds.is_samples()) return find_kernel(src.holds.kernel);
     for (const Kernel& k : kernels())
         if (k.lattice == src.spec.kind && !k.interpolating) return k;
     return find_kernel(a.kernel);
@@ -203,7 +203,6 @@ void run(const ResampleArgs& a) {
         // limit could still overflow, and no file gets an Inf it was not asked for.
         if (!a.input.allow_nonfinite) check_finite(out, a.output, "--noise " + number_text(a.noise) + " took samples past the float range");
     }
-    if (!a.least_squares()) out.meta["bccvol:coefficients"] = "samples";
     const std::uint64_t clamped = write_output(out, a.output, wo, a.quiet);
     if (clamped)  // reported even with --quiet: values were changed
         std::fprintf(stderr, "bccvol: warning: %s: %llu samples clamped to the %s range\n", a.output.c_str(),

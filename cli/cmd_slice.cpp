@@ -117,7 +117,7 @@ void run(const SliceArgs& a) {
         ComparisonText t;
         t.title[0] = "reference";
         // 9b and 9c of the paper differ only here: say which coefficients are reconstructed.
-        t.title[1] = std::string(k.name) + (v.coefficients() == "samples" ? ", samples" : ", prefiltered");
+        t.title[1] = std::string(k.name) + (v.holds.is_samples() ? ", samples" : ", prefiltered");
         t.title[2] = "error: recon - ref";
         t.caption = std::string(axis_name(axis)) + " = " + short_number(g.position) + "   RMSE " +
                     short_number(s.rmse) + "   max " + short_number(s.max_abs);

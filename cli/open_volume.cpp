@@ -72,8 +72,8 @@ Volume open_volume(const VolumeInput& in, const Kernel& k) {
     }
     if (!in.allow_nonfinite) check_finite(v, in.path, nonfinite_hint(in.use));
     if (in.use == VolumeUse::Reconstruct) check_coefficients(v, k, in.path, in.force);
-    if (in.use == VolumeUse::Prefilter && v.coefficients() != "samples" && !in.force)
-        throw Error("'" + in.path + "' holds coefficients for '" + v.coefficients() +
+    if (in.use == VolumeUse::Prefilter && !v.holds.is_samples() && !in.force)
+        throw Error("'" + in.path + "' holds coefficients for '" + v.holds.name() +
                     "', expected samples (use --force to prefilter them as samples)");
     return v;
 }

@@ -146,7 +146,7 @@ VolumePtr resample(const pyb::object& source, const std::string& lattice, const 
         add_white_noise(out->v, noise, seed);
         if (!allow_nonfinite) check_finite(out->v, "the resampled volume", "--noise " + num(noise) + " took samples past the float range");
     }
-    out->v.meta["bccvol:coefficients"] = "samples";
+    out->v.holds = Holds::samples();
     out->name = "the resampled volume";
     stamp_provenance(out->v);
     return out;
@@ -186,8 +186,8 @@ PrefilterOptions prefilter_options(const Kernel& k, const std::string& method, c
 void check_prefilter_input(const PyVolume& p, const Kernel& k, bool force) {
     check_lattice(k, p.v.spec, "'" + p.name + "'");
     check_finite(p.v, p.name, "the prefilter would spread a NaN or Inf over every coefficient");
-    if (p.v.coefficients() != "samples" && !force)
-        throw Error("'" + p.name + "' holds coefficients for '" + p.v.coefficients() +
+    if (!p.v.holds.is_samples() && !force)
+        throw Error("'" + p.name + "' holds coefficients for '" + p.v.holds.name() +
                     "', expected samples (use --force to prefilter them as samples)");
 }
 
@@ -205,9 +205,7 @@ VolumePtr prefilter(const PyVolume& p, const std::string& kernel, const std::str
         if (o.method == Method::Quasi) {
             quasi_prefilter(out->v, k, filter, true);
         } else if (k.interpolating) {  // as the CLI: the samples are the coefficients already
-            out->v.meta["bccvol:coefficients"] = "samples";
-            out->v.meta.erase("bccvol:prefilter_method");
-            out->v.meta.erase("bccvol:prefilter_precision");
+            out->v.holds = Holds::samples();
         } else {
             bcc::prefilter(out->v, k, o);
         }
@@ -312,7 +310,7 @@ pyb::dict eval(const PyVolume& p, const std::string& kernel, const std::optional
             res = eval_reference(p.v, k, r, o);
         }
         d["reference"] = ref->name;
-        d["coefficients"] = p.v.coefficients();
+        d["coefficients"] = p.v.holds.name();
         d["points"] = res->stats.samples;
         d["eligible_points"] = res->eligible;
         if (res->stats.samples < res->eligible) d["seed"] = seed;
@@ -344,7 +342,7 @@ pyb::dict eval(const PyVolume& p, const std::string& kernel, const std::optional
         r = eval_cpu(p.v, k, fn, o);
     }
     d["function"] = fn.name;
-    d["coefficients"] = p.v.coefficients();
+    d["coefficients"] = p.v.holds.name();
     d["samples"] = r.samples;
     d["seed"] = seed;
     add_stats(d, r);

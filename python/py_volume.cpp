@@ -6,6 +6,7 @@
 
 #include <bccvol_version.h>
 #include <io/format.h>
+#include <io/holds_keys.h>
 #include <io/raw.h>
 #include <io/volume_file.h>
 #include <util/error.h>
@@ -35,6 +36,19 @@ void stamp_provenance(Volume& v) {
 }
 
 namespace {
+
+// Python sees what a volume holds as the file's keys (docs/formats.md), one dict with the
+// provenance, as before the state was a type; assigning them parses them as a reader does.
+std::map<std::string, std::string> file_meta(const Volume& v) {
+    std::map<std::string, std::string> m = v.meta;
+    put_holds_keys(v.holds, m);
+    return m;
+}
+
+void set_meta(Volume& v, std::map<std::string, std::string> m) {
+    v.holds = take_holds_keys(m);
+    v.meta = std::move(m);
+}
 
 pyb::tuple vec3(const Vec3& x) { return pyb::make_tuple(x[0], x[1], x[2]); }
 
@@ -133,8 +147,9 @@ VolumePtr from_numpy(const pyb::object& data, const pyb::object& spacing, const 
     p->v = Volume(spec);  // validate_spec: the shape, the box, the memory budget, as for a file
     for (int c = 0; c < spec.coset_count(); ++c)
         std::memcpy(p->v.coset[c].data(), cosets[c].data(), p->v.coset[c].size() * sizeof(float));
-    if (!meta.is_none()) p->v.meta = meta.cast<std::map<std::string, std::string>>();
-    p->v.meta["bccvol:coefficients"] = coefficients;
+    if (!meta.is_none()) set_meta(p->v, meta.cast<std::map<std::string, std::string>>());
+    if (coefficients != p->v.holds.name())  // the argument says what the values are; meta's method would not describe them
+        p->v.holds = coefficients == "samples" ? Holds::samples() : Holds::coefficients(coefficients, UnknownMethod{});
     if (!allow_nonfinite) check_finite(p->v, name);
     return p;
 }
@@ -208,11 +223,11 @@ samples are: 'samples', or the kernel whose coefficients they are.
                                "shape of each coset array, padding included")
         .def_property_readonly("sample_count", [](const PyVolume& p) { return p.v.spec.sample_count(); },
                                "samples inside the box (CC nx ny nz, BCC nx ny nz)")
-        .def_property_readonly("coefficients", [](const PyVolume& p) { return p.v.coefficients(); },
+        .def_property_readonly("coefficients", [](const PyVolume& p) { return p.v.holds.name(); },
                                "'samples', or the kernel whose coefficients the volume holds")
-        .def_property("meta", [](const PyVolume& p) { return p.v.meta; },
-                      [](PyVolume& p, const std::map<std::string, std::string>& m) { p.v.meta = m; },
-                      "provenance and coefficient state (a copy; assign a dict to replace it)")
+        .def_property("meta", [](const PyVolume& p) { return file_meta(p.v); },
+                      [](PyVolume& p, const std::map<std::string, std::string>& m) { set_meta(p.v, m); },
+                      "provenance and coefficient state as the file's keys (a copy; assign a dict to replace it)")
         .def_property_readonly("name", [](const PyVolume& p) { return p.name; }, "the path read, or from_numpy's name: what messages call it")
         // The world frame (h/frame, issue 20) will be exposed here as a property `frame`, next to box and steps.
         .def("coset", &coset_array, "c"_a = 0, "Coset c (0 primary, 1 BCC secondary) as a float32 [i, j, k] view, no copy.")
@@ -248,7 +263,7 @@ interpreter's argv). ValueError when no format writes that name or holds this la
 )doc")
         .def("__repr__", [](const PyVolume& p) {
             return "<bccvol.Volume " + std::string(to_string(p.v.spec.kind)) + " " + p.v.spec.size_string() + " pad " +
-                   std::to_string(p.v.spec.pad) + ", " + p.v.coefficients() + ", box " + p.v.spec.box.to_string() + ">";
+                   std::to_string(p.v.spec.pad) + ", " + p.v.holds.name() + ", box " + p.v.spec.box.to_string() + ">";
         });
 
     m.def("read", &read, "path"_a, pyb::kw_only(), "dims"_a = "", "type"_a = "", "spacing"_a = "", "endian"_a = "little",

@@ -5,6 +5,7 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <io/vdb_file.h>
 #include <kernels/box_spline.h>
 #include <kernels/kernel.h>
@@ -620,8 +621,8 @@ TEST_CASE("prefilter bcc-quartic: refused at epsilon 0, the registry's default e
     const test::Run r = test::bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-quartic -q -o " + t / "q.vdb");
     REQUIRE(r.code == 0);
     const Volume q = read_vdb(t / "q.vdb");
-    CHECK(q.meta.at("bccvol:coefficients") == "bcc-quartic");
-    CHECK(q.meta.at("bccvol:epsilon") == "0.01");
+    CHECK(holds_keys(q.holds).at("bccvol:coefficients") == "bcc-quartic");
+    CHECK(holds_keys(q.holds).at("bccvol:epsilon") == "0.01");
 }
 
 TEST_CASE("box splines: every knot family the registry names is one, and no other is", "[kernels][box-spline]") {

@@ -3,6 +3,7 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <io/format.h>
 #include <io/vdb_file.h>
 #include <prefilter/quasi.h>
@@ -397,9 +398,9 @@ TEST_CASE("cli: prefilter --method quasi end to end: the library's coefficients,
     REQUIRE(r.code == 0);
     CHECK_THAT(r.err, Catch::Contains("bcc-quintic coefficients by quasi-interpolation (n8)"));
     const Volume q = read_vdb(t / "q.vdb");
-    CHECK(q.coefficients() == "bcc-quintic");
-    CHECK(q.meta.at("bccvol:prefilter_method") == "quasi:n8");
-    CHECK(q.meta.count("bccvol:epsilon") == 0);
+    CHECK(q.holds.name() == "bcc-quintic");
+    CHECK(holds_keys(q.holds).at("bccvol:prefilter_method") == "quasi:n8");
+    CHECK(holds_keys(q.holds).count("bccvol:epsilon") == 0);
     Volume lib = read_vdb(t / "s.vdb");
     quasi_prefilter(lib, find_kernel("bcc-quintic"), "");
     CHECK(q.coset[0] == lib.coset[0]);  // the CLI is the library
@@ -422,10 +423,10 @@ TEST_CASE("cli: prefilter --method quasi end to end: the library's coefficients,
     CHECK(r.code == 1);
     CHECK_THAT(r.err, Catch::Contains("holds coefficients for 'bcc-quintic'"));
     REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic --method quasi --filter n6 -q -o " + t / "q6.vdb").code == 0);
-    CHECK(read_vdb(t / "q6.vdb").meta.at("bccvol:prefilter_method") == "quasi:n6");
+    CHECK(holds_keys(read_vdb(t / "q6.vdb").holds).at("bccvol:prefilter_method") == "quasi:n6");
     // The FFT path records its method too.
     REQUIRE(bccvol(t, "prefilter " + t / "s.vdb --kernel bcc-quintic -q -o " + t / "f.vdb").code == 0);
-    CHECK(read_vdb(t / "f.vdb").meta.at("bccvol:prefilter_method") == "fft");
+    CHECK(holds_keys(read_vdb(t / "f.vdb").holds).at("bccvol:prefilter_method") == "fft");
     // info names the FFT's precision too (the kernel's default here).
     CHECK_THAT(bccvol(t, "info " + t / "f.vdb").out,
                Catch::Contains(std::string("coefficients  bcc-quintic (fft, ") +

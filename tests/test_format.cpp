@@ -35,7 +35,7 @@ std::string upper(std::string s) {
 
 Volume sample_volume(LatticeKind k) {
     Volume v = test::random_volume(k, k == LatticeKind::CC ? "5x4x3" : "3x4x6", 1, 7);
-    v.meta["bccvol:coefficients"] = "samples";
+    v.holds = Holds::samples();
     return v;
 }
 

@@ -1,4 +1,5 @@
 // I/O: VDB, NRRD and raw volumes, atomic writes, input checks.
+#include <io/holds_keys.h>
 #include <io/atomic_file.h>
 #include <io/nrrd.h>
 #include <io/raw.h>
@@ -87,7 +88,7 @@ Volume random_bits_volume(LatticeKind kind, const std::string& size, int pad, un
                 std::memcpy(&x, &b, 4);
             } while (!std::isfinite(x));
         }
-    v.meta["bccvol:coefficients"] = "cc-tricubic epsilon=0 lambda=0";
+    v.holds = Holds::coefficients("cc-tricubic epsilon=0 lambda=0", UnknownMethod{});
     v.meta["bccvol:source"] = "function:ml";
     v.meta["bccvol:command"] = "bccvol resample --lattice x 'quoted arg'";
     v.meta["bccvol:version"] = "0.1.0";
@@ -165,7 +166,7 @@ TEST_CASE("vdb_print -m shows the bccvol metadata", "[io]") {
     }
     TempDir dir;
     Volume v = random_bits_volume(LatticeKind::BCC, "3x3x4", 1, 3);
-    v.meta["bccvol:coefficients"] = "bcc-quintic epsilon=0.01";
+    v.holds = Holds::coefficients("bcc-quintic epsilon=0.01", UnknownMethod{});
     write_vdb(v, dir / "m.vdb");
     std::FILE* p = ::popen(("/usr/bin/vdb_print -m '" + (dir / "m.vdb") + "' 2>&1").c_str(), "r");
     REQUIRE(p != nullptr);
@@ -266,8 +267,8 @@ TEST_CASE("NRRD inline raw float", "[io]") {
                                    "encoding: raw\nendian: little\nbccvol_coefficients:=cc-tricubic\n"
                                    "bccvol:epsilon:=0.01\nother:=x\n\n" + floats_le(kRamp));
     const Volume k = read_nrrd(dir / "k.nrrd");
-    CHECK(k.meta.at("bccvol:coefficients") == "cc-tricubic");
-    CHECK(k.meta.at("bccvol:epsilon") == "0.01");
+    CHECK(holds_keys(k.holds).at("bccvol:coefficients") == "cc-tricubic");
+    CHECK(holds_keys(k.holds).at("bccvol:epsilon") == "0.01");
     CHECK(k.meta.count("other") == 0);
     CHECK(k.meta.count("bccvol_coefficients") == 0);
 }
@@ -409,7 +410,7 @@ TEST_CASE("write_nrrd and read_nrrd round trip", "[io]") {
         CHECK(r.spec.box.lo[a] == v.spec.box.lo[a]);
         CHECK(r.spec.box.hi[a] == Approx(v.spec.box.hi[a]).epsilon(1e-14));
     }
-    CHECK(r.meta.at("bccvol:coefficients") == v.meta.at("bccvol:coefficients"));
+    CHECK(holds_keys(r.holds).at("bccvol:coefficients") == holds_keys(v.holds).at("bccvol:coefficients"));
     CHECK(r.meta.at("bccvol:source") == "nrrd:" + (dir / "w.nrrd"));
     // The bccvol keys are bccvol_NAME: no ':' before the ':=', so pynrrd sees one field a key
     // (the one other entry, "note", is written as it is named).
@@ -421,7 +422,7 @@ TEST_CASE("write_nrrd and read_nrrd round trip", "[io]") {
         CHECK((line.rfind("bccvol_", 0) == 0 || line.rfind("note:=", 0) == 0));
         CHECK(line.find(':') == line.find(":="));
     }
-    CHECK(keys == int(v.meta.size()));
+    CHECK(keys == int(v.meta.size() + holds_keys(v.holds).size()));  // provenance, then what it holds
     CHECK_THROWS_AS(write_nrrd(random_bits_volume(LatticeKind::BCC, "3x3x4", 0, 9), dir / "b.nrrd"), Error);
     CHECK(dir.entries() == 1);
 }

@@ -92,7 +92,7 @@ TEST_CASE("least squares: no error larger than point, lowpass, the prefilter or 
                 if (*k.quasi_filters) others.emplace_back("quasi", converted(scan, k, target, Filter::Point, Method::Quasi));
                 for (auto& [what, v] : others) {
                     INFO(what);
-                    v.meta["bccvol:coefficients"] = k.name;
+                    v.holds = Holds::coefficients(k.name, UnknownMethod{});
                     // The float rounding of the coefficients moves the error by 1e-7 relative.
                     CHECK(e <= rmse(v, k, scan, 0.0) * (1 + 1e-5));
                 }

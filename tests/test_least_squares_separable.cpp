@@ -269,7 +269,7 @@ TEST_CASE("least squares separable: applies to cc samples, a cc target and a ten
     }
     const Kernel& k = *tensor_kernels().front();
     Volume coefficients = scan;
-    coefficients.meta["bccvol:coefficients"] = k.name;
+    coefficients.holds = Holds::coefficients(k.name, UnknownMethod{});
     CHECK_FALSE(separable_least_squares_applies(coefficients, k, target, false));
     CHECK_THROWS_AS(least_squares_separable(scan, k, target, {3, 0, 0}, {2, 5, 5}, nullptr, 0, nullptr), Error);
     CHECK_THROWS_AS(least_squares_separable(scan, k, target, {0, 0, 0}, {5, 5, 5}, nullptr, -1.0, nullptr), Error);

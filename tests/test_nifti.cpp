@@ -229,7 +229,7 @@ TEST_CASE("NIfTI: every accepted datatype reads back exactly, NIfTI-1 and -2, pl
                     CHECK(v.spec.box.lo == Vec3{0, 0, 0});
                     CHECK(v.spec.box.hi == Vec3{2 * 0.5, 3 * 2.0, 4 * 1.5});
                     CHECK(v.meta.at("bccvol:source") == "nifti:" + path);
-                    CHECK(v.coefficients() == "samples");
+                    CHECK(v.holds.name() == "samples");
                 }
 }
 

@@ -1,5 +1,6 @@
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <eval/plan.h>
 #include <prefilter/quasi.h>
 #include <resample/resample.h>
@@ -74,7 +75,7 @@ TEST_CASE("plan tries quasi-interpolation exactly for the kernels whose registry
         eo.seed = o.seed;
         CHECK(eval_cpu(v, k, ml, eo).l2_mean == Approx(r.error).epsilon(1e-12));
         const Volume c = candidate_volume(ml, r);
-        CHECK(c.meta.at("bccvol:prefilter_method") == method_string(r));
+        CHECK(holds_keys(c.holds).at("bccvol:prefilter_method") == method_string(r));
         // Compared with the CC counterpart's made coefficients (it has no quasi filter here).
         if (*k.cc_counterpart) {
             int pairs = 0;

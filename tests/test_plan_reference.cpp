@@ -3,6 +3,7 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <eval/plan.h>
 #include <prefilter/prefilter.h>
 #include <resample/resample.h>
@@ -65,8 +66,8 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
             if (t.error <= o.target) CHECK(t.samples >= r.spec.sample_count());
         // Its error is what eval --reference measures on the candidate, made again.
         const Volume v = candidate_volume(src, r);
-        CHECK(v.coefficients() == (r.prefiltered || r.quasi ? std::string(r.kernel->name) : std::string("samples")));
-        if (r.quasi) CHECK(v.meta.at("bccvol:prefilter_method") == method_string(r));
+        CHECK(v.holds.name() == (r.prefiltered || r.quasi ? std::string(r.kernel->name) : std::string("samples")));
+        if (r.quasi) CHECK(holds_keys(v.holds).at("bccvol:prefilter_method") == method_string(r));
         const double again = eval_reference(v, *r.kernel, make_reference(scan, "scan"), scan_points()).rmse;
         CHECK(again == Approx(r.error).epsilon(1e-12));
         // The candidate's samples are what `bccvol resample SCAN --kernel cc-tricubic` makes

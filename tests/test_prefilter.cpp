@@ -3,6 +3,7 @@
 // coset-alternating example, mirror boundaries, and the CLI's refusals.
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <io/vdb_file.h>
 #include <kernels/reconstructor.h>
 #include <prefilter/bcc_dft.h>
@@ -301,7 +302,7 @@ TEST_CASE("the float volume path interpolates through the registry's pp-form", "
         const Volume f = resample_function(find_function("ml"), spec, true);
         Volume c = f;
         const SpectrumStats st = prefilter(c, k, PrefilterOptions{0, 0, Boundary::Periodic});
-        CHECK(c.meta.at("bccvol:coefficients") == name);
+        CHECK(holds_keys(c.holds).at("bccvol:coefficients") == name);
         CHECK(c.meta.at("bccvol:source") == "function:ml");
         // The coefficients' periodic extension, so that every stored sample is checked.
         LatticeSpec ext_spec = spec;
@@ -525,23 +526,23 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     REQUIRE(r.code == 0);
     CHECK(r.err.empty());
     const Volume q = read_vdb(t / "q.vdb");
-    CHECK(q.meta.at("bccvol:coefficients") == "bcc-quintic");
-    CHECK(q.meta.at("bccvol:epsilon") == "0");
-    CHECK(q.meta.at("bccvol:lambda") == "0");
-    CHECK(q.meta.at("bccvol:boundary") == "clamp");  // the default
+    CHECK(holds_keys(q.holds).at("bccvol:coefficients") == "bcc-quintic");
+    CHECK(holds_keys(q.holds).at("bccvol:epsilon") == "0");
+    CHECK(holds_keys(q.holds).at("bccvol:lambda") == "0");
+    CHECK(holds_keys(q.holds).at("bccvol:boundary") == "clamp");  // the default
     CHECK(q.meta.at("bccvol:source") == "function:ml");
     CHECK_THAT(q.meta.at("bccvol:command"), Catch::Contains("prefilter"));
-    for (const char* key : {"bccvol:min_G", "bccvol:max_G", "bccvol:condition"}) CHECK(std::atof(q.meta.at(key).c_str()) > 0);
+    for (const char* key : {"bccvol:min_G", "bccvol:max_G", "bccvol:condition"}) CHECK(std::atof(holds_keys(q.holds).at(key).c_str()) > 0);
     CHECK(bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-quintic --samples 1000").code == 0);
 
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-tricubic -q -o " + t / "t.vdb");
     REQUIRE(r.code == 0);
-    CHECK(read_vdb(t / "t.vdb").meta.at("bccvol:epsilon") == "0.01");
+    CHECK(holds_keys(read_vdb(t / "t.vdb").holds).at("bccvol:epsilon") == "0.01");
 
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 10 -q -o " + t / "c.vdb").code == 0);
     r = bccvol(t, "prefilter " + t / "c.vdb --kernel cc-tricubic --boundary mirror -q -o " + t / "m.vdb");
     REQUIRE(r.code == 0);
-    CHECK(read_vdb(t / "m.vdb").meta.at("bccvol:boundary") == "mirror");
+    CHECK(holds_keys(read_vdb(t / "m.vdb").holds).at("bccvol:boundary") == "mirror");
 
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-tricubic --report");
     CHECK(r.code == 0);
@@ -558,7 +559,7 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-linear -q -o " + t / "l.vdb");
     REQUIRE(r.code == 0);
     const Volume l = read_vdb(t / "l.vdb"), b = read_vdb(t / "b.vdb");
-    CHECK(l.meta.at("bccvol:coefficients") == "samples");
+    CHECK(holds_keys(l.holds).at("bccvol:coefficients") == "samples");
     CHECK(l.coset[0] == b.coset[0]);
     CHECK(l.coset[1] == b.coset[1]);
     CHECK(t.files() == std::vector<std::string>{"b.vdb", "c.vdb", "l.vdb", "m.vdb", "q.vdb", "t.vdb"});

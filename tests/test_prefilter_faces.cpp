@@ -5,6 +5,7 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <kernels/kernel.h>
 #include <lattice/lattice.h>
 #include <prefilter/prefilter.h>
@@ -42,7 +43,7 @@ Volume mri_like_scan() {
                 const double bias = 0.8 + 0.35 * (p[2] + 0.8);
                 v.at(0, i, j, k) = float(5 + tissue * bias * (140 + texture));
             }
-    v.meta["bccvol:coefficients"] = "samples";
+    v.holds = Holds::samples();
     return v;
 }
 
@@ -127,7 +128,7 @@ TEST_CASE("prefilter faces: on CC every sample interpolates, faces included, the
     prefilter(c, k, PrefilterOptions{});
     CHECK(c.spec.pad == coefficient_reach(k));
     CHECK(c.spec.size == scan.spec.size);
-    CHECK(c.meta.at("bccvol:boundary") == "clamp");
+    CHECK(holds_keys(c.holds).at("bccvol:boundary") == "clamp");
     const Volume back = resample_volume(c, k, scan.spec, ResampleOptions{});
     // Exact interpolation to float rounding at every sample (range 200): the faces too.
     const FaceErrors e = compare(scan, back, 0);

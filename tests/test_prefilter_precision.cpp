@@ -5,6 +5,7 @@
 // (The trait itself is checked against Table 4 in tests/test_kernel_traits.cpp.)
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <io/vdb_file.h>
 #include <prefilter/prefilter.h>
 #include <resample/resample.h>
@@ -112,12 +113,13 @@ TEST_CASE("the Volume path prefilters in the precision asked for and records it"
         const SpectrumStats sd = prefilter(vd, k, o);
         o.precision = Precision::Single;
         prefilter(vs, k, o);
-        CHECK(vd.meta.at("bccvol:prefilter_precision") == "double");
-        CHECK(vs.meta.at("bccvol:prefilter_precision") == "single");
+        CHECK(holds_keys(vd.holds).at("bccvol:prefilter_precision") == "double");
+        CHECK(holds_keys(vs.holds).at("bccvol:prefilter_precision") == "single");
         // Everything else recorded is the same: the precision changes the arithmetic only.
-        std::map<std::string, std::string> rest = vs.meta;
+        std::map<std::string, std::string> rest = holds_keys(vs.holds);
         rest["bccvol:prefilter_precision"] = "double";
-        CHECK(rest == vd.meta);
+        CHECK(rest == holds_keys(vd.holds));
+        CHECK(vs.meta == vd.meta);
         // The Volume path transforms the volume's own arrays (out of place); the core, padded
         // copies (in place): FFTW may order the arithmetic differently, nothing more.
         std::vector<RealGridF> g = load_cosets<float>(f);
@@ -192,7 +194,7 @@ TEST_CASE("cli: prefilter --precision: recorded, shown by info, the trait by def
             const Precision p = arg.empty() ? k.prefilter_precision : other;
             REQUIRE(bccvol(t, "prefilter " + in + " --kernel " + k.name + arg + " -q -o " + t / "p.vdb").code == 0);
             const Volume v = read_vdb(t / "p.vdb");
-            CHECK(v.meta.at("bccvol:prefilter_precision") == to_string(p));
+            CHECK(holds_keys(v.holds).at("bccvol:prefilter_precision") == to_string(p));
             // The CLI is the library, in that precision.
             Volume lib = read_vdb(in);
             PrefilterOptions o;  // the default boundary, as the CLI's
@@ -212,7 +214,7 @@ TEST_CASE("cli: prefilter --precision: recorded, shown by info, the trait by def
     CHECK_THAT(r.out, Catch::Contains("\"precision\": \"single\""));
     // Quasi coefficients carry no FFT precision, even when made from a file that had one.
     REQUIRE(bccvol(t, "prefilter " + t / "p.vdb --kernel bcc-quintic --method quasi --force -q -o " + t / "q.vdb").code == 0);
-    CHECK(read_vdb(t / "q.vdb").meta.count("bccvol:prefilter_precision") == 0);
+    CHECK(holds_keys(read_vdb(t / "q.vdb").holds).count("bccvol:prefilter_precision") == 0);
 }
 
 TEST_CASE("cli: prefilter --precision usage errors: one line, exit 2, nothing written", "[cli][prefilter][precision]") {

@@ -6,6 +6,7 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <functions/function.h>
 #include <io/vdb_file.h>
 #include <kernels/coefficients.h>
@@ -433,12 +434,12 @@ TEST_CASE("quasi metadata: the kernel and the method, the FFT entries go, and ev
         PrefilterOptions fft;  // FFT first (a --force'd input holds its entries)
         fft.epsilon = default_epsilon(*k);
         prefilter(v, *k, fft);
-        CHECK(v.meta.at("bccvol:prefilter_method") == "fft");
-        REQUIRE(v.meta.count("bccvol:epsilon"));
+        CHECK(holds_keys(v.holds).at("bccvol:prefilter_method") == "fft");
+        REQUIRE(holds_keys(v.holds).count("bccvol:epsilon"));
         const QuasiFilter& f = quasi_prefilter(v, *k, "");
-        CHECK(v.meta.at("bccvol:coefficients") == k->name);
-        CHECK(v.meta.at("bccvol:prefilter_method") == "quasi:" + std::string(f.name));
-        CHECK(std::atof(v.meta.at("bccvol:noise_gain").c_str()) == Approx(noise_gain(f)).epsilon(1e-5));
+        CHECK(holds_keys(v.holds).at("bccvol:coefficients") == k->name);
+        CHECK(holds_keys(v.holds).at("bccvol:prefilter_method") == "quasi:" + std::string(f.name));
+        CHECK(std::atof(holds_keys(v.holds).at("bccvol:noise_gain").c_str()) == Approx(noise_gain(f)).epsilon(1e-5));
         CHECK(v.meta.at("bccvol:source") == "function:ml");
         for (const char* key : {"epsilon", "lambda", "boundary", "min_G", "max_G", "condition"})
             CHECK(v.meta.count(std::string("bccvol:") + key) == 0);
@@ -451,7 +452,7 @@ TEST_CASE("quasi metadata: the kernel and the method, the FFT entries go, and ev
         TempDir t;
         write_vdb(v, t / "q.vdb");
         const Volume r = read_vdb(t / "q.vdb");
-        CHECK(r.meta.at("bccvol:prefilter_method") == v.meta.at("bccvol:prefilter_method"));
-        CHECK(r.coefficients() == k->name);
+        CHECK(holds_keys(r.holds).at("bccvol:prefilter_method") == holds_keys(v.holds).at("bccvol:prefilter_method"));
+        CHECK(r.holds.name() == k->name);
     }
 }

@@ -82,7 +82,7 @@ Volume spikes_volume(const Kernel& k) {
     std::mt19937 rng(4);
     for (int c = 0; c < v.spec.coset_count(); ++c)
         for (int i = 0; i < 40; ++i) v.coset[c][std::uniform_int_distribution<std::size_t>(0, v.coset[c].size() - 1)(rng)] = 1;
-    v.meta["bccvol:coefficients"] = k.name;
+    v.holds = Holds::coefficients(k.name, UnknownMethod{});
     return v;
 }
 

@@ -87,7 +87,7 @@ Volume small_volume(LatticeKind kind, const std::string& size, int pad = 0) {
     Volume v(parse_lattice_size(kind, size, Box{}, pad));
     for (int c = 0; c < v.spec.coset_count(); ++c)
         for (std::size_t i = 0; i < v.coset[c].size(); ++i) v.coset[c][i] = float(i % 7) - 2.5f * float(c);
-    v.meta["bccvol:coefficients"] = "samples";
+    v.holds = Holds::samples();
     return v;
 }
 

@@ -196,12 +196,12 @@ TEST_CASE("NIfTI output: refused for BCC with the command that makes CC, and int
     o.compress = true;
     write_volume(v, t / "c.nrrd", o);
     CHECK(read_volume(t / "c.nrrd").coset[0] == v.coset[0]);
-    v.meta["bccvol:coefficients"] = "cc-tricubic";
+    v.holds = Holds::coefficients("cc-tricubic", UnknownMethod{});
     o.type = "int16";
     CHECK_THROWS_AS(write_volume(v, t / "k.nrrd", o), UsageError);
     CHECK_THROWS_AS(write_volume(v, t / "k.vdb", o), UsageError);
     // VDB's float grids hold the rounded, clamped values an integer file would.
-    v.meta.erase("bccvol:coefficients");
+    v.holds = Holds::samples();
     o = WriteOptions{};
     o.type = "uint8";
     o.compress = true;

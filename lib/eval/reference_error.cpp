@@ -52,8 +52,8 @@ void check_reference(const Volume& ref, const std::string& name) {
     if (ref.spec.kind != LatticeKind::CC)
         throw Error("reference '" + name + "': expected a cc volume (a scan's grid), given " +
                     to_string(ref.spec.kind) + " " + ref.spec.size_string());
-    if (ref.coefficients() != "samples")
-        throw Error("reference '" + name + "' holds coefficients for " + ref.coefficients() +
+    if (!ref.holds.is_samples())
+        throw Error("reference '" + name + "' holds coefficients for " + ref.holds.name() +
                     ", expected samples (the truth to compare with)");
     check_finite(ref, "reference '" + name + "'", "a reference must be finite: it is the truth every point is compared with");
 }

@@ -433,8 +433,8 @@ std::uint64_t write_nifti(const Volume& v, const std::string& path, const WriteO
                     " (bccvol resample IN --like SCAN -o " + path + " makes one)");
     // NIfTI has no place for what the values are: coefficients written there would come back
     // as samples and be reconstructed, or prefiltered again, as if they were the scan.
-    if (v.coefficients() != "samples")
-        throw Error(path + ": NIfTI output expected samples, given " + v.coefficients() +
+    if (!v.holds.is_samples())
+        throw Error(path + ": NIfTI output expected samples, given " + v.holds.name() +
                     " coefficients (keep them as .vdb or .nrrd, or make samples: bccvol resample IN --like SCAN -o " +
                     path + ")");
     configure_nifticlib();

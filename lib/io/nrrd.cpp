@@ -1,4 +1,5 @@
 #include <io/nrrd.h>
+#include <io/holds_keys.h>
 #include <io/atomic_file.h>
 #include <io/input_file.h>
 #include <io/vdb_guard.h>
@@ -582,6 +583,7 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
     v.frame = l.frame;
     try {
         take_code_keys(v.meta, v.frame);
+        v.holds = take_holds_keys(v.meta);
     } catch (const Error& e) {
         fail(h, e.what());
     }
@@ -655,6 +657,7 @@ std::uint64_t write_nrrd(const Volume& v, const std::string& path, const WriteOp
     head += std::string("encoding: ") + (o.compress ? "gzip" : "raw") + "\nendian: little\n";
     std::map<std::string, std::string> keys = v.meta;
     put_code_keys(v.frame, keys);
+    put_holds_keys(v.holds, keys);
     for (const auto& [key, value] : keys) head += escape(nrrd_key(key)) + ":=" + escape(value) + "\n";
     head += "\n";
 

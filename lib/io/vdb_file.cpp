@@ -1,4 +1,5 @@
 #include <io/vdb_file.h>
+#include <io/holds_keys.h>
 #include <io/vdb_transform.h>
 #include <io/input_file.h>
 #include <io/atomic_file.h>
@@ -96,6 +97,7 @@ openvdb::MetaMap file_metadata(const Volume& v) {
     openvdb::MetaMap meta;
     std::map<std::string, std::string> keys = v.meta;
     put_frame_keys(v.frame, keys);
+    put_holds_keys(v.holds, keys);
     for (const auto& [key, value] : keys)
         if (!is_spec_key(key)) meta.insertMeta(key, openvdb::StringMetadata(value));
     meta.insertMeta(kLattice, openvdb::StringMetadata(to_string(v.spec.kind)));
@@ -491,6 +493,11 @@ Volume read_vdb_unguarded(const std::string& path, bool densify) {
     Volume v(f.spec());
     v.meta = f.meta();
     v.frame = take_frame_keys(v.meta);  // parsed once already, by the grids' check
+    try {
+        v.holds = take_holds_keys(v.meta);
+    } catch (const Error& e) {
+        throw Error(path + ": " + e.what());
+    }
     for (int c = 0; c < v.spec.coset_count(); ++c) f.copy_slab(c, 0, v.spec.stored_dims()[2], v.coset[c].data());
     return v;
 }

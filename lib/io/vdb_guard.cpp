@@ -8,6 +8,7 @@
 //   ok:    u32 lattice (0 cc, 1 bcc), i32 size[3], f64 box lo[3] hi[3], i32 pad,
 //          u32 metadata count, each as u32 length + key, u32 length + value,
 //          then each coset's stored samples (float, x fastest), then "BCCEND1\0".
+#include <io/holds_keys.h>
 #include <io/input_file.h>
 #include <io/atomic_file.h>
 #include <io/vdb_file.h>
@@ -481,6 +482,11 @@ Volume read_vdb_guarded(const std::string& path, const VdbGuard& g) {
     try {
         Volume v = receive(child, path);
         child.finish();
+        try {
+            v.holds = take_holds_keys(v.meta);
+        } catch (const Error& e) {
+            throw Error(path + ": " + e.what());
+        }
         return v;
     } catch (const Ended&) {
         throw Error(child.failure(path));

@@ -26,9 +26,9 @@ Volume read_volume(const std::string& path, const RawLayout* raw) {
 std::uint64_t write_volume(const Volume& v, const std::string& path, const WriteOptions& o) {
     check_volume_name(path, v.spec.kind);
     check_write_options(path, o);
-    if (!o.is_float() && v.coefficients() != "samples")
+    if (!o.is_float() && !v.holds.is_samples())
         throw UsageError("output '" + path + "': --output-type " + o.type + " is for samples; expected float32 for '" +
-                         v.coefficients() + "' coefficients (rounding them changes every reconstructed value)");
+                         v.holds.name() + "' coefficients (rounding them changes every reconstructed value)");
     return format_by_extension(path, true)->write(v, path, o);
 }
 

@@ -31,9 +31,4 @@ double Volume::bcc(int u, int v, int w) const {
     return bcc_fetch(cs, u, v, w);
 }
 
-std::string Volume::coefficients() const {
-    auto it = meta.find("bccvol:coefficients");
-    return it == meta.end() ? "samples" : it->second;
-}
-
 }  // namespace bcc

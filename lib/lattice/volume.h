@@ -1,6 +1,7 @@
 #pragma once
 // Sampled data on a lattice: one dense float array per coset (x fastest), padding
-// included, plus the provenance metadata that travels with the file.
+// included, what the values are (holds.h) and the provenance that travels with the file.
+#include <lattice/holds.h>
 #include <lattice/lattice.h>
 #include <lattice/world_frame.h>
 
@@ -38,8 +39,12 @@ struct Volume {
     std::vector<float> coset[2];
     WorldFrame frame;      // box coordinates -> the source's scanner space (identity: none)
     StoredSamples stored;
-    // Provenance and coefficient state: bccvol:coefficients, bccvol:source,
-    // bccvol:command, bccvol:version and anything a later step adds.
+    // Samples or whose coefficients, made how: what the coefficient rule checks (§4). A step
+    // that changes it assigns a whole new value.
+    Holds holds;
+    // Provenance, recorded and never decided on: bccvol:source, bccvol:filter,
+    // bccvol:reconstruction, bccvol:command, bccvol:version and any key of a file that
+    // bccvol does not model (docs/formats.md).
     std::map<std::string, std::string> meta;
 
     // Allocates zeroed storage for spec (checks the size against available memory).
@@ -53,8 +58,6 @@ struct Volume {
 
     // BCC sample at doubled-grid integer coordinate (all even or all odd), clamped.
     double bcc(int u, int v, int w) const;
-
-    std::string coefficients() const;  // meta "bccvol:coefficients", default "samples"
 };
 
 inline double bcc_fetch(const CosetView* cs, int u, int v, int w) {

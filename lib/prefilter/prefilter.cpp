@@ -57,6 +57,7 @@ Volume extended(const Volume& src, int extra) {
     LatticeSpec s = src.spec;
     s.pad += extra;
     Volume out(s);
+    out.holds = src.holds;
     out.meta = src.meta;
     out.frame = src.frame;
     out.stored = src.stored;
@@ -80,6 +81,7 @@ Volume cropped(const Volume& w, int pad) {
     LatticeSpec s = w.spec;
     s.pad = pad;
     Volume out(s);
+    out.holds = w.holds;
     out.meta = w.meta;
     out.frame = w.frame;
     out.stored = w.stored;
@@ -391,7 +393,7 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
         periodic.boundary = Boundary::Periodic;
         const SpectrumStats st = prefilter(w, k, periodic);
         v = cropped(w, keep);
-        v.meta["bccvol:boundary"] = to_string(Boundary::Clamp);
+        std::get<FftPrefilter>(v.holds.method).boundary = to_string(Boundary::Clamp);
         return st;
     }
     // Fail on the options and the spectrum before the working copy is allocated.
@@ -408,16 +410,8 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
         prefilter_volume<float>(v, k, st, o);
     else
         prefilter_volume<double>(v, k, st, o);
-    v.meta["bccvol:coefficients"] = k.name;
-    v.meta["bccvol:prefilter_method"] = to_string(Method::Fft);
-    v.meta["bccvol:prefilter_precision"] = to_string(o.precision);
-    v.meta["bccvol:epsilon"] = num(o.epsilon, "%.17g");
-    v.meta["bccvol:lambda"] = num(o.lambda, "%.17g");
-    v.meta["bccvol:boundary"] = to_string(o.boundary);
-    v.meta["bccvol:min_G"] = num(st.min_g);
-    v.meta["bccvol:max_G"] = num(st.max_g);
-    v.meta["bccvol:condition"] = num(st.condition);
-    v.meta["bccvol:noise_gain"] = num(st.noise_gain);
+    v.holds = Holds::coefficients(k.name, FftPrefilter{to_string(o.precision), to_string(o.boundary), o.epsilon, o.lambda,
+                                                       st.min_g, st.max_g, st.condition, st.noise_gain});
     return st;
 }
 

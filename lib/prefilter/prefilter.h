@@ -110,11 +110,9 @@ SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const P
 
 // The float volume in place, through the core in o.precision; with Boundary::Clamp the
 // result keeps max(pad, coefficient_reach(k)) samples of padding, the coefficients beyond
-// the faces that reconstruction in the box reads (so the faces interpolate exactly). Records
-// bccvol:coefficients
-// (the kernel's name), bccvol:prefilter_method (fft), bccvol:prefilter_precision (double |
-// single), bccvol:epsilon, bccvol:lambda, bccvol:boundary, bccvol:min_G, bccvol:max_G,
-// bccvol:condition and bccvol:noise_gain, and keeps every other entry.
+// the faces that reconstruction in the box reads (so the faces interpolate exactly). Sets
+// v.holds to the kernel's coefficients made by FftPrefilter (the options and the spectrum's
+// statistics), replacing whatever it held; keeps the provenance (v.meta).
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o);
 
 // Bytes a sample the Volume overload holds at its peak in precision p (the float volume

@@ -98,13 +98,7 @@ const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string
     const QuasiFilter& f = quasi_filter_for(k, filter);
     float* const cs[2] = {v.coset[0].data(), v.coset[1].data()};
     quasi_filter(f, v.spec.kind, v.spec.stored_dims(), cs, quiet);
-    for (const char* key : {"epsilon", "lambda", "boundary", "min_G", "max_G", "condition", "prefilter_precision"})
-        v.meta.erase(std::string("bccvol:") + key);
-    char gain[32];
-    std::snprintf(gain, sizeof gain, "%.6g", noise_gain(f));
-    v.meta["bccvol:coefficients"] = k.name;
-    v.meta["bccvol:prefilter_method"] = method_string(f);
-    v.meta["bccvol:noise_gain"] = gain;
+    v.holds = Holds::coefficients(k.name, QuasiPrefilter{f.name, noise_gain(f)});
     return f;
 }
 

@@ -21,13 +21,12 @@ template <class T>
 void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 3>& dims, T* const* cosets,
                   bool quiet = true);
 
-// "quasi:<filter>": bccvol:prefilter_method for coefficients this filter made.
+// "quasi:<filter>": how info and plan name the method (bccvol:prefilter_method's text).
 std::string method_string(const QuasiFilter& f);
 
-// The float volume in place with the kernel's filter `filter` ("" = its default): records
-// bccvol:coefficients (the kernel), bccvol:prefilter_method and bccvol:noise_gain, and
-// removes the FFT method's entries (epsilon, lambda, boundary, min_G, max_G, condition),
-// which would not describe these coefficients. Throws UsageError when the kernel has no such
+// The float volume in place with the kernel's filter `filter` ("" = its default): v.holds
+// becomes the kernel's coefficients made by QuasiPrefilter (the filter, its noise gain),
+// replacing whatever it held, so no FFT parameter survives. Throws UsageError when the kernel has no such
 // filter, Error when the lattice is not the kernel's. Returns the filter used.
 const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string& filter, bool quiet = true);
 

@@ -69,8 +69,8 @@ LeastSquaresProblem::LeastSquaresProblem(const Volume& scan, const Kernel& k, co
                                          const LeastSquaresOptions& o, const std::string& scan_name)
     : k_(&k), target_(target) {
     check_lattice(k, target, "the target");
-    if (scan.coefficients() != "samples")
-        throw Error("least squares: '" + scan_name + "' holds coefficients for " + scan.coefficients() +
+    if (!scan.holds.is_samples())
+        throw Error("least squares: '" + scan_name + "' holds coefficients for " + scan.holds.name() +
                     ", expected samples (the data to fit)");
     if (scan.spec.kind == LatticeKind::CC) check_covers(scan.spec, target, scan_name);
     if (o.margin && !(*o.margin >= 0 && std::isfinite(*o.margin)))
@@ -576,6 +576,7 @@ void default_coefficients(Volume& v, const Kernel& k) {
     // the prior are cut back to the target's pad.
     if (v.spec.pad == spec.pad) return;
     Volume c(spec);
+    c.holds = v.holds;
     c.meta = v.meta;
     c.frame = v.frame;
     const auto d = spec.stored_dims();
@@ -603,14 +604,11 @@ Volume finish(const LeastSquaresProblem& P, const Volume& initial, const Kernel&
                   k.name, box_text(P.region()).c_str(), P.margin(), P.default_margin() ? ", default" : "",
                   o.mask_above ? (", mask >= " + number(*o.mask_above)).c_str() : "", (unsigned long long)P.points(),
                   r.residual, r.iterations, r.rmse);
-    out.meta["bccvol:coefficients"] = k.name;
-    out.meta["bccvol:prefilter_method"] = "least-squares";
+    out.holds = Holds::coefficients(k.name, LeastSquaresFit{r.residual, double(r.iterations)});
     out.meta["bccvol:filter"] = t;
     out.meta["bccvol:reconstruction"] = "least-squares coefficients for " + std::string(k.name);
     out.meta["bccvol:source"] = chain + " fitted by least squares for " + k.name + " on " + to_string(P.target().kind) +
                                 " " + P.target().size_string();
-    out.meta["bccvol:least_squares_residual"] = number(r.residual);
-    out.meta["bccvol:least_squares_iterations"] = std::to_string(r.iterations);
     if (summary) {
         summary->margin = P.margin();
         summary->default_margin = P.default_margin();
@@ -650,14 +648,11 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
         std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s), %llu points, normal residual %.3g, exact separable solve, rmse %.9g",
                       k.name, box_text(P.region()).c_str(), P.margin(), P.default_margin() ? ", default" : "",
                       (unsigned long long)P.points(), rep.relative_normal_residual, rep.residual_rms);
-        out.meta["bccvol:coefficients"] = k.name;
-        out.meta["bccvol:prefilter_method"] = "least-squares";
+        out.holds = Holds::coefficients(k.name, LeastSquaresFit{rep.relative_normal_residual, 0.0});
         out.meta["bccvol:filter"] = t;
         out.meta["bccvol:reconstruction"] = "least-squares coefficients for " + std::string(k.name);
         out.meta["bccvol:source"] = chain + " fitted by least squares for " + k.name + " on " + to_string(target.kind) +
                                     " " + target.size_string();
-        out.meta["bccvol:least_squares_residual"] = number(rep.relative_normal_residual);
-        out.meta["bccvol:least_squares_iterations"] = "0";
         if (summary) {
             summary->margin = P.margin();
             summary->default_margin = P.default_margin();

@@ -134,8 +134,8 @@ struct LeastSquaresSummary {
 // The whole conversion of a volume source: the problem; resample's default coefficients for
 // K on its target (resample_volume with `source_kernel` and the default filter, then K's
 // default prefilter where K does not interpolate) as the start and the prior; the solve.
-// The result holds K's coefficients and says so in its metadata (bccvol:coefficients = K,
-// bccvol:filter "least-squares for K, region ..., residual ..., iterations").
+// The result holds K's coefficients (holds: LeastSquaresFit, the residual and iterations)
+// and describes the fit in its provenance (bccvol:filter "least-squares for K, region ...").
 Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, const Kernel& k, const LatticeSpec& target,
                             const LeastSquaresOptions& o, const std::string& scan_name, LeastSquaresSummary* summary);
 // A function source: least squares over its samples on the dense CC grid over the target's

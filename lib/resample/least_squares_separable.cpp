@@ -343,7 +343,7 @@ double norm2(const std::vector<double>& x) {
 }  // namespace
 
 bool separable_least_squares_applies(const Volume& scan, const Kernel& k, const LatticeSpec& target, bool masked) {
-    return !masked && scan.spec.kind == LatticeKind::CC && scan.coefficients() == "samples" &&
+    return !masked && scan.spec.kind == LatticeKind::CC && scan.holds.is_samples() &&
            target.kind == LatticeKind::CC && k.lattice == LatticeKind::CC && k.tensor != nullptr;
 }
 
@@ -353,7 +353,7 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
                                                    SeparableLeastSquaresReport* report) {
     if (!separable_least_squares_applies(scan, k, target, false))
         throw Error("separable least squares: expected a cc scan of samples, a cc target and a tensor-product cc kernel, "
-                    "given a " + std::string(to_string(scan.spec.kind)) + " scan holding " + scan.coefficients() +
+                    "given a " + std::string(to_string(scan.spec.kind)) + " scan holding " + scan.holds.name() +
                     ", a " + to_string(target.kind) + " target and " + k.name);
     if (!(lambda >= 0 && std::isfinite(lambda)))
         throw Error("separable least squares: expected a regularisation weight >= 0, given " + std::to_string(lambda));

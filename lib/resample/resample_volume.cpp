@@ -46,10 +46,10 @@ std::string number(double x) {
 
 Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, const ResampleOptions& o) {
     check_lattice(k, src.spec, "'" + o.source_name + "'");
-    const std::string holds = src.coefficients();
+    const Holds holds = src.holds;
     // The coefficient rule refuses samples for a kernel that does not interpolate; resample
     // makes the coefficients itself instead. Everything else is the rule's to decide.
-    const bool prefilter_first = !o.force && holds == "samples" && !k.interpolating;
+    const bool prefilter_first = !o.force && holds.is_samples() && !k.interpolating;
     if (!prefilter_first) check_coefficients(src, k, o.source_name, o.force);
     const Filter filter = o.filter == Filter::Auto ? default_filter(src.spec, target) : o.filter;
     const bool lowpassed = filter == Filter::Lowpass;
@@ -87,12 +87,12 @@ Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, c
         prefilter(src, k, po);
         reconstruction = "prefiltered for " + std::string(k.name) + " (epsilon " + number(po.epsilon) + ")";
         steps.push_back(reconstruction);
-    } else if (o.force && holds != k.name && !(holds == "samples" && k.interpolating)) {
-        reconstruction = "--force: " + (holds == "samples" ? std::string("samples") : holds + " coefficients") +
+    } else if (o.force && !holds.coefficients_for(k.name) && !(holds.is_samples() && k.interpolating)) {
+        reconstruction = "--force: " + (holds.is_samples() ? std::string("samples") : holds.kernel + " coefficients") +
                          " reconstructed as they are";
     } else {
-        reconstruction = holds == "samples" ? "samples (" + std::string(k.name) + " interpolates)"
-                                            : holds + " coefficients as stored";
+        reconstruction = holds.is_samples() ? "samples (" + std::string(k.name) + " interpolates)"
+                                            : holds.kernel + " coefficients as stored";
     }
     // The reconstruction step appends " reconstructed with K on ...".
     for (std::size_t i = 0; i < steps.size(); ++i) chain += (i == 0 ? " " : ", ") + steps[i];
