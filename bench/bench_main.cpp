@@ -68,8 +68,8 @@ int main(int argc, char** argv) {
         }
     }
     const Function& ml = find_function("ml");
-    const Volume cc = resample_function(ml, parse_lattice_size(LatticeKind::CC, "40", Box{}, 4), true);
-    const Volume bcc = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "31x31x62", Box{}, 4), true);
+    const Volume cc = resample_function(ml, parse_lattice_size(LatticeKind::CC, "40", Box{}, 4));
+    const Volume bcc = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "31x31x62", Box{}, 4));
     std::vector<Vec3> pts(n);
     for (std::size_t j = 0; j < n; ++j) pts[j] = eval_point(7, j, ml.box);
 

@@ -82,7 +82,7 @@ double time_transforms(const LatticeSpec& spec, std::vector<RealGridT<T>>& g) {
 // one yardstick for both.
 Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o, int rounds) {
     const double rss0 = status_bytes("VmRSS");
-    Volume v = resample_function(find_function("ml"), spec, true);
+    Volume v = resample_function(find_function("ml"), spec);
     Result r;
     r.stored = spec.stored_count();
     r.input_bytes = double(r.stored) * sizeof(float);
@@ -121,7 +121,7 @@ Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o
 // The single coefficients against the double ones on the same volume: max |c_s - c_d| and
 // the RMS of c_s - c_d, relative to the double coefficients' max |c| and RMS.
 Result difference(const LatticeSpec& spec, const Kernel& k, PrefilterOptions o) {
-    const Volume f = resample_function(find_function("ml"), spec, true);
+    const Volume f = resample_function(find_function("ml"), spec);
     Volume d = f, s = f;
     o.precision = Precision::Double;
     prefilter(d, k, o);

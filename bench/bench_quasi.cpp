@@ -95,7 +95,7 @@ double peak_in_child(const LatticeSpec& spec, const Way& m) {
     const pid_t pid = fork();
     if (pid == 0) {
         const double rss0 = status_bytes("VmRSS");
-        Volume v = resample_function(find_function("ml"), spec, true);
+        Volume v = resample_function(find_function("ml"), spec);
         m.apply(v);
         const double peak = status_bytes("VmHWM") - rss0;
         _exit(write(fd[1], &peak, sizeof peak) == ssize_t(sizeof peak) ? 0 : 1);
@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
         }
 
         // Time: best of `rounds`, the methods alternating, each on a fresh copy of the samples.
-        const Volume src = resample_function(ml, spec, true);
+        const Volume src = resample_function(ml, spec);
         std::vector<double> best(ways.size(), 1e300);
         for (int r = 0; r < rounds; ++r)
             for (std::size_t i = 0; i < ways.size(); ++i) {

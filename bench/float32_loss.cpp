@@ -43,7 +43,7 @@ Loss measure(const Kernel& k, const LatticeSpec& spec, const Function& f, const 
     r.spec = spec;
     // The samples are float, as a volume file holds them; only the coefficients' storage
     // is under test.
-    const Volume samples = resample_function(f, spec, true);
+    const Volume samples = resample_function(f, spec);
     PrefilterOptions o;
     o.epsilon = r.epsilon = default_epsilon(k);
     o.boundary = Boundary::Periodic;  // the grid core: over the stored array as it is

@@ -2,6 +2,7 @@
 //                  [--precision double|single] [--force] [--report [--json]] [--quiet] -o OUT.vdb
 // bccvol prefilter IN --kernel K --method quasi [--filter NAME] [--force] [--report [--json]] -o OUT.vdb
 #include "commands.h"
+#include "progress_line.h"
 #include "open_volume.h"
 #include "numeric_options.h"
 #include "report.h"
@@ -78,7 +79,7 @@ PrefilterOptions options(const PrefilterArgs& a, const Kernel& k) {
         if (o.measure_fft && o.boundary == Boundary::Mirror)
             throw UsageError("--fft-plan goes with --boundary periodic; the mirror filter is recursive, not an FFT");
     }
-    o.quiet = a.quiet;
+    o.progress = step_progress(a.quiet);
     validate(k, o);
     if (a.json && !a.report) throw UsageError("--json goes with --report");
     if (a.report && !a.output.empty()) throw UsageError("--report writes nothing; expected no -o");
@@ -94,7 +95,7 @@ void run(const PrefilterArgs& a) {
     if (o.method == Method::Quasi) {
         const QuasiFilter& f = quasi_filter_for(k, o.filter);
         if (a.report) return print(quasi_report(k, v, f), a.json);
-        quasi_prefilter(v, k, f.name, a.quiet);
+        quasi_prefilter(v, k, f.name, step_progress(a.quiet));
         write_output(v, a.output, a.quiet);
         if (!a.quiet)
             std::fprintf(stderr, "wrote %s: %s coefficients by quasi-interpolation (%s), noise gain %.3g\n",

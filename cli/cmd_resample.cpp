@@ -4,6 +4,7 @@
 //                 [--noise SIGMA --seed S] -o OUT.vdb
 //         bccvol resample INPUT --like SCAN [--output-type T] [--compress] -o OUT.nii.gz (SCAN's grid and frame)
 #include "commands.h"
+#include "progress_line.h"
 #include "open_volume.h"
 #include "numeric_options.h"
 
@@ -131,7 +132,7 @@ Volume resample_like(const ResampleArgs& a, WriteOptions& wo) {
     ResampleOptions o;
     o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
     o.force = a.input.force;
-    o.quiet = a.quiet;
+    o.progress = step_progress(a.quiet);
     o.source_name = a.input.path;
     Volume out = resample_volume(std::move(src), k, spec, o);
     out.spec.box = scan.spec.box;  // the same points, in SCAN's box coordinates
@@ -176,7 +177,7 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
         if (a.least_squares())
             return least_squares_function(f, find_kernel(a.for_kernel), target_spec(a, kind, box_or(a, f.box), 0), a.dense,
                                           lo, nullptr);
-        return resample_function(f, target_spec(a, kind, box_or(a, f.box), 0), a.quiet);
+        return resample_function(f, target_spec(a, kind, box_or(a, f.box), 0), step_progress(a.quiet));
     }
     const Kernel& k = find_kernel(a.kernel);
     Volume src = open_volume(a.input, k);
@@ -185,7 +186,7 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
     ResampleOptions o;
     o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
     o.force = a.input.force;
-    o.quiet = a.quiet;
+    o.progress = step_progress(a.quiet);
     o.source_name = a.input.path;
     return resample_volume(std::move(src), k, spec, o);
 }

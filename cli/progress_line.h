@@ -1,19 +1,39 @@
 #pragma once
-// The terminal side of a ProgressSink: one line on stderr, rewritten in place, with
-// done/total, the item under way and the time left (the mean time of a finished unit so
-// far times the units left). Shown only when stderr is a terminal and not --quiet.
+// The terminal side of ProgressSink (docs/DESIGN.md §11), shown only when stderr is a
+// terminal and not --quiet. PercentLine: the library's steps, "label:  42%" rewritten in
+// place, then "label: done". ProgressLine: plan's one line with done/total, the item under
+// way and the time left (the mean time of a finished unit so far times the units left).
 #include <util/progress.h>
 
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <unistd.h>
 
 namespace bcc::cli {
+
+inline bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+
+class PercentLine final : public ProgressSink {
+public:
+    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
+        const int pct = int(100.0 * double(done) / double(total ? total : 1));
+        std::fprintf(stderr, "\r%s: %3d%%", what.c_str(), pct > 100 ? 100 : pct);
+        std::fflush(stderr);
+    }
+    void finish(const std::string& what) override { std::fprintf(stderr, "\r%s: done\033[K\n", what.c_str()); }
+};
+
+// What the CLI passes the library for its steps' progress: the terminal, or nothing.
+inline ProgressSink* step_progress(bool quiet) {
+    static PercentLine line;
+    return quiet || !stderr_is_terminal() ? nullptr : &line;
+}
 
 class ProgressLine final : public ProgressSink {
 public:
     ProgressLine(std::string label, std::string unit, bool quiet)
-        : label_(std::move(label)), unit_(std::move(unit)), shown_(!quiet && Progress::stderr_is_terminal()),
+        : label_(std::move(label)), unit_(std::move(unit)), shown_(!quiet && stderr_is_terminal()),
           start_(std::chrono::steady_clock::now()) {}
     ~ProgressLine() override { end(); }
 

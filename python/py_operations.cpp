@@ -140,7 +140,7 @@ VolumePtr resample(const pyb::object& source, const std::string& lattice, const 
         const Function& f = find_function(source.cast<std::string>());
         const LatticeSpec spec = target(box.is_none() ? f.box : box_of(box), 0);
         pyb::gil_scoped_release nogil;
-        out->v = resample_function(f, spec, true);
+        out->v = resample_function(f, spec);
     }
     if (noise != 0) {
         add_white_noise(out->v, noise, seed);
@@ -203,7 +203,7 @@ VolumePtr prefilter(const PyVolume& p, const std::string& kernel, const std::str
     {
         pyb::gil_scoped_release nogil;
         if (o.method == Method::Quasi) {
-            quasi_prefilter(out->v, k, filter, true);
+            quasi_prefilter(out->v, k, filter);
         } else if (k.interpolating) {  // as the CLI: the samples are the coefficients already
             out->v.holds = Holds::samples();
         } else {

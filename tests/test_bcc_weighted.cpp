@@ -157,7 +157,7 @@ TEST_CASE("prefiltered bcc-cwcb interpolates the samples through the registry's 
     // Pad 2 (coset cells) covers the kernel's reach, so every sample inside the box is
     // reconstructed from stored coefficients alone: no wrap-around, no clamping.
     const LatticeSpec spec = parse_lattice_size(LatticeKind::BCC, "8x7x12", Box{}, 2);
-    const Volume f = resample_function(find_function("ml"), spec, true);
+    const Volume f = resample_function(find_function("ml"), spec);
     Volume c = f;
     PrefilterOptions o;
     o.boundary = Boundary::Periodic;

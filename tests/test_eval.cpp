@@ -28,7 +28,7 @@ TEST_CASE("eval statistics: exact for a reproduced function, deterministic other
     const Function& ramp = find_function("ramp");
     // pad 1: at pad 0 each coset stops one doubled step short of a face, and clamping
     // there (correctly) breaks linear reproduction.
-    const Volume v = resample_function(ramp, parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 1), true);
+    const Volume v = resample_function(ramp, parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 1));
     EvalOptions o;
     o.samples = 20000;
     const EvalResult r = eval_cpu(v, find_kernel("bcc-linear"), ramp, o);
@@ -37,7 +37,7 @@ TEST_CASE("eval statistics: exact for a reproduced function, deterministic other
     CHECK(r.l1_mean < 1e-6);
 
     const Function& ml = find_function("ml");
-    const Volume m = resample_function(ml, parse_lattice_size(LatticeKind::CC, "20", Box{}, 0), true);
+    const Volume m = resample_function(ml, parse_lattice_size(LatticeKind::CC, "20", Box{}, 0));
     const EvalResult a = eval_cpu(m, find_kernel("cc-trilinear"), ml, o);
     const EvalResult b = eval_cpu(m, find_kernel("cc-trilinear"), ml, o);
     CHECK(a.l1_mean == b.l1_mean);
@@ -54,7 +54,7 @@ TEST_CASE("eval statistics: exact for a reproduced function, deterministic other
 
 TEST_CASE("eval refuses absurd sample counts", "[eval]") {
     const Function& ml = find_function("ml");
-    const Volume m = resample_function(ml, parse_lattice_size(LatticeKind::CC, "4", Box{}, 0), true);
+    const Volume m = resample_function(ml, parse_lattice_size(LatticeKind::CC, "4", Box{}, 0));
     EvalOptions o;
     o.samples = 0;
     CHECK_THROWS_WITH(eval_cpu(m, find_kernel("cc-trilinear"), ml, o), Catch::Contains("expected 2.."));

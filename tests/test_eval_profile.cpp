@@ -103,7 +103,7 @@ TEST_CASE("eval profile: the bins add up to the whole, and pad 0 error sits at t
     o.profile_bins = 10;
     EvalResult r[2];
     for (int pad : {0, 4}) {
-        Volume v = resample_function(ramp, parse_lattice_size(LatticeKind::CC, "20", Box{}, pad), true);
+        Volume v = resample_function(ramp, parse_lattice_size(LatticeKind::CC, "20", Box{}, pad));
         prefilter(v, k, PrefilterOptions{0, 0, Boundary::Periodic});
         r[pad / 4] = eval_cpu(v, k, ramp, o);
     }
@@ -127,7 +127,7 @@ TEST_CASE("eval profile: the bins add up to the whole, and pad 0 error sits at t
     CHECK(r[0].profile[9].l1_mean < 1e-5);
     const Function& ml = find_function("ml");
     o.profile_bins = 0;
-    CHECK(eval_cpu(resample_function(ml, parse_lattice_size(LatticeKind::CC, "8", Box{}, 0), true),
+    CHECK(eval_cpu(resample_function(ml, parse_lattice_size(LatticeKind::CC, "8", Box{}, 0)),
                    find_kernel("cc-trilinear"), ml, o).profile.empty());
 }
 

@@ -88,7 +88,7 @@ TEST_CASE("eval --reference on a scan of ML agrees with eval --function within t
           "[eval][reference]") {
     const Function& ml = find_function("ml");
     const int n = 129;
-    const Volume scan = resample_function(ml, parse_lattice_size(LatticeKind::CC, std::to_string(n), ml.box, 0), true);
+    const Volume scan = resample_function(ml, parse_lattice_size(LatticeKind::CC, std::to_string(n), ml.box, 0));
     const Reference ref = make_reference(scan, "scan");
     const double h = 2.0 / (n - 1);
     Function region_ml = ml;
@@ -119,8 +119,8 @@ TEST_CASE("eval --reference on a scan of ML agrees with eval --function within t
         INFO(c.kernel << " on " << c.size);
         const Kernel& k = find_kernel(c.kernel);
         const LatticeSpec spec = parse_lattice_size(c.kind, c.size, ml.box, 0);
-        Volume in_d = resample_volume(scan, find_kernel("cc-trilinear"), spec, true);
-        Volume in_f = resample_function(ml, spec, true);
+        Volume in_d = resample_volume(scan, find_kernel("cc-trilinear"), spec, nullptr);
+        Volume in_f = resample_function(ml, spec);
         if (c.prefilter) {
             prefilter(in_d, k, PrefilterOptions{0, 0, Boundary::Periodic});
             prefilter(in_f, k, PrefilterOptions{0, 0, Boundary::Periodic});
@@ -220,7 +220,7 @@ TEST_CASE("eval_reference: statistics, PSNR, mask and margin on a known case", "
 
 TEST_CASE("eval_reference: a seeded subset of exactly N reference points", "[eval][reference]") {
     const Function& ml = find_function("ml");
-    const Volume scan = resample_function(ml, parse_lattice_size(LatticeKind::CC, "30", ml.box, 0), true);
+    const Volume scan = resample_function(ml, parse_lattice_size(LatticeKind::CC, "30", ml.box, 0));
     ReferenceOptions o;
     std::uint64_t eligible = 0;
     const EvalPoints all = reference_points(scan, scan.spec.box, o, &eligible);
@@ -254,18 +254,18 @@ TEST_CASE("eval_reference: a seeded subset of exactly N reference points", "[eva
 
 TEST_CASE("eval_reference refuses a reference that is not a cc scan of samples covering the volume", "[eval][reference]") {
     const Function& ml = find_function("ml");
-    const Volume in = resample_function(ml, parse_lattice_size(LatticeKind::CC, "10", ml.box, 0), true);
+    const Volume in = resample_function(ml, parse_lattice_size(LatticeKind::CC, "10", ml.box, 0));
     const Kernel& k = find_kernel("cc-trilinear");
     Box small = ml.box;
     small.hi = {0.5, 1, 1};
-    const Volume part = resample_function(ml, parse_lattice_size(LatticeKind::CC, "10", small, 0), true);
+    const Volume part = resample_function(ml, parse_lattice_size(LatticeKind::CC, "10", small, 0));
     CHECK_THROWS_WITH(eval_reference(in, k, make_reference(part, "part.nrrd"), {}),
                       Catch::Contains("'part.nrrd' spans [-1, 0.5] x [-1, 1] x [-1, 1]") &&
                           Catch::Contains("cover the volume's box [-1, 1] x [-1, 1] x [-1, 1]"));
     // Padding counts: its samples lie outside the box and cover the rest.
-    const Volume padded = resample_function(ml, parse_lattice_size(LatticeKind::CC, "9", small, 4), true);
+    const Volume padded = resample_function(ml, parse_lattice_size(LatticeKind::CC, "9", small, 4));
     CHECK_NOTHROW(check_covers(padded.spec, in.spec, "padded"));
-    const Volume bcc = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "4x4x8", ml.box, 0), true);
+    const Volume bcc = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "4x4x8", ml.box, 0));
     CHECK_THROWS_WITH(make_reference(bcc, "b.vdb"), Catch::Contains("expected a cc volume"));
     Volume coeffs = in;
     prefilter(coeffs, find_kernel("cc-tricubic"), PrefilterOptions{0, 0, Boundary::Periodic});

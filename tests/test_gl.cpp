@@ -209,7 +209,7 @@ TEST_CASE("gl: GLSL equals the CPU double evaluator for every kernel and variant
 
 TEST_CASE("gl: eval_gl gives eval_cpu's statistics", "[gl]") {
     const Function& ml = find_function("ml");
-    const Volume v = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "16x16x32", Box{}, 2), true);
+    const Volume v = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "16x16x32", Box{}, 2));
     EvalOptions o;
     o.samples = 50000;
     const EvalResult cpu = eval_cpu(v, find_kernel("bcc-quintic"), ml, o);

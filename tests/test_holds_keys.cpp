@@ -28,7 +28,7 @@ const char* const kFftOnly[] = {"bccvol:epsilon", "bccvol:lambda", "bccvol:bound
                                 "bccvol:max_G", "bccvol:condition", "bccvol:prefilter_precision"};
 
 Volume ml_bcc() {
-    return resample_function(find_function("ml"), parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 0), true);
+    return resample_function(find_function("ml"), parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 0));
 }
 
 void write_text(const std::string& path, const std::string& s) { std::ofstream(path, std::ios::binary) << s; }
@@ -77,7 +77,7 @@ TEST_CASE("a step that changes what a volume holds leaves nothing of the step be
     CHECK(*std::get<FftPrefilter>(q.holds.method).condition > 1);
 
     SECTION("quasi-interpolation replaces the FFT's state") {
-        quasi_prefilter(q, find_kernel("bcc-quartic"), "", true);
+        quasi_prefilter(q, find_kernel("bcc-quartic"), "");
         write_vdb(q, t / "r.vdb");
         const std::map<std::string, std::string> keys = holds_keys(read_vdb(t / "r.vdb").holds);
         for (const char* k : kFftOnly) CHECK(keys.count(k) == 0);

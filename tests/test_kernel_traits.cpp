@@ -156,12 +156,12 @@ TEST_CASE("a mirror-boundary kernel samples to the cubic B-spline the recursive 
     for (const Kernel& k : kernels()) {
         INFO(k.name);
         if (!k.mirror_boundary) {
-            CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, true}), UsageError);
+            CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}), UsageError);
             continue;
         }
         ++mirror;
         CHECK(k.lattice == LatticeKind::CC);
-        CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, true}));
+        CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}));
         double worst = 0;
         for (int z = -2; z <= 2; ++z)
             for (int y = -2; y <= 2; ++y)

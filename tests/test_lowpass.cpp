@@ -85,7 +85,7 @@ PassResult pass(const LatticeSpec& target, const std::array<int, 3>& in, const s
     REQUIRE(z.contains({kPi * in[0], kPi * in[1], kPi * in[2]}));
     REQUIRE_FALSE(z.contains({kPi * out[0], kPi * out[1], kPi * out[2]}));
     Volume v = cc_source("33", [&](const Vec3& x) { return 0.3 + wave(in, x) + wave(out, x); });
-    const LowpassStats st = lowpass(v, z, true);
+    const LowpassStats st = lowpass(v, z);
     CHECK(st.removed > 0);
     PassResult r;
     const auto d = v.spec.stored_dims();
@@ -231,7 +231,7 @@ TEST_CASE("low-pass of a BCC source: its even extension, the zone applied to the
                         v.at(c, i, j, k) = float(expected(x) + wave(out, local(x)));
                     }
         const Volume before = v;
-        const LowpassStats st = lowpass(v, nyquist_zone(target), true);
+        const LowpassStats st = lowpass(v, nyquist_zone(target));
         CHECK(st.removed > 0);
         double worst = 0;
         for (int c = 0; c < 2; ++c)
@@ -242,7 +242,7 @@ TEST_CASE("low-pass of a BCC source: its even extension, the zone applied to the
         CHECK(worst < 2e-6);
         // Onto a target whose zone holds the whole source spectrum nothing changes.
         Volume same = before;
-        CHECK(lowpass(same, nyquist_zone(before.spec), true).removed == 0);
+        CHECK(lowpass(same, nyquist_zone(before.spec)).removed == 0);
         double change = 0;
         for (int c = 0; c < 2; ++c)
             for (std::size_t s = 0; s < same.coset[c].size(); ++s)
@@ -261,7 +261,7 @@ TEST_CASE("low-pass of the coset-alternating pattern: the BCC zone's vertex freq
         INFO("CC " << size);
         Volume v(src);
         std::fill(v.coset[0].begin(), v.coset[0].end(), 1.0f);
-        lowpass(v, nyquist_zone(parse_lattice_size(LatticeKind::CC, size, unit, 0)), true);
+        lowpass(v, nyquist_zone(parse_lattice_size(LatticeKind::CC, size, unit, 0)));
         for (int c = 0; c < 2; ++c)
             for (float x : v.coset[c]) REQUIRE(x == Approx(kept ? 1.0 - c : 0.5).margin(1e-6));
     }
@@ -310,7 +310,7 @@ TEST_CASE("low-pass of a CC source: the half-sample extension (DCT-II) where FFT
         for (int k = 0; k < d[2]; ++k)
             for (int j = 0; j < d[1]; ++j)
                 for (int i = 0; i < d[0]; ++i) v.at(0, i, j, k) = float(0.3 + basis(in, {i, j, k}) + basis(out, {i, j, k}));
-        CHECK(lowpass(v, z, true).removed > 0);
+        CHECK(lowpass(v, z).removed > 0);
         double worst = 0, mean = 0, expected_mean = 0;
         for (int k = 0; k < d[2]; ++k)
             for (int j = 0; j < d[1]; ++j)

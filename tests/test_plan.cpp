@@ -34,7 +34,7 @@ TEST_CASE("plan finds, per kernel, a lattice meeting the target and ranks them",
         if (r.spec.sample_count() > 8192) {
             EvalOptions eo;
             eo.samples = o.eval_samples;
-            Volume v = resample_function(find_function("ml"), size_for_ratio(r.kernel->lattice, Box{}, r.spec.sample_count() / 2.2, o.pad), true);
+            Volume v = resample_function(find_function("ml"), size_for_ratio(r.kernel->lattice, Box{}, r.spec.sample_count() / 2.2, o.pad));
             if (!r.prefiltered) CHECK(eval_cpu(v, *r.kernel, find_function("ml"), eo).l2_mean > o.target);
         }
     }
@@ -68,7 +68,7 @@ TEST_CASE("plan tries quasi-interpolation exactly for the kernels whose registry
         CHECK(r.quasi == filters.front());  // the kernel's default filter
         CHECK(method_string(r) == std::string("quasi:") + filters.front()->name);
         // Its error is that of the samples on its lattice quasi-interpolated by hand.
-        Volume v = resample_function(ml, r.spec, true);
+        Volume v = resample_function(ml, r.spec);
         quasi_prefilter(v, k, "");
         EvalOptions eo;
         eo.samples = o.eval_samples;

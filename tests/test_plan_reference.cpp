@@ -25,7 +25,7 @@ namespace {
 // so that the isotropic candidates do not repeat the scan's own grid.
 Volume synthetic_scan() {
     const Function& ml = find_function("ml");
-    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "40x40x28", ml.box, 0), true);
+    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "40x40x28", ml.box, 0));
 }
 
 ReferenceOptions scan_points() {
@@ -166,7 +166,7 @@ struct Recorder final : ProgressSink {
 // kernel's first lattice is the scan's own grid.
 Volume cube_scan() {
     const Function& ml = find_function("ml");
-    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "16x16x16", ml.box, 0), true);
+    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "16x16x16", ml.box, 0));
 }
 
 }  // namespace

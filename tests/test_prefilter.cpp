@@ -184,7 +184,7 @@ TEST_CASE("the sheared BCC grid: its CC DFT is the BCC DFT, and the Volume path 
         // Every stored frequency against the brute-force BCC DFT; an identity filter then
         // gives the samples back.
         Volume w = v;
-        Progress quiet("test", 5, true);
+        Progress quiet(nullptr, "test", 5);
         double fwd = 0;
         int rows = 0;
         bcc_shear_filter<double>(*sh, w.coset[0].data(), w.coset[1].data(), [&](int xi1, int xi2, int shift, Complex* a, int n) {
@@ -299,7 +299,7 @@ TEST_CASE("the float volume path interpolates through the registry's pp-form", "
         INFO(name);
         const Kernel& k = find_kernel(name);
         const LatticeSpec spec = parse_lattice_size(k.lattice, k.lattice == LatticeKind::BCC ? "8x7x12" : "11", Box{}, 1);
-        const Volume f = resample_function(find_function("ml"), spec, true);
+        const Volume f = resample_function(find_function("ml"), spec);
         Volume c = f;
         const SpectrumStats st = prefilter(c, k, PrefilterOptions{0, 0, Boundary::Periodic});
         CHECK(holds_keys(c.holds).at("bccvol:coefficients") == name);
@@ -447,9 +447,9 @@ TEST_CASE("no stabilizer on a kernel with a spectral zero: one-line error with m
         CHECK(spectrum_stats(k, {4, 4, 4}, o).admissible);
     }
     for (const char* name : {"cc-tricubic", "bcc-quintic"}) CHECK(default_epsilon(find_kernel(name)) == 0.0);
-    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{-0.1, 0, Boundary::Periodic, true}), UsageError);
-    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, -1, Boundary::Periodic, true}), UsageError);
-    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, 0, Boundary::Mirror, true}), UsageError);
+    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{-0.1, 0, Boundary::Periodic, nullptr}), UsageError);
+    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, -1, Boundary::Periodic, nullptr}), UsageError);
+    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, 0, Boundary::Mirror, nullptr}), UsageError);
 }
 
 TEST_CASE("report numbers: min/max |G|, condition and white-noise gain", "[prefilter]") {
@@ -465,7 +465,7 @@ TEST_CASE("report numbers: min/max |G|, condition and white-noise gain", "[prefi
     for (int f = 0; f < 8; ++f) m += 1.0 / std::pow(2.0 / 3 + std::cos(kTwoPi * f / 8) / 3, 2);
     CHECK(s.noise_gain == Approx(std::pow(m / 8, 1.5)));
     // Tikhonov bounds the gain by 1 / (2 sqrt(lambda)).
-    const SpectrumStats t = spectrum_stats(find_kernel("bcc-tricubic"), {4, 4, 4}, PrefilterOptions{0, 0.01, Boundary::Periodic, true});
+    const SpectrumStats t = spectrum_stats(find_kernel("bcc-tricubic"), {4, 4, 4}, PrefilterOptions{0, 0.01, Boundary::Periodic, nullptr});
     CHECK(t.condition <= t.max_g / (2 * std::sqrt(0.01)) * (1 + 1e-12));
 }
 

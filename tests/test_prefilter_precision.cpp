@@ -105,7 +105,7 @@ TEST_CASE("the Volume path prefilters in the precision asked for and records it"
         if (k.interpolating) continue;
         INFO(k.name);
         const LatticeSpec spec = parse_lattice_size(k.lattice, k.lattice == LatticeKind::BCC ? "8x7x12" : "11", Box{}, 1);
-        const Volume f = resample_function(find_function("ml"), spec, true);
+        const Volume f = resample_function(find_function("ml"), spec);
         Volume vd = f, vs = f;
         PrefilterOptions o;
         o.boundary = Boundary::Periodic;

@@ -328,9 +328,9 @@ TEST_CASE("quasi filter with --pad: the clamped edge stays in the pad", "[quasi]
             // inside the box reads coefficients up to support/2 + 1 indices outside it.
             const int reach = (linf_reach(*f) + 1) / 2, outside = int(k->support_radius) / 2 + 1;
             const int pad = reach + outside, ref_pad = pad + 6;
-            Volume a = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "10x9x16", ml.box, pad), true);
-            Volume b = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "10x9x16", ml.box, ref_pad), true);
-            Volume z = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "10x9x16", ml.box, 0), true);
+            Volume a = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "10x9x16", ml.box, pad));
+            Volume b = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "10x9x16", ml.box, ref_pad));
+            Volume z = resample_function(ml, parse_lattice_size(LatticeKind::BCC, "10x9x16", ml.box, 0));
             quasi_prefilter(a, *k, f->name);
             quasi_prefilter(b, *k, f->name);
             quasi_prefilter(z, *k, f->name);

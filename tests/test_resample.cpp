@@ -11,7 +11,7 @@ using namespace bcc;
 
 TEST_CASE("resampling a function stores f at every sample's world position, padding included", "[resample]") {
     const Function& f = find_function("ml");
-    const Volume v = resample_function(f, parse_lattice_size(LatticeKind::BCC, "5x5x10", Box{}, 2), true);
+    const Volume v = resample_function(f, parse_lattice_size(LatticeKind::BCC, "5x5x10", Box{}, 2));
     for (int c = 0; c < 2; ++c)
         for (int k = -2; k < 7; ++k)
             for (int j = -2; j < 7; ++j)
@@ -22,9 +22,9 @@ TEST_CASE("resampling a function stores f at every sample's world position, padd
 
 TEST_CASE("CC -> BCC -> CC through linear kernels keeps a linear function", "[resample]") {
     const Function& ramp = find_function("ramp");
-    const Volume cc = resample_function(ramp, parse_lattice_size(LatticeKind::CC, "9", Box{}, 0), true);
+    const Volume cc = resample_function(ramp, parse_lattice_size(LatticeKind::CC, "9", Box{}, 0));
     const Volume bcc = resample_volume(cc, find_kernel("cc-trilinear"),
-                                       parse_lattice_size(LatticeKind::BCC, "6x6x12", Box{}, 1), true);
+                                       parse_lattice_size(LatticeKind::BCC, "6x6x12", Box{}, 1), nullptr);
     // Trilinear reproduces the ramp inside the box; padding samples lie outside the source
     // and see its clamped edge, so only the box interior is exact.
     for (int c = 0; c < 2; ++c)

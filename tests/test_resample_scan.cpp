@@ -72,7 +72,7 @@ TEST_CASE("the coefficient rule: own coefficients as stored, another kernel's re
     Volume coef = samples;
     prefilter(coef, cubic, PrefilterOptions{0, 0, Boundary::Periodic});
     const Volume own = resample_volume(coef, cubic, target, point);
-    CHECK(max_difference(own, resample_volume(coef, cubic, target, true)) == 0);
+    CHECK(max_difference(own, resample_volume(coef, cubic, target, nullptr)) == 0);
     CHECK(own.meta.at("bccvol:reconstruction") == "cc-tricubic coefficients as stored");
 
     // Another kernel's coefficients: refused with the rule's message; --force takes them.
@@ -84,15 +84,15 @@ TEST_CASE("the coefficient rule: own coefficients as stored, another kernel's re
     ResampleOptions force_point = forced();
     force_point.filter = Filter::Point;
     const Volume taken = resample_volume(coef, linear, target, force_point);
-    CHECK(max_difference(taken, resample_volume(coef, linear, target, true)) == 0);
+    CHECK(max_difference(taken, resample_volume(coef, linear, target, nullptr)) == 0);
     CHECK(taken.meta.at("bccvol:reconstruction") == "--force: cc-tricubic coefficients reconstructed as they are");
 
     // Samples: an interpolating kernel takes them as they are, so does --force for the cubic.
     const Volume interp = resample_volume(samples, linear, target, point);
-    CHECK(max_difference(interp, resample_volume(samples, linear, target, true)) == 0);
+    CHECK(max_difference(interp, resample_volume(samples, linear, target, nullptr)) == 0);
     CHECK(interp.meta.at("bccvol:reconstruction") == "samples (cc-trilinear interpolates)");
     const Volume approx = resample_volume(samples, cubic, target, force_point);
-    CHECK(max_difference(approx, resample_volume(samples, cubic, target, true)) == 0);
+    CHECK(max_difference(approx, resample_volume(samples, cubic, target, nullptr)) == 0);
     CHECK(approx.meta.at("bccvol:reconstruction") == "--force: samples reconstructed as they are");
     CHECK(max_difference(resample_volume(samples, cubic, target, point), approx) > 0.05);
 

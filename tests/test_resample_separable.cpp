@@ -62,9 +62,9 @@ void require_same_as_general(const Volume& src, const LatticeSpec& target) {
         const Kernel& k = find_kernel(name);
         REQUIRE(separable_applies(src, k));
         const std::uint64_t before = separable_resample_count();
-        const Volume fast = resample_volume(src, k, target, true);
+        const Volume fast = resample_volume(src, k, target, nullptr);
         REQUIRE(separable_resample_count() == before + 1);
-        const Volume general = resample_volume_pointwise(src, k, target, true);
+        const Volume general = resample_volume_pointwise(src, k, target);
         const double diff = relative_difference(fast, general, src);
         CHECK(diff <= 1e-6);
         CHECK(fast.meta.at("bccvol:source") == general.meta.at("bccvol:source"));
@@ -158,7 +158,7 @@ TEST_CASE("separable resampling is chosen by the kernel's data, for CC sources o
         const Volume& src = k.lattice == LatticeKind::CC ? cc : bcc;
         CHECK(separable_applies(src, k) == tensor);
         const std::uint64_t before = separable_resample_count();
-        resample_volume(src, k, spec(LatticeKind::CC, {4, 4, 4}, Box{}, 0), true);
+        resample_volume(src, k, spec(LatticeKind::CC, {4, 4, 4}, Box{}, 0), nullptr);
         CHECK(separable_resample_count() == before + (tensor ? 1 : 0));
     }
     // A descriptor without a profile takes the general path even for a CC kernel.
@@ -166,9 +166,9 @@ TEST_CASE("separable resampling is chosen by the kernel's data, for CC sources o
     plain.tensor = nullptr;
     CHECK_FALSE(separable_applies(cc, plain));
     const std::uint64_t before = separable_resample_count();
-    const Volume v = resample_volume(cc, plain, spec(LatticeKind::CC, {5, 5, 5}, Box{}, 0), true);
+    const Volume v = resample_volume(cc, plain, spec(LatticeKind::CC, {5, 5, 5}, Box{}, 0), nullptr);
     CHECK(separable_resample_count() == before);
-    const double diff = relative_difference(resample_volume(cc, find_kernel("cc-tricubic"), v.spec, true), v, cc);
+    const double diff = relative_difference(resample_volume(cc, find_kernel("cc-tricubic"), v.spec, nullptr), v, cc);
     CHECK(diff <= 1e-6);
 }
 
@@ -228,9 +228,9 @@ TEST_CASE("separable resampling: a tap count without its own specialisation", "[
     for (const LatticeSpec& target : {spec(LatticeKind::CC, {14, 5, 12}, around(source_box, 0.2, 0.3), 2),
                                       spec(LatticeKind::BCC, {6, 5, 8}, source_box, 1)}) {
         const std::uint64_t before = separable_resample_count();
-        const Volume fast = resample_volume(src, k, target, true);
+        const Volume fast = resample_volume(src, k, target, nullptr);
         REQUIRE(separable_resample_count() == before + 1);
-        const double diff = relative_difference(fast, resample_volume_pointwise(src, k, target, true), src);
+        const double diff = relative_difference(fast, resample_volume_pointwise(src, k, target), src);
         CHECK(diff <= 1e-6);
     }
 }

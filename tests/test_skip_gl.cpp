@@ -70,7 +70,7 @@ Volume ct_like_volume(const Kernel& k) {
 Volume ml_volume(const Kernel& k) {
     const LatticeSpec spec = k.lattice == LatticeKind::CC ? parse_lattice_size(LatticeKind::CC, "32", Box{}, 2)
                                                           : parse_lattice_size(LatticeKind::BCC, "25x25x50", Box{}, 2);
-    return resample_function(find_function("ml"), spec, true);
+    return resample_function(find_function("ml"), spec);
 }
 
 // Zeros with spikes of 1 as coefficients, at iso 1e-3: the surface is a blob around each
@@ -399,7 +399,7 @@ TEST_CASE("render gl: skipping changes no image with a transfer function, and it
 
 TEST_CASE("render gl: a step far below a voxel is capped per ray, not overflowed", "[gl][render][skip]") {
     // --step 1e-9 used to overflow the shader's int step count: no ray sampled anything.
-    Volume v = resample_function(find_function("sphere"), parse_lattice_size(LatticeKind::CC, "16", Box{}, 2), true);
+    Volume v = resample_function(find_function("sphere"), parse_lattice_size(LatticeKind::CC, "16", Box{}, 2));
     Scene s;
     s.width = s.height = 10;
     s.camera = parse_lookat("0,-3,2,0,0,0", 30);

@@ -142,7 +142,7 @@ TEST_CASE("world frame: resampling onto BCC keeps every sample at its scanner po
     const Volume cc = linear_volume(cc_spec(), oblique_frame());
     // Trilinear reproduces a linear field exactly: any misplacement of the BCC samples shows.
     const LatticeSpec target = parse_lattice_size(LatticeKind::BCC, "6x6x6", cc.spec.box, 0);
-    Volume b = resample_volume(cc, find_kernel("cc-trilinear"), target, true);
+    Volume b = resample_volume(cc, find_kernel("cc-trilinear"), target, nullptr);
     CHECK(b.frame == cc.frame);
     CHECK(worst_misplacement(b) < 1e-3);
     write_vdb(b, t / "b.vdb");
@@ -152,7 +152,7 @@ TEST_CASE("world frame: resampling onto BCC keeps every sample at its scanner po
     const Volume guarded = read_volume(t / "b.vdb");
     CHECK(guarded.frame == cc.frame);
     // And back onto the CC grid: the values of the original, where the original had them.
-    Volume again = resample_volume(back, find_kernel("bcc-linear"), cc.spec, true);
+    Volume again = resample_volume(back, find_kernel("bcc-linear"), cc.spec, nullptr);
     CHECK(again.frame == cc.frame);
     CHECK(worst_misplacement(again, 2) < 1e-3);
 }

@@ -13,7 +13,7 @@ FunctionSource::FunctionSource(const Function& f, std::uint64_t points, std::uin
     eval_.seed = seed;
 }
 
-Volume FunctionSource::samples(const LatticeSpec& spec) const { return resample_function(f_, spec, true); }
+Volume FunctionSource::samples(const LatticeSpec& spec) const { return resample_function(f_, spec); }
 
 double FunctionSource::error(const Volume& v, const Kernel& k, ErrorMetric m) const {
     return metric_value(eval_cpu(v, k, f_, eval_), m, 0);
@@ -35,7 +35,6 @@ Volume ScanSource::samples(const LatticeSpec& spec) const {
     // coarser lattice), then the prefilter the kernel needs, per candidate, since the
     // low-pass depends on the candidate's zone.
     ResampleOptions o;
-    o.quiet = true;
     o.source_name = name_;
     return resample_volume(scan_, kernel_, spec, o);
 }

@@ -17,7 +17,7 @@ std::vector<PrecisionLoss> table4_precision_loss(const Kernel& k, std::uint64_t 
     eo.samples = samples;
     std::vector<PrecisionLoss> out;
     for (int pad : {0, 4}) {
-        const Volume samples_vol = resample_function(ml, parse_lattice_size(k.lattice, size, box, pad), true);
+        const Volume samples_vol = resample_function(ml, parse_lattice_size(k.lattice, size, box, pad));
         PrecisionLoss r;
         r.pad = pad;
         for (Precision p : {Precision::Double, Precision::Single}) {

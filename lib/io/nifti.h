@@ -14,8 +14,8 @@ namespace bcc {
 // Box = [0, n-1] * |pixdim| per axis, voxel 0 at the origin; an axis with a negative pixdim is
 // flipped as the NRRD reader does it. Samples become float32 after scl_slope/scl_inter.
 // meta: bccvol:source "nifti:PATH", bccvol:nifti_qform / bccvol:nifti_sform when the file has
-// them. An oblique (not diagonal) qform or sform gives one "bccvol: warning:" line on stderr
-// unless `warn` is false. Throws bcc::Error "PATH: ..." (expected vs given) for everything
+// them. An oblique (not diagonal) qform or sform is carried in Volume::frame (docs/DESIGN.md
+// §2), so nothing is printed; `warn` is no longer read. Throws bcc::Error "PATH: ..." (expected vs given) for everything
 // else, before allocating anything the file's size cannot back.
 Volume read_nifti(const std::string& path, bool warn = true);
 

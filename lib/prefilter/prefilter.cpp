@@ -173,7 +173,7 @@ template <class T>
 void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, std::vector<RealGridT<T>>& cosets) {
     using C = std::complex<T>;
     if (o.boundary == Boundary::Mirror) {
-        Progress progress("prefilter", 1, o.quiet);
+        Progress progress(o.progress, "prefilter", 1);
         cubic_bspline_prefilter_mirror(cosets[0]);
         progress.add(1);
         return;
@@ -181,14 +181,14 @@ void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, 
     const KernelSpectrum spec(k, st.period);
     const Inverse inv = inverse_for(spec, o);
     if (k.lattice == LatticeKind::CC) {
-        Progress progress("prefilter", 3, o.quiet);
+        Progress progress(o.progress, "prefilter", 3);
         cc_filter(cosets[0], [&](int ky, int kz, C* a, int n) {
             const KernelSpectrum::Row row = spec.row(ky, kz);
             for (int kx = 0; kx < n; ++kx) a[kx] *= T(inv(row(kx)));
         }, progress);
         return;
     }
-    Progress progress("prefilter", 5, o.quiet);
+    Progress progress(o.progress, "prefilter", 5);
     const int mx = cosets[0].dims()[0];
     bcc_filter(cosets[0], cosets[1], [&](int ky, int kz, C* a, C* b, int n) {
         const KernelSpectrum::Row row = spec.row(ky, kz);
@@ -206,7 +206,7 @@ void apply_sheared(const Kernel& k, const SpectrumStats& st, const PrefilterOpti
     const KernelSpectrum spec(k, st.period);
     const Inverse inv = inverse_for(spec, o);
     const int period = st.period[sh.axis];
-    Progress progress("prefilter", 5, o.quiet);
+    Progress progress(o.progress, "prefilter", 5);
     bcc_shear_filter<T>(sh, v.coset[0].data(), v.coset[1].data(), [&](int xi1, int xi2, int shift, C* a, int n) {
         const KernelSpectrum::Row row = spec.row_along(sh.axis, xi1, xi2);
         for (int r = 0, f = shift; r < n; ++r) {

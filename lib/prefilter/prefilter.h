@@ -8,6 +8,7 @@
 // it is (with --pad the wrap-around error lands in the pad); Boundary::Mirror, for the cubic
 // B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
 // the kernel's default is its registry trait).
+#include <util/progress.h>
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 #include <prefilter/real_grid.h>
@@ -48,7 +49,7 @@ struct PrefilterOptions {
     double epsilon = 0;
     double lambda = 0;
     Boundary boundary = Boundary::Clamp;
-    bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
+    ProgressSink* progress = nullptr;  // the caller's (util/progress.h); null: silent
     Method method = Method::Fft;
     const char* filter = "";  // quasi: one of the kernel's quasi_filters (quasi_filter.h); "" = its default
     // fft: the real type of the working copy and the transforms (the Volume overload; the

@@ -47,7 +47,7 @@ void add_row(double* acc, const T* r, int n, int o, double w) {
 }  // namespace
 
 template <class T>
-void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 3>& n, T* const* cosets, bool quiet) {
+void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 3>& n, T* const* cosets, ProgressSink* sink) {
     if (f.lattice != kind)
         throw Error(std::string("quasi filter ") + f.name + " is for the " + to_string(f.lattice) + " lattice, given " +
                     to_string(kind));
@@ -59,7 +59,7 @@ void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 
     std::vector<T> ring(std::size_t(ring_n) * slice);
     const std::vector<Step> steps[2] = {steps_from(f, ncos, 0), steps_from(f, ncos, ncos - 1)};
     const int slices = ncos * n[2];
-    Progress progress("quasi-interpolation", slices, quiet);
+    Progress progress(sink, "quasi-interpolation", slices);
     std::vector<const T*> src(f.taps.size());
     for (int d = 0; d < slices; ++d) {
         const int c = d % ncos, s = d / ncos;
@@ -88,16 +88,16 @@ void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 
     }
 }
 
-template void quasi_filter<float>(const QuasiFilter&, LatticeKind, const std::array<int, 3>&, float* const*, bool);
-template void quasi_filter<double>(const QuasiFilter&, LatticeKind, const std::array<int, 3>&, double* const*, bool);
+template void quasi_filter<float>(const QuasiFilter&, LatticeKind, const std::array<int, 3>&, float* const*, ProgressSink*);
+template void quasi_filter<double>(const QuasiFilter&, LatticeKind, const std::array<int, 3>&, double* const*, ProgressSink*);
 
 std::string method_string(const QuasiFilter& f) { return std::string("quasi:") + f.name; }
 
-const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string& filter, bool quiet) {
+const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string& filter, ProgressSink* progress) {
     check_lattice(k, v.spec, "the volume");
     const QuasiFilter& f = quasi_filter_for(k, filter);
     float* const cs[2] = {v.coset[0].data(), v.coset[1].data()};
-    quasi_filter(f, v.spec.kind, v.spec.stored_dims(), cs, quiet);
+    quasi_filter(f, v.spec.kind, v.spec.stored_dims(), cs, progress);
     v.holds = Holds::coefficients(k.name, QuasiPrefilter{f.name, noise_gain(f)});
     return f;
 }

@@ -7,6 +7,7 @@
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 #include <prefilter/quasi_filter.h>
+#include <util/progress.h>
 
 #include <array>
 #include <string>
@@ -19,7 +20,7 @@ namespace bcc {
 // a later slice still reads are kept in a ring of z_reach(f) + 1 slices.
 template <class T>
 void quasi_filter(const QuasiFilter& f, LatticeKind kind, const std::array<int, 3>& dims, T* const* cosets,
-                  bool quiet = true);
+                  ProgressSink* progress = nullptr);
 
 // "quasi:<filter>": how info and plan name the method (bccvol:prefilter_method's text).
 std::string method_string(const QuasiFilter& f);
@@ -28,6 +29,7 @@ std::string method_string(const QuasiFilter& f);
 // becomes the kernel's coefficients made by QuasiPrefilter (the filter, its noise gain),
 // replacing whatever it held, so no FFT parameter survives. Throws UsageError when the kernel has no such
 // filter, Error when the lattice is not the kernel's. Returns the filter used.
-const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string& filter, bool quiet = true);
+const QuasiFilter& quasi_prefilter(Volume& v, const Kernel& k, const std::string& filter,
+                                   ProgressSink* progress = nullptr);
 
 }  // namespace bcc

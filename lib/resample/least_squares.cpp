@@ -338,7 +338,7 @@ std::size_t half_index(const std::array<int, 3>& dims, int ky, int kz, int kx) {
 void divide_by_symbol(LatticeKind kind, std::vector<RealGrid>& g, const GramSymbol& s) {
     using C = std::complex<double>;
     const auto dims = g[0].dims();
-    Progress progress("least squares", 5, true);
+    Progress progress(nullptr, "least squares", 5);
     if (kind == LatticeKind::CC) {
         cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
             for (int kx = 0; kx < n; ++kx) a[kx] /= s.sym[0][half_index(dims, ky, kz, kx)];
@@ -358,7 +358,7 @@ void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s) {
     using C = std::complex<double>;
     const auto dims = g[0].dims();
     const std::size_t half = std::size_t(dims[0] / 2 + 1) * dims[1] * dims[2];
-    Progress progress("least squares", 5, true);
+    Progress progress(nullptr, "least squares", 5);
     for (int c = 0; c < int(g.size()); ++c) s.sym[c].assign(half, 0.0);
     if (kind == LatticeKind::CC) {
         cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
@@ -681,11 +681,11 @@ Volume least_squares_function(const Function& f, const Kernel& k, const LatticeS
     for (int a = 0; a < 3; ++a)
         d.size[a] = int(std::lround(dense * (target.box.hi[a] - target.box.lo[a]) / (cstep * h[a]))) + 1;
     validate_spec(d);
-    const Volume samples = resample_function(f, d, true);
+    const Volume samples = resample_function(f, d);
     LeastSquaresOptions oo = o;
     if (!oo.margin) oo.margin = 0.0;
     const LeastSquaresProblem P(samples, k, target, oo, std::string(f.name) + " on cc " + d.size_string());
-    Volume initial = resample_function(f, P.target(), true);
+    Volume initial = resample_function(f, P.target());
     default_coefficients(initial, k);
     return finish(P, initial, k, oo, std::string(f.name) + " sampled on cc " + d.size_string(), summary);
 }

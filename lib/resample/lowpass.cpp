@@ -54,7 +54,7 @@ int largest_prime_factor(int n) {
 
 using Plan = std::unique_ptr<std::remove_pointer_t<fftw_plan>, void (*)(fftw_plan)>;
 
-LowpassStats lowpass_cc(Volume& v, const NyquistZone& zone, bool quiet) {
+LowpassStats lowpass_cc(Volume& v, const NyquistZone& zone, ProgressSink* sink) {
     const auto d = v.spec.stored_dims();
     const std::size_t n = std::size_t(d[0]) * d[1] * d[2];
     require_memory(8.0 * double(n), v.spec);
@@ -71,7 +71,7 @@ LowpassStats lowpass_cc(Volume& v, const NyquistZone& zone, bool quiet) {
     }
     const Plan there(dct_plan(d, g, forward), fftw_destroy_plan);
     const Plan back(backward == forward ? nullptr : dct_plan(d, g, backward), fftw_destroy_plan);
-    Progress progress("low-pass", 4, quiet);
+    Progress progress(sink, "low-pass", 4);
     const float* f = v.coset[0].data();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t s = r.begin(); s != r.end(); ++s) g[s] = f[s];
@@ -129,7 +129,7 @@ int mirror(int u, int lo, int hi) {
 // samples per coset and axis (M the stored coset dims): the grids hold exactly one period,
 // (M-1)/2 samples before the data and the rest after, so the two-coset DFT of them is the
 // extension's own and opposite faces never meet.
-LowpassStats lowpass_bcc(Volume& v, const NyquistZone& zone, bool quiet) {
+LowpassStats lowpass_bcc(Volume& v, const NyquistZone& zone, ProgressSink* sink) {
     const int p = v.spec.pad;
     const auto sd = v.spec.stored_dims();
     std::array<int, 3> ed, e, ulo, uhi;
@@ -140,7 +140,7 @@ LowpassStats lowpass_bcc(Volume& v, const NyquistZone& zone, bool quiet) {
         uhi[a] = 2 * (sd[a] - 1 - p) + 1;
     }
     require_memory(2 * 8.2 * double(ed[0]) * ed[1] * ed[2], v.spec);
-    Progress progress("low-pass", 7, quiet);
+    Progress progress(sink, "low-pass", 7);
     std::vector<RealGrid> g;
     for (int c = 0; c < 2; ++c) g.emplace_back(ed);
     const CosetView cs[2] = {v.view(0), v.view(1)};
@@ -193,8 +193,8 @@ bool lowpass_half_sample(int n) {
     return n < 2 || largest_prime_factor(n) < largest_prime_factor(n - 1);
 }
 
-LowpassStats lowpass(Volume& v, const NyquistZone& zone, bool quiet) {
-    return v.spec.kind == LatticeKind::CC ? lowpass_cc(v, zone, quiet) : lowpass_bcc(v, zone, quiet);
+LowpassStats lowpass(Volume& v, const NyquistZone& zone, ProgressSink* sink) {
+    return v.spec.kind == LatticeKind::CC ? lowpass_cc(v, zone, sink) : lowpass_bcc(v, zone, sink);
 }
 
 }  // namespace bcc

@@ -13,6 +13,7 @@
 //     axis, which maps each coset onto itself), built explicitly: one period of it, 2M-1
 //     samples per coset and axis for M stored, through the exact two-coset DFT
 //     (prefilter/bcc_dft.h). Exact too, but the working copy is 8 times the CC one.
+#include <util/progress.h>
 #include <lattice/volume.h>
 #include <resample/nyquist_zone.h>
 
@@ -31,7 +32,7 @@ struct LowpassStats {
 bool lowpass_half_sample(int n);
 
 // Throws bcc::Error before allocating when the double working copy does not fit in
-// available memory. Progress on stderr (a terminal) unless quiet.
-LowpassStats lowpass(Volume& v, const NyquistZone& zone, bool quiet);
+// available memory. Progress goes to `progress` (null: silent).
+LowpassStats lowpass(Volume& v, const NyquistZone& zone, ProgressSink* progress = nullptr);
 
 }  // namespace bcc

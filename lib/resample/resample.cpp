@@ -23,11 +23,11 @@ namespace {
 // values(world, n, v) gives along each row of samples, slices in parallel: a row at a time so
 // that a reconstruction takes the block path (docs/DESIGN.md §4).
 template <class F>
-void fill_rows(Volume& out, const char* label, bool quiet, const F& values) {
+void fill_rows(Volume& out, const char* label, ProgressSink* sink, const F& values) {
     const auto d = out.spec.stored_dims();
     const int p = out.spec.pad;
     const int cosets = out.spec.coset_count();
-    Progress progress(label, std::uint64_t(cosets) * d[2], quiet);
+    Progress progress(sink, label, std::uint64_t(cosets) * d[2]);
     tbb::parallel_for(tbb::blocked_range<int>(0, cosets * d[2]), [&](const tbb::blocked_range<int>& r) {
         std::vector<Vec3> world(d[0]);
         std::vector<double> v(d[0]);
@@ -46,9 +46,9 @@ void fill_rows(Volume& out, const char* label, bool quiet, const F& values) {
 
 }  // namespace
 
-Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet) {
+Volume resample_function(const Function& f, const LatticeSpec& target, ProgressSink* sink) {
     Volume out(target);
-    fill_rows(out, "resample", quiet, [&](const Vec3* w, std::size_t n, double* v) {
+    fill_rows(out, "resample", sink, [&](const Vec3* w, std::size_t n, double* v) {
         for (std::size_t i = 0; i < n; ++i) v[i] = f.value(w[i]);
     });
     out.meta["bccvol:source"] = std::string("function:") + f.name;
@@ -67,20 +67,20 @@ void describe(Volume& out, const Volume& src, const Kernel& k) {
 
 }  // namespace
 
-Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
-    if (!separable_applies(src, k)) return resample_volume_pointwise(src, k, target, quiet);
+Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, ProgressSink* sink) {
+    if (!separable_applies(src, k)) return resample_volume_pointwise(src, k, target, sink);
     check_lattice(k, src.spec, "the volume");
     Volume out(target);
-    Progress progress("resample", std::uint64_t(target.coset_count()) * target.stored_dims()[2], quiet);
+    Progress progress(sink, "resample", std::uint64_t(target.coset_count()) * target.stored_dims()[2]);
     resample_separable(src, k, out, progress);
     describe(out, src, k);
     return out;
 }
 
-Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet) {
+Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target, ProgressSink* sink) {
     const Reconstructor rec(src, k, Form::PP);
     Volume out(target);
-    fill_rows(out, "resample", quiet, rec);
+    fill_rows(out, "resample", sink, rec);
     describe(out, src, k);
     return out;
 }

@@ -4,19 +4,22 @@
 #include <functions/function.h>
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
+#include <util/progress.h>
 
 namespace bcc {
 
-Volume resample_function(const Function& f, const LatticeSpec& target, bool quiet);
+// Progress goes to `progress` (null: silent), here and below.
+Volume resample_function(const Function& f, const LatticeSpec& target, ProgressSink* progress = nullptr);
 // Reconstructs src with kernel k (pp-form) at every target sample, from whatever src holds:
 // the last step of resample_volume(src, k, target, ResampleOptions) (resample_volume.h),
 // which applies the coefficient rule, the filter and the prefilter first; call that one.
 // Axis by axis where the kernel is a tensor product on a CC source (resample/separable.h),
 // else pointwise.
-Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
+Volume resample_volume(const Volume& src, const Kernel& k, const LatticeSpec& target, ProgressSink* progress);
 // The general path: the kernel's 3-D pp-form evaluator at each target sample in turn (for
 // every kernel; the reference the separable path is tested against).
-Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target, bool quiet);
+Volume resample_volume_pointwise(const Volume& src, const Kernel& k, const LatticeSpec& target,
+                                 ProgressSink* progress = nullptr);
 
 // Adds Gaussian white noise of standard deviation sigma to every stored sample; sample
 // (c,i,j,k) gets normal number (its storage position) of stream `seed`.

@@ -68,7 +68,7 @@ Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, c
     std::string filter_meta = "point";
     if (lowpassed) {
         const NyquistZone zone = nyquist_zone(target);
-        lowpass(src, zone, o.quiet);
+        lowpass(src, zone, o.progress);
         std::string shape = zone.shape();
         steps.push_back("low-passed to the " + shape + " of " + to_string(target.kind) + " " + target.size_string());
         for (char& ch : shape)
@@ -79,7 +79,7 @@ Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, c
     if (prefilter_first) {
         PrefilterOptions po;
         po.epsilon = default_epsilon(k);
-        po.quiet = o.quiet;
+        po.progress = o.progress;
         // The clamp boundary, extended here and kept whole: a padded target reads beyond the
         // coefficients the library's Boundary::Clamp would keep.
         po.boundary = Boundary::Periodic;
@@ -99,7 +99,7 @@ Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, c
     if (!steps.empty()) chain += " and";
     src.meta["bccvol:source"] = chain;
 
-    Volume out = resample_volume(src, k, target, o.quiet);
+    Volume out = resample_volume(src, k, target, o.progress);
     out.meta["bccvol:filter"] = filter_meta;
     out.meta["bccvol:reconstruction"] = reconstruction;
     return out;

@@ -8,6 +8,7 @@
 //     does by default), so that resampling onto the source's own lattice returns the source.
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
+#include <util/progress.h>
 
 #include <string>
 
@@ -26,7 +27,7 @@ struct ResampleOptions {
     // Reconstruct whatever the source holds as it is: no prefilter, no coefficient check
     // (the paper's approximating rows; Teem's cubic:1,0).
     bool force = false;
-    bool quiet = true;                       // progress on stderr (a terminal) unless quiet
+    ProgressSink* progress = nullptr;        // the caller's (util/progress.h); null: silent
     std::string source_name = "the source";  // for messages: the file name
 };
 

@@ -1,9 +1,11 @@
 #pragma once
-// Progress of long work. ProgressSink: what the library reports to its caller, which owns
-// the terminal (the library never prints). Progress: a percentage on stderr, only when
-// stderr is a terminal and not --quiet; thread-safe: workers call add() from TBB tasks.
+// Progress of long work, reported to the caller, who owns the terminal (docs/DESIGN.md §11):
+// the library never prints. ProgressSink is what a caller implements (the CLI's terminal
+// lines, cli/progress_line.h); a null sink is silence. Progress is the library's side of a
+// step: thread-safe (workers call add() from TBB tasks), it reports each whole percent once.
 #include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <string>
 
 namespace bcc {
@@ -11,24 +13,27 @@ namespace bcc {
 class ProgressSink {
 public:
     virtual ~ProgressSink() = default;
-    // `done` of `total` units finished; `what` names the one under way ("" when none).
+    // `done` of `total` units finished; `what` names the step or the item under way ("" when
+    // none). Calls are serialized by the reporter.
     virtual void update(std::uint64_t done, std::uint64_t total, const std::string& what) = 0;
+    // The step `what` is complete.
+    virtual void finish(const std::string& what) { (void)what; }
 };
 
 class Progress {
 public:
-    Progress(std::string label, std::uint64_t total, bool quiet);
+    Progress(ProgressSink* sink, std::string label, std::uint64_t total);
     ~Progress();
     void add(std::uint64_t n);
     void finish();
-    static bool stderr_is_terminal();
 
 private:
+    ProgressSink* sink_;
     std::string label_;
     std::uint64_t total_;
-    bool enabled_;
     std::atomic<std::uint64_t> done_{0};
     std::atomic<int> shown_{-1};
+    std::mutex report_;
     bool finished_ = false;
 };
 
