@@ -11,6 +11,7 @@
 #include "report.h"
 
 #include <io/atomic_file.h>
+#include <io/format.h>
 #include <io/image_file.h>
 #include <render/angle_error.h>
 #include <render/ray_caster_gl.h>
@@ -33,30 +34,21 @@ struct RenderArgs {
     std::string kernel, form = "pp", fetch = "nn", tf, lookat, size = "512x512";
     std::string background = "0,0,0", color = "0.9,0.8,0.6", function, angle_error, output;
     GlArgs gl;
-    double iso = 0, azimuth = 30, elevation = 25, distance = 0, fov = 30, step = 0.5, gradient_step = 0.1;
+    double iso = 0, azimuth = kDefaultOrbit.azimuth, elevation = kDefaultOrbit.elevation, distance = 0,
+           fov = kDefaultOrbit.fov, step = 0.5, gradient_step = 0.1;
     int bench = 0;
     bool count_fetches = false, json = false, quiet = false, no_skip = false;
     // Which of the options with a default were given.
     const CLI::Option *iso_opt = nullptr, *orbit_opts[3] = {nullptr, nullptr, nullptr};
 };
 
-enum class ImageFormat { Png, Exr };
-
 // --distance beyond this many framing distances (the box filling the view) is refused.
 constexpr double kMaxDistanceInFramings = 1e4;
 
-ImageFormat image_format(const std::string& path, const char* option) {
-    auto ends = [&](const char* ext) {
-        const std::string e(ext);
-        return path.size() > e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
-    };
-    if (ends(".png")) return ImageFormat::Png;
-    if (ends(".exr")) return ImageFormat::Exr;
-    throw UsageError(std::string(option) + " '" + path + "': expected a .png or .exr file name");
-}
+ImageKind image_format(const std::string& path, const char* option) { return check_image_name(path, option); }
 
-void write_image(const Image& img, ImageFormat f, const std::string& path) {
-    if (f == ImageFormat::Exr) return write_exr(img, path);
+void write_image(const Image& img, ImageKind f, const std::string& path) {
+    if (f == ImageKind::Exr) return write_exr(img, path);
     Image rgb(img.width, img.height);  // the PNG is the image over the background: no alpha
     for (const char* c : {"R", "G", "B"}) rgb.channel(c) = img.channel(c);
     write_png_rgb(rgb, path);
@@ -153,8 +145,8 @@ Rendered render(const RenderArgs& a, GlRayCaster& caster, const Scene& s, const 
     return r;
 }
 
-void write_angle_error(const Image& img, ImageFormat f, const std::string& path) {
-    if (f == ImageFormat::Png) return write_png_gray(img, "angle", 0.0f, 30.0f, path);  // the paper's scale: 0 black, >= 30 white
+void write_angle_error(const Image& img, ImageKind f, const std::string& path) {
+    if (f == ImageKind::Png) return write_png_gray(img, "angle", 0.0f, 30.0f, path);  // the paper's scale: 0 black, >= 30 white
     Image e(img.width, img.height);
     e.channel("angle") = img.channel("angle");
     write_exr(e, path);
@@ -215,7 +207,7 @@ void run(const RenderArgs& a) {
     parse_gl_backend(a.gl.backend);
     Scene s = parse_scene(a);
     const Function* f = a.function.empty() ? nullptr : &find_function(a.function);
-    std::optional<ImageFormat> format, angle_format;
+    std::optional<ImageKind> format, angle_format;
     if (!a.output.empty()) format = image_format(a.output, "-o");
     if (!a.angle_error.empty()) angle_format = image_format(a.angle_error, "--angle-error");
     // Fail before the work, not after.
@@ -231,7 +223,7 @@ void run(const RenderArgs& a) {
     set_surface(a, v, s);
     const GlContext context = open_gl(a.gl);
     GlRayCaster caster(v, kv, s, shader_library(a.gl));
-    const Rendered r = render(a, caster, s, f, format == ImageFormat::Exr);
+    const Rendered r = render(a, caster, s, f, format == ImageKind::Exr);
     if (format) write_image(r.img, *format, a.output);
     if (angle_format) write_angle_error(r.img, *angle_format, a.angle_error);
     if (a.json || !a.quiet) print(render_report(a, v, kv, s, f, r, context.info()), a.json);

@@ -10,6 +10,7 @@
 #include <eval/reference_error.h>
 #include <eval/slice.h>
 #include <io/atomic_file.h>
+#include <io/format.h>
 #include <io/image_file.h>
 #include <io/volume_file.h>
 #include <render/slice_image.h>
@@ -55,8 +56,7 @@ void check_args(const SliceArgs& a) {
     if (a.reference.empty() && a.error_opt->count())
         throw UsageError("--error-range is for --reference SCAN: expected --reference with it");
     const std::string& o = a.output;
-    if (o.size() < 5 || o.compare(o.size() - 4, 4, ".png") != 0)
-        throw UsageError("--output: expected a .png file, given '" + o + "'");
+    check_image_name(o, "--output", {ImageKind::Png});
     check_writable(o);
 }
 

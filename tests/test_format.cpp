@@ -85,6 +85,23 @@ TEST_CASE("format table: names match case-insensitively, on reading and on writi
     CHECK(format_by_content(t / "UPPER.NRRD") == format_by_extension("x.nrrd", false));
 }
 
+TEST_CASE("image formats: a table, names matched case-insensitively", "[io][format][image]") {
+    for (const ImageFormat& f : image_formats())
+        for (const std::string& e : f.extensions) {
+            std::string upper = "x" + e;
+            for (char& ch : upper) ch = char(std::toupper((unsigned char)ch));
+            INFO(upper);
+            REQUIRE(image_format_by_extension("x" + e) == &f);
+            CHECK(image_format_by_extension(upper) == &f);
+            CHECK(check_image_name(upper, "-o") == f.kind);
+            CHECK(image_format_by_extension(e) == nullptr);  // a suffix alone names no file
+        }
+    CHECK(image_format_by_extension("x.png.tif") == nullptr);
+    CHECK_THROWS_WITH(check_image_name("x.tif", "-o"), "-o 'x.tif': expected a .png or .exr file name");
+    CHECK_THROWS_WITH(check_image_name("x.EXR", "--output", {ImageKind::Png}),
+                      "--output 'x.EXR': expected a .png file name");
+}
+
 TEST_CASE("format table: output names are refused with the formats that hold the lattice", "[io][format]") {
     for (LatticeKind k : {LatticeKind::CC, LatticeKind::BCC}) {
         for (const VolumeFormat& f : volume_formats()) {

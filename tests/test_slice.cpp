@@ -174,6 +174,17 @@ TEST_CASE("slice refuses a bad axis, position, window or output in one line, and
     CHECK(!t.has("s.png"));
 }
 
+TEST_CASE("slice: the image name is matched case-insensitively, as a volume's is", "[slice][cli][image]") {
+    TempDir t;
+    REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 8x8x16 -o " + t / "b.vdb -q").code == 0);
+    const Run r = bccvol(t, "slice " + t / "b.vdb --kernel bcc-linear -o " + t / "S.PNG");
+    INFO(r.err);
+    CHECK(r.code == 0);
+    int w = 0, h = 0, c = 0;
+    CHECK(!read_png(t / "S.PNG", &w, &h, &c).empty());
+    CHECK(w > 0);
+}
+
 TEST_CASE("slice: the coefficient rule of eval and render", "[slice][cli]") {
     TempDir t;
     REQUIRE(bccvol(t, "resample --function ml --lattice bcc --size 8x8x16 -o " + t / "b.vdb -q").code == 0);

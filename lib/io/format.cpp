@@ -176,4 +176,40 @@ void check_volume_name(const std::string& path, LatticeKind kind) {
     }
 }
 
+const std::vector<ImageFormat>& image_formats() {
+    static const std::vector<ImageFormat> formats = {
+        {"PNG", ImageKind::Png, {".png"}},
+        {"EXR", ImageKind::Exr, {".exr"}},
+    };
+    return formats;
+}
+
+const ImageFormat* image_format_by_extension(const std::string& path) {
+    for (const ImageFormat& f : image_formats())
+        for (const std::string& e : f.extensions)
+            if (path.size() > e.size() && ends_with_nocase(path, e)) return &f;
+    return nullptr;
+}
+
+namespace {
+
+std::string extensions_of(const std::vector<ImageKind>& kinds) {
+    std::vector<std::string> names;
+    for (const ImageFormat& f : image_formats())
+        if (kinds.empty() || std::find(kinds.begin(), kinds.end(), f.kind) != kinds.end())
+            names.insert(names.end(), f.extensions.begin(), f.extensions.end());
+    return join(names, ", ", " or ");
+}
+
+}  // namespace
+
+std::string image_extensions() { return extensions_of({}); }
+
+ImageKind check_image_name(const std::string& path, const char* option, const std::vector<ImageKind>& allowed) {
+    const ImageFormat* f = image_format_by_extension(path);
+    if (!f || (!allowed.empty() && std::find(allowed.begin(), allowed.end(), f->kind) == allowed.end()))
+        throw UsageError(std::string(option) + " '" + path + "': expected a " + extensions_of(allowed) + " file name");
+    return f->kind;
+}
+
 }  // namespace bcc

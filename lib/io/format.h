@@ -63,4 +63,21 @@ void check_volume_name(const std::string& path, LatticeKind kind);
 // And the options: a type or --compress the format cannot write is a bcc::UsageError.
 void check_write_options(const std::string& path, const WriteOptions& o);
 
+// The image formats (render and slice output, io/image_file.h), a table as the volumes' is:
+// what a name means is decided here, case-insensitively (`-o X.PNG` is a PNG).
+enum class ImageKind { Png, Exr };
+struct ImageFormat {
+    const char* name;                     // in messages: "PNG", "EXR"
+    ImageKind kind;
+    std::vector<std::string> extensions;  // lower case with the dot
+};
+const std::vector<ImageFormat>& image_formats();
+// The format `path` names, or nullptr.
+const ImageFormat* image_format_by_extension(const std::string& path);
+// ".png or .exr": every image extension, for help and messages.
+std::string image_extensions();
+// Before the work: `path` names an image format, one of `allowed` when that is not empty;
+// else bcc::UsageError "OPTION 'x.tif': expected a .png or .exr file name".
+ImageKind check_image_name(const std::string& path, const char* option, const std::vector<ImageKind>& allowed = {});
+
 }  // namespace bcc

@@ -57,4 +57,9 @@ Vec3 box_center(const Box& box) {
     return {0.5 * (box.lo[0] + box.hi[0]), 0.5 * (box.lo[1] + box.hi[1]), 0.5 * (box.lo[2] + box.hi[2])};
 }
 
+Camera default_camera(const Box& box) {
+    const OrbitView& o = kDefaultOrbit;
+    return orbit_camera(o.azimuth, o.elevation, framing_distance(box, o.fov), o.fov, box_center(box));
+}
+
 }  // namespace bcc

@@ -63,4 +63,12 @@ std::array<double, 2> value_range(const Volume& v);
 double framing_distance(const Box& box, double fov_deg);
 Vec3 box_center(const Box& box);
 
+// The view render shows and plan times when none is asked for (render's option defaults):
+// an orbit around the box's centre at the framing distance.
+struct OrbitView {
+    double azimuth = 30, elevation = 25, fov = 30;  // degrees
+};
+inline constexpr OrbitView kDefaultOrbit{};
+Camera default_camera(const Box& box);
+
 }  // namespace bcc
