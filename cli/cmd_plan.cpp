@@ -41,7 +41,7 @@ struct PlanArgs {
     std::string image = "256x256";
     // --reference: the scan, how it is reconstructed onto the candidates (resample's
     // default kernel), and how each candidate is measured against it.
-    std::string reference, source_kernel = "cc-tricubic";
+    std::string reference, source_kernel = default_resample_kernel().name;
     unsigned long long points = 200000;
     double margin = 0, mask_above = 0;
     const CLI::Option *function_opt = nullptr, *samples_opt = nullptr, *max_opt = nullptr, *margin_opt = nullptr,
@@ -73,7 +73,7 @@ std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const
         Scene s;
         s.width = w;
         s.height = h;
-        s.camera = orbit_camera(30, 25, framing_distance(v.spec.box, 30), 30, box_center(v.spec.box));
+        s.camera = default_camera(v.spec.box);
         const auto range = value_range(v);
         s.iso = 0.5 * (range[0] + range[1]);
         out[i].ms = 1e300;

@@ -120,6 +120,14 @@ void run(const PrefilterArgs& a) {
                      a.output.c_str(), k.name, to_string(o.precision), s.min_g, s.condition, s.noise_gain);
 }
 
+// The kernels whose row has the mirror_boundary trait, for --boundary's help.
+std::string mirror_kernels() {
+    std::string s;
+    for (const Kernel& k : kernels())
+        if (k.mirror_boundary) s += (s.empty() ? "" : ", ") + std::string(k.name);
+    return s;
+}
+
 }  // namespace
 
 void add_prefilter(CLI::App& app) {
@@ -137,7 +145,8 @@ void add_prefilter(CLI::App& app) {
     for (const QuasiFilter& f : quasi_filters()) filters += std::string(filters.empty() ? "" : "; ") + f.name + ": " + f.description;
     s->add_option("--filter", a->filter, "with --method quasi: " + filters + " (default: the kernel's first)");
     auto* eps = s->add_option("--epsilon", a->epsilon,
-                              "lift G by epsilon G(0) (default 0.01 for the BCC B-splines, 0 otherwise)")
+                              "lift G by epsilon G(0) (default: the kernel's default_epsilon, " +
+                                  nonzero_default_epsilons() + ", 0 otherwise)")
                    ->check(real_in(0, Bound::Closed, 1, Bound::Closed, "a fraction of G(0)"));
     auto* lambda = s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")
                       ->capture_default_str()
@@ -147,7 +156,8 @@ void add_prefilter(CLI::App& app) {
                       "clamp (the samples extended past each face by their edge value before the FFT, so the "
                       "periodic seam falls outside the data; the output keeps the coefficients beyond the faces that "
                       "reconstruction reads as padding), periodic (the FFT over the stored samples as they are, "
-                      "each face wrapping into the opposite one: the paper's), or mirror (recursive, cc-tricubic)")
+                      "each face wrapping into the opposite one: the paper's), or mirror (recursive, " +
+                          mirror_kernels() + ")")
             ->capture_default_str();
     s->add_option("--precision", a->precision,
                   "double or single: the FFT's real type (default: the kernel's prefilter_precision in `bccvol "

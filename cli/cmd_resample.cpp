@@ -34,7 +34,8 @@ constexpr double kMaxNoise = 1e36;
 
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
-    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter, for_kernel, like, type;
+    std::string function, pattern, lattice = "cc", size, kernel = default_resample_kernel().name, box, output, filter,
+        for_kernel, like, type;
     bool compress = false;
     const CLI::Option *kernel_opt = nullptr, *lattice_opt = nullptr, *pad_opt = nullptr;
     double ratio = 0, total = 0, noise = 0, margin = 0, mask_above = 0;
@@ -90,7 +91,7 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
 
 // The kernel IN's coefficients are for; for samples, the registry's first kernel on IN's
 // lattice that does not interpolate (resample prefilters the samples for it, as for the
-// default cc-tricubic).
+// default, default_resample_kernel()).
 const Kernel& like_kernel(const ResampleArgs& a, const Volume& src) {
     if (a.kernel_opt->count()) return find_kernel(a.kernel);
     if (!src.holds.is_samples()) return find_kernel(src.holds.kernel);

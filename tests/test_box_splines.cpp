@@ -7,7 +7,7 @@
 
 #include <io/holds_keys.h>
 #include <io/vdb_file.h>
-#include <kernels/box_spline.h>
+#include <kernels/box_spline_detail.h>
 #include <kernels/kernel.h>
 #include <prefilter/prefilter.h>
 

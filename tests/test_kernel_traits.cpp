@@ -25,8 +25,10 @@ TEST_CASE("registry rows are complete and consistent", "[kernels][traits]") {
     std::set<std::string> names;
     for (const Kernel& k : kernels()) {
         REQUIRE(k.name != nullptr);
-        INFO(k.name);
         CHECK(names.insert(k.name).second);
+    }
+    // One section per row: a REQUIRE that stops one row's checks leaves the others' run.
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         CHECK(std::string(k.name).rfind(std::string(to_string(k.lattice)) + "-", 0) == 0);  // "cc-..." / "bcc-..."
         CHECK(k.pp != nullptr);
         CHECK(k.bform != nullptr);

@@ -30,9 +30,9 @@ const int kPoints = 100000;
 }  // namespace
 
 TEST_CASE("every kernel's weighted support has the registry's point count", "[kernels]") {
-    std::mt19937 rng(7);
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    // One section per kernel: a REQUIRE stops that kernel's check, not the others'.
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
+        std::mt19937 rng(7);
         const Volume v = test_volume(k, 1);
         for (int t = 0; t < 2000; ++t) {
             const Vec3 p = random_position(rng, v.spec);
@@ -221,10 +221,9 @@ TEST_CASE("linear kernels reproduce a linear function exactly", "[kernels]") {
 }
 
 TEST_CASE("reconstructions are C0 across the registry's knot planes (random data)", "[kernels]") {
-    std::mt19937 rng(23);
-    for (const Kernel& k : kernels()) {
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         if (k.continuity < 0) continue;
-        INFO(k.name);
+        std::mt19937 rng(23);
         const std::vector<KnotPlane> planes = knot_planes(k.knots);
         REQUIRE(!planes.empty());
         const Volume v = test_volume(k, 5);

@@ -114,6 +114,12 @@ const std::vector<Kernel>& kernels();
 // Throws UsageError: "unknown kernel 'x' (expected one of: cc-nearest, ...)".
 const Kernel& find_kernel(const std::string& name);
 std::string kernel_names();
+// What resample (and plan's --resample-kernel) reconstructs a volume with when no --kernel
+// is given: one place, so the two commands and their help cannot disagree.
+const Kernel& default_resample_kernel();
+// "0.01 for bcc-quartic, bcc-trilinear and bcc-tricubic": the nonzero default epsilons by
+// value, in registry order, for help text ("" when every kernel's is 0).
+std::string nonzero_default_epsilons();
 
 EvalFn evaluator(const Kernel& k, Form f);
 

@@ -8,6 +8,11 @@
 #include <util/error.h>
 #include <util/suggest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <utility>
+#include <vector>
+
 namespace bcc {
 
 const char* to_string(Form f) { return f == Form::PP ? "pp" : "b"; }
@@ -149,6 +154,29 @@ const Kernel& find_kernel(const std::string& name) {
     for (const Kernel& k : kernels()) names.push_back(k.name);
     throw UsageError("unknown kernel '" + name + "'" + did_you_mean(name, names) + " (expected one of: " +
                      kernel_names() + ")");
+}
+
+// The paper's CC reference: C2, and the cubic the scans' own tools (Teem) reconstruct with.
+const Kernel& default_resample_kernel() { return find_kernel("cc-tricubic"); }
+
+std::string nonzero_default_epsilons() {
+    std::vector<std::pair<double, std::vector<std::string>>> groups;
+    for (const Kernel& k : kernels()) {
+        if (k.default_epsilon == 0) continue;
+        auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == k.default_epsilon; });
+        if (it == groups.end()) it = groups.insert(groups.end(), {k.default_epsilon, {}});
+        it->second.push_back(k.name);
+    }
+    std::string s;
+    for (const auto& [eps, names] : groups) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%g", eps);
+        std::string list;
+        for (std::size_t i = 0; i < names.size(); ++i)
+            list += (i == 0 ? "" : i + 1 == names.size() ? " and " : ", ") + names[i];
+        s += (s.empty() ? "" : "; ") + std::string(b) + " for " + list;
+    }
+    return s;
 }
 
 EvalFn evaluator(const Kernel& k, Form f) { return f == Form::PP ? k.pp : k.bform; }
