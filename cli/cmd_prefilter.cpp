@@ -2,6 +2,7 @@
 //                  [--precision double|single] [--force] [--report [--json]] [--quiet] -o OUT.vdb
 // bccvol prefilter IN --kernel K --method quasi [--filter NAME] [--force] [--report [--json]] -o OUT.vdb
 #include "commands.h"
+#include "progress_line.h"
 #include "open_volume.h"
 #include "numeric_options.h"
 #include "report.h"
@@ -78,7 +79,7 @@ PrefilterOptions options(const PrefilterArgs& a, const Kernel& k) {
         if (o.measure_fft && o.boundary == Boundary::Mirror)
             throw UsageError("--fft-plan goes with --boundary periodic; the mirror filter is recursive, not an FFT");
     }
-    o.quiet = a.quiet;
+    o.progress = step_progress(a.quiet);
     validate(k, o);
     if (a.json && !a.report) throw UsageError("--json goes with --report");
     if (a.report && !a.output.empty()) throw UsageError("--report writes nothing; expected no -o");
@@ -94,7 +95,7 @@ void run(const PrefilterArgs& a) {
     if (o.method == Method::Quasi) {
         const QuasiFilter& f = quasi_filter_for(k, o.filter);
         if (a.report) return print(quasi_report(k, v, f), a.json);
-        quasi_prefilter(v, k, f.name, a.quiet);
+        quasi_prefilter(v, k, f.name, step_progress(a.quiet));
         write_output(v, a.output, a.quiet);
         if (!a.quiet)
             std::fprintf(stderr, "wrote %s: %s coefficients by quasi-interpolation (%s), noise gain %.3g\n",
@@ -104,9 +105,7 @@ void run(const PrefilterArgs& a) {
     if (k.interpolating) {
         if (!a.quiet) std::fprintf(stderr, "%s interpolates already; no prefilter needed\n", k.name);
         if (a.output.empty()) return;
-        v.meta["bccvol:coefficients"] = "samples";
-        v.meta.erase("bccvol:prefilter_method");
-        v.meta.erase("bccvol:prefilter_precision");
+        v.holds = Holds::samples();  // whole: nothing of an earlier prefilter survives
         write_output(v, a.output, a.quiet);
         return;
     }
@@ -119,6 +118,14 @@ void run(const PrefilterArgs& a) {
     if (!a.quiet)
         std::fprintf(stderr, "wrote %s: %s coefficients (%s precision), min |G| %.3g, condition %.3g, noise gain %.3g\n",
                      a.output.c_str(), k.name, to_string(o.precision), s.min_g, s.condition, s.noise_gain);
+}
+
+// The kernels whose row has the mirror_boundary trait, for --boundary's help.
+std::string mirror_kernels() {
+    std::string s;
+    for (const Kernel& k : kernels())
+        if (k.mirror_boundary) s += (s.empty() ? "" : ", ") + std::string(k.name);
+    return s;
 }
 
 }  // namespace
@@ -138,7 +145,8 @@ void add_prefilter(CLI::App& app) {
     for (const QuasiFilter& f : quasi_filters()) filters += std::string(filters.empty() ? "" : "; ") + f.name + ": " + f.description;
     s->add_option("--filter", a->filter, "with --method quasi: " + filters + " (default: the kernel's first)");
     auto* eps = s->add_option("--epsilon", a->epsilon,
-                              "lift G by epsilon G(0) (default 0.01 for the BCC B-splines, 0 otherwise)")
+                              "lift G by epsilon G(0) (default: the kernel's default_epsilon, " +
+                                  nonzero_default_epsilons() + ", 0 otherwise)")
                    ->check(real_in(0, Bound::Closed, 1, Bound::Closed, "a fraction of G(0)"));
     auto* lambda = s->add_option("--lambda", a->lambda, "Tikhonov term: C = F G / (G^2 + lambda)")
                       ->capture_default_str()
@@ -149,7 +157,8 @@ void add_prefilter(CLI::App& app) {
                       "periodic seam falls outside the data; the output keeps the coefficients beyond the faces that "
                       "reconstruction reads as padding), clamp (the same, extended by each coset's edge value), "
                       "periodic (the FFT over the stored samples as they are, each face wrapping into the opposite "
-                      "one: the paper's), or mirror (recursive, cc-tricubic)")
+                      "one: the paper's), or mirror (recursive, " +
+                          mirror_kernels() + ")")
             ->capture_default_str();
     s->add_option("--precision", a->precision,
                   "double or single: the FFT's real type (default: the kernel's prefilter_precision in `bccvol "

@@ -4,6 +4,7 @@
 //                 [--noise SIGMA --seed S] -o OUT.vdb
 //         bccvol resample INPUT --like SCAN [--output-type T] [--compress] -o OUT.nii.gz (SCAN's grid and frame)
 #include "commands.h"
+#include "progress_line.h"
 #include "open_volume.h"
 #include "numeric_options.h"
 
@@ -33,7 +34,8 @@ constexpr double kMaxNoise = 1e36;
 
 struct ResampleArgs {
     VolumeInput input{VolumeUse::Resample};
-    std::string function, pattern, lattice = "cc", size, kernel = "cc-tricubic", box, output, filter, for_kernel, like, type;
+    std::string function, pattern, lattice = "cc", size, kernel = default_resample_kernel().name, box, output, filter,
+        for_kernel, like, type;
     bool compress = false;
     const CLI::Option *kernel_opt = nullptr, *lattice_opt = nullptr, *pad_opt = nullptr;
     double ratio = 0, total = 0, noise = 0, margin = 0, mask_above = 0;
@@ -89,10 +91,10 @@ void check_args(const ResampleArgs& a, LatticeKind kind) {
 
 // The kernel IN's coefficients are for; for samples, the registry's first kernel on IN's
 // lattice that does not interpolate (resample prefilters the samples for it, as for the
-// default cc-tricubic).
+// default, default_resample_kernel()).
 const Kernel& like_kernel(const ResampleArgs& a, const Volume& src) {
     if (a.kernel_opt->count()) return find_kernel(a.kernel);
-    if (src.coefficients() != "samples") return find_kernel(src.coefficients());
+    if (!src.holds.is_samples()) return find_kernel(src.holds.kernel);
     for (const Kernel& k : kernels())
         if (k.lattice == src.spec.kind && !k.interpolating) return k;
     return find_kernel(a.kernel);
@@ -131,7 +133,7 @@ Volume resample_like(const ResampleArgs& a, WriteOptions& wo) {
     ResampleOptions o;
     o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
     o.force = a.input.force;
-    o.quiet = a.quiet;
+    o.progress = step_progress(a.quiet);
     o.source_name = a.input.path;
     Volume out = resample_volume(std::move(src), k, spec, o);
     out.spec.box = scan.spec.box;  // the same points, in SCAN's box coordinates
@@ -176,7 +178,7 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
         if (a.least_squares())
             return least_squares_function(f, find_kernel(a.for_kernel), target_spec(a, kind, box_or(a, f.box), 0), a.dense,
                                           lo, nullptr);
-        return resample_function(f, target_spec(a, kind, box_or(a, f.box), 0), a.quiet);
+        return resample_function(f, target_spec(a, kind, box_or(a, f.box), 0), step_progress(a.quiet));
     }
     const Kernel& k = find_kernel(a.kernel);
     Volume src = open_volume(a.input, k);
@@ -185,7 +187,7 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
     ResampleOptions o;
     o.filter = a.filter.empty() ? Filter::Auto : parse_filter(a.filter);
     o.force = a.input.force;
-    o.quiet = a.quiet;
+    o.progress = step_progress(a.quiet);
     o.source_name = a.input.path;
     return resample_volume(std::move(src), k, spec, o);
 }
@@ -203,7 +205,6 @@ void run(const ResampleArgs& a) {
         // limit could still overflow, and no file gets an Inf it was not asked for.
         if (!a.input.allow_nonfinite) check_finite(out, a.output, "--noise " + number_text(a.noise) + " took samples past the float range");
     }
-    if (!a.least_squares()) out.meta["bccvol:coefficients"] = "samples";
     const std::uint64_t clamped = write_output(out, a.output, wo, a.quiet);
     if (clamped)  // reported even with --quiet: values were changed
         std::fprintf(stderr, "bccvol: warning: %s: %llu samples clamped to the %s range\n", a.output.c_str(),

@@ -35,7 +35,7 @@ std::string upper(std::string s) {
 
 Volume sample_volume(LatticeKind k) {
     Volume v = test::random_volume(k, k == LatticeKind::CC ? "5x4x3" : "3x4x6", 1, 7);
-    v.meta["bccvol:coefficients"] = "samples";
+    v.holds = Holds::samples();
     return v;
 }
 
@@ -83,6 +83,23 @@ TEST_CASE("format table: names match case-insensitively, on reading and on writi
     write_volume(v, t / "UPPER.NRRD");
     CHECK(read_volume(t / "UPPER.NRRD").coset[0] == v.coset[0]);
     CHECK(format_by_content(t / "UPPER.NRRD") == format_by_extension("x.nrrd", false));
+}
+
+TEST_CASE("image formats: a table, names matched case-insensitively", "[io][format][image]") {
+    for (const ImageFormat& f : image_formats())
+        for (const std::string& e : f.extensions) {
+            std::string upper = "x" + e;
+            for (char& ch : upper) ch = char(std::toupper((unsigned char)ch));
+            INFO(upper);
+            REQUIRE(image_format_by_extension("x" + e) == &f);
+            CHECK(image_format_by_extension(upper) == &f);
+            CHECK(check_image_name(upper, "-o") == f.kind);
+            CHECK(image_format_by_extension(e) == nullptr);  // a suffix alone names no file
+        }
+    CHECK(image_format_by_extension("x.png.tif") == nullptr);
+    CHECK_THROWS_WITH(check_image_name("x.tif", "-o"), "-o 'x.tif': expected a .png or .exr file name");
+    CHECK_THROWS_WITH(check_image_name("x.EXR", "--output", {ImageKind::Png}),
+                      "--output 'x.EXR': expected a .png file name");
 }
 
 TEST_CASE("format table: output names are refused with the formats that hold the lattice", "[io][format]") {

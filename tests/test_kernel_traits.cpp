@@ -25,8 +25,10 @@ TEST_CASE("registry rows are complete and consistent", "[kernels][traits]") {
     std::set<std::string> names;
     for (const Kernel& k : kernels()) {
         REQUIRE(k.name != nullptr);
-        INFO(k.name);
         CHECK(names.insert(k.name).second);
+    }
+    // One section per row: a REQUIRE that stops one row's checks leaves the others' run.
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         CHECK(std::string(k.name).rfind(std::string(to_string(k.lattice)) + "-", 0) == 0);  // "cc-..." / "bcc-..."
         CHECK(k.pp != nullptr);
         CHECK(k.bform != nullptr);
@@ -156,12 +158,12 @@ TEST_CASE("a mirror-boundary kernel samples to the cubic B-spline the recursive 
     for (const Kernel& k : kernels()) {
         INFO(k.name);
         if (!k.mirror_boundary) {
-            CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, true}), UsageError);
+            CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}), UsageError);
             continue;
         }
         ++mirror;
         CHECK(k.lattice == LatticeKind::CC);
-        CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, true}));
+        CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}));
         double worst = 0;
         for (int z = -2; z <= 2; ++z)
             for (int y = -2; y <= 2; ++y)

@@ -3,6 +3,7 @@
 // coset-alternating example, mirror boundaries, and the CLI's refusals.
 #include "test_helpers.h"
 
+#include <io/holds_keys.h>
 #include <io/vdb_file.h>
 #include <kernels/reconstructor.h>
 #include <prefilter/bcc_dft.h>
@@ -183,7 +184,7 @@ TEST_CASE("the sheared BCC grid: its CC DFT is the BCC DFT, and the Volume path 
         // Every stored frequency against the brute-force BCC DFT; an identity filter then
         // gives the samples back.
         Volume w = v;
-        Progress quiet("test", 5, true);
+        Progress quiet(nullptr, "test", 5);
         double fwd = 0;
         int rows = 0;
         bcc_shear_filter<double>(*sh, w.coset[0].data(), w.coset[1].data(), [&](int xi1, int xi2, int shift, Complex* a, int n) {
@@ -298,10 +299,10 @@ TEST_CASE("the float volume path interpolates through the registry's pp-form", "
         INFO(name);
         const Kernel& k = find_kernel(name);
         const LatticeSpec spec = parse_lattice_size(k.lattice, k.lattice == LatticeKind::BCC ? "8x7x12" : "11", Box{}, 1);
-        const Volume f = resample_function(find_function("ml"), spec, true);
+        const Volume f = resample_function(find_function("ml"), spec);
         Volume c = f;
         const SpectrumStats st = prefilter(c, k, PrefilterOptions{0, 0, Boundary::Periodic});
-        CHECK(c.meta.at("bccvol:coefficients") == name);
+        CHECK(holds_keys(c.holds).at("bccvol:coefficients") == name);
         CHECK(c.meta.at("bccvol:source") == "function:ml");
         // The coefficients' periodic extension, so that every stored sample is checked.
         LatticeSpec ext_spec = spec;
@@ -446,9 +447,9 @@ TEST_CASE("no stabilizer on a kernel with a spectral zero: one-line error with m
         CHECK(spectrum_stats(k, {4, 4, 4}, o).admissible);
     }
     for (const char* name : {"cc-tricubic", "bcc-quintic"}) CHECK(default_epsilon(find_kernel(name)) == 0.0);
-    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{-0.1, 0, Boundary::Periodic, true}), UsageError);
-    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, -1, Boundary::Periodic, true}), UsageError);
-    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, 0, Boundary::Mirror, true}), UsageError);
+    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{-0.1, 0, Boundary::Periodic, nullptr}), UsageError);
+    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, -1, Boundary::Periodic, nullptr}), UsageError);
+    CHECK_THROWS_AS(validate(find_kernel("bcc-quintic"), PrefilterOptions{0, 0, Boundary::Mirror, nullptr}), UsageError);
 }
 
 TEST_CASE("report numbers: min/max |G|, condition and white-noise gain", "[prefilter]") {
@@ -464,7 +465,7 @@ TEST_CASE("report numbers: min/max |G|, condition and white-noise gain", "[prefi
     for (int f = 0; f < 8; ++f) m += 1.0 / std::pow(2.0 / 3 + std::cos(kTwoPi * f / 8) / 3, 2);
     CHECK(s.noise_gain == Approx(std::pow(m / 8, 1.5)));
     // Tikhonov bounds the gain by 1 / (2 sqrt(lambda)).
-    const SpectrumStats t = spectrum_stats(find_kernel("bcc-tricubic"), {4, 4, 4}, PrefilterOptions{0, 0.01, Boundary::Periodic, true});
+    const SpectrumStats t = spectrum_stats(find_kernel("bcc-tricubic"), {4, 4, 4}, PrefilterOptions{0, 0.01, Boundary::Periodic, nullptr});
     CHECK(t.condition <= t.max_g / (2 * std::sqrt(0.01)) * (1 + 1e-12));
 }
 
@@ -525,23 +526,23 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     REQUIRE(r.code == 0);
     CHECK(r.err.empty());
     const Volume q = read_vdb(t / "q.vdb");
-    CHECK(q.meta.at("bccvol:coefficients") == "bcc-quintic");
-    CHECK(q.meta.at("bccvol:epsilon") == "0");
-    CHECK(q.meta.at("bccvol:lambda") == "0");
-    CHECK(q.meta.at("bccvol:boundary") == "reflect");  // the default
+    CHECK(holds_keys(q.holds).at("bccvol:coefficients") == "bcc-quintic");
+    CHECK(holds_keys(q.holds).at("bccvol:epsilon") == "0");
+    CHECK(holds_keys(q.holds).at("bccvol:lambda") == "0");
+    CHECK(holds_keys(q.holds).at("bccvol:boundary") == "reflect");  // the default
     CHECK(q.meta.at("bccvol:source") == "function:ml");
     CHECK_THAT(q.meta.at("bccvol:command"), Catch::Contains("prefilter"));
-    for (const char* key : {"bccvol:min_G", "bccvol:max_G", "bccvol:condition"}) CHECK(std::atof(q.meta.at(key).c_str()) > 0);
+    for (const char* key : {"bccvol:min_G", "bccvol:max_G", "bccvol:condition"}) CHECK(std::atof(holds_keys(q.holds).at(key).c_str()) > 0);
     CHECK(bccvol(t, "eval " + t / "q.vdb --function ml --kernel bcc-quintic --samples 1000").code == 0);
 
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-tricubic -q -o " + t / "t.vdb");
     REQUIRE(r.code == 0);
-    CHECK(read_vdb(t / "t.vdb").meta.at("bccvol:epsilon") == "0.01");
+    CHECK(holds_keys(read_vdb(t / "t.vdb").holds).at("bccvol:epsilon") == "0.01");
 
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 10 -q -o " + t / "c.vdb").code == 0);
     r = bccvol(t, "prefilter " + t / "c.vdb --kernel cc-tricubic --boundary mirror -q -o " + t / "m.vdb");
     REQUIRE(r.code == 0);
-    CHECK(read_vdb(t / "m.vdb").meta.at("bccvol:boundary") == "mirror");
+    CHECK(holds_keys(read_vdb(t / "m.vdb").holds).at("bccvol:boundary") == "mirror");
 
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-tricubic --report");
     CHECK(r.code == 0);
@@ -558,7 +559,7 @@ TEST_CASE("cli prefilter: coefficients with their metadata, then eval", "[prefil
     r = bccvol(t, "prefilter " + t / "b.vdb --kernel bcc-linear -q -o " + t / "l.vdb");
     REQUIRE(r.code == 0);
     const Volume l = read_vdb(t / "l.vdb"), b = read_vdb(t / "b.vdb");
-    CHECK(l.meta.at("bccvol:coefficients") == "samples");
+    CHECK(holds_keys(l.holds).at("bccvol:coefficients") == "samples");
     CHECK(l.coset[0] == b.coset[0]);
     CHECK(l.coset[1] == b.coset[1]);
     CHECK(t.files() == std::vector<std::string>{"b.vdb", "c.vdb", "l.vdb", "m.vdb", "q.vdb", "t.vdb"});

@@ -142,7 +142,7 @@ TEST_CASE("world frame: resampling onto BCC keeps every sample at its scanner po
     const Volume cc = linear_volume(cc_spec(), oblique_frame());
     // Trilinear reproduces a linear field exactly: any misplacement of the BCC samples shows.
     const LatticeSpec target = parse_lattice_size(LatticeKind::BCC, "6x6x6", cc.spec.box, 0);
-    Volume b = resample_volume(cc, find_kernel("cc-trilinear"), target, true);
+    Volume b = resample_volume(cc, find_kernel("cc-trilinear"), target, nullptr);
     CHECK(b.frame == cc.frame);
     CHECK(worst_misplacement(b) < 1e-3);
     write_vdb(b, t / "b.vdb");
@@ -158,7 +158,7 @@ TEST_CASE("world frame: resampling onto BCC keeps every sample at its scanner po
     CHECK(nrrd.spec == b.spec);
     CHECK(worst_misplacement(nrrd) < 1e-3);
     // And back onto the CC grid: the values of the original, where the original had them.
-    Volume again = resample_volume(back, find_kernel("bcc-linear"), cc.spec, true);
+    Volume again = resample_volume(back, find_kernel("bcc-linear"), cc.spec, nullptr);
     CHECK(again.frame == cc.frame);
     CHECK(worst_misplacement(again, 2) < 1e-3);
 }
@@ -202,12 +202,12 @@ TEST_CASE("NIfTI output: refused for BCC with the command that makes CC, and int
     o.compress = true;
     write_volume(v, t / "c.nrrd", o);
     CHECK(read_volume(t / "c.nrrd").coset[0] == v.coset[0]);
-    v.meta["bccvol:coefficients"] = "cc-tricubic";
+    v.holds = Holds::coefficients("cc-tricubic", UnknownMethod{});
     o.type = "int16";
     CHECK_THROWS_AS(write_volume(v, t / "k.nrrd", o), UsageError);
     CHECK_THROWS_AS(write_volume(v, t / "k.vdb", o), UsageError);
     // VDB's float grids hold the rounded, clamped values an integer file would.
-    v.meta.erase("bccvol:coefficients");
+    v.holds = Holds::samples();
     o = WriteOptions{};
     o.type = "uint8";
     o.compress = true;

@@ -63,6 +63,7 @@ Volume extended(const Volume& src, int extra, Boundary how) {
     LatticeSpec s = src.spec;
     s.pad += extra;
     Volume out(s);
+    out.holds = src.holds;
     out.meta = src.meta;
     out.frame = src.frame;
     out.stored = src.stored;
@@ -103,6 +104,7 @@ Volume cropped(const Volume& w, int pad) {
     LatticeSpec s = w.spec;
     s.pad = pad;
     Volume out(s);
+    out.holds = w.holds;
     out.meta = w.meta;
     out.frame = w.frame;
     out.stored = w.stored;
@@ -194,7 +196,7 @@ template <class T>
 void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, std::vector<RealGridT<T>>& cosets) {
     using C = std::complex<T>;
     if (o.boundary == Boundary::Mirror) {
-        Progress progress("prefilter", 1, o.quiet);
+        Progress progress(o.progress, "prefilter", 1);
         cubic_bspline_prefilter_mirror(cosets[0]);
         progress.add(1);
         return;
@@ -202,14 +204,14 @@ void apply(const Kernel& k, const SpectrumStats& st, const PrefilterOptions& o, 
     const KernelSpectrum spec(k, st.period);
     const Inverse inv = inverse_for(spec, o);
     if (k.lattice == LatticeKind::CC) {
-        Progress progress("prefilter", 3, o.quiet);
+        Progress progress(o.progress, "prefilter", 3);
         cc_filter(cosets[0], [&](int ky, int kz, C* a, int n) {
             const KernelSpectrum::Row row = spec.row(ky, kz);
             for (int kx = 0; kx < n; ++kx) a[kx] *= T(inv(row(kx)));
         }, progress);
         return;
     }
-    Progress progress("prefilter", 5, o.quiet);
+    Progress progress(o.progress, "prefilter", 5);
     const int mx = cosets[0].dims()[0];
     bcc_filter(cosets[0], cosets[1], [&](int ky, int kz, C* a, C* b, int n) {
         const KernelSpectrum::Row row = spec.row(ky, kz);
@@ -227,7 +229,7 @@ void apply_sheared(const Kernel& k, const SpectrumStats& st, const PrefilterOpti
     const KernelSpectrum spec(k, st.period);
     const Inverse inv = inverse_for(spec, o);
     const int period = st.period[sh.axis];
-    Progress progress("prefilter", 5, o.quiet);
+    Progress progress(o.progress, "prefilter", 5);
     bcc_shear_filter<T>(sh, v.coset[0].data(), v.coset[1].data(), [&](int xi1, int xi2, int shift, C* a, int n) {
         const KernelSpectrum::Row row = spec.row_along(sh.axis, xi1, xi2);
         for (int r = 0, f = shift; r < n; ++r) {
@@ -414,7 +416,7 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
         periodic.boundary = Boundary::Periodic;
         const SpectrumStats st = prefilter(w, k, periodic);
         v = cropped(w, keep);
-        v.meta["bccvol:boundary"] = to_string(o.boundary);
+        std::get<FftPrefilter>(v.holds.method).boundary = to_string(o.boundary);
         return st;
     }
     // Fail on the options and the spectrum before the working copy is allocated.
@@ -431,16 +433,8 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
         prefilter_volume<float>(v, k, st, o);
     else
         prefilter_volume<double>(v, k, st, o);
-    v.meta["bccvol:coefficients"] = k.name;
-    v.meta["bccvol:prefilter_method"] = to_string(Method::Fft);
-    v.meta["bccvol:prefilter_precision"] = to_string(o.precision);
-    v.meta["bccvol:epsilon"] = num(o.epsilon, "%.17g");
-    v.meta["bccvol:lambda"] = num(o.lambda, "%.17g");
-    v.meta["bccvol:boundary"] = to_string(o.boundary);
-    v.meta["bccvol:min_G"] = num(st.min_g);
-    v.meta["bccvol:max_G"] = num(st.max_g);
-    v.meta["bccvol:condition"] = num(st.condition);
-    v.meta["bccvol:noise_gain"] = num(st.noise_gain);
+    v.holds = Holds::coefficients(k.name, FftPrefilter{to_string(o.precision), to_string(o.boundary), o.epsilon, o.lambda,
+                                                       st.min_g, st.max_g, st.condition, st.noise_gain});
     return st;
 }
 

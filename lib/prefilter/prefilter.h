@@ -8,6 +8,7 @@
 // is the paper's filter over the stored array as it is (with --pad the wrap-around error lands
 // in the pad); Boundary::Mirror, for the cubic B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
 // the kernel's default is its registry trait).
+#include <util/progress.h>
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 #include <prefilter/real_grid.h>
@@ -56,7 +57,7 @@ struct PrefilterOptions {
     double epsilon = 0;
     double lambda = 0;
     Boundary boundary = Boundary::Reflect;
-    bool quiet = true;  // progress on stderr (when it is a terminal) unless quiet
+    ProgressSink* progress = nullptr;  // the caller's (util/progress.h); null: silent
     Method method = Method::Fft;
     const char* filter = "";  // quasi: one of the kernel's quasi_filters (quasi_filter.h); "" = its default
     // fft: the real type of the working copy and the transforms (the Volume overload; the
@@ -118,11 +119,9 @@ SpectrumStats prefilter(const Kernel& k, std::vector<RealGridF>& cosets, const P
 
 // The float volume in place, through the core in o.precision; with Reflect or Clamp the
 // result keeps max(pad, coefficient_reach(k)) samples of padding, the coefficients beyond
-// the faces that reconstruction in the box reads (so the faces interpolate exactly). Records
-// bccvol:coefficients
-// (the kernel's name), bccvol:prefilter_method (fft), bccvol:prefilter_precision (double |
-// single), bccvol:epsilon, bccvol:lambda, bccvol:boundary, bccvol:min_G, bccvol:max_G,
-// bccvol:condition and bccvol:noise_gain, and keeps every other entry.
+// the faces that reconstruction in the box reads (so the faces interpolate exactly). Sets
+// v.holds to the kernel's coefficients made by FftPrefilter (the options and the spectrum's
+// statistics), replacing whatever it held; keeps the provenance (v.meta).
 SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o);
 
 // Bytes a sample the Volume overload holds at its peak in precision p (the float volume
