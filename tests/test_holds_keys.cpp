@@ -70,7 +70,7 @@ TEST_CASE("a step that changes what a volume holds leaves nothing of the step be
     const Kernel& quintic = find_kernel("bcc-quintic");
     prefilter(v, quintic, PrefilterOptions{});
     REQUIRE(std::holds_alternative<FftPrefilter>(v.holds.method));
-    CHECK(std::get<FftPrefilter>(v.holds.method).boundary == "clamp");
+    CHECK(std::get<FftPrefilter>(v.holds.method).boundary == "reflect");
     write_vdb(v, t / "q.vdb");
     Volume q = read_vdb(t / "q.vdb");
     REQUIRE(q.holds.coefficients_for("bcc-quintic"));

@@ -457,7 +457,7 @@ TEST_CASE("BCC NRRD: both cosets bit-exact, uint8 gzip sample-exact, metadata, p
     std::mt19937 rng(3);
     for (int c = 0; c < 2; ++c)
         for (float& x : u.coset[c]) x = float(rng() % 40 + (c ? 100 : 0));  // the cosets differ
-    u.meta["bccvol:coefficients"] = "samples";
+    u.holds = Holds::samples();
     WriteOptions o;
     o.type = "uint8";
     o.compress = true;
