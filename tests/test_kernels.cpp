@@ -147,6 +147,56 @@ TEST_CASE("every kernel's block path == its scalar path to 1e-12, both forms (ed
         }
 }
 
+TEST_CASE("every kernel's taps (its transposed form) weigh the block evaluator's samples, to 1e-12",
+          "[kernels][block][taps]") {
+    // sum_t weight c[tap] against the block path, at points inside, on lattice planes, just
+    // beyond the data and far outside (the taps clamp as the fetches do), every block length
+    // up to kTapBlock; the taps stay inside the stored array.
+    for (const Kernel& k : kernels())
+        for (int pad : {0, 2}) {
+            INFO(k.name << " pad " << pad);
+            const Volume v = k.lattice == LatticeKind::CC ? random_volume(LatticeKind::CC, "14", pad, 31)
+                                                          : random_volume(LatticeKind::BCC, "7x7x14", pad, 31);
+            const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
+            std::vector<double> flat(v.coset[0].begin(), v.coset[0].end());
+            if (v.spec.coset_count() == 2) flat.insert(flat.end(), v.coset[1].begin(), v.coset[1].end());
+            std::mt19937 rng(41);
+            const BlockTaps taps = block_taps(k);
+            REQUIRE(taps.taps == k.points);
+            std::vector<std::ptrdiff_t> tap(std::size_t(taps.taps) * kTapBlock);
+            std::vector<double> weight(tap.size());
+            double worst = 0;
+            bool inside = true;
+            for (int b = 0; b < 60; ++b) {
+                const std::size_t n = std::size_t(b) % (kTapBlock + 1);
+                double x[kTapBlock], y[kTapBlock], z[kTapBlock], want[kTapBlock];
+                for (std::size_t j = 0; j < n; ++j) {
+                    Vec3 p = random_position(rng, v.spec);
+                    if (j % 5 == 1)
+                        for (double& c : p) c = c * 1.3 - 2.0 - pad;
+                    if (j % 5 == 2)
+                        for (double& c : p) c = std::round(c);
+                    if (j % 17 == 4)
+                        for (double& c : p) c = c * 4.0 - 40.0;
+                    x[j] = p[0], y[j] = p[1], z[j] = p[2];
+                }
+                block_evaluator(k, Form::PP)(cs, x, y, z, n, want);
+                taps(cs, x, y, z, n, tap.data(), weight.data());
+                for (std::size_t j = 0; j < n; ++j) {
+                    double sum = 0;
+                    for (int t = 0; t < taps.taps; ++t) {
+                        const std::ptrdiff_t i = tap[std::size_t(t) * kTapBlock + j];
+                        inside &= i >= 0 && std::size_t(i) < flat.size();
+                        if (i >= 0 && std::size_t(i) < flat.size()) sum += weight[std::size_t(t) * kTapBlock + j] * flat[i];
+                    }
+                    worst = std::max(worst, std::fabs(sum - want[j]));
+                }
+            }
+            CHECK(inside);
+            CHECK(worst < 1e-12);
+        }
+}
+
 TEST_CASE("interpolating kernels return the samples at lattice points", "[kernels]") {
     for (const Kernel& k : kernels()) {
         INFO(k.name);

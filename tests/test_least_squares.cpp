@@ -300,11 +300,11 @@ TEST_CASE("cli: resample --filter least-squares: the coefficient rule, info and 
     CHECK(bccvol(t, "eval " + t / "f.vdb --kernel bcc-linear --function ml").code == 0);
 }
 
-TEST_CASE("least squares: the adjoint is the forward product's transpose", "[least_squares]") {
+TEST_CASE("least squares: the adjoint is the forward product's transpose, every kernel", "[least_squares]") {
     const Volume scan = synthetic_scan();
-    for (const char* name : {"cc-tricubic", "bcc-quintic", "bcc-nearest"}) {
-        DYNAMIC_SECTION(name) {
-            const Kernel& k = find_kernel(name);
+    for (const Kernel& kernel : kernels()) {
+        DYNAMIC_SECTION(kernel.name) {
+            const Kernel& k = kernel;
             const LatticeSpec target = size_for_ratio(k.lattice, scan.spec.box, 0.4 * scan.spec.sample_count(), 0);
             LeastSquaresOptions o;
             o.margin = 0.0;
@@ -312,7 +312,7 @@ TEST_CASE("least squares: the adjoint is the forward product's transpose", "[lea
             std::mt19937 rng(3);
             std::normal_distribution<double> n;
             std::vector<double> x(P.unknowns()), y(P.slots()), ax, aty;
-            for (double& v : x) v = n(rng);
+            for (double& v : x) v = float(n(rng));  // float-exact: the volume below holds x itself
             for (double& v : y) v = n(rng);
             P.forward(x, ax);
             P.adjoint(y, aty);
@@ -320,6 +320,25 @@ TEST_CASE("least squares: the adjoint is the forward product's transpose", "[lea
             for (std::size_t i = 0; i < y.size(); ++i) l += ax[i] * y[i], s += std::fabs(ax[i] * y[i]);
             for (std::size_t i = 0; i < x.size(); ++i) r += x[i] * aty[i];
             CHECK(std::fabs(l - r) <= 1e-12 * s);
+            // And the forward product is the block evaluator's reconstruction (eval's) at the points.
+            const Volume xv = P.to_volume(x);
+            const CosetView cs[2] = {xv.view(0), xv.view(xv.spec.coset_count() - 1)};
+            const Vec3 h = P.target().step();
+            double worst = 0;
+            for (const PointGrid& g : P.grids())
+                for (int kk = 0; kk < g.dims[2]; ++kk)
+                    for (int jj = 0; jj < g.dims[1]; ++jj)
+                        for (int ii = 0; ii < g.dims[0]; ++ii) {
+                            const int id[3] = {ii, jj, kk};
+                            Vec3 q;
+                            for (int a = 0; a < 3; ++a)
+                                q[a] = (g.origin[a] + double(g.first[a] + id[a]) * g.step[a] - P.target().box.lo[a]) / h[a];
+                            double want = 0;
+                            block_evaluator(k, Form::PP)(cs, &q[0], &q[1], &q[2], 1, &want);
+                            const std::size_t si = g.offset + (std::size_t(kk) * g.dims[1] + jj) * g.dims[0] + ii;
+                            worst = std::max(worst, std::fabs(ax[si] - want));
+                        }
+            CHECK(worst < 1e-12);
         }
     }
 }

@@ -17,4 +17,11 @@ double bcc_tricubic_value(const Vec3& x);
 // The pp-forms at blocks of points (BlockFn, kernel.h).
 void bcc_trilinear_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n, double* out);
 void bcc_tricubic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n, double* out);
+// Their transposed forms (BlockTapsFn, kernel.h).
+void bcc_nearest_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                      std::ptrdiff_t* tap, double* weight);
+void bcc_trilinear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                           std::ptrdiff_t* tap, double* weight);
+void bcc_tricubic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                          std::ptrdiff_t* tap, double* weight);
 }  // namespace bcc

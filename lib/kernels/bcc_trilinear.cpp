@@ -9,4 +9,9 @@ void bcc_trilinear_pp_block(const CosetView* cs, const double* x, const double* 
                             double* out) {
     bcc_tensor_block<Linear1D>(cs, x, y, z, n, out);
 }
+void bcc_trilinear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                   std::ptrdiff_t* tap, double* weight) {
+    bcc_tensor_taps<Linear1D>(cs, x, y, z, n, tap, weight);
+}
+
 }  // namespace bcc

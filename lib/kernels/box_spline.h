@@ -49,6 +49,12 @@ void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y,
                           double* out);
 void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                           double* out);
+// Their transposed forms (BlockTapsFn, kernel.h): the same gathers' indices, and the weights
+// that the polynomials give each slot.
+void bcc_linear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                        std::ptrdiff_t* tap, double* weight);
+void bcc_quintic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         std::ptrdiff_t* tap, double* weight);
 
 using Point3 = std::array<int, 3>;
 
@@ -248,5 +254,8 @@ void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v);
 void linear_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
 void quintic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
 void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
+// The flat indices of those samples (BlockTapsFn's), tap[s * kBoxBlock + j], clamped as the gathers.
+void linear_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap);
+void quintic_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap);
 
 }  // namespace bcc

@@ -50,4 +50,19 @@ void bcc_linear_pp_block(const CosetView* cs, const double* x, const double* y, 
     }
 }
 
+// The transpose of the barycentric form: d0 (1-a) + d1 (a-b) + d2 (b-c) + d3 c.
+void bcc_linear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                        std::ptrdiff_t* tap, double* weight) {
+    static_assert(kBoxBlock == kTapBlock, "the taps' layout is the gathers'");
+    FocusBlock fb;
+    focus_block(x, y, z, n, fb);
+    linear_taps_block(cs, fb.p0, fb.key, n, tap);
+    for (std::size_t j = 0; j < n; ++j) {
+        weight[j] = 1.0 - fb.a[j];
+        weight[kTapBlock + j] = fb.a[j] - fb.b[j];
+        weight[2 * kTapBlock + j] = fb.b[j] - fb.c[j];
+        weight[3 * kTapBlock + j] = fb.c[j];
+    }
+}
+
 }  // namespace bcc

@@ -86,6 +86,64 @@ double tetrahedron_polynomial(const float* v, double a, double b, double c) {
     return cen + r[0] + r[1];
 }
 
+// The transposes, for the taps (BlockTapsFn): each adds the weight its form gives a slot
+// through add(slot, weight), the reverse of the forward's arithmetic.
+
+// dd's: g at the three slots with 1, -2, 1.
+template <int A, int I, int J, int K, class Add>
+[[gnu::always_inline]] inline void dd_t(const Add& add, double g) {
+    constexpr int di = A == 0, dj = A == 1, dk = A == 2;
+    add(slot<I - di, J - dj, K - dk>(), g);
+    add(slot<I, J, K>(), -2.0 * g);
+    add(slot<I + di, J + dj, K + dk>(), g);
+}
+
+// beyond's: L^3/6 g - L^4/12 slope + L^5/20 guw, each linear in the corners.
+[[gnu::always_inline]] inline void beyond_t(double u, double w, double len, double* c) {
+    const double l3 = len * len * len, A = l3 * (1.0 / 6.0), B = -l3 * len * (1.0 / 12.0),
+                 C = l3 * len * len * (1.0 / 20.0);
+    const double s = u + w;
+    c[0] = A * (1.0 - u) * (1.0 - w) + B * (s - 2.0) + C;
+    c[1] = A * u * (1.0 - w) + B * (1.0 - s) - C;
+    c[2] = A * w * (1.0 - u) + B * (1.0 - s) - C;
+    c[3] = A * u * w + B * s + C;
+}
+
+template <class Add>
+[[gnu::always_inline]] inline void crossings_t(const Add& add, double fa, double fb, double fc) {
+    double c[4];
+    beyond_t(fa - fc, fb - fc, 1.0 - fc, c);
+    dd_t<2, 0, 0, 0>(add, c[0]);
+    dd_t<2, 1, 0, 0>(add, c[1]);
+    dd_t<2, 0, 1, 0>(add, c[2]);
+    dd_t<2, 1, 1, 0>(add, c[3]);
+    beyond_t(fa - fb, fc - fb + 1.0, 1.0 - fb, c);
+    dd_t<1, 0, 0, -1>(add, c[0]);
+    dd_t<1, 1, 0, -1>(add, c[1]);
+    dd_t<1, 0, 0, 0>(add, c[2]);
+    dd_t<1, 1, 0, 0>(add, c[3]);
+    beyond_t(fb - fa + 1.0, fc - fa + 1.0, 1.0 - fa, c);
+    dd_t<0, 0, -1, -1>(add, c[0]);
+    dd_t<0, 0, 0, -1>(add, c[1]);
+    dd_t<0, 0, -1, 0>(add, c[2]);
+    dd_t<0, 0, 0, 0>(add, c[3]);
+}
+
+// central's: the monomials' factors m, then the Moebius differences that make the t's.
+template <class Add>
+[[gnu::always_inline]] inline void central_t(const Add& add, double a, double b, double c) {
+    const double m100 = a, m010 = b, m001 = c, m110 = a * b + 1.0 / 6.0, m101 = a * c + 1.0 / 6.0,
+                 m011 = b * c + 1.0 / 6.0, m111 = a * b * c + (1.0 / 6.0) * (a + b + c);
+    add(slot<0, 0, 0>(), 1.0 - m100 - m010 - m001 + m110 + m101 + m011 - m111);
+    add(slot<1, 0, 0>(), m100 - m110 - m101 + m111);
+    add(slot<0, 1, 0>(), m010 - m110 - m011 + m111);
+    add(slot<0, 0, 1>(), m001 - m101 - m011 + m111);
+    add(slot<1, 1, 0>(), m110 - m111);
+    add(slot<1, 0, 1>(), m101 - m111);
+    add(slot<0, 1, 1>(), m011 - m111);
+    add(slot<1, 1, 1>(), m111);
+}
+
 }  // namespace
 
 double bcc_quintic_pp(const CosetView* cs, const Vec3& p) {
@@ -114,6 +172,26 @@ void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y,
             const double r1 = crossings([w](int s) { return double(w[(s ^ 1) * kBoxBlock]); }, 1.0 - c, 1.0 - b, 1.0 - a);
             out[j0 + j] = cen + r0 + r1;
         }
+    }
+}
+
+// The transpose of the block form above: the same gathers' indices, each slot's weight as
+// central + both lanes of crossings give it.
+BCC_BLOCK_CLONES
+void bcc_quintic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         std::ptrdiff_t* tap, double* weight) {
+    static_assert(kBoxBlock == kTapBlock, "the taps' layout is the gathers'");
+    FocusBlock fb;
+    focus_block(x, y, z, n, fb);
+    quintic_taps_block(cs, fb.p0, fb.key, n, tap);
+    for (std::size_t s = 0; s < 32; ++s)
+        for (std::size_t j = 0; j < n; ++j) weight[s * kTapBlock + j] = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+        double* w = weight + j;
+        const double a = fb.a[j], b = fb.b[j], c = fb.c[j];
+        central_t([w](int s, double v) { w[s * kTapBlock] += v; }, a, b, c);
+        crossings_t([w](int s, double v) { w[s * kTapBlock] += v; }, a, b, c);
+        crossings_t([w](int s, double v) { w[(s ^ 1) * kTapBlock] += v; }, 1.0 - c, 1.0 - b, 1.0 - a);
     }
 }
 

@@ -195,6 +195,48 @@ void gather_block(Offsets<N, K>& table, const CosetView* cs, const int (*p0)[kBo
     }
 }
 
+// The transpose of gather_block: tap[s * kBoxBlock + j] = the flat index (coset c's stored
+// index + c x coset 0's stored count) of the sample that gather_block reads into slot s of
+// point j, clamped the same way.
+template <std::size_t N, int K, const Stencil<N, K>& st>
+void taps_block(Offsets<N, K>& table, const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n,
+                std::ptrdiff_t* tap) {
+    table.refresh(st, cs);
+    const std::ptrdiff_t base[2] = {0, std::ptrdiff_t(cs[0].n[0]) * cs[0].n[1] * cs[0].n[2]};
+    const int lo_b = std::max(cs[0].lo, cs[1].lo) - st.lo;
+    unsigned span[3];
+    bool none_inside = false;
+    for (int i = 0; i < 3; ++i) {
+        const int hi_b = std::min(cs[0].hi[i], cs[1].hi[i]) - st.hi;
+        none_inside |= hi_b < lo_b;
+        span[i] = unsigned(hi_b - lo_b);
+    }
+    const auto origin = [&](const CosetView& cv, const Point3& b) {
+        return (std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo);
+    };
+    for (std::size_t j = 0; j < n; ++j) {
+        const int pi = p0[0][j] & 1;
+        const Point3 b{(p0[0][j] - pi) >> 1, (p0[1][j] - pi) >> 1, (p0[2][j] - pi) >> 1};
+        if (none_inside || unsigned(b[0] - lo_b) > span[0] || unsigned(b[1] - lo_b) > span[1] || unsigned(b[2] - lo_b) > span[2]) {
+            const Point3* d = st.d[key[j]][pi];
+            for (std::size_t s = 0; s < N; ++s) {
+                const int c = pi ^ int(s & 1);
+                const CosetView& cv = cs[c];
+                Point3 q;
+                for (int i = 0; i < 3; ++i) q[i] = std::clamp(b[i] + st.lo + d[s][i], cv.lo, cv.hi[i]);
+                tap[s * kBoxBlock + j] = base[c] + origin(cv, q);
+            }
+            continue;
+        }
+        const std::ptrdiff_t* o = table.off[key[j]][pi];
+        const std::ptrdiff_t e = base[pi] + origin(cs[pi], b), d = base[pi ^ 1] + origin(cs[pi ^ 1], b);
+        for (std::size_t s = 0; s < N; s += 2) {
+            tap[s * kBoxBlock + j] = e + o[s];
+            tap[(s + 1) * kBoxBlock + j] = d + o[s + 1];
+        }
+    }
+}
+
 template <std::size_t N, int K>
 std::array<Point3, N> support(const Stencil<N, K>& st, const Point3& p0, int key) {
     std::array<Point3, N> pts;
@@ -232,6 +274,12 @@ void quintic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const
 }
 void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v) {
     gather_block<30, 32, kQuartic>(quartic_offsets, cs, p0, key, n, v);
+}
+void linear_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap) {
+    taps_block<4, 8, kLinear>(linear_offsets, cs, p0, key, n, tap);
+}
+void quintic_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap) {
+    taps_block<32, 8, kQuintic>(quintic_offsets, cs, p0, key, n, tap);
 }
 
 }  // namespace bcc

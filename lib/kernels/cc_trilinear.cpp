@@ -9,4 +9,9 @@ void cc_trilinear_pp_block(const CosetView* cs, const double* x, const double* y
                            double* out) {
     tensor_pp_block<Linear1D>(cs[0], x, y, z, n, out);
 }
+void cc_trilinear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                   std::ptrdiff_t* tap, double* weight) {
+    tensor_pp_taps<Linear1D>(cs[0], x, y, z, n, 0, 1.0, 0, tap, weight);
+}
+
 }  // namespace bcc

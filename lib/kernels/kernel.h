@@ -34,6 +34,17 @@ using BlockFn = void (*)(const CosetView* cs, const double* x, const double* y, 
 #else
 #define BCC_BLOCK_CLONES
 #endif
+// The transposed form of a block evaluator: the coefficients a block of points reads and
+// their weights, which the adjoint of a reconstruction at fixed points (splatting values
+// back onto the coefficients: lib/resample/least_squares.cpp) needs. For point j < n <=
+// kTapBlock and tap t < the kernel's `points`: tap[t * kTapBlock + j] is the flat index of
+// the coefficient (coset c's stored index + c x coset 0's stored count, as the views lay it
+// out), weight[t * kTapBlock + j] its weight (0 with index 0: a spare tap). The taps are
+// clamped to the views as the evaluator's fetches are, so sum_t weight c[tap] is what the
+// BlockFn gives, to 1e-12.
+inline constexpr std::size_t kTapBlock = 64;
+using BlockTapsFn = void (*)(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                             std::ptrdiff_t* tap, double* weight);
 // Kernel value at an offset (lattice coordinates) from a lattice point: the kernel
 // itself, for property tests (partition of unity, continuity, symmetry) and the prefilter.
 using KernelFn = double (*)(const Vec3& offset);
@@ -105,6 +116,9 @@ struct Kernel {
     // pp-form at a block of points; nullptr: the generic loop over `pp` (block_evaluator), so a
     // new kernel gets the block path without writing one.
     BlockFn pp_block = nullptr;
+    // The pp-form's transposed form (BlockTapsFn); nullptr: the generic one from `value` at the
+    // lattice points within support_radius (block_taps), exact but slower.
+    BlockTapsFn pp_taps = nullptr;
     EvalFn bform = nullptr;     // B-form: the kernel evaluated at each neighbour, summed
     KernelFn value = nullptr;   // the kernel at an offset
     const char* glsl = nullptr;  // GLSL function name, and shaders/<glsl>.glsl
@@ -129,6 +143,17 @@ struct BlockEvaluator {
     }
 };
 BlockEvaluator block_evaluator(const Kernel& k, Form f);
+// The pp-form's taps (BlockTapsFn): the row's own where it has one, else the generic loop
+// over `value` (the lattice points within support_radius whose value is nonzero, at most
+// `points` of them a point). Callers use it and never ask which.
+struct BlockTaps {
+    BlockTapsFn fn = nullptr;
+    const Kernel* kernel = nullptr;
+    int taps = 0;  // taps a point: the kernel's `points`
+    void operator()(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                    std::ptrdiff_t* tap, double* weight) const;
+};
+BlockTaps block_taps(const Kernel& k);
 // Throws Error when the kernel's lattice is not the volume's.
 void check_lattice(const Kernel& k, const LatticeSpec& spec, const std::string& what);
 

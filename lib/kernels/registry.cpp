@@ -8,6 +8,9 @@
 #include <util/error.h>
 #include <util/suggest.h>
 
+#include <algorithm>
+#include <cmath>
+
 namespace bcc {
 
 const char* to_string(Form f) { return f == Form::PP ? "pp" : "b"; }
@@ -63,36 +66,36 @@ const std::vector<Kernel>& kernels() {
          .description = "nearest neighbour", .support_radius = 0.5, .degree = 0, .continuity = -1,
          .interpolating = true, .points = 1, .fetch_nn = 1, .fetch_lin = 0, .knots = kNoKnots,
          .tensor = &nearest_profile,
-         .pp = cc_nearest, .bform = cc_nearest, .value = cc_nearest_value, .glsl = "cc_nearest"},
+         .pp = cc_nearest, .pp_taps = cc_nearest_taps, .bform = cc_nearest, .value = cc_nearest_value, .glsl = "cc_nearest"},
         {.name = "cc-trilinear", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
          .description = "trilinear B-spline", .support_radius = 1.0, .degree = 1, .continuity = 0,
          .interpolating = true, .points = 8, .fetch_nn = 8, .fetch_lin = 1, .knots = kAxisKnots,
          .tensor = &linear_profile,
-         .pp = cc_trilinear_pp, .pp_block = cc_trilinear_pp_block,
+         .pp = cc_trilinear_pp, .pp_block = cc_trilinear_pp_block, .pp_taps = cc_trilinear_pp_taps,
          .bform = cc_trilinear_b, .value = cc_trilinear_value, .glsl = "cc_trilinear"},
         {.name = "cc-tricubic", .lattice = LatticeKind::CC, .family = Family::TensorBSpline,
          .description = "tricubic B-spline", .support_radius = 2.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 64, .fetch_nn = 64, .fetch_lin = 8, .knots = kAxisKnots,
          .mirror_boundary = true, .prefilter_precision = Precision::Single, .tensor = &cubic_profile,
-         .pp = cc_tricubic_pp, .pp_block = cc_tricubic_pp_block,
+         .pp = cc_tricubic_pp, .pp_block = cc_tricubic_pp_block, .pp_taps = cc_tricubic_pp_taps,
          .bform = cc_tricubic_b, .value = cc_tricubic_value, .glsl = "cc_tricubic"},
         {.name = "bcc-nearest", .lattice = LatticeKind::BCC, .family = Family::Nearest,
          .description = "nearest neighbour (Voronoi cell)", .support_radius = 1.0, .degree = 0, .continuity = -1,
          .interpolating = true, .points = 1, .fetch_nn = 1, .fetch_lin = 0, .knots = kNoKnots,
          .alternating = Alternating::Oscillates, .cc_counterpart = "cc-nearest",
-         .pp = bcc_nearest, .bform = bcc_nearest, .value = bcc_nearest_value, .glsl = "bcc_nearest"},
+         .pp = bcc_nearest, .pp_taps = bcc_nearest_taps, .bform = bcc_nearest, .value = bcc_nearest_value, .glsl = "bcc_nearest"},
         {.name = "bcc-linear", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "linear box spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
          .interpolating = true, .points = 4, .fetch_nn = 4, .fetch_lin = 2, .knots = kDiagonalKnots,
          .alternating = Alternating::Oscillates, .cc_counterpart = "cc-trilinear",
-         .pp = bcc_linear_pp, .pp_block = bcc_linear_pp_block,
+         .pp = bcc_linear_pp, .pp_block = bcc_linear_pp_block, .pp_taps = bcc_linear_pp_taps,
          .bform = bcc_linear_b, .value = bsp_linear, .glsl = "bcc_linear"},
         {.name = "bcc-quintic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "quintic box spline", .support_radius = 4.0, .degree = 5, .continuity = 2,
          .interpolating = false, .points = 32, .fetch_nn = 32, .fetch_lin = 16, .knots = kDiagonalKnots,
          .prefilter_precision = Precision::Single, .quasi_filters = "n8,n6", .alternating = Alternating::Oscillates,
          .cc_counterpart = "cc-tricubic",
-         .pp = bcc_quintic_pp, .pp_block = bcc_quintic_pp_block,
+         .pp = bcc_quintic_pp, .pp_block = bcc_quintic_pp_block, .pp_taps = bcc_quintic_pp_taps,
          .bform = bcc_quintic_b, .value = bsp_quintic, .glsl = "bcc_quintic"},
         {.name = "bcc-quartic", .lattice = LatticeKind::BCC, .family = Family::BoxSpline,
          .description = "7-direction quartic box spline", .support_radius = 3.0, .degree = 4, .continuity = 2,
@@ -107,14 +110,14 @@ const std::vector<Kernel>& kernels() {
          .interpolating = false, .points = 16, .fetch_nn = 16, .fetch_lin = 2, .knots = kAxisKnots,
          .default_epsilon = 0.01, .prefilter_precision = Precision::Single, .alternating = Alternating::Constant,
          .cc_counterpart = "cc-trilinear",
-         .pp = bcc_trilinear_pp, .pp_block = bcc_trilinear_pp_block,
+         .pp = bcc_trilinear_pp, .pp_block = bcc_trilinear_pp_block, .pp_taps = bcc_trilinear_pp_taps,
          .bform = bcc_trilinear_b, .value = bcc_trilinear_value, .glsl = "bcc_trilinear"},
         {.name = "bcc-tricubic", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "tricubic BCC B-spline (two cosets)", .support_radius = 4.0, .degree = 3, .continuity = 2,
          .interpolating = false, .points = 128, .fetch_nn = 128, .fetch_lin = 16, .knots = kAxisKnots,
          .default_epsilon = 0.01, .prefilter_precision = Precision::Single, .alternating = Alternating::Constant,
          .cc_counterpart = "cc-tricubic",
-         .pp = bcc_tricubic_pp, .pp_block = bcc_tricubic_pp_block,
+         .pp = bcc_tricubic_pp, .pp_block = bcc_tricubic_pp_block, .pp_taps = bcc_tricubic_pp_taps,
          .bform = bcc_tricubic_b, .value = bcc_tricubic_value, .glsl = "bcc_tricubic"},
         {.name = "bcc-cwlb", .lattice = LatticeKind::BCC, .family = Family::CosineWeighted,
          .description = "cosine-weighted trilinear B-spline", .support_radius = 2.0, .degree = 1, .continuity = 0,
@@ -156,6 +159,46 @@ EvalFn evaluator(const Kernel& k, Form f) { return f == Form::PP ? k.pp : k.bfor
 BlockEvaluator block_evaluator(const Kernel& k, Form f) {
     return {f == Form::PP ? k.pp_block : nullptr, evaluator(k, f)};
 }
+
+void BlockTaps::operator()(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                           std::ptrdiff_t* tap, double* weight) const {
+    if (fn) return fn(cs, x, y, z, n, tap, weight);
+    // The generic form: K's value at every lattice point within the support (one spare a
+    // side: the test decides), clamped to the views as CosetView's fetch clamps.
+    const Kernel& k = *kernel;
+    const double R = k.support_radius;
+    const bool bcc = k.lattice == LatticeKind::BCC;
+    const std::ptrdiff_t size0 = std::ptrdiff_t(cs[0].n[0]) * cs[0].n[1] * cs[0].n[2];
+    const double* q[3] = {x, y, z};
+    for (std::size_t j = 0; j < n; ++j) {
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) lo[a] = int(std::ceil(q[a][j] - R)) - 1, hi[a] = int(std::floor(q[a][j] + R)) + 1;
+        int t = 0;
+        for (int w = lo[2]; w <= hi[2]; ++w)
+            for (int v = lo[1]; v <= hi[1]; ++v)
+                for (int u = lo[0]; u <= hi[0]; ++u) {
+                    if (bcc && ((u & 1) != (v & 1) || (v & 1) != (w & 1))) continue;  // not a BCC point
+                    const double d[3] = {q[0][j] - u, q[1][j] - v, q[2][j] - w};
+                    if (!(std::fabs(d[0]) <= R && std::fabs(d[1]) <= R && std::fabs(d[2]) <= R)) continue;
+                    const double wt = k.value({d[0], d[1], d[2]});
+                    if (wt == 0) continue;
+                    if (t == taps)
+                        throw Error("kernel '" + std::string(k.name) + "': more than its " + std::to_string(taps) +
+                                    " points nonzero at one position; expected at most `points`");
+                    const int c = bcc ? (u & 1) : 0;
+                    const CosetView& cv = cs[c];
+                    const int g[3] = {bcc ? (u - c) >> 1 : u, bcc ? (v - c) >> 1 : v, bcc ? (w - c) >> 1 : w};
+                    std::ptrdiff_t idx = 0;
+                    for (int a = 2; a >= 0; --a) idx = idx * cv.n[a] + (std::clamp(g[a], cv.lo, cv.hi[a]) - cv.lo);
+                    tap[std::size_t(t) * kTapBlock + j] = c * size0 + idx;
+                    weight[std::size_t(t) * kTapBlock + j] = wt;
+                    ++t;
+                }
+        for (; t < taps; ++t) tap[std::size_t(t) * kTapBlock + j] = 0, weight[std::size_t(t) * kTapBlock + j] = 0.0;
+    }
+}
+
+BlockTaps block_taps(const Kernel& k) { return {k.pp_taps, &k, k.points}; }
 
 void check_lattice(const Kernel& k, const LatticeSpec& spec, const std::string& what) {
     if (k.lattice != spec.kind)

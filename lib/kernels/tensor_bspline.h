@@ -3,6 +3,7 @@
 // Csébfalvi-Hadwiger BCC B-splines (the same tensor B-spline on each coset, averaged).
 // pp-form: per-axis weights once per evaluation. B-form: the 3D kernel evaluated afresh
 // at each neighbour, as a direct convolution sum would.
+#include <kernels/kernel.h>  // kTapBlock
 #include <lattice/volume.h>
 
 #include <algorithm>
@@ -113,6 +114,38 @@ void tensor_pp_block(const CosetView& v, const double* x, const double* y, const
     }
 }
 
+// The transpose of tensor_pp_block (BlockTapsFn's layout, kernel.h): the T^3 clamped
+// fetches' flat indices (plus `base`, the coset's offset) from tap slot `first` on, and
+// scale w_x w_y w_z as their weights.
+template <class K>
+void tensor_pp_taps(const CosetView& v, const double* x, const double* y, const double* z, std::size_t n,
+                    std::ptrdiff_t base, double scale, std::size_t first, std::ptrdiff_t* tap, double* weight) {
+    constexpr std::size_t B = kTapBlock;
+    constexpr int T = K::taps;
+    const double* q[3] = {x, y, z};
+    const std::ptrdiff_t stride[3] = {1, v.n[0], std::ptrdiff_t(v.n[0]) * v.n[1]};
+    for (std::size_t j = 0; j < n; ++j) {
+        std::ptrdiff_t off[3][T];
+        double w[3][T];
+        for (int a = 0; a < 3; ++a) {
+            const double qa = q[a][j];
+            const int i = int(qa) - (qa < double(int(qa)));
+            K::weights(qa - i, w[a]);
+            for (int t = 0; t < T; ++t)
+                off[a][t] = (std::clamp(i + K::first_offset + t, v.lo, v.hi[a]) - v.lo) * stride[a];
+        }
+        std::size_t t = first;
+        for (int k = 0; k < T; ++k)
+            for (int jj = 0; jj < T; ++jj) {
+                const double wjk = scale * w[2][k] * w[1][jj];
+                for (int i = 0; i < T; ++i, ++t) {
+                    tap[t * B + j] = base + off[2][k] + off[1][jj] + off[0][i];
+                    weight[t * B + j] = wjk * w[0][i];
+                }
+            }
+    }
+}
+
 template <class K>
 double tensor_b(const CosetView& v, const Vec3& q) {
     int i0[3];
@@ -158,6 +191,23 @@ void bcc_tensor_block(const CosetView* cs, const double* x, const double* y, con
         tensor_pp_block<K>(cs[1], q[0], q[1], q[2], m, out + j0);
         for (std::size_t j = 0; j < m; ++j) out[j0 + j] = 0.5 * (t0[j] + out[j0 + j]);
     }
+}
+
+// The transpose of bcc_tensor_block: coset 0's taps, then coset 1's, each weight 1/2.
+template <class K>
+void bcc_tensor_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                     std::ptrdiff_t* tap, double* weight) {
+    constexpr std::size_t B = kTapBlock;
+    constexpr std::size_t T3 = std::size_t(K::taps) * K::taps * K::taps;
+    double q[3][B] = {};
+    const double* p[3] = {x, y, z};
+    for (int a = 0; a < 3; ++a)
+        for (std::size_t j = 0; j < n; ++j) q[a][j] = 0.5 * p[a][j];
+    tensor_pp_taps<K>(cs[0], q[0], q[1], q[2], n, 0, 0.5, 0, tap, weight);
+    for (int a = 0; a < 3; ++a)
+        for (std::size_t j = 0; j < n; ++j) q[a][j] = 0.5 * (p[a][j] - 1.0);
+    const std::ptrdiff_t base = std::ptrdiff_t(cs[0].n[0]) * cs[0].n[1] * cs[0].n[2];
+    tensor_pp_taps<K>(cs[1], q[0], q[1], q[2], n, base, 0.5, T3, tap, weight);
 }
 
 // Kernel attached to one lattice point, in doubled-grid units (weight 1/2: two cosets).

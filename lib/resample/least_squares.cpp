@@ -150,18 +150,6 @@ LeastSquaresProblem::LeastSquaresProblem(const Volume& scan, const Kernel& k, co
     target_.pad = pad;
     validate_spec(target_);
     unknowns_ = target_.stored_count();
-    if (k.points == 1) {
-        // One lattice point per evaluation, and which one at a tie is the evaluator's rule
-        // (the kernel's value says 1 on both sides of a Voronoi face): read it from the
-        // evaluator, with each coefficient's own index as its value, 12 bits in one volume and
-        // the rest in another (both exact in float below 2^36 coefficients).
-        std::vector<double> hi(unknowns_), lo(unknowns_), a, b;
-        for (std::size_t i = 0; i < unknowns_; ++i) hi[i] = double(i >> 12), lo[i] = double(i & 4095);
-        forward(hi, a);
-        forward(lo, b);
-        nearest_.resize(slots_);
-        for (std::size_t s = 0; s < slots_; ++s) nearest_[s] = (std::uint64_t(a[s]) << 12) + std::uint64_t(b[s]);
-    }
     // A target denser than the source has more unknowns than the points that fix them: the
     // fit is underdetermined, and point sampling of the reconstruction is the conversion.
     if (sample_density(target) > sample_density(scan.spec) * (1 + 1e-9))
@@ -170,87 +158,59 @@ LeastSquaresProblem::LeastSquaresProblem(const Volume& scan, const Kernel& k, co
                     scan.spec.size_string() + "): more unknowns than points; expected a coarser target, or --filter point");
 }
 
-template <class Visit>
-void LeastSquaresProblem::for_each_tap(int g, int i, int j, int k, Visit&& visit) const {
-    if (!nearest_.empty()) {
-        const PointGrid& G = grids_[g];
-        return visit(nearest_[G.offset + (std::size_t(k) * G.dims[1] + j) * G.dims[0] + i], 1.0);
-    }
-    const Vec3 q{lat_[g][0][i], lat_[g][1][j], lat_[g][2][k]};
-    const double R = k_->support_radius;
-    const auto d = target_.stored_dims();
-    const int p = target_.pad;
-    const KernelFn value = k_->value;
-    int lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = ceil_int(q[a] - R) - 1;  // one spare each side: the test below decides
-        hi[a] = floor_int_(q[a] + R) + 1;
-    }
-    auto inside = [&](double a, double b, double c) { return std::fabs(a) <= R && std::fabs(b) <= R && std::fabs(c) <= R; };
-    if (target_.kind == LatticeKind::CC) {
-        for (int z = lo[2]; z <= hi[2]; ++z)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-                for (int x = lo[0]; x <= hi[0]; ++x) {
-                    const double dx = q[0] - x, dy = q[1] - y, dz = q[2] - z;
-                    if (!inside(dx, dy, dz)) continue;
-                    const double w = value({dx, dy, dz});
-                    if (w != 0) visit((std::size_t(z + p) * d[1] + std::size_t(y + p)) * d[0] + std::size_t(x + p), w);
-                }
-        return;
-    }
-    const std::size_t per = std::size_t(d[0]) * d[1] * d[2];
+namespace {
+
+// The target's coset views as the taps address them (their data is not read).
+void layout(const LatticeSpec& t, CosetView* cs) {
     for (int c = 0; c < 2; ++c) {
-        int s[3];
-        for (int a = 0; a < 3; ++a) s[a] = lo[a] + ((lo[a] - c) & 1);  // first coordinate of parity c
-        for (int w = s[2]; w <= hi[2]; w += 2)
-            for (int v = s[1]; v <= hi[1]; v += 2)
-                for (int u = s[0]; u <= hi[0]; u += 2) {
-                    const double du = q[0] - u, dv = q[1] - v, dw = q[2] - w;
-                    if (!inside(du, dv, dw)) continue;
-                    const double wt = value({du, dv, dw});
-                    if (wt == 0) continue;
-                    const int x = (u - c) >> 1, y = (v - c) >> 1, z = (w - c) >> 1;
-                    visit(c * per + (std::size_t(z + p) * d[1] + std::size_t(y + p)) * d[0] + std::size_t(x + p), wt);
-                }
+        cs[c].lo = -t.pad;
+        cs[c].n = t.stored_dims();
+        const auto d = t.coset_dims();
+        for (int a = 0; a < 3; ++a) cs[c].hi[a] = d[a] - 1 + t.pad;
+    }
+}
+
+}  // namespace
+
+// Both products take each point's taps and weights from the kernel's transposed form
+// (block_taps: the forward evaluator's weights, kernel.h), so they are each other's exact
+// transpose up to rounding, in double throughout.
+template <class Row>
+void LeastSquaresProblem::for_rows(int g, int k, Row&& row) const {
+    const PointGrid& G = grids_[g];
+    const auto& lat = lat_[g];
+    CosetView cs[2];
+    layout(target_, cs);
+    const BlockTaps taps = block_taps(*k_);
+    const std::size_t T = std::size_t(taps.taps);
+    thread_local std::vector<std::ptrdiff_t> tap;
+    thread_local std::vector<double> weight;
+    if (tap.size() < T * kTapBlock) tap.resize(T * kTapBlock), weight.resize(T * kTapBlock);
+    double y[kTapBlock], z[kTapBlock];
+    std::fill(z, z + kTapBlock, lat[2][k]);
+    for (int j = 0; j < G.dims[1]; ++j) {
+        std::fill(y, y + kTapBlock, lat[1][j]);
+        const std::size_t first = (std::size_t(k) * G.dims[1] + j) * G.dims[0];
+        for (int i0 = 0; i0 < G.dims[0]; i0 += int(kTapBlock)) {
+            const std::size_t m = std::min<std::size_t>(kTapBlock, std::size_t(G.dims[0] - i0));
+            taps(cs, lat[0].data() + i0, y, z, m, tap.data(), weight.data());
+            row(first + std::size_t(i0), m, T, tap.data(), weight.data());
+        }
     }
 }
 
 void LeastSquaresProblem::forward(const std::vector<double>& c, std::vector<double>& out) const {
-    out.assign(slots_, 0.0);
-    // The kernel's block evaluator reads float coefficients: c = hi + lo with hi = float(c)
-    // and lo = float(c - hi) carries c to about 2^-48, and the reconstruction is linear, so
-    // two evaluations give K's reconstruction from the double c (to the evaluator's 1e-12).
-    Volume hi(target_), lo(target_);
-    std::size_t s0 = 0;
-    for (int cs = 0; cs < target_.coset_count(); ++cs)
-        for (std::size_t i = 0; i < hi.coset[cs].size(); ++i, ++s0) {
-            hi.coset[cs][i] = float(c[s0]);
-            lo.coset[cs][i] = float(c[s0] - double(hi.coset[cs][i]));
-        }
-    CosetView vh[2], vl[2];
-    for (int cs = 0; cs < target_.coset_count(); ++cs) vh[cs] = hi.view(cs), vl[cs] = lo.view(cs);
-    const BlockEvaluator block = block_evaluator(*k_, Form::PP);
-    constexpr int kB = 64;
+    out.resize(slots_);
     for (int g = 0; g < int(grids_.size()); ++g) {
         const PointGrid& G = grids_[g];
-        const auto& lat = lat_[g];
         tbb::parallel_for(tbb::blocked_range<int>(0, G.dims[2], 1), [&](const tbb::blocked_range<int>& r) {
-            double y[kB], z[kB], a[kB], b[kB];
             for (int k = r.begin(); k != r.end(); ++k)
-                for (int j = 0; j < G.dims[1]; ++j) {
-                    std::fill(y, y + kB, lat[1][j]);
-                    std::fill(z, z + kB, lat[2][k]);
-                    const std::size_t row = (std::size_t(k) * G.dims[1] + j) * G.dims[0];
-                    for (int i0 = 0; i0 < G.dims[0]; i0 += kB) {
-                        const int m = std::min(kB, G.dims[0] - i0);
-                        block(vh, lat[0].data() + i0, y, z, std::size_t(m), a);
-                        block(vl, lat[0].data() + i0, y, z, std::size_t(m), b);
-                        for (int i = 0; i < m; ++i) {
-                            const std::size_t s = row + i0 + i;
-                            out[G.offset + s] = G.used[s] ? a[i] + b[i] : 0.0;
-                        }
-                    }
-                }
+                for_rows(g, k, [&](std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap, const double* w) {
+                    double acc[kTapBlock] = {};
+                    for (std::size_t t = 0; t < T; ++t)
+                        for (std::size_t j = 0; j < m; ++j) acc[j] += w[t * kTapBlock + j] * c[tap[t * kTapBlock + j]];
+                    for (std::size_t j = 0; j < m; ++j) out[G.offset + s0 + j] = G.used[s0 + j] ? acc[j] : 0.0;
+                });
         });
     }
 }
@@ -276,14 +236,19 @@ void LeastSquaresProblem::scatter(const std::vector<double>& r, std::vector<doub
                 for (int q = rr.begin(); q != rr.end(); ++q) {
                     const int sl = 2 * q + colour;
                     for (int k = starts[sl]; k < starts[sl + 1]; ++k)
-                        for (int j = 0; j < G.dims[1]; ++j)
-                            for (int i = 0; i < G.dims[0]; ++i) {
-                                const std::size_t s = (std::size_t(k) * G.dims[1] + j) * G.dims[0] + i;
-                                if (!G.used[s]) continue;
-                                const double ri = Square ? 1.0 : r[G.offset + s];
-                                if (ri == 0) continue;
-                                for_each_tap(g, i, j, k, [&](std::size_t idx, double w) { out[idx] += Square ? w * w : ri * w; });
+                        for_rows(g, k, [&](std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+                                           const double* w) {
+                            double ri[kTapBlock];
+                            for (std::size_t j = 0; j < m; ++j)
+                                ri[j] = G.used[s0 + j] ? (Square ? 1.0 : r[G.offset + s0 + j]) : 0.0;
+                            for (std::size_t j = 0; j < m; ++j) {
+                                if (ri[j] == 0) continue;
+                                for (std::size_t t = 0; t < T; ++t) {
+                                    const double wt = w[t * kTapBlock + j];
+                                    out[tap[t * kTapBlock + j]] += Square ? wt * wt : ri[j] * wt;
+                                }
                             }
+                        });
                 }
             });
         }

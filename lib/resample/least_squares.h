@@ -5,10 +5,11 @@
 // less the margin, masked), so that eval with the same options reports the least error any
 // coefficient set can reach. The normal equations (A^T A + lambda I) c = A^T b + lambda c0
 // are solved matrix-free by preconditioned conjugate gradients from c0, resample's default
-// coefficients. A is K's reconstruction at the points, by the kernel's block evaluator (the
-// one eval uses); its adjoint splats each point's residual onto the coefficients with the
-// kernel's value at each tap offset (equal to the evaluator's weights to 1e-12), slab by
-// slab in two colours, so the sums are race-free and do not depend on the threads.
+// coefficients. A is K's reconstruction at the points from the kernel's transposed block
+// form (block_taps, kernel.h: each point's taps and the weights the block evaluator eval uses
+// gives them, to 1e-12); its adjoint splats each point's residual onto those taps with those
+// weights, slab by slab in two colours, so the sums are race-free and do not depend on the
+// threads.
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 
@@ -84,16 +85,17 @@ public:
     Volume to_volume(const std::vector<double>& c) const;
 
 private:
-    template <class Visit>
-    void for_each_tap(int g, int i, int j, int k, Visit&& visit) const;
+    // row(first slot, m, taps a point, tap, weight) for each block of one point row (z index k)
+    // of grid g, in order: the kernel's taps (BlockTapsFn layout) of those m points.
+    template <class Row>
+    void for_rows(int g, int k, Row&& row) const;
     template <bool Square>
     void scatter(const std::vector<double>& r, std::vector<double>& out) const;
 
     const Kernel* k_;
     LatticeSpec target_;
     std::vector<PointGrid> grids_;
-    std::vector<std::array<std::vector<double>, 3>> lat_;
-    std::vector<std::uint64_t> nearest_;  // kernels of one point: each point's tap (a masked point: any)  // per grid, axis: lattice coordinate of each index
+    std::vector<std::array<std::vector<double>, 3>> lat_;  // per grid, axis: lattice coordinate of each index
     std::size_t unknowns_ = 0, slots_ = 0;
     std::uint64_t used_points_ = 0;
     double margin_ = 0;
