@@ -215,13 +215,14 @@ void LeastSquaresProblem::forward(const std::vector<double>& c, std::vector<doub
     }
 }
 
-template <bool Square>
-void LeastSquaresProblem::scatter(const std::vector<double>& r, std::vector<double>& out) const {
-    out.assign(unknowns_, 0.0);
+template <class Point>
+void LeastSquaresProblem::sweep(Point&& point, double* sum) const {
     // Slabs of point rows (z) at least W lattice units thick, W beyond the taps' reach of
     // two points in one slab; the even slabs touch disjoint coefficients, then the odd ones:
-    // each slab adds its points in order, so the sums do not depend on the threads.
+    // each slab adds its points in order, so the sums do not depend on the threads. `sum`
+    // (point's last argument) is summed per slab, then over the slabs in order.
     const double W = 2 * k_->support_radius + 2;
+    double total = 0;
     for (int g = 0; g < int(grids_.size()); ++g) {
         const PointGrid& G = grids_[g];
         const auto& zl = lat_[g][2];
@@ -230,37 +231,87 @@ void LeastSquaresProblem::scatter(const std::vector<double>& r, std::vector<doub
             if (zl[k] - zl[starts.back()] >= W) starts.push_back(k);
         starts.push_back(G.dims[2]);
         const int slabs = int(starts.size()) - 1;
+        std::vector<double> part(std::size_t(std::max(0, slabs)), 0.0);
         for (int colour = 0; colour < 2; ++colour) {
             const int count = (slabs - colour + 1) / 2;
             tbb::parallel_for(tbb::blocked_range<int>(0, std::max(0, count), 1), [&](const tbb::blocked_range<int>& rr) {
                 for (int q = rr.begin(); q != rr.end(); ++q) {
                     const int sl = 2 * q + colour;
+                    double acc = 0;
                     for (int k = starts[sl]; k < starts[sl + 1]; ++k)
                         for_rows(g, k, [&](std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
-                                           const double* w) {
-                            double ri[kTapBlock];
-                            for (std::size_t j = 0; j < m; ++j)
-                                ri[j] = G.used[s0 + j] ? (Square ? 1.0 : r[G.offset + s0 + j]) : 0.0;
-                            for (std::size_t j = 0; j < m; ++j) {
-                                if (ri[j] == 0) continue;
-                                for (std::size_t t = 0; t < T; ++t) {
-                                    const double wt = w[t * kTapBlock + j];
-                                    out[tap[t * kTapBlock + j]] += Square ? wt * wt : ri[j] * wt;
-                                }
-                            }
-                        });
+                                           const double* w) { point(G, s0, m, T, tap, w, acc); });
+                    part[std::size_t(sl)] = acc;
                 }
             });
         }
+        for (double x : part) total += x;
     }
+    if (sum) *sum = total;
 }
 
-void LeastSquaresProblem::adjoint(const std::vector<double>& r, std::vector<double>& out) const { scatter<false>(r, out); }
+void LeastSquaresProblem::adjoint(const std::vector<double>& r, std::vector<double>& out) const {
+    out.assign(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double&) {
+        for (std::size_t j = 0; j < m; ++j) {
+            const double v = G.used[s0 + j] ? r[G.offset + s0 + j] : 0.0;
+            if (v == 0) continue;
+            for (std::size_t t = 0; t < T; ++t) out[tap[t * kTapBlock + j]] += v * w[t * kTapBlock + j];
+        }
+    }, nullptr);
+}
 
 std::vector<double> LeastSquaresProblem::gram_diagonal() const {
-    std::vector<double> out;
-    scatter<true>({}, out);
+    std::vector<double> out(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double&) {
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!G.used[s0 + j]) continue;
+            for (std::size_t t = 0; t < T; ++t) out[tap[t * kTapBlock + j]] += w[t * kTapBlock + j] * w[t * kTapBlock + j];
+        }
+    }, nullptr);
     return out;
+}
+
+void LeastSquaresProblem::normal(const std::vector<double>& x, std::vector<double>& out, bool data, double* sse) const {
+    out.assign(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double& acc) {
+        double v[kTapBlock] = {};
+        for (std::size_t t = 0; t < T; ++t)
+            for (std::size_t j = 0; j < m; ++j) v[j] += w[t * kTapBlock + j] * x[tap[t * kTapBlock + j]];
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!G.used[s0 + j]) continue;
+            const double e = data ? double(G.value[s0 + j]) - v[j] : v[j];
+            acc += e * e;
+            for (std::size_t t = 0; t < T; ++t) out[tap[t * kTapBlock + j]] += e * w[t * kTapBlock + j];
+        }
+    }, sse);
+}
+
+void LeastSquaresProblem::start(const std::vector<double>& x, std::vector<double>& diag, std::vector<double>& atb,
+                                std::vector<double>& res) const {
+    diag.assign(unknowns_, 0.0);
+    atb.assign(unknowns_, 0.0);
+    res.assign(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double&) {
+        double v[kTapBlock] = {};
+        for (std::size_t t = 0; t < T; ++t)
+            for (std::size_t j = 0; j < m; ++j) v[j] += w[t * kTapBlock + j] * x[tap[t * kTapBlock + j]];
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!G.used[s0 + j]) continue;
+            const double b = G.value[s0 + j], e = b - v[j];
+            for (std::size_t t = 0; t < T; ++t) {
+                const std::ptrdiff_t i = tap[t * kTapBlock + j];
+                const double wt = w[t * kTapBlock + j];
+                diag[i] += wt * wt;
+                atb[i] += b * wt;
+                res[i] += e * wt;
+            }
+        }
+    }, nullptr);
 }
 
 std::vector<double> LeastSquaresProblem::data() const {
@@ -424,86 +475,89 @@ GramSymbol continuous_gram(const LeastSquaresProblem& P) {
 
 }  // namespace
 
-LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o_in) {
-    const LeastSquaresOptions& o = o_in;
+LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o) {
+    // Memory, per unknown (docs/algorithms.md "Least squares"): CG's d, r, z, p and q = A^T A p
+    // in double (40 B), c0 as given (float), the preconditioner's scale (float) and the pull's
+    // class (a byte), and the preconditioner's FFT grid (8 B); nothing per point (the products
+    // are fused: normal()). The start's diag and A^T b live only until the scale is known.
     const std::size_t n = P.unknowns();
-    const std::vector<double> c0 = P.flatten(initial), b = P.data();
-    std::vector<double> atb;
-    P.adjoint(b, atb);
-    const double atb_norm = std::sqrt(dot(atb, atb));
-    const std::vector<double> diag = P.gram_diagonal();
-    double dmax = 0;
-    for (double x : diag) dmax = std::max(dmax, x);
-    if (!(dmax > 0)) dmax = 1;
-    std::vector<double> lam(n);
-    for (std::size_t i = 0; i < n; ++i) lam[i] = (diag[i] < o.weak_below * dmax ? o.weak : o.floor) * dmax;
     const LatticeSpec& t = P.target();
-    const auto dims = t.stored_dims();
-    const std::size_t per = std::size_t(dims[0]) * dims[1] * dims[2];
+    if (!(initial.spec == t)) throw Error("least squares: the initial coefficients are not on the problem's target");
+    std::vector<float> c0;
+    c0.reserve(n);
+    for (int k = 0; k < t.coset_count(); ++k) c0.insert(c0.end(), initial.coset[k].begin(), initial.coset[k].end());
+    std::vector<double> d(c0.begin(), c0.end()), r;  // d holds c0 for the start, then the step from it
+    double atb_norm = 0, dmax = 0;
+    std::vector<unsigned char> weak(n);
+    std::vector<float> scale_s(n);
     const GramSymbol gram =
         o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P);
     const bool spectral = !gram.sym[0].empty();
-    std::vector<double> scale_s(n);
-    for (std::size_t i = 0; i < n; ++i) scale_s[i] = std::sqrt((spectral ? gram.d_ref : 1.0) / (diag[i] + lam[i]));
-    // x <- C^-1 x, C the circulant (periodic over the stored array) with the symbol.
-    auto inverse_symbol = [&](std::vector<double>& x) {
-        std::vector<RealGrid> g;
-        for (int c = 0; c < t.coset_count(); ++c) {
-            g.emplace_back(dims, RealGrid::Uninitialized{});
-            for (int kk = 0; kk < dims[2]; ++kk)
-                for (int j = 0; j < dims[1]; ++j)
-                    for (int i = 0; i < dims[0]; ++i) g[c](i, j, kk) = x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i];
+    {
+        std::vector<double> diag, atb;
+        P.start(d, diag, atb, r);
+        atb_norm = std::sqrt(dot(atb, atb));
+        for (double x : diag) dmax = std::max(dmax, x);
+        if (!(dmax > 0)) dmax = 1;
+        for (std::size_t i = 0; i < n; ++i) {
+            weak[i] = diag[i] < o.weak_below * dmax;
+            const double lam = (weak[i] ? o.weak : o.floor) * dmax;
+            scale_s[i] = float(std::sqrt((spectral ? gram.d_ref : 1.0) / (diag[i] + lam)));
         }
-        divide_by_symbol(t.kind, g, gram);
-        for (int c = 0; c < t.coset_count(); ++c)
-            for (int kk = 0; kk < dims[2]; ++kk)
-                for (int j = 0; j < dims[1]; ++j)
-                    for (int i = 0; i < dims[0]; ++i) x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i] = g[c](i, j, kk);
-    };
-    std::vector<double> tmp(n);
+    }
+    const double lam_weak = o.weak * dmax, lam_floor = o.floor * dmax;
+    auto lam = [&](std::size_t i) { return weak[i] ? lam_weak : lam_floor; };
+    std::fill(d.begin(), d.end(), 0.0);
+    const auto dims = t.stored_dims();
+    const std::size_t per = std::size_t(dims[0]) * dims[1] * dims[2];
+    std::vector<RealGrid> grid;
+    if (spectral)
+        for (int c = 0; c < t.coset_count(); ++c) grid.emplace_back(dims, RealGrid::Uninitialized{});
+    // z = S C^-1 S r, C the circulant (periodic over the stored array) with the symbol.
     auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
         if (!spectral) {
-            parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * scale_s[i] * r[i]; });
+            parallel_each(n, [&](std::size_t i) { z[i] = double(scale_s[i]) * scale_s[i] * r[i]; });
             return;
         }
-        parallel_each(n, [&](std::size_t i) { tmp[i] = scale_s[i] * r[i]; });
-        inverse_symbol(tmp);
-        parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * tmp[i]; });
-    };
-
-    // The normal residual at c0 + d: A^T (b - A (c0 + d)) - lambda d.
-    std::vector<double> ax, res(P.slots());
-    auto normal_residual = [&](const std::vector<double>& d, std::vector<double>& out, double* sse) {
-        std::vector<double> c(n);
-        parallel_each(n, [&](std::size_t i) { c[i] = c0[i] + d[i]; });
-        P.forward(c, ax);
-        parallel_each(res.size(), [&](std::size_t i) { res[i] = b[i] - ax[i]; });
-        if (sse) *sse = dot(res, res);
-        P.adjoint(res, out);
-        parallel_each(n, [&](std::size_t i) { out[i] -= lam[i] * d[i]; });
+        for (int c = 0; c < t.coset_count(); ++c)
+            tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& rr) {
+                for (int kk = rr.begin(); kk != rr.end(); ++kk)
+                    for (int j = 0; j < dims[1]; ++j) {
+                        const std::size_t row = c * per + (std::size_t(kk) * dims[1] + j) * dims[0];
+                        double* g = grid[c].row(j, kk);
+                        for (int i = 0; i < dims[0]; ++i) g[i] = scale_s[row + i] * r[row + i];
+                    }
+            });
+        divide_by_symbol(t.kind, grid, gram);
+        for (int c = 0; c < t.coset_count(); ++c)
+            tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& rr) {
+                for (int kk = rr.begin(); kk != rr.end(); ++kk)
+                    for (int j = 0; j < dims[1]; ++j) {
+                        const std::size_t row = c * per + (std::size_t(kk) * dims[1] + j) * dims[0];
+                        const double* g = grid[c].row(j, kk);
+                        for (int i = 0; i < dims[0]; ++i) z[row + i] = scale_s[row + i] * g[i];
+                    }
+            });
     };
 
     LeastSquaresResult R;
-    std::vector<double> d(n, 0.0), r, z(n), p(n), np(n);
-    normal_residual(d, r, nullptr);
     const double scale = atb_norm > 0 ? atb_norm : 1.0;
-    double rnorm = std::sqrt(dot(r, r));
+    double rnorm = std::sqrt(dot(r, r));  // r = A^T (b - A c0): the normal residual at d = 0
     R.initial_residual = rnorm / scale;
+    std::vector<double> z(n), p(n), q(n);
     precondition(r, z);
     p = z;
     double rz = dot(r, z);
     int it = 0;
-    std::vector<double> ap;
     while (rnorm > o.tolerance * scale && it < o.max_iterations) {
-        P.forward(p, ap);
-        P.adjoint(ap, np);
-        parallel_each(n, [&](std::size_t i) { np[i] += lam[i] * p[i]; });
-        const double pnp = dot(p, np);
-        if (!(pnp > 0)) break;
-        const double alpha = rz / pnp;
+        P.normal(p, q, false);
+        parallel_each(n, [&](std::size_t i) { q[i] += lam(i) * p[i]; });
+        const double pq = dot(p, q);
+        if (!(pq > 0)) break;
+        const double alpha = rz / pq;
         parallel_each(n, [&](std::size_t i) {
             d[i] += alpha * p[i];
-            r[i] -= alpha * np[i];
+            r[i] -= alpha * q[i];
         });
         precondition(r, z);
         ++it;
@@ -513,14 +567,16 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
         rz = rz_new;
         parallel_each(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
     }
-    // The recurrence drifts from the true residual by rounding: report the true one.
+    // The recurrence drifts from the true residual by rounding: report the true one,
+    // A^T (b - A (c0 + d)) - lambda d, at c = c0 + d (in p, free now).
+    parallel_each(n, [&](std::size_t i) { p[i] = double(c0[i]) + d[i]; });
     double sse = 0;
-    normal_residual(d, r, &sse);
+    P.normal(p, r, true, &sse);
+    parallel_each(n, [&](std::size_t i) { r[i] -= lam(i) * d[i]; });
     R.residual = std::sqrt(dot(r, r)) / scale;
     R.iterations = it;
     R.rmse = std::sqrt(sse / double(P.points()));
-    R.exact.resize(n);
-    parallel_each(n, [&](std::size_t i) { R.exact[i] = c0[i] + d[i]; });
+    R.exact = std::move(p);
     R.coefficients = P.to_volume(R.exact);
     return R;
 }

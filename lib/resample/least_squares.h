@@ -46,7 +46,7 @@ struct LeastSquaresOptions {
 struct PointGrid {
     Vec3 origin{0, 0, 0}, step{1, 1, 1};
     std::array<int, 3> first{0, 0, 0}, dims{0, 0, 0};  // grid indices first..first+dims-1
-    std::vector<double> value;                         // x fastest; dims[0] dims[1] dims[2]
+    std::vector<float> value;                          // x fastest; dims[0] dims[1] dims[2] (a scan's own floats)
     std::vector<unsigned char> used;                   // 0: under the mask (weight 0)
     std::size_t offset = 0;                            // into the flat point vectors
 };
@@ -77,6 +77,12 @@ public:
     void adjoint(const std::vector<double>& r, std::vector<double>& out) const;
     // diag(A^T A).
     std::vector<double> gram_diagonal() const;
+    // out = A^T A x, or with `data` A^T (b - A x) and *sse = |b - A x|^2 (sse may be null): one
+    // pass over the points, each point's taps found once and no vector over the points.
+    void normal(const std::vector<double>& x, std::vector<double>& out, bool data, double* sse = nullptr) const;
+    // The solve's start in one pass: diag(A^T A), A^T b and A^T (b - A x).
+    void start(const std::vector<double>& x, std::vector<double>& diag, std::vector<double>& atb,
+               std::vector<double>& res) const;
     // The data b, in point order (0 for a masked point).
     std::vector<double> data() const;
 
@@ -89,8 +95,10 @@ private:
     // of grid g, in order: the kernel's taps (BlockTapsFn layout) of those m points.
     template <class Row>
     void for_rows(int g, int k, Row&& row) const;
-    template <bool Square>
-    void scatter(const std::vector<double>& r, std::vector<double>& out) const;
+    // point(grid, first slot, m, taps a point, tap, weight, sum) for every block of points, slab
+    // by slab in two colours (race-free, thread-independent); *sum = the slabs' sums.
+    template <class Point>
+    void sweep(Point&& point, double* sum) const;
 
     const Kernel* k_;
     LatticeSpec target_;
