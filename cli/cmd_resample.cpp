@@ -37,8 +37,11 @@ struct ResampleArgs {
     bool compress = false;
     const CLI::Option *kernel_opt = nullptr, *lattice_opt = nullptr, *pad_opt = nullptr;
     double ratio = 0, total = 0, noise = 0, margin = 0, mask_above = 0;
-    int dense = 4, max_iterations = LeastSquaresOptions{}.max_iterations;
-    double tolerance = LeastSquaresOptions{}.tolerance;
+    // Least squares stops at 1e-4 of |A^T b| or 30 iterations, not the library's 1e-6 / 300:
+    // the RMSE moves by 0.2% past it on the CT head, and each iteration costs about a
+    // prefilter (docs/results/2026-12-25-least-squares.md, third round).
+    int dense = 4, max_iterations = 30;
+    double tolerance = 1e-4;
     unsigned long long seed = 1;
     int pad = kDefaultPad;
     bool quiet = false;

@@ -350,25 +350,44 @@ std::size_t half_index(const std::array<int, 3>& dims, int ky, int kz, int kx) {
     return (std::size_t(kz) * dims[1] + ky) * std::size_t(dims[0] / 2 + 1) + kx;
 }
 
-// g <- C^-1 g, C the circulant of symbol s (periodic over the stored array).
-void divide_by_symbol(LatticeKind kind, std::vector<RealGrid>& g, const GramSymbol& s) {
-    using C = std::complex<double>;
+// g <- C^-1 g, C the circulant of symbol s (periodic over the grid), in single precision:
+// a preconditioner needs no more, and the FFT is most of an iteration's cost.
+void divide_by_symbol(LatticeKind kind, std::vector<RealGridF>& g, const GramSymbol& s) {
+    using C = std::complex<float>;
     const auto dims = g[0].dims();
     Progress progress("least squares", 5, true);
     if (kind == LatticeKind::CC) {
         cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
-            for (int kx = 0; kx < n; ++kx) a[kx] /= s.sym[0][half_index(dims, ky, kz, kx)];
+            for (int kx = 0; kx < n; ++kx) a[kx] /= float(s.sym[0][half_index(dims, ky, kz, kx)]);
         }, progress);
         return;
     }
     bcc_filter(g[0], g[1], [&](int ky, int kz, C* a, C* b, int n) {
         for (int kx = 0; kx < n; ++kx) {
             const std::size_t h = half_index(dims, ky, kz, kx);
-            a[kx] /= s.sym[0][h];
-            b[kx] /= s.sym[1][h];
+            a[kx] /= float(s.sym[0][h]);
+            b[kx] /= float(s.sym[1][h]);
         }
     }, progress);
 }
+
+// The preconditioner's periodic grid: the stored array's dims raised to the next size with
+// no prime factor above 7, where FFTW is fastest (an odd prime like 29 costs it 2-3x).
+std::array<int, 3> fft_dims(const std::array<int, 3>& d) {
+    std::array<int, 3> out;
+    for (int a = 0; a < 3; ++a) {
+        int m = d[a];
+        for (;; ++m) {
+            int r = m;
+            for (int f : {2, 3, 5, 7})
+                while (r % f == 0) r /= f;
+            if (r == 1) break;
+        }
+        out[a] = m;
+    }
+    return out;
+}
+
 // s <- the DFT of g, which holds a symmetric stencil (so the spectrum is real).
 void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s) {
     using C = std::complex<double>;
@@ -411,9 +430,8 @@ void floor_symbol(GramSymbol& s) {
 // normal matrix's interior for points of uniform density, up to that density, which the
 // diagonal correction's d_ref cancels), by a midpoint sum on a grid m to the lattice unit:
 // the kernel sampled once, each q a shift of that array. Its DFT is the symbol.
-GramSymbol continuous_gram(const LeastSquaresProblem& P) {
+GramSymbol continuous_gram(const LeastSquaresProblem& P, const std::array<int, 3>& dims) {
     const LatticeSpec& t = P.target();
-    const auto dims = t.stored_dims();
     const bool bcc = t.kind == LatticeKind::BCC;
     const Kernel& k = P.kernel();
     const double R = k.support_radius;
@@ -491,7 +509,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
     std::vector<unsigned char> weak(n);
     std::vector<float> scale_s(n);
     const GramSymbol gram =
-        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P);
+        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P, fft_dims(t.stored_dims()));
     const bool spectral = !gram.sym[0].empty();
     {
         std::vector<double> diag, atb;
@@ -510,22 +528,30 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
     std::fill(d.begin(), d.end(), 0.0);
     const auto dims = t.stored_dims();
     const std::size_t per = std::size_t(dims[0]) * dims[1] * dims[2];
-    std::vector<RealGrid> grid;
+    // The stored array sits at the grid's origin, zeros beyond it (restricted to the array,
+    // C^-1 stays symmetric positive definite).
+    const auto fdims = fft_dims(dims);
+    std::vector<RealGridF> grid;
     if (spectral)
-        for (int c = 0; c < t.coset_count(); ++c) grid.emplace_back(dims, RealGrid::Uninitialized{});
-    // z = S C^-1 S r, C the circulant (periodic over the stored array) with the symbol.
+        for (int c = 0; c < t.coset_count(); ++c) grid.emplace_back(fdims, RealGridF::Uninitialized{});
+    // z = S C^-1 S r, C the circulant with the symbol.
     auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
         if (!spectral) {
             parallel_each(n, [&](std::size_t i) { z[i] = double(scale_s[i]) * scale_s[i] * r[i]; });
             return;
         }
         for (int c = 0; c < t.coset_count(); ++c)
-            tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& rr) {
+            tbb::parallel_for(tbb::blocked_range<int>(0, fdims[2]), [&](const tbb::blocked_range<int>& rr) {
                 for (int kk = rr.begin(); kk != rr.end(); ++kk)
-                    for (int j = 0; j < dims[1]; ++j) {
+                    for (int j = 0; j < fdims[1]; ++j) {
+                        float* g = grid[c].row(j, kk);
+                        if (kk >= dims[2] || j >= dims[1]) {
+                            std::fill(g, g + fdims[0], 0.0f);
+                            continue;
+                        }
                         const std::size_t row = c * per + (std::size_t(kk) * dims[1] + j) * dims[0];
-                        double* g = grid[c].row(j, kk);
-                        for (int i = 0; i < dims[0]; ++i) g[i] = scale_s[row + i] * r[row + i];
+                        for (int i = 0; i < dims[0]; ++i) g[i] = float(scale_s[row + i] * r[row + i]);
+                        std::fill(g + dims[0], g + fdims[0], 0.0f);
                     }
             });
         divide_by_symbol(t.kind, grid, gram);
@@ -534,8 +560,8 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
                 for (int kk = rr.begin(); kk != rr.end(); ++kk)
                     for (int j = 0; j < dims[1]; ++j) {
                         const std::size_t row = c * per + (std::size_t(kk) * dims[1] + j) * dims[0];
-                        const double* g = grid[c].row(j, kk);
-                        for (int i = 0; i < dims[0]; ++i) z[row + i] = scale_s[row + i] * g[i];
+                        const float* g = grid[c].row(j, kk);
+                        for (int i = 0; i < dims[0]; ++i) z[row + i] = double(scale_s[row + i]) * g[i];
                     }
             });
     };
