@@ -255,6 +255,36 @@ TEST_CASE("least squares separable: lambda > 0 holds unconstrained coefficients 
     }
 }
 
+TEST_CASE("least squares separable: the weak pull solves its own normal equations and fits between the free solve and the prior",
+          "[least-squares]") {
+    const Kernel* k = GENERATE(from_range(tensor_kernels()));
+    DYNAMIC_SECTION(k->name) {
+        const Volume scan = random_volume(cc({17, 15, 13}, 0, kBox), 13);
+        const LatticeSpec target = cc({8, 7, 6}, 1, kBox);
+        const std::array<int, 3> lo{2, 2, 2}, hi{14, 12, 10};  // an inner box: a ring of weakly seen coefficients
+        const Volume prior = random_volume(target, 17);
+        SeparableLeastSquaresReport free_fit, pulled;
+        least_squares_separable_values(scan, *k, target, lo, hi, &prior, 1e-10, &free_fit);
+        const std::vector<double> c =
+            least_squares_separable_values(scan, *k, target, lo, hi, &prior, 1e-10, &pulled, 1e-3, 0.01);
+        // The pulled system is solved exactly (its residual counts the pull's terms).
+        CHECK(pulled.relative_normal_residual < 1e-9);
+        // The pull adds a penalty that is 0 at the prior: the fit lies between the free
+        // minimum's and the prior's own.
+        const std::vector<double> pc(prior.coset[0].begin(), prior.coset[0].end());
+        const std::vector<double> bp = reconstruct(prior, *k, box_points(scan.spec, lo, hi));
+        double sse = 0;
+        std::size_t n = 0;
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x, ++n) sse += std::pow(bp[n] - scan.at(0, x, y, z), 2);
+        const double prior_rms = std::sqrt(sse / double(n));
+        CHECK(pulled.residual_rms >= free_fit.residual_rms * (1 - 1e-12));
+        CHECK(pulled.residual_rms <= prior_rms * (1 + 1e-12));
+        CHECK(c.size() == pc.size());
+    }
+}
+
 TEST_CASE("least squares separable: applies to cc samples, a cc target and a tensor kernel only", "[least-squares]") {
     const Volume scan = random_volume(cc({6, 6, 6}, 0), 1);
     const LatticeSpec target = cc({4, 4, 4}, 0);

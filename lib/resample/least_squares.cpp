@@ -682,8 +682,11 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
     const std::string chain = it != scan.meta.end() ? it->second : std::string("volume");
     if (o.separable && P.grids().size() == 1 && separable_least_squares_applies(scan, k, target, bool(o.mask_above))) {
         // The exact Kronecker solve on the target as given (it folds the clamp in); the pull
-        // toward the default coefficients is one scalar there: `floor` of the largest
-        // diagonal, which a tensor kernel's bound of 1 puts below points / unknowns.
+        // toward the default coefficients: `floor` of the largest diagonal as one scalar (a
+        // tensor kernel's bound of 1 puts it below points / unknowns), and `weak` axis by axis
+        // on the coefficients each axis sees less than `weak_below` as well as its best seen one
+        // (least_squares_separable.h), which holds the margin ring's coefficients near the
+        // default ones (CT head: [-146445, 264545] without it, [-3465, 4752]).
         Volume prior = resample_volume(scan, source_kernel, target, ro);
         default_coefficients(prior, k);
         const PointGrid& g = P.grids()[0];
@@ -691,7 +694,7 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
         for (int a = 0; a < 3; ++a) lo[a] = g.first[a], hi[a] = g.first[a] + g.dims[a] - 1;
         const double lambda = o.floor * double(P.points()) / double(target.sample_count());
         SeparableLeastSquaresReport rep;
-        Volume out = least_squares_separable(scan, k, target, lo, hi, &prior, lambda, &rep);
+        Volume out = least_squares_separable(scan, k, target, lo, hi, &prior, lambda, &rep, o.weak, o.weak_below);
         out.frame = scan.frame;
         char t[400];
         std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s), %llu points, normal residual %.3g, exact separable solve, rmse %.9g",

@@ -219,9 +219,17 @@ struct AxisEigen {
     double max_lambda = 0;
 };
 
-AxisEigen axis_eigen(const RunMatrix& a) {
+// With weak > 0, of G_a + weak max(diag) D_a, D_a selecting the coefficients whose diagonal
+// is below weak_below of the largest: the pull's axis factor (least_squares_separable_values).
+AxisEigen axis_eigen(const RunMatrix& a, double weak = 0, double weak_below = 0) {
     const std::size_t n = std::size_t(a.n_out);
     std::vector<double> g = gram(a), v;
+    if (weak > 0) {
+        double dmax = 0;
+        for (std::size_t i = 0; i < n; ++i) dmax = std::max(dmax, g[i * n + i]);
+        for (std::size_t i = 0; i < n; ++i)
+            if (g[i * n + i] < weak_below * dmax) g[i * n + i] += weak * dmax;
+    }
     jacobi_eigen(g, n, v);
     AxisEigen e;
     for (std::size_t i = 0; i < n; ++i) {
@@ -350,7 +358,7 @@ bool separable_least_squares_applies(const Volume& scan, const Kernel& k, const 
 std::vector<double> least_squares_separable_values(const Volume& scan, const Kernel& k, const LatticeSpec& target,
                                                    const std::array<int, 3>& lo_in, const std::array<int, 3>& hi_in,
                                                    const Volume* prior, double lambda,
-                                                   SeparableLeastSquaresReport* report) {
+                                                   SeparableLeastSquaresReport* report, double weak, double weak_below) {
     if (!separable_least_squares_applies(scan, k, target, false))
         throw Error("separable least squares: expected a cc scan of samples, a cc target and a tensor-product cc kernel, "
                     "given a " + std::string(to_string(scan.spec.kind)) + " scan holding " + scan.coefficients() +
@@ -380,9 +388,15 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     // lambda = 0, well conditioned: G_a^-1 A_a^T along each axis by the banded Cholesky factor of
     // G_a on its touched run (O(n taps) a line; the untouched coefficients 0, minimum norm).
     // Otherwise, and for lambda > 0, which couples the axes: each axis's eigendecomposition.
+    // The pull (weak > 0, with a prior): (x)(G_a + mu_a D_a) (c - prior) = A^T (b - A prior) (+ lambda
+    // (c - prior) on the left), mu_a D_a the axis's weak coefficients' pull. Its normal matrix is
+    // (x)G_a plus products that each hold a D_a factor: a row that no axis calls weak is the plain
+    // normal equation's, and a coefficient seen only by kernel tails along some axis is held
+    // near the prior by the data it does see along the others.
+    const bool pulled = weak > 0 && prior;
     auto prepare = [&](int a) {
-        if (lambda == 0) C[a] = axis_cholesky(A[a], p.taps);
-        E[a] = axis_eigen(A[a]);
+        if (lambda == 0 && !pulled) C[a] = axis_cholesky(A[a], p.taps);
+        E[a] = pulled ? axis_eigen(A[a], weak, weak_below) : axis_eigen(A[a]);
     };
     tbb::parallel_invoke([&] { prepare(0); }, [&] { prepare(1); }, [&] { prepare(2); });
     // lambda = 0 truncates the spectrum of the 3-D normal matrix, not each axis's: an eigen
@@ -404,7 +418,7 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
         cond[a] = E[a].max_lambda / m;
         cholesky = cholesky && C[a].ok;
     }
-    cholesky = cholesky && mu_min >= kRank * mu_max;
+    cholesky = cholesky && mu_min >= kRank * mu_max && !pulled;
     // Mixed (lambda = 0, one axis without a Cholesky factor: a target finer than the scan along
     // it makes its Gram singular): the two others by their factors, that one in its eigenbasis,
     // an eigenvalue l dropped where l / max < kRank cond_1 cond_2. Every product kept is then
@@ -414,7 +428,7 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     int n_good = 0;
     double good_cond = 1;
     for (int a = 0; a < 3; ++a) {
-        good[a] = lambda == 0 && C[a].ok;
+        good[a] = lambda == 0 && C[a].ok && !pulled;
         if (good[a]) {
             ++n_good;
             good_cond *= cond[a];
@@ -434,10 +448,23 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
             double* d = b.v.data() + (std::size_t(z - lo[2]) * b.n[1] + std::size_t(y - lo[1])) * b.n[0];
             for (int x = lo[0]; x <= hi[0]; ++x) d[x - lo[0]] = scan.at(0, x, y, z);
         }
-    Grid r = apply(apply(apply(b, 0, A[0]), 1, A[1]), 2, A[2]);  // A^T b
-    if (prior && lambda > 0)
+    Grid prior_grid;
+    if (pulled) {
+        prior_grid = Grid(target.stored_dims());
+        for (std::size_t i = 0; i < prior_grid.size(); ++i) prior_grid.v[i] = prior->coset[0][i];
+    }
+    Grid r;
+    if (pulled) {  // A^T (b - A prior)
+        Grid e = apply(apply(apply(prior_grid, 0, At[0]), 1, At[1]), 2, At[2]);
+        for (std::size_t i = 0; i < e.size(); ++i) e.v[i] = b.v[i] - e.v[i];
+        r = apply(apply(apply(e, 0, A[0]), 1, A[1]), 2, A[2]);
+    } else {
+        r = apply(apply(apply(b, 0, A[0]), 1, A[1]), 2, A[2]);  // A^T b
+    }
+    if (prior && lambda > 0 && !pulled)
         for (std::size_t i = 0; i < r.size(); ++i) r.v[i] += lambda * double(prior->coset[0][i]);
-    const double rhs_norm = std::sqrt(norm2(r.v));
+    const double rhs_norm =
+        pulled ? std::sqrt(norm2(apply(apply(apply(b, 0, A[0]), 1, A[1]), 2, A[2]).v)) : std::sqrt(norm2(r.v));
 
     Grid c;
     if (cholesky) {
@@ -480,13 +507,15 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
                         const double mu =
                             E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)];
                         double& v = y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i];
-                        if (lambda > 0)
+                        if (lambda > 0 || pulled)
                             v /= mu + lambda;
                         else
                             v = mu >= kRank * mu_max ? v / mu : 0.0;
                     }
         });
         c = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
+        if (pulled)
+            for (std::size_t i = 0; i < c.size(); ++i) c.v[i] += prior_grid.v[i];
     }
 
     if (report) {
@@ -497,6 +526,22 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
         if (lambda > 0)
             for (std::size_t i = 0; i < g.size(); ++i)
                 g.v[i] += lambda * (c.v[i] - (prior ? double(prior->coset[0][i]) : 0.0));
+        if (pulled) {  // + ((x)G'_a - (x)G_a)(c - prior): the pull's own terms, from the eigenbases
+            Grid dc(c.n);
+            for (std::size_t i = 0; i < dc.size(); ++i) dc.v[i] = c.v[i] - prior_grid.v[i];
+            {
+                Grid y = apply(apply(apply(dc, 0, E[0].to_eigen), 1, E[1].to_eigen), 2, E[2].to_eigen);
+                for (int z = 0; z < y.n[2]; ++z)
+                    for (int j = 0; j < y.n[1]; ++j)
+                        for (int i = 0; i < y.n[0]; ++i)
+                            y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i] *=
+                                E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)];
+                y = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
+                for (std::size_t i = 0; i < g.size(); ++i) g.v[i] += y.v[i];
+            }
+            const Grid gd = apply(apply(apply(apply(apply(apply(dc, 0, At[0]), 1, At[1]), 2, At[2]), 0, A[0]), 1, A[1]), 2, A[2]);
+            for (std::size_t i = 0; i < g.size(); ++i) g.v[i] -= gd.v[i];
+        }
         const double gn = std::sqrt(norm2(g.v));
         report->relative_normal_residual = rhs_norm > 0 ? gn / rhs_norm : gn;
     }
@@ -505,8 +550,9 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
 
 Volume least_squares_separable(const Volume& scan, const Kernel& k, const LatticeSpec& target,
                                const std::array<int, 3>& lo, const std::array<int, 3>& hi, const Volume* prior,
-                               double lambda, SeparableLeastSquaresReport* report) {
-    const std::vector<double> c = least_squares_separable_values(scan, k, target, lo, hi, prior, lambda, report);
+                               double lambda, SeparableLeastSquaresReport* report, double weak, double weak_below) {
+    const std::vector<double> c =
+        least_squares_separable_values(scan, k, target, lo, hi, prior, lambda, report, weak, weak_below);
     Volume out(target);
     for (std::size_t i = 0; i < c.size(); ++i) out.coset[0][i] = float(c[i]);
     return out;

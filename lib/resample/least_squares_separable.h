@@ -32,14 +32,21 @@ struct SeparableLeastSquaresReport {
 // to the scan's stored range, padding included, as eval --reference's region is), plus lambda |c - prior|^2. lambda >= 0; `prior` has the spec of
 // target, null for 0. `report` may be null. Throws Error when the solve does not apply, the box
 // is empty or lambda is negative. The result's meta is empty: the caller describes it.
+// weak > 0 (with a prior) pulls the coefficients the box sees weakly toward it, axis by axis:
+// each 1-D Gram G_a gains weak x its largest diagonal entry on the coefficients whose diagonal
+// is below weak_below of it, and the solve is (x)G'_a (c - prior) = A^T (b - A prior) (plus
+// lambda), so a coefficient seen only by kernel tails along some axis no longer takes whatever
+// helps the fit (the CG path's pull, DESIGN §9, in a form the Kronecker structure keeps).
 Volume least_squares_separable(const Volume& scan, const Kernel& k, const LatticeSpec& target,
                                const std::array<int, 3>& lo, const std::array<int, 3>& hi, const Volume* prior,
-                               double lambda, SeparableLeastSquaresReport* report);
+                               double lambda, SeparableLeastSquaresReport* report, double weak = 0,
+                               double weak_below = 0);
 // The same coefficients in double precision (storage order, padding included), before the
 // result's rounding to float: for tests and callers that go on computing with them.
 std::vector<double> least_squares_separable_values(const Volume& scan, const Kernel& k, const LatticeSpec& target,
                                                    const std::array<int, 3>& lo, const std::array<int, 3>& hi,
                                                    const Volume* prior, double lambda,
-                                                   SeparableLeastSquaresReport* report);
+                                                   SeparableLeastSquaresReport* report, double weak = 0,
+                                                   double weak_below = 0);
 
 }  // namespace bcc
