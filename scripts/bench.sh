@@ -2,7 +2,8 @@
 # make bench: kernel evaluation speed (ratios in one run), the peak memory of a 256^3
 # CC -> BCC resample, the prefilter in double and single precision (time against an FFT
 # round trip, memory, Table 4), resampling against Teem, and rendered frames with and
-# without empty-space skipping, and the least-squares peer bench against splineops (pip, in
+# without empty-space skipping, the least-squares cost against resample plus prefilter
+# (scripts/bench_least_squares_cost.py), and the least-squares peer bench against splineops (pip, in
 # BUILD/bench-venv, made on the first run; scripts/bench_splineops.py); written to results/bench.txt.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -53,6 +54,8 @@ trap 'rm -rf "$tmp"' EXIT
   "$here/bench_resample_teem.sh" --build "$build"
   echo
   "$here/bench_render_skip.sh" --build "$build"
+  echo
+  python3 "$here/bench_least_squares_cost.py" --build "$build" --scan "$(ct_head)"
   echo
   /usr/bin/python3 "$here/bench_splineops.py" --build "$build" --scan "$(ct_head)" --json "$out/bench_splineops.json"
 } | tee "$out/bench.txt"
