@@ -55,6 +55,8 @@ void bcc_linear_pp_taps(const CosetView* cs, const double* x, const double* y, c
                         std::ptrdiff_t* tap, double* weight);
 void bcc_quintic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                          std::ptrdiff_t* tap, double* weight);
+void bcc_quartic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         std::ptrdiff_t* tap, double* weight);
 
 using Point3 = std::array<int, 3>;
 
@@ -257,5 +259,7 @@ void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const
 // The flat indices of those samples (BlockTapsFn's), tap[s * kBoxBlock + j], clamped as the gathers.
 void linear_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap);
 void quintic_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap);
+void quartic_taps_block(const CosetView* cs, const int (*origin)[kBoxBlock], const int* key, std::size_t n,
+                        std::ptrdiff_t* tap);
 
 }  // namespace bcc

@@ -54,7 +54,7 @@ void bcc_linear_pp_block(const CosetView* cs, const double* x, const double* y, 
 void bcc_linear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                         std::ptrdiff_t* tap, double* weight) {
     static_assert(kBoxBlock == kTapBlock, "the taps' layout is the gathers'");
-    FocusBlock fb;
+    FocusBlock fb{};  // value-initialised: n may be 0
     focus_block(x, y, z, n, fb);
     linear_taps_block(cs, fb.p0, fb.key, n, tap);
     for (std::size_t j = 0; j < n; ++j) {

@@ -53,6 +53,31 @@ template <class T, class At>
            pmyz * tail2_opposite(y, z) + ppp * tail3_same(x, y, z) + ppm * tail3_opposite(x, y, z);
 }
 
+// The transpose of coset_sum: each even cell's weight (add(slot, weight)), from the same tails.
+template <class Add>
+[[gnu::always_inline]] inline void coset_sum_t(const Add& add, double x, double y, double z) {
+    const double t1x = tail1_near(x), t1y = tail1_near(y), t1z = tail1_near(z);
+    const double f1x = tail1_far(x), f1y = tail1_far(y), f1z = tail1_far(z);
+    const double A = tail2_same(x, y), B = tail2_same(x, z), C = tail2_same(y, z);
+    const double D = tail2_opposite(x, y), E = tail2_opposite(x, z), F = tail2_opposite(y, z);
+    const double G = tail3_same(x, y, z), H = tail3_opposite(x, y, z);
+    add(cell<0, 0, 0>(), 4.0 - t1x - t1y - t1z - f1x - f1y - f1z + A + B + C + D + E + F - G - H);
+    add(cell<2, 0, 0>(), t1x - A - B - D - E + G + H);
+    add(cell<0, 2, 0>(), t1y - A - C - F + G + H);
+    add(cell<0, 0, 2>(), t1z - B - C + G);
+    add(cell<-2, 0, 0>(), f1x);
+    add(cell<0, -2, 0>(), f1y - D);
+    add(cell<0, 0, -2>(), f1z - E - F + H);
+    add(cell<2, 2, 0>(), A - G - H);
+    add(cell<2, 0, 2>(), B - G);
+    add(cell<0, 2, 2>(), C - G);
+    add(cell<2, -2, 0>(), D);
+    add(cell<2, 0, -2>(), E - H);
+    add(cell<0, 2, -2>(), F - H);
+    add(cell<2, 2, 2>(), G);
+    add(cell<2, 2, -2>(), H);
+}
+
 }  // namespace
 
 double bcc_quartic_pp(const CosetView* cs, const Vec3& p) {
@@ -82,6 +107,22 @@ void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y,
             const double r1 = coset_sum([w](int s) { return double(w[(s + 1) * kBoxBlock]); }, 1.0 - r, 1.0 - t, 1.0 - u);
             out[j0 + j] = 0.125 * (r0 + r1);
         }
+    }
+}
+
+// The transpose of the block form: the gathers' indices, both lanes' weights (1/8 of coset_sum's).
+BCC_BLOCK_CLONES
+void bcc_quartic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         std::ptrdiff_t* tap, double* weight) {
+    static_assert(kBoxBlock == kTapBlock, "the taps' layout is the gathers'");
+    CubeFocusBlock fb{};  // value-initialised: n may be 0
+    cube_focus_block(x, y, z, n, fb);
+    quartic_taps_block(cs, fb.origin, fb.key, n, tap);
+    for (std::size_t j = 0; j < n; ++j) {
+        double* w = weight + j;
+        const double u = fb.x[j], t = fb.y[j], r = fb.z[j];
+        coset_sum_t([w](int s, double v) { w[s * kTapBlock] = 0.125 * v; }, u, t, r);
+        coset_sum_t([w](int s, double v) { w[(s + 1) * kTapBlock] = 0.125 * v; }, 1.0 - r, 1.0 - t, 1.0 - u);
     }
 }
 

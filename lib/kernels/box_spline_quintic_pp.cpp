@@ -181,7 +181,7 @@ BCC_BLOCK_CLONES
 void bcc_quintic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                          std::ptrdiff_t* tap, double* weight) {
     static_assert(kBoxBlock == kTapBlock, "the taps' layout is the gathers'");
-    FocusBlock fb;
+    FocusBlock fb{};  // value-initialised: n may be 0
     focus_block(x, y, z, n, fb);
     quintic_taps_block(cs, fb.p0, fb.key, n, tap);
     for (std::size_t s = 0; s < 32; ++s)

@@ -281,5 +281,9 @@ void linear_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const in
 void quintic_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap) {
     taps_block<32, 8, kQuintic>(quintic_offsets, cs, p0, key, n, tap);
 }
+void quartic_taps_block(const CosetView* cs, const int (*origin)[kBoxBlock], const int* key, std::size_t n,
+                        std::ptrdiff_t* tap) {
+    taps_block<30, 32, kQuartic>(quartic_offsets, cs, origin, key, n, tap);
+}
 
 }  // namespace bcc

@@ -103,7 +103,7 @@ const std::vector<Kernel>& kernels() {
          .default_epsilon = 0.01, .prefilter_precision = Precision::Single, .quasi_filters = "n8,n6",
          .alternating = Alternating::Constant,
          .cc_counterpart = "cc-tricubic",
-         .pp = bcc_quartic_pp, .pp_block = bcc_quartic_pp_block,
+         .pp = bcc_quartic_pp, .pp_block = bcc_quartic_pp_block, .pp_taps = bcc_quartic_pp_taps,
          .bform = bcc_quartic_b, .value = bsp_quartic, .glsl = "bcc_quartic"},
         {.name = "bcc-trilinear", .lattice = LatticeKind::BCC, .family = Family::TwoCosetBSpline,
          .description = "trilinear BCC B-spline (two cosets)", .support_radius = 2.0, .degree = 1, .continuity = 0,
