@@ -519,28 +519,27 @@ std::vector<double> least_squares_separable_values(const Volume& scan, const Ker
     }
 
     if (report) {
-        Grid e = apply(apply(apply(c, 0, At[0]), 1, At[1]), 2, At[2]);  // A c
-        for (std::size_t i = 0; i < e.size(); ++i) e.v[i] -= b.v[i];
-        report->residual_rms = std::sqrt(norm2(e.v) / double(e.size()));
-        Grid g = apply(apply(apply(e, 0, A[0]), 1, A[1]), 2, A[2]);  // A^T (A c - b)
-        if (lambda > 0)
+        Grid g;
+        {
+            Grid e = apply(apply(apply(c, 0, At[0]), 1, At[1]), 2, At[2]);  // A c
+            for (std::size_t i = 0; i < e.size(); ++i) e.v[i] -= b.v[i];
+            report->residual_rms = std::sqrt(norm2(e.v) / double(e.size()));
+            if (!pulled) g = apply(apply(apply(e, 0, A[0]), 1, A[1]), 2, A[2]);  // A^T (A c - b)
+        }
+        if (!pulled && lambda > 0)
             for (std::size_t i = 0; i < g.size(); ++i)
                 g.v[i] += lambda * (c.v[i] - (prior ? double(prior->coset[0][i]) : 0.0));
-        if (pulled) {  // + ((x)G'_a - (x)G_a)(c - prior): the pull's own terms, from the eigenbases
+        if (pulled) {  // (x)G'_a (c - prior) + lambda (c - prior) - A^T (b - A prior), r the last: no grid over the points
             Grid dc(c.n);
             for (std::size_t i = 0; i < dc.size(); ++i) dc.v[i] = c.v[i] - prior_grid.v[i];
-            {
-                Grid y = apply(apply(apply(dc, 0, E[0].to_eigen), 1, E[1].to_eigen), 2, E[2].to_eigen);
-                for (int z = 0; z < y.n[2]; ++z)
-                    for (int j = 0; j < y.n[1]; ++j)
-                        for (int i = 0; i < y.n[0]; ++i)
-                            y.v[(std::size_t(z) * y.n[1] + j) * y.n[0] + i] *=
-                                E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)];
-                y = apply(apply(apply(y, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
-                for (std::size_t i = 0; i < g.size(); ++i) g.v[i] += y.v[i];
-            }
-            const Grid gd = apply(apply(apply(apply(apply(apply(dc, 0, At[0]), 1, At[1]), 2, At[2]), 0, A[0]), 1, A[1]), 2, A[2]);
-            for (std::size_t i = 0; i < g.size(); ++i) g.v[i] -= gd.v[i];
+            g = apply(apply(apply(dc, 0, E[0].to_eigen), 1, E[1].to_eigen), 2, E[2].to_eigen);
+            for (int z = 0; z < g.n[2]; ++z)
+                for (int j = 0; j < g.n[1]; ++j)
+                    for (int i = 0; i < g.n[0]; ++i)
+                        g.v[(std::size_t(z) * g.n[1] + j) * g.n[0] + i] *=
+                            E[0].lambda[std::size_t(i)] * E[1].lambda[std::size_t(j)] * E[2].lambda[std::size_t(z)];
+            g = apply(apply(apply(g, 0, E[0].from_eigen), 1, E[1].from_eigen), 2, E[2].from_eigen);
+            for (std::size_t i = 0; i < g.size(); ++i) g.v[i] += lambda * dc.v[i] - r.v[i];
         }
         const double gn = std::sqrt(norm2(g.v));
         report->relative_normal_residual = rhs_norm > 0 ? gn / rhs_norm : gn;
