@@ -48,5 +48,13 @@ void bcc_quintic_pp_block(const CosetView* cs, const double* x, const double* y,
                           double* out);
 void bcc_quartic_pp_block(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
                           double* out);
+// Their transposed forms (BlockTapsFn, kernel.h): the same gathers' indices, and the weights
+// that the polynomials give each slot.
+void bcc_linear_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                        std::ptrdiff_t* tap, double* weight);
+void bcc_quintic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         std::ptrdiff_t* tap, double* weight);
+void bcc_quartic_pp_taps(const CosetView* cs, const double* x, const double* y, const double* z, std::size_t n,
+                         std::ptrdiff_t* tap, double* weight);
 
 }  // namespace bcc

@@ -210,5 +210,10 @@ void quartic_gather(const CosetView* cs, const CubeFocus& fo, float* v);
 void linear_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
 void quintic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
 void quartic_gather_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, float* v);
+// The flat indices of those samples (BlockTapsFn's), tap[s * kBoxBlock + j], clamped as the gathers.
+void linear_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap);
+void quintic_taps_block(const CosetView* cs, const int (*p0)[kBoxBlock], const int* key, std::size_t n, std::ptrdiff_t* tap);
+void quartic_taps_block(const CosetView* cs, const int (*origin)[kBoxBlock], const int* key, std::size_t n,
+                        std::ptrdiff_t* tap);
 
 }  // namespace bcc

@@ -150,18 +150,6 @@ LeastSquaresProblem::LeastSquaresProblem(const Volume& scan, const Kernel& k, co
     target_.pad = pad;
     validate_spec(target_);
     unknowns_ = target_.stored_count();
-    if (k.points == 1) {
-        // One lattice point per evaluation, and which one at a tie is the evaluator's rule
-        // (the kernel's value says 1 on both sides of a Voronoi face): read it from the
-        // evaluator, with each coefficient's own index as its value, 12 bits in one volume and
-        // the rest in another (both exact in float below 2^36 coefficients).
-        std::vector<double> hi(unknowns_), lo(unknowns_), a, b;
-        for (std::size_t i = 0; i < unknowns_; ++i) hi[i] = double(i >> 12), lo[i] = double(i & 4095);
-        forward(hi, a);
-        forward(lo, b);
-        nearest_.resize(slots_);
-        for (std::size_t s = 0; s < slots_; ++s) nearest_[s] = (std::uint64_t(a[s]) << 12) + std::uint64_t(b[s]);
-    }
     // A target denser than the source has more unknowns than the points that fix them: the
     // fit is underdetermined, and point sampling of the reconstruction is the conversion.
     if (sample_density(target) > sample_density(scan.spec) * (1 + 1e-9))
@@ -170,98 +158,71 @@ LeastSquaresProblem::LeastSquaresProblem(const Volume& scan, const Kernel& k, co
                     scan.spec.size_string() + "): more unknowns than points; expected a coarser target, or --filter point");
 }
 
-template <class Visit>
-void LeastSquaresProblem::for_each_tap(int g, int i, int j, int k, Visit&& visit) const {
-    if (!nearest_.empty()) {
-        const PointGrid& G = grids_[g];
-        return visit(nearest_[G.offset + (std::size_t(k) * G.dims[1] + j) * G.dims[0] + i], 1.0);
-    }
-    const Vec3 q{lat_[g][0][i], lat_[g][1][j], lat_[g][2][k]};
-    const double R = k_->support_radius;
-    const auto d = target_.stored_dims();
-    const int p = target_.pad;
-    const KernelFn value = k_->value;
-    int lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = ceil_int(q[a] - R) - 1;  // one spare each side: the test below decides
-        hi[a] = floor_int_(q[a] + R) + 1;
-    }
-    auto inside = [&](double a, double b, double c) { return std::fabs(a) <= R && std::fabs(b) <= R && std::fabs(c) <= R; };
-    if (target_.kind == LatticeKind::CC) {
-        for (int z = lo[2]; z <= hi[2]; ++z)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-                for (int x = lo[0]; x <= hi[0]; ++x) {
-                    const double dx = q[0] - x, dy = q[1] - y, dz = q[2] - z;
-                    if (!inside(dx, dy, dz)) continue;
-                    const double w = value({dx, dy, dz});
-                    if (w != 0) visit((std::size_t(z + p) * d[1] + std::size_t(y + p)) * d[0] + std::size_t(x + p), w);
-                }
-        return;
-    }
-    const std::size_t per = std::size_t(d[0]) * d[1] * d[2];
+namespace {
+
+// The target's coset views as the taps address them (their data is not read).
+void layout(const LatticeSpec& t, CosetView* cs) {
     for (int c = 0; c < 2; ++c) {
-        int s[3];
-        for (int a = 0; a < 3; ++a) s[a] = lo[a] + ((lo[a] - c) & 1);  // first coordinate of parity c
-        for (int w = s[2]; w <= hi[2]; w += 2)
-            for (int v = s[1]; v <= hi[1]; v += 2)
-                for (int u = s[0]; u <= hi[0]; u += 2) {
-                    const double du = q[0] - u, dv = q[1] - v, dw = q[2] - w;
-                    if (!inside(du, dv, dw)) continue;
-                    const double wt = value({du, dv, dw});
-                    if (wt == 0) continue;
-                    const int x = (u - c) >> 1, y = (v - c) >> 1, z = (w - c) >> 1;
-                    visit(c * per + (std::size_t(z + p) * d[1] + std::size_t(y + p)) * d[0] + std::size_t(x + p), wt);
-                }
+        cs[c].lo = -t.pad;
+        cs[c].n = t.stored_dims();
+        const auto d = t.coset_dims();
+        for (int a = 0; a < 3; ++a) cs[c].hi[a] = d[a] - 1 + t.pad;
+    }
+}
+
+}  // namespace
+
+// Both products take each point's taps and weights from the kernel's transposed form
+// (block_taps: the forward evaluator's weights, kernel.h), so they are each other's exact
+// transpose up to rounding, in double throughout.
+template <class Row>
+void LeastSquaresProblem::for_rows(int g, int k, Row&& row) const {
+    const PointGrid& G = grids_[g];
+    const auto& lat = lat_[g];
+    CosetView cs[2];
+    layout(target_, cs);
+    const BlockTaps taps = block_taps(*k_);
+    const std::size_t T = std::size_t(taps.taps);
+    thread_local std::vector<std::ptrdiff_t> tap;
+    thread_local std::vector<double> weight;
+    if (tap.size() < T * kTapBlock) tap.resize(T * kTapBlock), weight.resize(T * kTapBlock);
+    double y[kTapBlock], z[kTapBlock];
+    std::fill(z, z + kTapBlock, lat[2][k]);
+    for (int j = 0; j < G.dims[1]; ++j) {
+        std::fill(y, y + kTapBlock, lat[1][j]);
+        const std::size_t first = (std::size_t(k) * G.dims[1] + j) * G.dims[0];
+        for (int i0 = 0; i0 < G.dims[0]; i0 += int(kTapBlock)) {
+            const std::size_t m = std::min<std::size_t>(kTapBlock, std::size_t(G.dims[0] - i0));
+            taps(cs, lat[0].data() + i0, y, z, m, tap.data(), weight.data());
+            row(first + std::size_t(i0), m, T, tap.data(), weight.data());
+        }
     }
 }
 
 void LeastSquaresProblem::forward(const std::vector<double>& c, std::vector<double>& out) const {
-    out.assign(slots_, 0.0);
-    // The kernel's block evaluator reads float coefficients: c = hi + lo with hi = float(c)
-    // and lo = float(c - hi) carries c to about 2^-48, and the reconstruction is linear, so
-    // two evaluations give K's reconstruction from the double c (to the evaluator's 1e-12).
-    Volume hi(target_), lo(target_);
-    std::size_t s0 = 0;
-    for (int cs = 0; cs < target_.coset_count(); ++cs)
-        for (std::size_t i = 0; i < hi.coset[cs].size(); ++i, ++s0) {
-            hi.coset[cs][i] = float(c[s0]);
-            lo.coset[cs][i] = float(c[s0] - double(hi.coset[cs][i]));
-        }
-    CosetView vh[2], vl[2];
-    for (int cs = 0; cs < target_.coset_count(); ++cs) vh[cs] = hi.view(cs), vl[cs] = lo.view(cs);
-    const BlockEvaluator block = block_evaluator(*k_, Form::PP);
-    constexpr int kB = 64;
+    out.resize(slots_);
     for (int g = 0; g < int(grids_.size()); ++g) {
         const PointGrid& G = grids_[g];
-        const auto& lat = lat_[g];
         tbb::parallel_for(tbb::blocked_range<int>(0, G.dims[2], 1), [&](const tbb::blocked_range<int>& r) {
-            double y[kB], z[kB], a[kB], b[kB];
             for (int k = r.begin(); k != r.end(); ++k)
-                for (int j = 0; j < G.dims[1]; ++j) {
-                    std::fill(y, y + kB, lat[1][j]);
-                    std::fill(z, z + kB, lat[2][k]);
-                    const std::size_t row = (std::size_t(k) * G.dims[1] + j) * G.dims[0];
-                    for (int i0 = 0; i0 < G.dims[0]; i0 += kB) {
-                        const int m = std::min(kB, G.dims[0] - i0);
-                        block(vh, lat[0].data() + i0, y, z, std::size_t(m), a);
-                        block(vl, lat[0].data() + i0, y, z, std::size_t(m), b);
-                        for (int i = 0; i < m; ++i) {
-                            const std::size_t s = row + i0 + i;
-                            out[G.offset + s] = G.used[s] ? a[i] + b[i] : 0.0;
-                        }
-                    }
-                }
+                for_rows(g, k, [&](std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap, const double* w) {
+                    double acc[kTapBlock] = {};
+                    for (std::size_t t = 0; t < T; ++t)
+                        for (std::size_t j = 0; j < m; ++j) acc[j] += w[t * kTapBlock + j] * c[tap[t * kTapBlock + j]];
+                    for (std::size_t j = 0; j < m; ++j) out[G.offset + s0 + j] = G.used[s0 + j] ? acc[j] : 0.0;
+                });
         });
     }
 }
 
-template <bool Square>
-void LeastSquaresProblem::scatter(const std::vector<double>& r, std::vector<double>& out) const {
-    out.assign(unknowns_, 0.0);
+template <class Point>
+void LeastSquaresProblem::sweep(Point&& point, double* sum) const {
     // Slabs of point rows (z) at least W lattice units thick, W beyond the taps' reach of
     // two points in one slab; the even slabs touch disjoint coefficients, then the odd ones:
-    // each slab adds its points in order, so the sums do not depend on the threads.
+    // each slab adds its points in order, so the sums do not depend on the threads. `sum`
+    // (point's last argument) is summed per slab, then over the slabs in order.
     const double W = 2 * k_->support_radius + 2;
+    double total = 0;
     for (int g = 0; g < int(grids_.size()); ++g) {
         const PointGrid& G = grids_[g];
         const auto& zl = lat_[g][2];
@@ -270,32 +231,87 @@ void LeastSquaresProblem::scatter(const std::vector<double>& r, std::vector<doub
             if (zl[k] - zl[starts.back()] >= W) starts.push_back(k);
         starts.push_back(G.dims[2]);
         const int slabs = int(starts.size()) - 1;
+        std::vector<double> part(std::size_t(std::max(0, slabs)), 0.0);
         for (int colour = 0; colour < 2; ++colour) {
             const int count = (slabs - colour + 1) / 2;
             tbb::parallel_for(tbb::blocked_range<int>(0, std::max(0, count), 1), [&](const tbb::blocked_range<int>& rr) {
                 for (int q = rr.begin(); q != rr.end(); ++q) {
                     const int sl = 2 * q + colour;
+                    double acc = 0;
                     for (int k = starts[sl]; k < starts[sl + 1]; ++k)
-                        for (int j = 0; j < G.dims[1]; ++j)
-                            for (int i = 0; i < G.dims[0]; ++i) {
-                                const std::size_t s = (std::size_t(k) * G.dims[1] + j) * G.dims[0] + i;
-                                if (!G.used[s]) continue;
-                                const double ri = Square ? 1.0 : r[G.offset + s];
-                                if (ri == 0) continue;
-                                for_each_tap(g, i, j, k, [&](std::size_t idx, double w) { out[idx] += Square ? w * w : ri * w; });
-                            }
+                        for_rows(g, k, [&](std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+                                           const double* w) { point(G, s0, m, T, tap, w, acc); });
+                    part[std::size_t(sl)] = acc;
                 }
             });
         }
+        for (double x : part) total += x;
     }
+    if (sum) *sum = total;
 }
 
-void LeastSquaresProblem::adjoint(const std::vector<double>& r, std::vector<double>& out) const { scatter<false>(r, out); }
+void LeastSquaresProblem::adjoint(const std::vector<double>& r, std::vector<double>& out) const {
+    out.assign(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double&) {
+        for (std::size_t j = 0; j < m; ++j) {
+            const double v = G.used[s0 + j] ? r[G.offset + s0 + j] : 0.0;
+            if (v == 0) continue;
+            for (std::size_t t = 0; t < T; ++t) out[tap[t * kTapBlock + j]] += v * w[t * kTapBlock + j];
+        }
+    }, nullptr);
+}
 
 std::vector<double> LeastSquaresProblem::gram_diagonal() const {
-    std::vector<double> out;
-    scatter<true>({}, out);
+    std::vector<double> out(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double&) {
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!G.used[s0 + j]) continue;
+            for (std::size_t t = 0; t < T; ++t) out[tap[t * kTapBlock + j]] += w[t * kTapBlock + j] * w[t * kTapBlock + j];
+        }
+    }, nullptr);
     return out;
+}
+
+void LeastSquaresProblem::normal(const std::vector<double>& x, std::vector<double>& out, bool data, double* sse) const {
+    out.assign(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double& acc) {
+        double v[kTapBlock] = {};
+        for (std::size_t t = 0; t < T; ++t)
+            for (std::size_t j = 0; j < m; ++j) v[j] += w[t * kTapBlock + j] * x[tap[t * kTapBlock + j]];
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!G.used[s0 + j]) continue;
+            const double e = data ? double(G.value[s0 + j]) - v[j] : v[j];
+            acc += e * e;
+            for (std::size_t t = 0; t < T; ++t) out[tap[t * kTapBlock + j]] += e * w[t * kTapBlock + j];
+        }
+    }, sse);
+}
+
+void LeastSquaresProblem::start(const std::vector<double>& x, std::vector<double>& diag, std::vector<double>& atb,
+                                std::vector<double>& res) const {
+    diag.assign(unknowns_, 0.0);
+    atb.assign(unknowns_, 0.0);
+    res.assign(unknowns_, 0.0);
+    sweep([&](const PointGrid& G, std::size_t s0, std::size_t m, std::size_t T, const std::ptrdiff_t* tap,
+              const double* w, double&) {
+        double v[kTapBlock] = {};
+        for (std::size_t t = 0; t < T; ++t)
+            for (std::size_t j = 0; j < m; ++j) v[j] += w[t * kTapBlock + j] * x[tap[t * kTapBlock + j]];
+        for (std::size_t j = 0; j < m; ++j) {
+            if (!G.used[s0 + j]) continue;
+            const double b = G.value[s0 + j], e = b - v[j];
+            for (std::size_t t = 0; t < T; ++t) {
+                const std::ptrdiff_t i = tap[t * kTapBlock + j];
+                const double wt = w[t * kTapBlock + j];
+                diag[i] += wt * wt;
+                atb[i] += b * wt;
+                res[i] += e * wt;
+            }
+        }
+    }, nullptr);
 }
 
 std::vector<double> LeastSquaresProblem::data() const {
@@ -334,25 +350,44 @@ std::size_t half_index(const std::array<int, 3>& dims, int ky, int kz, int kx) {
     return (std::size_t(kz) * dims[1] + ky) * std::size_t(dims[0] / 2 + 1) + kx;
 }
 
-// g <- C^-1 g, C the circulant of symbol s (periodic over the stored array).
-void divide_by_symbol(LatticeKind kind, std::vector<RealGrid>& g, const GramSymbol& s) {
-    using C = std::complex<double>;
+// g <- C^-1 g, C the circulant of symbol s (periodic over the grid), in single precision:
+// a preconditioner needs no more, and the FFT is most of an iteration's cost.
+void divide_by_symbol(LatticeKind kind, std::vector<RealGridF>& g, const GramSymbol& s) {
+    using C = std::complex<float>;
     const auto dims = g[0].dims();
     Progress progress(nullptr, "least squares", 5);
     if (kind == LatticeKind::CC) {
         cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
-            for (int kx = 0; kx < n; ++kx) a[kx] /= s.sym[0][half_index(dims, ky, kz, kx)];
+            for (int kx = 0; kx < n; ++kx) a[kx] /= float(s.sym[0][half_index(dims, ky, kz, kx)]);
         }, progress);
         return;
     }
     bcc_filter(g[0], g[1], [&](int ky, int kz, C* a, C* b, int n) {
         for (int kx = 0; kx < n; ++kx) {
             const std::size_t h = half_index(dims, ky, kz, kx);
-            a[kx] /= s.sym[0][h];
-            b[kx] /= s.sym[1][h];
+            a[kx] /= float(s.sym[0][h]);
+            b[kx] /= float(s.sym[1][h]);
         }
     }, progress);
 }
+
+// The preconditioner's periodic grid: the stored array's dims raised to the next size with
+// no prime factor above 7, where FFTW is fastest (an odd prime like 29 costs it 2-3x).
+std::array<int, 3> fft_dims(const std::array<int, 3>& d) {
+    std::array<int, 3> out;
+    for (int a = 0; a < 3; ++a) {
+        int m = d[a];
+        for (;; ++m) {
+            int r = m;
+            for (int f : {2, 3, 5, 7})
+                while (r % f == 0) r /= f;
+            if (r == 1) break;
+        }
+        out[a] = m;
+    }
+    return out;
+}
+
 // s <- the DFT of g, which holds a symmetric stencil (so the spectrum is real).
 void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s) {
     using C = std::complex<double>;
@@ -395,9 +430,8 @@ void floor_symbol(GramSymbol& s) {
 // normal matrix's interior for points of uniform density, up to that density, which the
 // diagonal correction's d_ref cancels), by a midpoint sum on a grid m to the lattice unit:
 // the kernel sampled once, each q a shift of that array. Its DFT is the symbol.
-GramSymbol continuous_gram(const LeastSquaresProblem& P) {
+GramSymbol continuous_gram(const LeastSquaresProblem& P, const std::array<int, 3>& dims) {
     const LatticeSpec& t = P.target();
-    const auto dims = t.stored_dims();
     const bool bcc = t.kind == LatticeKind::BCC;
     const Kernel& k = P.kernel();
     const double R = k.support_radius;
@@ -459,86 +493,97 @@ GramSymbol continuous_gram(const LeastSquaresProblem& P) {
 
 }  // namespace
 
-LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o_in) {
-    const LeastSquaresOptions& o = o_in;
+LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volume& initial, const LeastSquaresOptions& o) {
+    // Memory, per unknown (docs/algorithms.md "Least squares"): CG's d, r, z, p and q = A^T A p
+    // in double (40 B), c0 as given (float), the preconditioner's scale (float) and the pull's
+    // class (a byte), and the preconditioner's FFT grid (8 B); nothing per point (the products
+    // are fused: normal()). The start's diag and A^T b live only until the scale is known.
     const std::size_t n = P.unknowns();
-    const std::vector<double> c0 = P.flatten(initial), b = P.data();
-    std::vector<double> atb;
-    P.adjoint(b, atb);
-    const double atb_norm = std::sqrt(dot(atb, atb));
-    const std::vector<double> diag = P.gram_diagonal();
-    double dmax = 0;
-    for (double x : diag) dmax = std::max(dmax, x);
-    if (!(dmax > 0)) dmax = 1;
-    std::vector<double> lam(n);
-    for (std::size_t i = 0; i < n; ++i) lam[i] = (diag[i] < o.weak_below * dmax ? o.weak : o.floor) * dmax;
     const LatticeSpec& t = P.target();
+    if (!(initial.spec == t)) throw Error("least squares: the initial coefficients are not on the problem's target");
+    std::vector<float> c0;
+    c0.reserve(n);
+    for (int k = 0; k < t.coset_count(); ++k) c0.insert(c0.end(), initial.coset[k].begin(), initial.coset[k].end());
+    std::vector<double> d(c0.begin(), c0.end()), r;  // d holds c0 for the start, then the step from it
+    double atb_norm = 0, dmax = 0;
+    std::vector<unsigned char> weak(n);
+    std::vector<float> scale_s(n);
+    const GramSymbol gram =
+        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P, fft_dims(t.stored_dims()));
+    const bool spectral = !gram.sym[0].empty();
+    {
+        std::vector<double> diag, atb;
+        P.start(d, diag, atb, r);
+        atb_norm = std::sqrt(dot(atb, atb));
+        for (double x : diag) dmax = std::max(dmax, x);
+        if (!(dmax > 0)) dmax = 1;
+        for (std::size_t i = 0; i < n; ++i) {
+            weak[i] = diag[i] < o.weak_below * dmax;
+            const double lam = (weak[i] ? o.weak : o.floor) * dmax;
+            scale_s[i] = float(std::sqrt((spectral ? gram.d_ref : 1.0) / (diag[i] + lam)));
+        }
+    }
+    const double lam_weak = o.weak * dmax, lam_floor = o.floor * dmax;
+    auto lam = [&](std::size_t i) { return weak[i] ? lam_weak : lam_floor; };
+    std::fill(d.begin(), d.end(), 0.0);
     const auto dims = t.stored_dims();
     const std::size_t per = std::size_t(dims[0]) * dims[1] * dims[2];
-    const GramSymbol gram =
-        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P);
-    const bool spectral = !gram.sym[0].empty();
-    std::vector<double> scale_s(n);
-    for (std::size_t i = 0; i < n; ++i) scale_s[i] = std::sqrt((spectral ? gram.d_ref : 1.0) / (diag[i] + lam[i]));
-    // x <- C^-1 x, C the circulant (periodic over the stored array) with the symbol.
-    auto inverse_symbol = [&](std::vector<double>& x) {
-        std::vector<RealGrid> g;
-        for (int c = 0; c < t.coset_count(); ++c) {
-            g.emplace_back(dims, RealGrid::Uninitialized{});
-            for (int kk = 0; kk < dims[2]; ++kk)
-                for (int j = 0; j < dims[1]; ++j)
-                    for (int i = 0; i < dims[0]; ++i) g[c](i, j, kk) = x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i];
-        }
-        divide_by_symbol(t.kind, g, gram);
-        for (int c = 0; c < t.coset_count(); ++c)
-            for (int kk = 0; kk < dims[2]; ++kk)
-                for (int j = 0; j < dims[1]; ++j)
-                    for (int i = 0; i < dims[0]; ++i) x[c * per + (std::size_t(kk) * dims[1] + j) * dims[0] + i] = g[c](i, j, kk);
-    };
-    std::vector<double> tmp(n);
+    // The stored array sits at the grid's origin, zeros beyond it (restricted to the array,
+    // C^-1 stays symmetric positive definite).
+    const auto fdims = fft_dims(dims);
+    std::vector<RealGridF> grid;
+    if (spectral)
+        for (int c = 0; c < t.coset_count(); ++c) grid.emplace_back(fdims, RealGridF::Uninitialized{});
+    // z = S C^-1 S r, C the circulant with the symbol.
     auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
         if (!spectral) {
-            parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * scale_s[i] * r[i]; });
+            parallel_each(n, [&](std::size_t i) { z[i] = double(scale_s[i]) * scale_s[i] * r[i]; });
             return;
         }
-        parallel_each(n, [&](std::size_t i) { tmp[i] = scale_s[i] * r[i]; });
-        inverse_symbol(tmp);
-        parallel_each(n, [&](std::size_t i) { z[i] = scale_s[i] * tmp[i]; });
-    };
-
-    // The normal residual at c0 + d: A^T (b - A (c0 + d)) - lambda d.
-    std::vector<double> ax, res(P.slots());
-    auto normal_residual = [&](const std::vector<double>& d, std::vector<double>& out, double* sse) {
-        std::vector<double> c(n);
-        parallel_each(n, [&](std::size_t i) { c[i] = c0[i] + d[i]; });
-        P.forward(c, ax);
-        parallel_each(res.size(), [&](std::size_t i) { res[i] = b[i] - ax[i]; });
-        if (sse) *sse = dot(res, res);
-        P.adjoint(res, out);
-        parallel_each(n, [&](std::size_t i) { out[i] -= lam[i] * d[i]; });
+        for (int c = 0; c < t.coset_count(); ++c)
+            tbb::parallel_for(tbb::blocked_range<int>(0, fdims[2]), [&](const tbb::blocked_range<int>& rr) {
+                for (int kk = rr.begin(); kk != rr.end(); ++kk)
+                    for (int j = 0; j < fdims[1]; ++j) {
+                        float* g = grid[c].row(j, kk);
+                        if (kk >= dims[2] || j >= dims[1]) {
+                            std::fill(g, g + fdims[0], 0.0f);
+                            continue;
+                        }
+                        const std::size_t row = c * per + (std::size_t(kk) * dims[1] + j) * dims[0];
+                        for (int i = 0; i < dims[0]; ++i) g[i] = float(scale_s[row + i] * r[row + i]);
+                        std::fill(g + dims[0], g + fdims[0], 0.0f);
+                    }
+            });
+        divide_by_symbol(t.kind, grid, gram);
+        for (int c = 0; c < t.coset_count(); ++c)
+            tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& rr) {
+                for (int kk = rr.begin(); kk != rr.end(); ++kk)
+                    for (int j = 0; j < dims[1]; ++j) {
+                        const std::size_t row = c * per + (std::size_t(kk) * dims[1] + j) * dims[0];
+                        const float* g = grid[c].row(j, kk);
+                        for (int i = 0; i < dims[0]; ++i) z[row + i] = double(scale_s[row + i]) * g[i];
+                    }
+            });
     };
 
     LeastSquaresResult R;
-    std::vector<double> d(n, 0.0), r, z(n), p(n), np(n);
-    normal_residual(d, r, nullptr);
     const double scale = atb_norm > 0 ? atb_norm : 1.0;
-    double rnorm = std::sqrt(dot(r, r));
+    double rnorm = std::sqrt(dot(r, r));  // r = A^T (b - A c0): the normal residual at d = 0
     R.initial_residual = rnorm / scale;
+    std::vector<double> z(n), p(n), q(n);
     precondition(r, z);
     p = z;
     double rz = dot(r, z);
     int it = 0;
-    std::vector<double> ap;
     while (rnorm > o.tolerance * scale && it < o.max_iterations) {
-        P.forward(p, ap);
-        P.adjoint(ap, np);
-        parallel_each(n, [&](std::size_t i) { np[i] += lam[i] * p[i]; });
-        const double pnp = dot(p, np);
-        if (!(pnp > 0)) break;
-        const double alpha = rz / pnp;
+        P.normal(p, q, false);
+        parallel_each(n, [&](std::size_t i) { q[i] += lam(i) * p[i]; });
+        const double pq = dot(p, q);
+        if (!(pq > 0)) break;
+        const double alpha = rz / pq;
         parallel_each(n, [&](std::size_t i) {
             d[i] += alpha * p[i];
-            r[i] -= alpha * np[i];
+            r[i] -= alpha * q[i];
         });
         precondition(r, z);
         ++it;
@@ -548,14 +593,16 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
         rz = rz_new;
         parallel_each(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
     }
-    // The recurrence drifts from the true residual by rounding: report the true one.
+    // The recurrence drifts from the true residual by rounding: report the true one,
+    // A^T (b - A (c0 + d)) - lambda d, at c = c0 + d (in p, free now).
+    parallel_each(n, [&](std::size_t i) { p[i] = double(c0[i]) + d[i]; });
     double sse = 0;
-    normal_residual(d, r, &sse);
+    P.normal(p, r, true, &sse);
+    parallel_each(n, [&](std::size_t i) { r[i] -= lam(i) * d[i]; });
     R.residual = std::sqrt(dot(r, r)) / scale;
     R.iterations = it;
     R.rmse = std::sqrt(sse / double(P.points()));
-    R.exact.resize(n);
-    parallel_each(n, [&](std::size_t i) { R.exact[i] = c0[i] + d[i]; });
+    R.exact = std::move(p);
     R.coefficients = P.to_volume(R.exact);
     return R;
 }
@@ -633,8 +680,11 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
     const std::string chain = it != scan.meta.end() ? it->second : std::string("volume");
     if (o.separable && P.grids().size() == 1 && separable_least_squares_applies(scan, k, target, bool(o.mask_above))) {
         // The exact Kronecker solve on the target as given (it folds the clamp in); the pull
-        // toward the default coefficients is one scalar there: `floor` of the largest
-        // diagonal, which a tensor kernel's bound of 1 puts below points / unknowns.
+        // toward the default coefficients: `floor` of the largest diagonal as one scalar (a
+        // tensor kernel's bound of 1 puts it below points / unknowns), and `weak` axis by axis
+        // on the coefficients each axis sees less than `weak_below` as well as its best seen one
+        // (least_squares_separable.h), which holds the margin ring's coefficients near the
+        // default ones (CT head: [-146445, 264545] without it, [-3465, 4752]).
         Volume prior = resample_volume(scan, source_kernel, target, ro);
         default_coefficients(prior, k);
         const PointGrid& g = P.grids()[0];
@@ -642,7 +692,7 @@ Volume least_squares_volume(const Volume& scan, const Kernel& source_kernel, con
         for (int a = 0; a < 3; ++a) lo[a] = g.first[a], hi[a] = g.first[a] + g.dims[a] - 1;
         const double lambda = o.floor * double(P.points()) / double(target.sample_count());
         SeparableLeastSquaresReport rep;
-        Volume out = least_squares_separable(scan, k, target, lo, hi, &prior, lambda, &rep);
+        Volume out = least_squares_separable(scan, k, target, lo, hi, &prior, lambda, &rep, o.weak, o.weak_below);
         out.frame = scan.frame;
         char t[400];
         std::snprintf(t, sizeof t, "least-squares for %s: region %s (margin %g%s), %llu points, normal residual %.3g, exact separable solve, rmse %.9g",

@@ -5,10 +5,11 @@
 // less the margin, masked), so that eval with the same options reports the least error any
 // coefficient set can reach. The normal equations (A^T A + lambda I) c = A^T b + lambda c0
 // are solved matrix-free by preconditioned conjugate gradients from c0, resample's default
-// coefficients. A is K's reconstruction at the points, by the kernel's block evaluator (the
-// one eval uses); its adjoint splats each point's residual onto the coefficients with the
-// kernel's value at each tap offset (equal to the evaluator's weights to 1e-12), slab by
-// slab in two colours, so the sums are race-free and do not depend on the threads.
+// coefficients. A is K's reconstruction at the points from the kernel's transposed block
+// form (block_taps, kernel.h: each point's taps and the weights the block evaluator eval uses
+// gives them, to 1e-12); its adjoint splats each point's residual onto those taps with those
+// weights, slab by slab in two colours, so the sums are race-free and do not depend on the
+// threads.
 #include <kernels/kernel.h>
 #include <lattice/volume.h>
 
@@ -45,7 +46,7 @@ struct LeastSquaresOptions {
 struct PointGrid {
     Vec3 origin{0, 0, 0}, step{1, 1, 1};
     std::array<int, 3> first{0, 0, 0}, dims{0, 0, 0};  // grid indices first..first+dims-1
-    std::vector<double> value;                         // x fastest; dims[0] dims[1] dims[2]
+    std::vector<float> value;                          // x fastest; dims[0] dims[1] dims[2] (a scan's own floats)
     std::vector<unsigned char> used;                   // 0: under the mask (weight 0)
     std::size_t offset = 0;                            // into the flat point vectors
 };
@@ -76,6 +77,12 @@ public:
     void adjoint(const std::vector<double>& r, std::vector<double>& out) const;
     // diag(A^T A).
     std::vector<double> gram_diagonal() const;
+    // out = A^T A x, or with `data` A^T (b - A x) and *sse = |b - A x|^2 (sse may be null): one
+    // pass over the points, each point's taps found once and no vector over the points.
+    void normal(const std::vector<double>& x, std::vector<double>& out, bool data, double* sse = nullptr) const;
+    // The solve's start in one pass: diag(A^T A), A^T b and A^T (b - A x).
+    void start(const std::vector<double>& x, std::vector<double>& diag, std::vector<double>& atb,
+               std::vector<double>& res) const;
     // The data b, in point order (0 for a masked point).
     std::vector<double> data() const;
 
@@ -84,16 +91,19 @@ public:
     Volume to_volume(const std::vector<double>& c) const;
 
 private:
-    template <class Visit>
-    void for_each_tap(int g, int i, int j, int k, Visit&& visit) const;
-    template <bool Square>
-    void scatter(const std::vector<double>& r, std::vector<double>& out) const;
+    // row(first slot, m, taps a point, tap, weight) for each block of one point row (z index k)
+    // of grid g, in order: the kernel's taps (BlockTapsFn layout) of those m points.
+    template <class Row>
+    void for_rows(int g, int k, Row&& row) const;
+    // point(grid, first slot, m, taps a point, tap, weight, sum) for every block of points, slab
+    // by slab in two colours (race-free, thread-independent); *sum = the slabs' sums.
+    template <class Point>
+    void sweep(Point&& point, double* sum) const;
 
     const Kernel* k_;
     LatticeSpec target_;
     std::vector<PointGrid> grids_;
-    std::vector<std::array<std::vector<double>, 3>> lat_;
-    std::vector<std::uint64_t> nearest_;  // kernels of one point: each point's tap (a masked point: any)  // per grid, axis: lattice coordinate of each index
+    std::vector<std::array<std::vector<double>, 3>> lat_;  // per grid, axis: lattice coordinate of each index
     std::size_t unknowns_ = 0, slots_ = 0;
     std::uint64_t used_points_ = 0;
     double margin_ = 0;
