@@ -277,8 +277,11 @@ bool wisdom_shape(const std::string& text) {
 bool import_fft_wisdom_text(Precision p, const std::string& text) {
     // FFTW reads up to the first NUL: text with one inside is not what the file says.
     if (text.empty() || text.find('\0') != std::string::npos || !wisdom_shape(text)) return false;
-    return p == Precision::Single ? Fftw<float>::import_wisdom_text(text.c_str()) != 0
-                                  : Fftw<double>::import_wisdom_text(text.c_str()) != 0;
+    // FFTW's wisdom names the planner's solvers by a hash that its threads change: initialised
+    // here as the plan cache does before it imports, so that whether a text is taken never
+    // depends on what ran before in the process (the prefilter's planning or not).
+    return p == Precision::Single ? (Fftw<float>::init_threads(), Fftw<float>::import_wisdom_text(text.c_str()) != 0)
+                                  : (Fftw<double>::init_threads(), Fftw<double>::import_wisdom_text(text.c_str()) != 0);
 }
 
 std::string fft_wisdom_path(Precision p) {
