@@ -36,7 +36,8 @@ struct PlanArgs {
     unsigned long long samples = 20000, seed = 1;
     int pad = kDefaultPad;
     double max_samples = 16.8e6;
-    bool json = false, quiet = false, frame = true;
+    bool json = false, quiet = false, frame = true, least_squares = true;
+    int ls_iterations = PlanOptions{}.least_squares_iterations, dense = PlanOptions{}.least_squares_dense;
     GlArgs gl;
     std::string image = "256x256";
     // --reference: the scan, how it is reconstructed onto the candidates (resample's
@@ -45,7 +46,7 @@ struct PlanArgs {
     unsigned long long points = 200000;
     double margin = 0, mask_above = 0;
     const CLI::Option *function_opt = nullptr, *samples_opt = nullptr, *max_opt = nullptr, *margin_opt = nullptr,
-                      *mask_opt = nullptr, *points_opt = nullptr, *source_kernel_opt = nullptr;
+                      *mask_opt = nullptr, *points_opt = nullptr, *source_kernel_opt = nullptr, *dense_opt = nullptr;
 };
 
 // A rendered frame per candidate that reaches the target: the orbit view of bccvol
@@ -56,7 +57,8 @@ struct Frame {
     Fetch fetch = Fetch::NN;
 };
 
-std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const PlanArgs& a, std::string* renderer) {
+std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const PlanOptions& o, const PlanArgs& a,
+                               std::string* renderer) {
     std::vector<Frame> out(p.rows.size());
     const GlContext context = open_gl(a.gl);
     *renderer = context.info().renderer;
@@ -69,7 +71,7 @@ std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const
         const PlanRow& r = p.rows[i];
         if (!r.reached || r.untouched) continue;
         line.update(done++, total, candidate_label(r));
-        const Volume v = candidate_volume(src, r);
+        const Volume v = candidate_volume(src, r, o);
         Scene s;
         s.width = w;
         s.height = h;
@@ -109,6 +111,7 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
     j.add("fewest_samples", p.fewest == int(i)).add("fastest", p.fastest == int(i));
     j.add("lattices_tried", r.lattices_tried).add("samples_at_target", r.samples_at_target);
     j.add("untouched", r.untouched);
+    if (r.least_squares) j.add("least_squares", true).add("searched_up_to", r.searched_up_to);
     for (const EqualError& e : p.pairs)
         if (e.bcc == int(i)) j.add("compared_with", label(p.rows[e.cc])).add("bcc_over_cc", e.ratio);
     if (p.best.bcc == int(i) || p.best.cc == int(i))
@@ -143,7 +146,10 @@ const char* const kHowScan =
 const char* const kHowCommon =
     "candidates: every kernel on the samples; prefiltered (the exact prefilter, default epsilon and precision) where it\n"
     "does not interpolate; quasi-interpolated (prefilter --method quasi, its default filter) where it has a\n"
-    "quasi filter.\n"
+    "quasi filter; least squares (resample --filter least-squares --for K) for every kernel, searched after\n"
+    "the others and only up to the fewest samples another candidate of its lattice needs (beyond that it can\n"
+    "be neither its lattice's best nor the pick), each fit capped at --least-squares-iterations; a least-squares\n"
+    "candidate is compared at equal error with its CC counterpart's least-squares one.\n"
     "'at target' is the sample count at exactly the target error, interpolated log-log (PSNR: linear in\n"
     "dB) between the last miss and the first hit; BCC/CC compares those counts. Speed is the measured CPU\n"
     "cost of one reconstruction on that lattice (200000 points, best of 3); the frame is bccvol render's\n"
@@ -191,16 +197,29 @@ std::string exact_number(double x) {
 // filter, and the same points, seed, margin and mask. Pasted, eval prints plan's error.
 std::vector<std::string> pick_commands(const PlanArgs& a, const PlanOptions& o, const PlanRow& r) {
     const std::string samples = "plan-pick-samples.vdb", coefs = "plan-pick.vdb";
-    const bool made = r.prefiltered || r.quasi;
+    const bool made = r.prefiltered || r.quasi || r.least_squares;
     const std::string lattice = printf_string("--lattice %s --size %s --pad %d", to_string(r.spec.kind),
                                               r.spec.size_string().c_str(), r.spec.pad);
     std::vector<std::string> out;
-    if (a.reference.empty())
+    if (r.least_squares) {
+        // resample fits in one step, over the region eval measures: the same margin and mask.
+        std::string ls = printf_string(" --filter least-squares --for %s --max-iterations %d", r.kernel->name,
+                                       o.least_squares_iterations);
+        if (a.reference.empty()) {
+            out.push_back("bccvol resample --function " + shell_word(a.function) + " " + lattice + ls +
+                          printf_string(" --dense %d", o.least_squares_dense) + " -o " + coefs);
+        } else {
+            if (a.margin_opt->count()) ls += " --margin " + exact_number(a.margin);
+            if (a.mask_opt->count()) ls += " --mask-above " + exact_number(a.mask_above);
+            out.push_back("bccvol resample " + shell_word(a.reference) + " " + lattice + " --kernel " + a.source_kernel + ls +
+                          " -o " + coefs);
+        }
+    } else if (a.reference.empty())
         out.push_back("bccvol resample --function " + shell_word(a.function) + " " + lattice + " -o " + samples);
     else
         out.push_back("bccvol resample " + shell_word(a.reference) + " " + lattice + " --kernel " + a.source_kernel + " -o " +
                       samples);
-    if (made)
+    if (made && !r.least_squares)
         out.push_back("bccvol prefilter " + samples + " --kernel " + r.kernel->name +
                       (r.quasi ? std::string(" --method quasi --filter ") + r.quasi->name : std::string()) + " -o " + coefs);
     std::string eval = "bccvol eval " + (made ? coefs : samples) + " --kernel " + r.kernel->name;
@@ -281,6 +300,8 @@ void check_args(const PlanArgs& a) {
             if (o->count()) throw UsageError(o->get_name() + " is for --reference SCAN: expected --reference with it");
         return;
     }
+    if (a.dense_opt->count())
+        throw UsageError("--dense is for --function (the sampling least squares fits): expected no --dense with --reference");
     if (a.function_opt->count())
         throw UsageError("--function and --reference are two sources: expected one of them, given both");
     if (a.samples_opt->count())
@@ -297,6 +318,9 @@ PlanOptions options(const PlanArgs& a) {
     o.seed = a.seed;
     o.pad = a.pad;
     o.max_samples = a.max_samples;
+    o.least_squares = a.least_squares;
+    o.least_squares_iterations = a.ls_iterations;
+    o.least_squares_dense = a.dense;
     // The largest lattice tried must fit before the search, not after it (issue 17: 1e308
     // searched for 39 s at 3.85 GB first).
     if (a.max_opt->count())
@@ -322,7 +346,7 @@ void run_plan(const PlanArgs& a, const PlanSource& src, PlanOptions o, double so
     std::string renderer;
     int fastest_frame = -1;
     if (a.frame) {
-        frames = time_frames(src, p, a, &renderer);
+        frames = time_frames(src, p, o, a, &renderer);
         for (int i = 0; i < int(p.rows.size()); ++i)
             if (p.rows[i].reached && !p.rows[i].untouched &&
                 (fastest_frame < 0 || frames[i].ms < frames[fastest_frame].ms))
@@ -393,6 +417,19 @@ void add_plan(CLI::App& app) {
                                "the largest lattice tried (--reference: default the scan's sample count)")
                      ->capture_default_str()
                      ->check(real_in(4096, Bound::Closed, 0, Bound::None, "samples"));
+    s->add_flag("!--no-least-squares", a->least_squares,
+                "no least-squares candidates (each costs several fits; they are searched only up to the fewest samples "
+                "another candidate of their lattice needs)");
+    s->add_option("--least-squares-iterations", a->ls_iterations,
+                  "the conjugate gradients' cap per least-squares fit (resample --max-iterations; the exact separable "
+                  "solve of a cc tensor kernel needs none)")
+        ->capture_default_str()
+        ->check(integer_in(0, 100000, "iterations"));
+    a->dense_opt = s->add_option("--dense", a->dense,
+                                 "--function: least squares fits its cc sampling N times each lattice's resolution "
+                                 "per axis (resample --dense)")
+                       ->capture_default_str()
+                       ->check(integer_in(1, 16, "per axis"));
     s->add_flag("!--no-frame", a->frame, "skip the rendered-frame timing (no GL needed)");
     s->add_option("--image", a->image, "image size of the timed frame, WxH")->capture_default_str();
     add_gl_options(*s, a->gl, GlUse::Shaders);

@@ -153,14 +153,14 @@ TEST_CASE("cli: eval refuses coefficients that do not belong to the kernel, and 
 
 TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[cli][plan]") {
     TempDir t;
-    Run r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame -q");
+    Run r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame --no-least-squares -q");
     CHECK(r.code == 0);
     CHECK_THAT(r.out, Catch::Contains("fewest samples:") && Catch::Contains("fastest reconstruction:") &&
                           Catch::Contains("how:"));
     CHECK_THAT(r.out, !Catch::Contains("fastest frame:"));
-    r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame --json -q");
+    r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 100000 --no-frame --no-least-squares --json -q");
     CHECK(r.code == 0);
-    CHECK(lines(r.out) == bcc::test::plan_candidate_count());  // one JSON line per candidate
+    CHECK(lines(r.out) == bcc::test::plan_candidate_count(false));  // one JSON line per candidate
     CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
     // Each candidate says how its coefficients were made; a kernel with a quasi filter has a
     // quasi-interpolated one, named by the method string its file would carry.

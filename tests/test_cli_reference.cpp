@@ -121,19 +121,19 @@ TEST_CASE("cli: eval --reference refusals", "[cli][reference]") {
 TEST_CASE("cli: plan --reference on a small synthetic scan", "[cli][plan][reference]") {
     TempDir t;
     make_scan(t);
-    const std::string plan = "plan --reference " + t / "scan.nrrd" + " --target-error 0.05 --metric rmse --points 3000 --no-frame -q";
+    const std::string plan = "plan --reference " + t / "scan.nrrd" + " --target-error 0.05 --metric rmse --points 3000 --no-frame --no-least-squares -q";
     Run r = bccvol(t, plan);
     REQUIRE(r.code == 0);
     CHECK_THAT(r.out, Catch::Contains("on scan '" + t / "scan.nrrd" + "'") && Catch::Contains("fewest samples:") &&
                           Catch::Contains("BCC/CC sample ratio at equal error:") && Catch::Contains("how:"));
     r = bccvol(t, plan + " --json");
     REQUIRE(r.code == 0);
-    CHECK(lines(r.out) == plan_candidate_count());
+    CHECK(lines(r.out) == plan_candidate_count(false));
     CHECK_THAT(r.out, Catch::Contains("\"samples_at_target\"") && Catch::Contains("\"bcc_over_cc\"") &&
                           Catch::Contains("\"best_bcc\": true") && Catch::Contains("\"best_cc\": true"));
     // By default no candidate stores more samples than the scan (33^3).
     std::size_t at = 0;
-    for (int row = 0; row < plan_candidate_count(); ++row, ++at) {
+    for (int row = 0; row < plan_candidate_count(false); ++row, ++at) {
         at = r.out.find("\"samples\": ", at);
         REQUIRE(at != std::string::npos);
         CHECK(std::strtod(r.out.c_str() + at + 11, nullptr) <= 33 * 33 * 33 * 1.05);

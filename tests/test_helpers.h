@@ -36,10 +36,11 @@ inline void fill(Volume& v, const std::function<double(const Vec3&)>& f) {
 }
 
 // The candidates bccvol plan tries (lib/eval/plan.cpp): every kernel on the samples, each
-// non-interpolating one prefiltered too, and each with a quasi filter quasi-interpolated.
-inline int plan_candidate_count() {
+// non-interpolating one prefiltered too, each with a quasi filter quasi-interpolated, and
+// (unless least_squares is false) each fitted by least squares.
+inline int plan_candidate_count(bool least_squares = true) {
     int n = 0;
-    for (const Kernel& k : kernels()) n += (k.interpolating ? 1 : 2) + (*k.quasi_filters ? 1 : 0);
+    for (const Kernel& k : kernels()) n += (k.interpolating ? 1 : 2) + (*k.quasi_filters ? 1 : 0) + int(least_squares);
     return n;
 }
 

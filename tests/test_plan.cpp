@@ -15,8 +15,9 @@ TEST_CASE("plan finds, per kernel, a lattice meeting the target and ranks them",
     o.metric = ErrorMetric::L2;
     o.eval_samples = 4000;
     o.max_samples = 3e5;
+    o.least_squares = false;  // its candidates: test_plan_least_squares.cpp, at smaller sizes
     const PlanResult p = plan(find_function("ml"), o);
-    REQUIRE(int(p.rows.size()) == test::plan_candidate_count());
+    REQUIRE(int(p.rows.size()) == test::plan_candidate_count(false));
     REQUIRE(p.fewest >= 0);
     int reached = 0;
     for (const PlanRow& r : p.rows) {
@@ -49,9 +50,10 @@ TEST_CASE("plan tries quasi-interpolation exactly for the kernels whose registry
     o.eval_samples = 2000;
     o.max_samples = 4e4;
     o.bisections = 1;
+    o.least_squares = false;
     const Function& ml = find_function("ml");
     const PlanResult p = plan(ml, o);
-    REQUIRE(int(p.rows.size()) == test::plan_candidate_count());
+    REQUIRE(int(p.rows.size()) == test::plan_candidate_count(false));
     int quasi_rows = 0;
     for (const Kernel& k : kernels()) {
         INFO(k.name);

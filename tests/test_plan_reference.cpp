@@ -43,8 +43,9 @@ TEST_CASE("plan --reference: each kernel's smallest lattice meeting the target, 
     o.metric = ErrorMetric::RMSE;
     o.target = 0.04;
     o.max_samples = double(scan.spec.sample_count());
+    o.least_squares = false;  // its candidates: test_plan_least_squares.cpp
     const PlanResult p = plan(src, o);
-    REQUIRE(int(p.rows.size()) == test::plan_candidate_count());
+    REQUIRE(int(p.rows.size()) == test::plan_candidate_count(false));
     REQUIRE(p.fewest >= 0);
     int reached = 0, coarser_rows = 0, lowpassed = 0;
     for (const PlanRow& r : p.rows) {
@@ -119,6 +120,7 @@ TEST_CASE("plan --reference: PSNR is higher-is-better", "[eval][plan][reference]
     o.target = 27;  // dB over the scan's range: an RMSE of about 0.045
     o.max_samples = double(scan.spec.sample_count());
     o.bisections = 2;
+    o.least_squares = false;
     const PlanResult p = plan(src, o);
     int reached = 0;
     for (const PlanRow& r : p.rows) {
@@ -181,6 +183,7 @@ TEST_CASE("plan reports progress to the caller's sink and never chooses the unto
     o.metric = ErrorMetric::RMSE;
     o.target = 10;  // every candidate meets it on its first lattice
     o.max_samples = 4096;
+    o.least_squares = false;  // 4096 unknowns and more for 4096 scan points: nothing to fit
     o.progress = &rec;
     const PlanResult p = plan(src, o);
     // Progress: one total, done never falling, ending at the total; every line under way
@@ -191,12 +194,12 @@ TEST_CASE("plan reports progress to the caller's sink and never chooses the unto
     CHECK(rec.updates.size() >= trials + p.rows.size());
     for (std::size_t i = 0; i < rec.updates.size(); ++i) {
         const auto& u = rec.updates[i];
-        CHECK(u.total == std::uint64_t(plan_candidate_total()));
+        CHECK(u.total == std::uint64_t(plan_candidate_total(false)));
         CHECK(u.done <= u.total);
         if (i) CHECK(u.done >= rec.updates[i - 1].done);
         if (!u.what.empty())
             CHECK((u.what.find("(samples)") != std::string::npos || u.what.find("(prefiltered)") != std::string::npos ||
-                   u.what.find("(quasi ") != std::string::npos));
+                   u.what.find("(quasi ") != std::string::npos || u.what.find("(least squares)") != std::string::npos));
     }
     CHECK(rec.updates.back().done == rec.updates.back().total);
     // Labels tell every variant of a kernel apart.
@@ -268,8 +271,10 @@ TEST_CASE("cli: plan's pick comes with the commands that make it, and pasted the
     const test::TempDir t;
     // A scan on an anisotropic grid, then plan against it, with a margin and the default one.
     REQUIRE(test::bccvol(t, "resample --function ml --lattice cc --size 24x24x16 -q -o '" + (t / "scan.nrrd") + "'").code == 0);
-    check_pick_commands(t, "--reference '" + (t / "scan.nrrd") + "' --target-error 0.05 --points 3000 --seed 3", "rmse");
-    check_pick_commands(t, "--reference '" + (t / "scan.nrrd") + "' --target-error 0.12 --points 3000 --margin 0.1", "max");
+    // Least squares aside (its pick: test_plan_least_squares.cpp), so that these picks are made
+    // by the other methods.
+    check_pick_commands(t, "--reference '" + (t / "scan.nrrd") + "' --target-error 0.05 --points 3000 --seed 3 --no-least-squares", "rmse");
+    check_pick_commands(t, "--reference '" + (t / "scan.nrrd") + "' --target-error 0.12 --points 3000 --margin 0.1 --no-least-squares", "max");
     // An analytic source: the function's random points, the same count and seed.
-    check_pick_commands(t, "--function ml --target-error 3e-3 --samples 2000 --seed 5 --max-samples 100000", "l2");
+    check_pick_commands(t, "--function ml --target-error 3e-3 --samples 2000 --seed 5 --max-samples 100000 --no-least-squares", "l2");
 }

@@ -416,7 +416,7 @@ TEST_CASE("render gl: bad input, one line each, exit codes, no output left", "[g
 TEST_CASE("plan times a rendered frame per candidate on the renderer at hand", "[gl][render][plan]") {
     with_context(GlBackend::Auto, [&](const GlInfo&) {
         TempDir t;
-        const Run r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 60000 --image 32x32 --json -q");
+        const Run r = bccvol(t, "plan --target-error 3e-3 --samples 2000 --max-samples 60000 --image 32x32 --no-least-squares --json -q");
         INFO(r.err);
         REQUIRE(r.code == 0);
         CHECK_THAT(r.out, Catch::Contains("\"ms_per_frame\"") && Catch::Contains("\"fastest_frame\": true"));

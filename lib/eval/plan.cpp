@@ -55,7 +55,8 @@ private:
 struct Variant {
     bool prefiltered = false;
     const QuasiFilter* quasi = nullptr;
-    bool samples() const { return !prefiltered && !quasi; }
+    bool least_squares = false;
+    bool samples() const { return !prefiltered && !quasi && !least_squares; }
 };
 
 void coefficients_for(Volume& v, const Kernel& k, const Variant& how) {
@@ -73,6 +74,7 @@ void coefficients_for(Volume& v, const Kernel& k, const Variant& how) {
 
 // The candidates of a kernel: its samples, the exact prefilter unless it interpolates (its
 // prefilter would be the identity), and its default quasi filter where the registry names one.
+// Least squares is not among them: plan() searches it after them (PlanOptions::least_squares).
 std::vector<Variant> variants(const Kernel& k) {
     std::vector<Variant> out{{}};
     if (!k.interpolating) out.push_back({true, nullptr});
@@ -81,6 +83,7 @@ std::vector<Variant> variants(const Kernel& k) {
 }
 
 std::string variant_label(const Kernel& k, const Variant& how) {
+    if (how.least_squares) return std::string(k.name) + " (least squares)";
     if (how.quasi) return std::string(k.name) + " (quasi " + how.quasi->name + ")";
     return std::string(k.name) + (how.prefiltered ? " (prefiltered)" : " (samples)");
 }
@@ -98,6 +101,23 @@ Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, const 
               const PlanOptions& opt, const Tally& tally) {
     Trial t;
     t.spec = size_for_ratio(k.lattice, src.box(), samples, opt.pad);
+    if (how.least_squares) {
+        try {
+            t.volume = std::make_shared<const Volume>(
+                src.least_squares(t.spec, k, plan_least_squares_options(opt), opt.least_squares_dense));
+        } catch (const UsageError&) {
+            throw;
+        } catch (const Error&) {
+            // More unknowns than the region's points (a lattice near a scan's own size):
+            // not measurable there, as a lattice with no point left inside the margin.
+            t.error = std::nan("");
+            tally.tell(variant_label(k, how) + " " + t.spec.size_string());
+            return t;
+        }
+        t.error = src.error(*t.volume, k, opt.metric);
+        tally.tell(variant_label(k, how) + " " + t.spec.size_string());
+        return t;
+    }
     t.volume = cache.get(t.spec);
     if (!how.samples()) {
         auto v = std::make_shared<Volume>(*t.volume);
@@ -131,12 +151,15 @@ bool better(double a, double b, ErrorMetric m) {
 
 // Doubling the sample count until the target is met, then bisecting (in log samples)
 // between the last miss and the first hit: the error is taken to fall with resolution.
+// `max_samples`: the largest lattice tried (opt.max_samples, or less for least squares).
 PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const Variant& how, const PlanOptions& opt,
-               const Tally& tally) {
+               double max_samples, const Tally& tally) {
     PlanRow row;
     row.kernel = &k;
     row.prefiltered = how.prefiltered;
     row.quasi = how.quasi;
+    row.least_squares = how.least_squares;
+    row.searched_up_to = max_samples;
     auto tried = [&](const Trial& t) {
         ++row.lattices_tried;
         row.trials.push_back({t.spec.sample_count(), t.error});
@@ -144,20 +167,21 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const
     };
     double lo = 0, hi = 0;
     Trial best;
-    for (double n = std::min(4096.0, opt.max_samples);;) {
+    for (double n = std::min(4096.0, max_samples);;) {
         Trial t = measure(src, cache, k, how, n, opt, tally);
         const bool hit = tried(t);
-        best = std::move(t);
+        // An unmeasurable lattice (NaN) does not displace a measured one as the row's answer.
+        if (hit || !std::isnan(t.error) || !best.volume) best = std::move(t);
         if (hit) {
             hi = n;
             break;
         }
         lo = n;
         // The largest lattice is tried too, unless the last doubling came within 25% of it.
-        if (2 * n <= opt.max_samples * 1.0001)
+        if (2 * n <= max_samples * 1.0001)
             n *= 2;
-        else if (opt.max_samples > 1.25 * n)
-            n = opt.max_samples;
+        else if (max_samples > 1.25 * n)
+            n = max_samples;
         else
             break;
     }
@@ -175,7 +199,8 @@ PlanRow search(const PlanSource& src, SampleCache& cache, const Kernel& k, const
     row.spec = best.spec;
     row.error = best.error;
     row.untouched = how.samples() && src.is_source_grid(row.spec);
-    row.ns_per_eval = ns_per_eval(src.box(), k, *best.volume);
+    // A least-squares search whose every lattice was unmeasurable has no volume to time.
+    row.ns_per_eval = best.volume ? ns_per_eval(src.box(), k, *best.volume) : 0;
     // The bracket: the largest miss below the lattice chosen.
     row.samples_at_target = std::nan("");
     if (row.reached) {
@@ -210,9 +235,10 @@ double ratio_of(const PlanResult& res, int bcc, int cc) {
 }
 
 // The row of kernel c made as asked (quasi: any of its quasi rows), -1 when none.
-int row_of(const PlanResult& res, const Kernel& c, bool prefiltered, bool quasi) {
+int row_of(const PlanResult& res, const Kernel& c, bool prefiltered, bool quasi, bool least_squares = false) {
     for (int j = 0; j < int(res.rows.size()); ++j)
-        if (res.rows[j].kernel == &c && res.rows[j].prefiltered == prefiltered && bool(res.rows[j].quasi) == quasi)
+        if (res.rows[j].kernel == &c && res.rows[j].prefiltered == prefiltered && bool(res.rows[j].quasi) == quasi &&
+            res.rows[j].least_squares == least_squares)
             return j;
     return -1;
 }
@@ -224,6 +250,11 @@ void compare_lattices(PlanResult& res) {
         const PlanRow& b = res.rows[i];
         if (b.kernel->lattice != LatticeKind::BCC || !*b.kernel->cc_counterpart) continue;
         const Kernel& c = find_kernel(b.kernel->cc_counterpart);
+        // Least squares against least squares: both the best their kernel's space holds.
+        if (b.least_squares) {
+            if (const int j = row_of(res, c, false, false, true); j >= 0) res.pairs.push_back({i, j, ratio_of(res, i, j)});
+            continue;
+        }
         int j = b.quasi ? row_of(res, c, false, true) : -1;
         if (j < 0) j = row_of(res, c, (b.prefiltered || b.quasi) && !c.interpolating, false);
         if (j >= 0) res.pairs.push_back({i, j, ratio_of(res, i, j)});
@@ -248,7 +279,15 @@ double samples_at_error(double n0, double e0, double n1, double e1, double targe
     return std::exp(std::log(n0) + t * (std::log(n1) - std::log(n0)));
 }
 
-Volume candidate_volume(const PlanSource& src, const PlanRow& row) {
+LeastSquaresOptions plan_least_squares_options(const PlanOptions& opt) {
+    LeastSquaresOptions lo;
+    lo.max_iterations = opt.least_squares_iterations;
+    return lo;
+}
+
+Volume candidate_volume(const PlanSource& src, const PlanRow& row, const PlanOptions& opt) {
+    if (row.least_squares)
+        return src.least_squares(row.spec, *row.kernel, plan_least_squares_options(opt), opt.least_squares_dense);
     Volume v = src.samples(row.spec);
     const Variant how{row.prefiltered, row.quasi};
     if (!how.samples()) coefficients_for(v, *row.kernel, how);
@@ -256,20 +295,23 @@ Volume candidate_volume(const PlanSource& src, const PlanRow& row) {
 }
 
 std::string method_string(const PlanRow& row) {
+    if (row.least_squares) return "least-squares";
     if (row.quasi) return method_string(*row.quasi);
     return row.prefiltered ? "fft" : "samples";
 }
 
-std::string candidate_label(const PlanRow& row) { return variant_label(*row.kernel, {row.prefiltered, row.quasi}); }
+std::string candidate_label(const PlanRow& row) {
+    return variant_label(*row.kernel, {row.prefiltered, row.quasi, row.least_squares});
+}
 
-int plan_candidate_total() {
+int plan_candidate_total(bool least_squares) {
     int n = 0;
-    for (const Kernel& k : kernels()) n += int(variants(k).size());
+    for (const Kernel& k : kernels()) n += int(variants(k).size()) + int(least_squares);
     return n;
 }
 
-Volume candidate_volume(const Function& f, const PlanRow& row) {
-    return candidate_volume(FunctionSource(f, 2, 1), row);
+Volume candidate_volume(const Function& f, const PlanRow& row, const PlanOptions& opt) {
+    return candidate_volume(FunctionSource(f, 2, 1), row, opt);
 }
 
 PlanResult plan(const PlanSource& src, const PlanOptions& opt) {
@@ -277,16 +319,42 @@ PlanResult plan(const PlanSource& src, const PlanOptions& opt) {
         throw UsageError("--target-error: expected a positive number, given " + std::to_string(opt.target));
     if (opt.bisections < 0 || opt.bisections > 20)
         throw UsageError("bisections: expected 0..20, given " + std::to_string(opt.bisections));
+    if (opt.least_squares && (opt.least_squares_iterations < 0 || opt.least_squares_dense < 1))
+        throw UsageError("least squares: expected iterations >= 0 and dense >= 1, given " +
+                         std::to_string(opt.least_squares_iterations) + " and " + std::to_string(opt.least_squares_dense));
     src.check_metric(opt.metric);
     PlanResult res;
     SampleCache cache(src);
-    Tally tally{opt, 0, std::uint64_t(plan_candidate_total())};
-    for (const Kernel& k : kernels())
-        for (const Variant& how : variants(k)) {
-            tally.tell(variant_label(k, how));
-            res.rows.push_back(search(src, cache, k, how, opt, tally));
+    Tally tally{opt, 0, std::uint64_t(plan_candidate_total(opt.least_squares))};
+    std::vector<std::vector<PlanRow>> by_kernel(kernels().size());
+    for (std::size_t i = 0; i < kernels().size(); ++i)
+        for (const Variant& how : variants(kernels()[i])) {
+            tally.tell(variant_label(kernels()[i], how));
+            by_kernel[i].push_back(search(src, cache, kernels()[i], how, opt, opt.max_samples, tally));
             ++tally.done;
         }
+    if (opt.least_squares) {
+        // A fit costs several solves per lattice: only the sizes where it can win are
+        // searched, up to the fewest samples another candidate of its lattice reaches with.
+        std::map<LatticeKind, double> cap;
+        for (const auto& rows : by_kernel)
+            for (const PlanRow& r : rows)
+                if (r.reached) {
+                    auto [it, fresh] = cap.emplace(r.kernel->lattice, double(r.spec.sample_count()));
+                    if (!fresh) it->second = std::min(it->second, double(r.spec.sample_count()));
+                }
+        for (std::size_t i = 0; i < kernels().size(); ++i) {
+            const Kernel& k = kernels()[i];
+            const Variant how{false, nullptr, true};
+            tally.tell(variant_label(k, how));
+            const auto c = cap.find(k.lattice);
+            by_kernel[i].push_back(
+                search(src, cache, k, how, opt, c == cap.end() ? opt.max_samples : std::min(opt.max_samples, c->second), tally));
+            ++tally.done;
+        }
+    }
+    for (auto& rows : by_kernel)
+        for (PlanRow& r : rows) res.rows.push_back(std::move(r));
     tally.tell("");
     rank(res, opt);
     compare_lattices(res);

@@ -23,6 +23,15 @@ struct PlanOptions {
     int pad = kDefaultPad;
     double max_samples = 16.8e6;  // the largest lattice tried (about 256^3)
     int bisections = 4;           // between the last miss and the first hit
+    // Least-squares candidates (issue 19, DESIGN §9): every kernel's coefficients fitted by
+    // least squares, searched after the other candidates and only up to the fewest samples
+    // any other candidate of the same lattice needs (beyond it, a least-squares row can be
+    // neither its lattice's best nor the pick), each fit capped at this many iterations
+    // (the conjugate gradients; the separable solve is exact) and, for a function, over its
+    // CC sampling `least_squares_dense` times the lattice's resolution (resample --dense).
+    bool least_squares = true;
+    int least_squares_iterations = 10;
+    int least_squares_dense = 2;
     // Told after every lattice measured: candidates done of all candidates, and the one
     // under way (candidate_label and the lattice). nullptr: nothing is reported.
     ProgressSink* progress = nullptr;
@@ -40,6 +49,10 @@ struct PlanRow {
     // Quasi-interpolated with this filter (the kernel's default quasi filter) instead; then
     // prefiltered is false. nullptr: the samples, or the exact prefilter.
     const QuasiFilter* quasi = nullptr;
+    // Least-squares coefficients (resample --filter least-squares --for kernel); then
+    // prefiltered is false and quasi nullptr.
+    bool least_squares = false;
+    double searched_up_to = 0;  // the largest sample count the search could try (its cap)
     bool reached = false;
     // On the source's own grid from its samples: the source itself, not a conversion of it,
     // so never the fastest answer (it is the fastest only because nothing was done).
@@ -76,21 +89,25 @@ struct PlanResult {
 };
 
 PlanResult plan(const PlanSource& src, const PlanOptions& opt);
-// "samples" | "fft" | "quasi:<filter>": how the row's coefficients are made (the
+// "samples" | "fft" | "quasi:<filter>" | "least-squares": how the row's coefficients are made (the
 // bccvol:prefilter_method of its volume when it has one).
 std::string method_string(const PlanRow& row);
 // The kernel and how its coefficients are made, so that variants of one kernel are told
-// apart in every line: "bcc-quintic (samples)", "(prefiltered)", "(quasi n8)".
+// apart in every line: "bcc-quintic (samples)", "(prefiltered)", "(quasi n8)", "(least squares)".
 std::string candidate_label(const PlanRow& row);
-// How many candidates plan() measures: every kernel's variants.
-int plan_candidate_total();
+// How many candidates plan() measures: every kernel's variants (least squares included
+// unless `least_squares` is false).
+int plan_candidate_total(bool least_squares = true);
 // The analytic planner: FunctionSource(f, opt.eval_samples, opt.seed).
 PlanResult plan(const Function& f, const PlanOptions& opt);
 
 // The volume a row stands for: the source on its lattice, prefiltered (default epsilon)
-// or quasi-interpolated when the row says so. For timing a candidate further (e.g. a rendered frame).
-Volume candidate_volume(const PlanSource& src, const PlanRow& row);
-Volume candidate_volume(const Function& f, const PlanRow& row);
+// or quasi-interpolated, or fitted by least squares (opt's iterations and dense) when the row
+// says so. For timing a candidate further (e.g. a rendered frame).
+Volume candidate_volume(const PlanSource& src, const PlanRow& row, const PlanOptions& opt = PlanOptions{});
+Volume candidate_volume(const Function& f, const PlanRow& row, const PlanOptions& opt = PlanOptions{});
+// The least-squares options plan fits with: opt's iteration cap, the default tolerance.
+LeastSquaresOptions plan_least_squares_options(const PlanOptions& opt);
 
 // The sample count where the error crosses `target`, interpolated between a miss
 // (n0, e0) and a hit (n1, e1) as PlanRow::samples_at_target says.

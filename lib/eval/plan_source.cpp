@@ -19,6 +19,11 @@ double FunctionSource::error(const Volume& v, const Kernel& k, ErrorMetric m) co
     return metric_value(eval_cpu(v, k, f_, eval_), m, 0);
 }
 
+Volume FunctionSource::least_squares(const LatticeSpec& spec, const Kernel& k, const LeastSquaresOptions& o,
+                                     int dense) const {
+    return least_squares_function(f_, k, spec, dense, o, nullptr);
+}
+
 void FunctionSource::check_metric(ErrorMetric m) const {
     if (m == ErrorMetric::PSNR)
         throw UsageError("--metric psnr: expected --reference SCAN (PSNR's peak is the scan's value range; a function has none)");
@@ -38,6 +43,14 @@ Volume ScanSource::samples(const LatticeSpec& spec) const {
     o.quiet = true;
     o.source_name = name_;
     return resample_volume(scan_, kernel_, spec, o);
+}
+
+Volume ScanSource::least_squares(const LatticeSpec& spec, const Kernel& k, const LeastSquaresOptions& o,
+                                 int) const {
+    LeastSquaresOptions lo = o;
+    lo.margin = eval_.margin;
+    lo.mask_above = eval_.mask_above;
+    return least_squares_volume(scan_, kernel_, k, spec, lo, name_, nullptr);
 }
 
 void ScanSource::check_metric(ErrorMetric m) const {

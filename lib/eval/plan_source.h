@@ -5,6 +5,7 @@
 #include <eval/error_metric.h>
 #include <eval/reference_error.h>
 #include <functions/function.h>
+#include <resample/least_squares.h>
 
 #include <cstdint>
 #include <string>
@@ -24,6 +25,11 @@ public:
     virtual void check_metric(ErrorMetric m) const = 0;
     // Whether spec is the source's own grid: its samples there are the source untouched.
     virtual bool is_source_grid(const LatticeSpec&) const { return false; }
+    // K's least-squares coefficients on spec (issue 19, DESIGN §9), as `bccvol resample
+    // ... --filter least-squares --for K` makes them with o's iteration cap and tolerance
+    // (and, for a function, --dense `dense`); the region is the one error() measures.
+    virtual Volume least_squares(const LatticeSpec& spec, const Kernel& k, const LeastSquaresOptions& o,
+                                 int dense) const = 0;
 };
 
 class FunctionSource final : public PlanSource {
@@ -36,6 +42,9 @@ public:
     Volume samples(const LatticeSpec& spec) const override;
     double error(const Volume& v, const Kernel& k, ErrorMetric m) const override;
     void check_metric(ErrorMetric m) const override;  // UsageError for PSNR
+    // Over the dense CC sampling of the function (least_squares_function, margin 0).
+    Volume least_squares(const LatticeSpec& spec, const Kernel& k, const LeastSquaresOptions& o,
+                         int dense) const override;
 
 private:
     const Function& f_;
@@ -59,6 +68,10 @@ public:
         return spec.kind == scan_.spec.kind && spec.size == scan_.spec.size && spec.box == scan_.spec.box;
     }
     double peak() const { return ref_.peak; }
+    // Over the scan's points in eval's region (its margin and mask; every point, not the
+    // subset eval measures), started from resample's default with the resample kernel.
+    Volume least_squares(const LatticeSpec& spec, const Kernel& k, const LeastSquaresOptions& o,
+                         int dense) const override;
 
 private:
     const Volume& scan_;
