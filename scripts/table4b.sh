@@ -4,7 +4,10 @@
 # the same run, each with every kind of coefficients the registry allows: the samples as
 # they are; the exact prefilter (bccvol prefilter's defaults, so the registry's
 # default_epsilon where the kernel's spectrum has a zero) where the kernel does not
-# interpolate; quasi-interpolation (prefilter --method quasi) with each of its quasi_filters.
+# interpolate; quasi-interpolation (prefilter --method quasi) with each of its quasi_filters;
+# and, as a column of its own, each kernel's least-squares coefficients on the same lattice
+# from ML's CC sampling --dense times finer (resample --function ml --filter least-squares
+# --for K: the approximation floor of the kernel there; --no-least-squares skips it).
 # Everything comes from `bccvol kernels --json`: a kernel or filter added there appears here
 # unchanged. Written to results/table4b.{md,csv,jsonl} (format_table4b.py).
 set -euo pipefail
@@ -15,17 +18,26 @@ out="$root/results"
 samples=100000
 seed=1
 quiet=0
+least_squares=1
+dense=4
+ls_iterations=60
 cc=40
 bcc=31x31x62
-usage() { echo "usage: $0 [--build DIR] [--out DIR] [--samples N] [--seed S] [--quick] [--quiet]"; }
+usage() { echo "usage: $0 [--build DIR] [--out DIR] [--samples N] [--seed S] [--dense N] [--ls-iterations N] [--no-least-squares] [--quick] [--quiet]"; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --build) build=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --samples) samples=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
+    --dense) dense=$2; shift 2 ;;
+    # The least-squares fits' conjugate-gradient cap (resample --max-iterations): most kernels
+    # converge (1e-6) within it; the two-coset B-splines do not (the table gives each residual).
+    --ls-iterations) ls_iterations=$2; shift 2 ;;
+    --no-least-squares) least_squares=0; shift ;;
     # Small lattices and few points (the ctest check): the same rows, not the paper's sizes.
-    --quick) cc=16; bcc=12x12x24; samples=3000; shift ;;
+    # Least squares from a sampling twice as fine, at most 30 steps: seconds, not minutes.
+    --quick) cc=16; bcc=12x12x24; samples=3000; dense=2; ls_iterations=30; shift ;;
     --quiet|-q) quiet=1; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "table4b.sh: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
@@ -45,7 +57,7 @@ jsonl="$out/table4b.jsonl.tmp"
 # coefficient file's bccvol info --json: how its coefficients were made), "run" (eval --json)}.
 run() {
   local k=$1 vol=$2 info=$3 method=$4; shift 4
-  echo "{\"method\": \"$method\", \"info\": $info, \"run\": $("$bccvol" eval "$vol" --kernel "$k" \
+  echo "{\"method\": \"$method\", \"asked_pad\": ${asked_pad:-null}, \"info\": $info, \"run\": $("$bccvol" eval "$vol" --kernel "$k" \
     --function ml --samples "$samples" --seed "$seed" "$@" --json)}" >> "$jsonl"
 }
 for pad in 0 4; do
@@ -78,6 +90,15 @@ for pad in 0 4; do
       run $k "$pre" "$("$bccvol" info "$pre" --json)" "quasi:$f"
     done
   done <<< "$quasi_rows"
+  [ "$least_squares" = 1 ] || continue
+  for k in $all; do
+    ls="$vols/t4b-ml-$k-ls-dense$dense-pad$pad.vdb"
+    step "least squares for $k from ML sampled $dense times finer, then eval (pad $pad)"
+    "$bccvol" resample --function ml --lattice "$(by_lattice $k cc bcc)" --size "$(by_lattice $k "$cc" "$bcc")" \
+      --pad $pad --filter least-squares --for $k --dense "$dense" --max-iterations "$ls_iterations" -q -o "$ls"
+    # The fit sets its own pad (the taps its region reaches): the row is the pad asked for.
+    asked_pad=$pad run $k "$ls" "$("$bccvol" info "$ls" --json)" least-squares
+  done
 done
 mv "$jsonl" "$out/table4b.jsonl"
 python3 "$here/format_table4b.py" --paper "$here/paper/table4.csv" --runs "$out/table4b.jsonl" --out "$out" \
