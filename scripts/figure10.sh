@@ -11,10 +11,14 @@
 # and a slice through the middle of the volume against the scan (bccvol slice --reference),
 # and, for the lowpass volumes, the BCC/CC sample ratio at equal RMSE: the BCC volume made
 # again at 0.6, 0.8 and 1.25 times the ratio, interpolated log-log to the CC RMSE; the same
-# with least squares on both lattices (resample --filter least-squares, with --least-squares).
+# with least squares on both lattices (resample --filter least-squares, with --least-squares:
+# bcc-quintic's fit at 1, 0.7 and 0.5 times the ratio, each capped at --ls-iterations
+# conjugate-gradient steps, against cc-tricubic's exact separable fit at the ratio).
+# --least-squares-only: just the two equal-RMSE tables (default and least squares), no
+# images, to results/figure10/equal_error_ls.md.
 #
 # usage: scripts/figure10.sh [--ct FILE.nrrd] [--ratio R] [--iso V] [--build DIR] [--out DIR]
-#                            [--quick] [--least-squares] [--quiet]
+#                            [--quick] [--least-squares] [--least-squares-only] [--ls-iterations N] [--quiet]
 # Default scan: the invesalius head CT (datasets/fetch-ct-head.sh); any CC NRRD works.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,6 +30,8 @@ ratio=0.3
 iso=300   # Hounsfield units: bone
 quick=0
 least_squares=0
+ls_only=0
+ls_iterations=6
 quiet=0
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -36,8 +42,10 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --quick) quick=1; shift ;;
     --least-squares) least_squares=1; shift ;;
+    --least-squares-only) least_squares=1; ls_only=1; shift ;;
+    --ls-iterations) ls_iterations=$2; shift 2 ;;
     --quiet|-q) quiet=1; shift ;;
-    *) echo "figure10.sh: unknown argument '$1' (expected --ct FILE, --ratio R, --iso V, --build DIR, --out DIR, --quick, --least-squares, --quiet)" >&2; exit 2 ;;
+    *) echo "figure10.sh: unknown argument '$1' (expected --ct FILE, --ratio R, --iso V, --build DIR, --out DIR, --quick, --least-squares, --least-squares-only, --ls-iterations N, --quiet)" >&2; exit 2 ;;
   esac
 done
 . "$here/common.sh"
@@ -67,6 +75,91 @@ make_volumes() {
 }
 # error_of NAME-KERNEL KERNEL: "rmse psnr" of that volume against the dense scan.
 error_of() { "$b" eval "$work/$1.vdb" --kernel "$2" --reference "$ct" --json | python3 "$here/json_get.py" rmse psnr; }
+
+# default_ratio_table: the BCC/CC sample ratio at equal RMSE of resample's default (lowpass,
+# then each kernel's prefilter), as Markdown on stdout.
+default_ratio_table() {
+  local curve="$work/curve.txt" f r k name n
+  : > "$curve"
+  for f in 0.6 0.8 1.25; do
+    r=$(awk -v a="$ratio" -v f="$f" 'BEGIN { printf "%.6g", a * f }')
+    make_volumes "bcc-x$f" bcc "$r" lowpass
+  done
+  for k in bcc-quintic bcc-tricubic; do
+    for name in bcc-x0.6 bcc-x0.8 bcc-lowpass bcc-x1.25; do
+      n=$("$b" info "$work/$name.vdb" --json | python3 "$here/json_get.py" samples)
+      echo "$k $n $(error_of "$name-$k" "$k" | cut -d' ' -f1)" >> "$curve"
+    done
+  done
+  n=$("$b" info "$work/cc-lowpass.vdb" --json | python3 "$here/json_get.py" samples)
+  echo "cc-tricubic $n $(error_of cc-lowpass-cc-tricubic cc-tricubic | cut -d' ' -f1)" >> "$curve"
+  python3 "$here/equal_error.py" --against cc-tricubic < "$curve"
+}
+
+# ls_ratio_table: least squares on both lattices (issue 19): each kernel's own L2-best
+# coefficients on the scan's points in eval's region (resample --filter least-squares --for
+# K). cc-tricubic on CC is the exact separable solve; bcc-quintic is conjugate gradients
+# (about 15 s an iteration on the whole CT head on a free core), so its fits are capped at
+# --ls-iterations and each says how far its normal residual is from converged (1e-6).
+ls_ratio_table() {
+  local ls_curve="$work/ls-curve.txt" rows="$work/ls-rows.txt" f r
+  : > "$ls_curve"; : > "$rows"
+  step "least squares: cc-tricubic on CC at $ratio (exact separable solve)"
+  ls_point ls-cc-tricubic cc-tricubic cc "$ratio"
+  # Least squares gains more on BCC than on CC here: the BCC curve must reach below the ratio
+  # to bracket the CC RMSE.
+  for f in 1 0.7 0.5; do
+    r=$(awk -v a="$ratio" -v f="$f" 'BEGIN { printf "%.6g", a * f }')
+    step "least squares: bcc-quintic on BCC at $r (at most $ls_iterations iterations)"
+    ls_point "ls-bcc-quintic-x$f" bcc-quintic bcc "$r"
+  done
+  echo "**BCC/CC at equal RMSE with least squares on both lattices** (\`resample --filter least-squares --for K"
+  echo "--max-iterations $ls_iterations\`, eval's region and default margin, every scan point; normal residual"
+  echo "relative to |A^T b|, converged at 1e-6; 0 iterations: the exact separable solve; s: the resample's wall time):"
+  echo
+  echo "| kernel | lattice | samples | RMSE | iterations | normal residual | s |"
+  echo "|---|---|---|---|---|---|---|"
+  cat "$rows"
+  echo
+  awk '$1 == "cc-tricubic" { cc = $3 } { n[NR] = $1; s[NR] = $2; e[NR] = $3 }
+    END { printf "At the same ratio: %s %d samples, RMSE %.4f against cc-tricubic least squares %.4f (%d samples): BCC/CC RMSE ratio %.4f.\n\n", n[2], s[2], e[2], cc, s[1], e[2] / cc }' "$ls_curve"
+  python3 "$here/equal_error.py" --against cc-tricubic < "$ls_curve"
+}
+# ls_point NAME KERNEL LATTICE RATIO: "KERNEL SAMPLES RMSE" to $ls_curve, a table row to $rows.
+ls_point() {
+  local t0 s info n e
+  t0=$(date +%s.%N)
+  "$b" resample "$ct" --lattice "$3" --samples-ratio "$4" --filter least-squares --for "$2" \
+    --max-iterations "$ls_iterations" -q -o "$work/$1.vdb"
+  s=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.0f", b - a }')
+  info=$("$b" info "$work/$1.vdb" --json)
+  n=$(echo "$info" | python3 "$here/json_get.py" samples)
+  e=$("$b" eval "$work/$1.vdb" --kernel "$2" --reference "$ct" --json | python3 "$here/json_get.py" rmse)
+  echo "$2 $n $e" >> "$ls_curve"
+  echo "| $2 | $3 $(echo "$info" | python3 "$here/json_get.py" size) | $n | $(printf '%.4f' "$e") | $(
+    echo "$info" | python3 "$here/json_get.py" bccvol:least_squares_iterations) | $(
+    echo "$info" | python3 "$here/json_get.py" bccvol:least_squares_residual) | $s |" >> "$rows"
+}
+
+if [ "$ls_only" = 1 ]; then
+  step "resample $(basename "$ct") to BCC and CC with $ratio of its samples (default lowpass); prefilter"
+  make_volumes bcc-lowpass bcc "$ratio" lowpass
+  make_volumes cc-lowpass cc "$ratio" lowpass
+  {
+    echo "# Figure 10's BCC/CC sample ratio at equal RMSE: resample's default and least squares"
+    echo
+    echo "Scan: $ct ($("$b" info "$ct" | sed -n 2p | sed 's/^ *lattice *//')), ratio $ratio."
+    echo
+    echo "**Default** (lowpass, each kernel prefiltered; BCC at 0.6, 0.8, 1, 1.25 times the ratio):"
+    echo
+    default_ratio_table
+    echo
+    ls_ratio_table
+  } > "$dir/equal_error_ls.md.tmp"
+  mv "$dir/equal_error_ls.md.tmp" "$dir/equal_error_ls.md"
+  step "wrote $dir/equal_error_ls.md"
+  exit 0
+fi
 
 for filter in point lowpass; do
   step "resample $(basename "$ct") to BCC and CC with $ratio of its samples, --filter $filter; prefilter"
@@ -114,20 +207,6 @@ for item in $rows; do
 done
 
 step "the BCC/CC sample ratio at equal RMSE (lowpass, the default)"
-curve="$work/curve.txt"
-: > "$curve"
-for f in 0.6 0.8 1.25; do
-  r=$(awk -v a="$ratio" -v f="$f" 'BEGIN { printf "%.6g", a * f }')
-  make_volumes "bcc-x$f" bcc "$r" lowpass
-done
-for k in bcc-quintic bcc-tricubic; do
-  for name in bcc-x0.6 bcc-x0.8 bcc-lowpass bcc-x1.25; do
-    n=$("$b" info "$work/$name.vdb" --json | python3 "$here/json_get.py" samples)
-    echo "$k $n $(error_of "$name-$k" "$k" | cut -d' ' -f1)" >> "$curve"
-  done
-done
-n=$("$b" info "$work/cc-lowpass.vdb" --json | python3 "$here/json_get.py" samples)
-echo "cc-tricubic $n $(error_of cc-lowpass-cc-tricubic cc-tricubic | cut -d' ' -f1)" >> "$curve"
 {
   echo
   echo "The last row is the dense scan itself (reference). Render time is the whole command on this machine's GL renderer."
@@ -135,43 +214,16 @@ echo "cc-tricubic $n $(error_of cc-lowpass-cc-tricubic cc-tricubic | cut -d' ' -
   echo "**BCC/CC sample ratio at equal RMSE** (lowpass volumes, each kernel prefiltered): the BCC volume"
   echo "made at 0.6, 0.8, 1 and 1.25 times the ratio, its RMSE interpolated log-log to the CC one's."
   echo
-  python3 "$here/equal_error.py" --against cc-tricubic < "$curve"
+  default_ratio_table
 } >> "$dir/figure10.md.tmp"
-# Least squares on both lattices (issue 19): each kernel's own L2-best coefficients on the
-# scan's points (resample --filter least-squares --for K), the BCC volumes at the same four
-# ratios; only with --least-squares (nine general solves: minutes each on the CT head when this
-# was written) and where resample has the filter.
+# Least squares on both lattices: only with --least-squares (four fits, the BCC ones capped at
+# --ls-iterations: minutes on the CT head) and where resample has the filter.
 if [ "$least_squares" = 0 ] || ! "$b" resample --help 2>/dev/null | grep -q least-squares; then
   why="run figure10.sh --least-squares"; [ "$least_squares" = 0 ] || why="this bccvol's resample has no --filter least-squares"
   printf '\n**BCC/CC at equal RMSE with least squares on both lattices**: not measured (%s).\n' "$why" >> "$dir/figure10.md.tmp"
 else
   step "least squares on both lattices: the BCC/CC sample ratio at equal RMSE"
-  ls_curve="$work/ls-curve.txt"
-  : > "$ls_curve"
-  # ls_point NAME KERNEL LATTICE RATIO: "KERNEL SAMPLES RMSE" of K's least squares there.
-  ls_point() {
-    "$b" resample "$ct" --lattice "$3" --samples-ratio "$4" --filter least-squares --for "$2" -q -o "$work/$1.vdb"
-    echo "$2 $("$b" info "$work/$1.vdb" --json | python3 "$here/json_get.py" samples) $(
-      "$b" eval "$work/$1.vdb" --kernel "$2" --reference "$ct" --json | python3 "$here/json_get.py" rmse)"
-  }
-  for k in bcc-quintic bcc-tricubic; do
-    for f in 0.6 0.8 1 1.25; do
-      r=$(awk -v a="$ratio" -v f="$f" 'BEGIN { printf "%.6g", a * f }')
-      ls_point "ls-$k-x$f" "$k" bcc "$r" >> "$ls_curve"
-    done
-  done
-  ls_point ls-cc-tricubic cc-tricubic cc "$ratio" >> "$ls_curve"
-  {
-    echo
-    echo "**BCC/CC at equal RMSE with least squares on both lattices** (\`resample --filter least-squares --for K\`,"
-    echo "eval's region and default margin): at the same ratio, RMSE BCC / CC least squares:"
-    echo
-    awk -v r="$ratio" '$1 == "cc-tricubic" { cc = $3 } { n[NR] = $1; s[NR] = $2; e[NR] = $3 }
-      END { for (i = 1; i <= NR; i++) if (n[i] != "cc-tricubic" && i % 4 == 3)
-              printf "- %s %d samples: RMSE %.3f against cc-tricubic %.3f, ratio %.4f\n", n[i], s[i], e[i], cc, e[i] / cc }' "$ls_curve"
-    echo
-    python3 "$here/equal_error.py" --against cc-tricubic < "$ls_curve"
-  } >> "$dir/figure10.md.tmp"
+  { echo; ls_ratio_table; } >> "$dir/figure10.md.tmp"
 fi
 mv "$dir/figure10.md.tmp" "$dir/figure10.md"
 step "wrote $dir/figure10.md and the images"

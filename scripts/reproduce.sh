@@ -37,6 +37,9 @@ q=(); [ "$quick" = 1 ] && q=(--quick)
 # minutes on a software renderer: full mode only.
 big=(--ct --large); [ "$quick" = 1 ] && big=()
 samples=100000; [ "$quick" = 1 ] && samples=20000
+# Figure 10's equal-RMSE ratio with least squares on both lattices (four fits, the BCC ones
+# capped at figure10.sh's --ls-iterations: a few CPU minutes on the CT head): full mode only.
+ls=(--least-squares); [ "$quick" = 1 ] && ls=()
 sizes="20,25,30,35,40,50,60,70,80"; [ "$quick" = 1 ] && sizes="20,30,40,60"
 fetch_ct=0
 if [ -z "$ct" ]; then
@@ -80,7 +83,7 @@ steps() {
   run_step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
   run_step table4b          "$here/table4b.sh" --build "$build" --out "$out" --samples "$samples" --quiet
   run_step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
-  run_step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
+  run_step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}" "${ls[@]}"
   run_step figure-9         "$here/figure9.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
   run_step scan-filters     "$py" "$here/scan_filters.py" --build "$build" --out "$out" --ct "$ct" "${q[@]}" --quiet
   run_step stability        "$here/stability.sh" --build "$build" --out "$out" "${q[@]}" --quiet
