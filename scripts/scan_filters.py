@@ -10,8 +10,10 @@ Least squares (issue 19): for every kernel, the coefficients on the same lattice
 its error at exactly the points eval measures: for the kernels the exact separable solve serves
 (a tensor profile onto CC) build/bccvol-bench-least-squares on the same size and region
 (seconds), for the others `bccvol resample SCAN --filter least-squares --for K` where resample
-has that filter and not in --quick (its general solver takes minutes a kernel on the CT head); a
-kernel neither serves gets no least-squares cell. Its output holds K's coefficients: eval reads
+has that filter and not in --quick, capped at --ls-iterations conjugate-gradient steps (about
+15 s a step on the CT head on a free core: uncapped, its 300 steps would take hours a kernel;
+the table says each fit's iterations and normal residual); a kernel neither serves gets no
+least-squares cell. Its output holds K's coefficients: eval reads
 it as it is. ls/point is L2 least squares over L2 point (at most 1 up to the solver's tolerance).
 
 Also, from the same runs, the BCC/CC sample ratio at equal RMSE for each BCC kernel and its
@@ -21,7 +23,7 @@ falls outside the BCC range.
 
 Writes results/scan_filters.{md,csv,jsonl}. Every number comes from a bccvol run.
 usage: scan_filters.py [--ct FILE] [--ratios 0.7,0.5] [--points N] [--build DIR] [--out DIR]
-                       [--quick] [--quiet]
+                       [--ls-iterations N] [--quick] [--quiet]
 """
 import argparse
 import json
@@ -44,6 +46,8 @@ def main():
     ap.add_argument("--build", default=os.path.join(root, "build"))
     ap.add_argument("--out", default=os.path.join(root, "results"))
     ap.add_argument("--quick", action="store_true", help="20000 points per evaluation")
+    ap.add_argument("--ls-iterations", type=int, default=6,
+                    help="resample --max-iterations of each general least-squares fit (BCC kernels)")
     ap.add_argument("--quiet", "-q", action="store_true")
     a = ap.parse_args()
     b = lib.bccvol(a.build, "scan_filters.py")
@@ -70,7 +74,7 @@ def main():
             return "separable"
         if has_ls_filter and not a.quick:
             lib.run([b, "resample", a.ct, "--lattice", lattice, "--samples-ratio", str(ratio), "--filter",
-                     "least-squares", "--for", kernel, "-q", "-o", path])
+                     "least-squares", "--for", kernel, "--max-iterations", str(a.ls_iterations), "-q", "-o", path])
             return "resample"
         return False
 
@@ -122,7 +126,9 @@ def main():
                     if points:
                         cmd += ["--points", str(points)]
                     e = json.loads(lib.run(cmd))
-                    e.update(ratio=ratio, filter="least-squares", samples=info["samples"], prefiltered=False, solver=how)
+                    e.update(ratio=ratio, filter="least-squares", samples=info["samples"], prefiltered=False, solver=how,
+                             ls_iterations=info.get("bccvol:least_squares_iterations", ""),
+                             ls_residual=info.get("bccvol:least_squares_residual", ""))
                     rows.append(e)
     lib.write_jsonl(os.path.join(a.out, "scan_filters.jsonl"), rows)
 
@@ -198,6 +204,10 @@ def main():
             {"separable": "the exact separable solve, bccvol-bench-least-squares, on the same size and region",
              "resample": "`resample --filter least-squares`"}[x] for x in solvers) or "none" + (
             "" if has_ls_filter else ": resample has no --filter least-squares here" if not a.quick else ": --quick"))]
+    fits = ["%s at %g: %s iterations, normal residual %s" % (r["kernel"], r["ratio"], r["ls_iterations"], r["ls_residual"])
+            for r in rows if r["filter"] == "least-squares" and r["solver"] == "resample"]
+    if fits:
+        md += ["General fits (resample, at most %d iterations; converged is 1e-6): %s." % (a.ls_iterations, "; ".join(fits))]
     if n_ls:
         md += ["Least squares is below both point and lowpass in L2 in every cell measured." if not ls_losses else
                "Least squares is not below both point and lowpass in: %s." % ", ".join(
