@@ -421,8 +421,8 @@ void add_plan(CLI::App& app) {
                 "no least-squares candidates (each costs several fits; they are searched only up to the fewest samples "
                 "another candidate of their lattice needs)");
     s->add_option("--least-squares-iterations", a->ls_iterations,
-                  "the conjugate gradients' cap per least-squares fit (resample --max-iterations; the exact separable "
-                  "solve of a cc tensor kernel needs none)")
+                  "the conjugate gradients' cap per least-squares fit (resample --max-iterations; with --reference the "
+                  "exact separable solve of a cc tensor kernel needs none)")
         ->capture_default_str()
         ->check(integer_in(0, 100000, "iterations"));
     a->dense_opt = s->add_option("--dense", a->dense,

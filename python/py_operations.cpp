@@ -361,6 +361,10 @@ pyb::dict plan_row(const PlanResult& p, const PlanOptions& o, std::size_t i) {
                 "target"_a = o.target, "ns_per_eval"_a = r.ns_per_eval, "fewest_samples"_a = p.fewest == int(i),
                 "fastest"_a = p.fastest == int(i), "lattices_tried"_a = r.lattices_tried,
                 "samples_at_target"_a = r.samples_at_target, "untouched"_a = r.untouched, "trials"_a = trials);
+    if (r.least_squares) {
+        d["least_squares"] = true;
+        d["searched_up_to"] = r.searched_up_to;
+    }
     for (const EqualError& e : p.pairs)
         if (e.bcc == int(i)) {
             d["compared_with"] = pyb::make_tuple(p.rows[e.cc].kernel->name, method_string(p.rows[e.cc]));
@@ -378,7 +382,7 @@ pyb::list plan(const pyb::object& source, double target, const std::string& metr
                const std::optional<unsigned long long>& samples, unsigned long long seed, int pad,
                const std::optional<double>& max_samples, const std::optional<std::string>& resample_kernel,
                const std::optional<unsigned long long>& points, const std::optional<double>& margin,
-               const std::optional<double>& mask_above) {
+               const std::optional<double>& mask_above, bool least_squares, int least_squares_iterations, int dense) {
     const bool scan = pyb::isinstance<PyVolume>(source);
     if (!scan && !pyb::isinstance<pyb::str>(source))
         throw UsageError("plan: expected a source: a function name (" + function_names() + ") or a bccvol.Volume scan");
@@ -400,6 +404,11 @@ pyb::list plan(const pyb::object& source, double target, const std::string& metr
     o.seed = seed;
     o.pad = pad;
     if (max_samples) o.max_samples = *max_samples;
+    if (least_squares_iterations < 0) throw UsageError("--least-squares-iterations: expected >= 0, given " + std::to_string(least_squares_iterations));
+    if (dense < 1 || dense > 16) throw UsageError("--dense: expected 1 to 16, given " + std::to_string(dense));
+    o.least_squares = least_squares;
+    o.least_squares_iterations = least_squares_iterations;
+    o.least_squares_dense = dense;
     PlanResult p;
     if (!scan) {
         const FunctionSource src(find_function(source.cast<std::string>()), o.eval_samples, o.seed);
@@ -499,9 +508,12 @@ filter's (filter, taps, noise_gain). Options as prefilter's.
 )doc");
     m.def("plan", &plan, "source"_a, pyb::kw_only(), "target"_a, "metric"_a = "l2", "samples"_a = pyb::none(),
           "seed"_a = 1, "pad"_a = kDefaultPad, "max_samples"_a = pyb::none(), "resample_kernel"_a = pyb::none(),
-          "points"_a = pyb::none(), "margin"_a = pyb::none(), "mask_above"_a = pyb::none(), R"doc(
+          "points"_a = pyb::none(), "margin"_a = pyb::none(), "mask_above"_a = pyb::none(),
+          "least_squares"_a = true, "least_squares_iterations"_a = PlanOptions{}.least_squares_iterations,
+          "dense"_a = PlanOptions{}.least_squares_dense, R"doc(
 `bccvol plan --no-frame --json` in process: for every kernel (on its samples, prefiltered,
-quasi-interpolated), the smallest isotropic lattice whose error meets `target`, one dict a
+quasi-interpolated, fitted by least squares unless least_squares is False: the CLI's
+--no-least-squares, --least-squares-iterations and --dense), the smallest isotropic lattice whose error meets `target`, one dict a
 candidate with the CLI's keys (kernel, method, reached, lattice, size, samples, error,
 ns_per_eval, fewest_samples, fastest, samples_at_target, bcc_over_cc, ...) plus `trials`,
 every (samples, error) measured.

@@ -40,6 +40,9 @@ samples=100000; [ "$quick" = 1 ] && samples=20000
 # Figure 10's equal-RMSE ratio with least squares on both lattices (four fits, the BCC ones
 # capped at figure10.sh's --ls-iterations: a few CPU minutes on the CT head): full mode only.
 ls=(--least-squares); [ "$quick" = 1 ] && ls=()
+# Table 4b's least-squares floor: quick mode fits a sampling twice (not four times) as fine, at
+# most 20 steps (minutes, not half an hour, at the table's sizes; the table stars fits the cap stopped).
+t4b_ls=(); [ "$quick" = 1 ] && t4b_ls=(--dense 2 --ls-iterations 20)
 sizes="20,25,30,35,40,50,60,70,80"; [ "$quick" = 1 ] && sizes="20,30,40,60"
 fetch_ct=0
 if [ -z "$ct" ]; then
@@ -81,7 +84,7 @@ steps() {
   run_step render-accuracy  "$py" "$here/render_accuracy.py" --build "$build" --out "$out" --samples "$samples"
   run_step table4           "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --quiet
   run_step table4-box0.925  "$here/table4.sh" --build "$build" --out "$out" --samples "$samples" --box-scale 0.925 --quiet
-  run_step table4b          "$here/table4b.sh" --build "$build" --out "$out" --samples "$samples" --quiet
+  run_step table4b          "$here/table4b.sh" --build "$build" --out "$out" --samples "$samples" --quiet "${t4b_ls[@]}"
   run_step figures-7-8      "$here/figures.sh" --build "$build" --out "$out" "${q[@]}"
   run_step figure-10        "$here/figure10.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}" "${ls[@]}"
   run_step figure-9         "$here/figure9.sh" --build "$build" --out "$out" --ct "$ct" "${q[@]}"
