@@ -20,7 +20,7 @@ namespace {
 // padding are fewer unknowns than the region holds.
 Volume scan_32() {
     const Function& ml = find_function("ml");
-    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "32x32x22", ml.box, 0), true);
+    return resample_function(ml, parse_lattice_size(LatticeKind::CC, "32x32x22", ml.box, 0), nullptr);
 }
 
 }  // namespace
