@@ -40,9 +40,10 @@ samples=100000; [ "$quick" = 1 ] && samples=20000
 # Figure 10's equal-RMSE ratio with least squares on both lattices (four fits, the BCC ones
 # capped at figure10.sh's --ls-iterations: a few CPU minutes on the CT head): full mode only.
 ls=(--least-squares); [ "$quick" = 1 ] && ls=()
-# Table 4b's least-squares floor: quick mode fits a sampling twice (not four times) as fine, at
-# most 20 steps (minutes, not half an hour, at the table's sizes; the table stars fits the cap stopped).
-t4b_ls=(); [ "$quick" = 1 ] && t4b_ls=(--dense 2 --ls-iterations 20)
+# Table 4b's least-squares floor: full mode only. At the table's sizes it is three CPU minutes
+# even at --dense 2 and 20 steps, and scripts.table4b (table4b.sh --quick, small lattices)
+# already checks the column in make test; quick mode's table says it was skipped.
+t4b_ls=(); [ "$quick" = 1 ] && t4b_ls=(--no-least-squares)
 sizes="20,25,30,35,40,50,60,70,80"; [ "$quick" = 1 ] && sizes="20,30,40,60"
 fetch_ct=0
 if [ -z "$ct" ]; then
