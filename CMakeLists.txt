@@ -63,7 +63,12 @@ file(GLOB BCCVOL_LIB_SOURCES CONFIGURE_DEPENDS
 list(FILTER BCCVOL_LIB_SOURCES EXCLUDE REGEX "lib/render/[^/]*_gl\\.cpp$")
 add_library(bccvol_lib STATIC ${BCCVOL_LIB_SOURCES})
 set_target_properties(bccvol_lib PROPERTIES OUTPUT_NAME bccvol)
-target_include_directories(bccvol_lib PUBLIC ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/generated)
+# Public headers under one prefix, <bccvol/lattice/volume.h>, so that another program (the
+# Python module, a user's) includes them without colliding names: the build tree's
+# include/bccvol is lib/ itself, and lib/ is not on the include path.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/include)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/lib ${CMAKE_BINARY_DIR}/include/bccvol SYMBOLIC)
+target_include_directories(bccvol_lib PUBLIC ${CMAKE_BINARY_DIR}/include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(bccvol_lib PUBLIC OpenVDB::openvdb TBB::tbb ZLIB::ZLIB PNG::PNG
   PkgConfig::FFTW3 PkgConfig::FFTW3F PkgConfig::OPENEXR Threads::Threads)
 # Threaded FFTW plans for the prefilter, double and single (Debian's libfftw3-dev ships

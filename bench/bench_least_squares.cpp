@@ -9,13 +9,13 @@
 //   separable solve serves kernel K onto a CC target, decided by the registry's tensor profile)
 // One JSON object on stdout: the target, the region's points, the solve's residual and its
 // wall and CPU seconds (the solve only; reading and writing excluded).
-#include <util/json.h>
+#include <bccvol/util/json.h>
 
-#include <eval/reference_error.h>
-#include <io/volume_file.h>
-#include <resample/least_squares_separable.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/resample/least_squares_separable.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <chrono>
 #include <cmath>

@@ -3,10 +3,10 @@
 // compare like with like on a shared, noisy machine. Forms of a kernel are timed
 // alternately, best of several rounds, in the thread's CPU time (a shared machine's other
 // jobs stretch the wall clock, not this).
-#include <eval/error_stats.h>
-#include <functions/function.h>
-#include <kernels/reconstructor.h>
-#include <resample/resample.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/resample/resample.h>
 
 #include <ctime>
 #include <cstdio>

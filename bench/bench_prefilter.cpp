@@ -4,12 +4,12 @@
 // double one; on a CC and a BCC volume of (nearly) the same sample count. Then what single
 // precision changes in Table 4 per kernel (the prefilter_precision trait). Run by
 // scripts/bench.sh (make bench); notes in docs/results/2026-12-19-prefilter.md.
-#include <eval/precision_loss.h>
-#include <functions/function.h>
-#include <prefilter/bcc_shear.h>
-#include <prefilter/real_grid.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
+#include <bccvol/eval/precision_loss.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/bcc_shear.h>
+#include <bccvol/prefilter/real_grid.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
 
 #include <algorithm>
 #include <chrono>

@@ -6,12 +6,12 @@
 // the float input's size). One JSON object a line on stdout. Used by scripts/stability.sh;
 // by hand:
 //   build/bccvol-bench-quasi [--bcc NXxNYxNZ] [--noise-size NXxNYxNZ] [--rounds R]
-#include <util/json.h>
+#include <bccvol/util/json.h>
 
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
 
 #include <algorithm>
 #include <chrono>

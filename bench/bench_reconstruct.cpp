@@ -3,10 +3,10 @@
 // x y z triples, native byte order), the fastest of REPEATS runs; the baseline that
 // scripts/bench_python.py compares the Python module's Volume.reconstruct with.
 // Prints one JSON object: points, seconds (the fastest run), ns_per_point, sum (of the values).
-#include <eval/error_stats.h>
-#include <io/volume_file.h>
-#include <kernels/kernel.h>
-#include <util/error.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <chrono>

@@ -7,13 +7,13 @@
 // reconstructed by the ordinary float CosetView evaluators, so no double path is needed.
 // Used by scripts/stability.sh; by hand:
 //   build/bccvol-float32-loss [--cc N] [--bcc NXxNYxNZ] [--pad P] [--samples N] [--seed S] [--json]
-#include <util/json.h>
+#include <bccvol/util/json.h>
 
-#include <eval/error_stats.h>
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <cmath>

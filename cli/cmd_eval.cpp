@@ -10,14 +10,14 @@
 #include "numeric_options.h"
 #include "report.h"
 
-#include <io/format.h>
-#include <io/input_file.h>
-#include <eval/error_stats.h>
-#include <eval/reference_error.h>
-#include <gl/eval_gl.h>
-#include <io/volume_file.h>
-#include <util/echo.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/gl/eval_gl.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/util/echo.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdio>

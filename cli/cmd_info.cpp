@@ -4,11 +4,11 @@
 #include "gl_options.h"
 #include "report.h"
 
-#include <io/format.h>
-#include <io/holds_keys.h>
-#include <io/volume_file.h>
-#include <util/echo.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/util/echo.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdio>

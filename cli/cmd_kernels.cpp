@@ -1,8 +1,8 @@
 // bccvol kernels [--json]: the registry, with the columns of the paper's Table 1.
 #include "commands.h"
-#include <util/json.h>
+#include <bccvol/util/json.h>
 
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <cstdio>
 #include <memory>

@@ -8,14 +8,14 @@
 #include "progress_line.h"
 #include "report.h"
 
-#include <eval/plan.h>
-#include <io/format.h>
-#include <io/volume_file.h>
-#include <render/camera.h>
-#include <render/ray_caster_gl.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/progress.h>
+#include <bccvol/eval/plan.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/render/camera.h>
+#include <bccvol/render/ray_caster_gl.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/progress.h>
 
 #include <cmath>
 #include <cstdio>

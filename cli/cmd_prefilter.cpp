@@ -7,11 +7,11 @@
 #include "numeric_options.h"
 #include "report.h"
 
-#include <io/format.h>
-#include <kernels/kernel.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/util/error.h>
 
 #include <cstdio>
 #include <memory>

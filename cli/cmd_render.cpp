@@ -10,12 +10,12 @@
 #include "open_volume.h"
 #include "report.h"
 
-#include <io/atomic_file.h>
-#include <io/format.h>
-#include <io/image_file.h>
-#include <render/angle_error.h>
-#include <render/ray_caster_gl.h>
-#include <util/error.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/render/angle_error.h>
+#include <bccvol/render/ray_caster_gl.h>
+#include <bccvol/util/error.h>
 
 #include <chrono>
 #include <cmath>

@@ -8,16 +8,16 @@
 #include "open_volume.h"
 #include "numeric_options.h"
 
-#include <functions/function.h>
-#include <io/format.h>
-#include <io/vdb_file.h>
-#include <io/vdb_transform.h>
-#include <io/volume_file.h>
-#include <kernels/kernel.h>
-#include <resample/least_squares.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/vdb_transform.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/resample/least_squares.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdio>

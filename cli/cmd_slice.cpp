@@ -7,14 +7,14 @@
 #include "open_volume.h"
 #include "report.h"
 
-#include <eval/reference_error.h>
-#include <eval/slice.h>
-#include <io/atomic_file.h>
-#include <io/format.h>
-#include <io/image_file.h>
-#include <io/volume_file.h>
-#include <render/slice_image.h>
-#include <util/error.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/eval/slice.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/render/slice_image.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <memory>

@@ -3,8 +3,8 @@
 // bcc::UsageError (exit 2), and main turns either into one line on stderr.
 #include <CLI/CLI.hpp>
 
-#include <io/write_options.h>
-#include <lattice/volume.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/lattice/volume.h>
 
 #include <string>
 #include <utility>

@@ -1,8 +1,8 @@
 #pragma once
 // The GL options, one group for every command that makes a context: --gl, --gl-device
 // and (for commands that compile shaders) --shader-dir.
-#include <gl/context.h>
-#include <gl/shader_library.h>
+#include <bccvol/gl/context.h>
+#include <bccvol/gl/shader_library.h>
 
 #include <CLI/CLI.hpp>
 

@@ -2,16 +2,16 @@
 #include "commands.h"
 
 #include <bccvol_version.h>
-#include <io/atomic_file.h>
-#include <io/format.h>
-#include <io/input_file.h>
-#include <io/vdb_file.h>
-#include <io/volume_file.h>
-#include <prefilter/real_grid.h>
-#include <util/echo.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/suggest.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/prefilter/real_grid.h>
+#include <bccvol/util/echo.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/suggest.h>
 
 #include <CLI/Version.hpp>
 #include <OpenEXR/OpenEXRConfig.h>

@@ -1,6 +1,6 @@
 #include "numeric_options.h"
 
-#include <util/error.h>
+#include <bccvol/util/error.h>
 
 #include <cerrno>
 #include <cctype>

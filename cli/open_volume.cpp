@@ -1,10 +1,10 @@
 #include "open_volume.h"
 
-#include <io/format.h>
-#include <io/raw.h>
-#include <io/volume_file.h>
-#include <kernels/coefficients.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/kernels/coefficients.h>
+#include <bccvol/util/error.h>
 
 #include <memory>
 

@@ -3,8 +3,8 @@
 // that it is on the kernel's lattice, finite, and holds what the command needs. Its
 // options (the input, --force, --allow-nonfinite, raw layout) are registered here too, so
 // a message never names an option the command lacks.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
 
 #include <CLI/CLI.hpp>
 

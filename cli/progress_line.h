@@ -3,7 +3,7 @@
 // terminal and not --quiet. PercentLine: the library's steps, "label:  42%" rewritten in
 // place, then "label: done". ProgressLine: plan's one line with done/total, the item under
 // way and the time left (the mean time of a finished unit so far times the units left).
-#include <util/progress.h>
+#include <bccvol/util/progress.h>
 
 #include <chrono>
 #include <cstdio>

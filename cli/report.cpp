@@ -1,6 +1,6 @@
 #include "report.h"
 
-#include <util/json.h>
+#include <bccvol/util/json.h>
 
 #include <cstdarg>
 #include <cstdio>

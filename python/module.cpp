@@ -4,7 +4,7 @@
 #include "py_volume.h"
 
 #include <bccvol_version.h>
-#include <util/error.h>
+#include <bccvol/util/error.h>
 
 // At global scope, as pybind11 asks of PYBIND11_MODULE.
 PYBIND11_MODULE(bccvol, m) {

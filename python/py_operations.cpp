@@ -3,20 +3,20 @@
 // resample, prefilter and eval. Checks run in the CLI's order with the CLI's messages.
 #include "py_volume.h"
 
-#include <eval/error_metric.h>
-#include <eval/error_stats.h>
-#include <eval/plan.h>
-#include <eval/plan_source.h>
-#include <eval/reference_error.h>
-#include <functions/function.h>
-#include <io/volume_file.h>
-#include <kernels/coefficients.h>
-#include <kernels/kernel.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/eval/error_metric.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/eval/plan.h>
+#include <bccvol/eval/plan_source.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/kernels/coefficients.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <pybind11/stl.h>
 

@@ -5,11 +5,11 @@
 #include "py_volume.h"
 
 #include <bccvol_version.h>
-#include <io/format.h>
-#include <io/holds_keys.h>
-#include <io/raw.h>
-#include <io/volume_file.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/util/error.h>
 
 #include <pybind11/stl.h>
 

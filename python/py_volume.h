@@ -2,7 +2,7 @@
 // What the Python module's Volume holds: the library's Volume and the name messages use for
 // it (the path it was read from, or the name given to from_numpy). Shared between the
 // module's files; Python owns it through a shared_ptr, so a coset array can keep it alive.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

@@ -1,7 +1,7 @@
 #pragma once
 // Test inputs made from bytes: files written as given, gzip streams, and the message a
 // reader's refusal carries. Shared by the reader tests (io, nifti, vdb guard, hostile files).
-#include <util/error.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 #include <zlib.h>

@@ -1,8 +1,8 @@
 #pragma once
 // GL tests make their context inside the test case (discovery runs the binary without
 // one) and, when none can be made, say why and skip rather than pass.
-#include <gl/context.h>
-#include <util/error.h>
+#include <bccvol/gl/context.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -4,9 +4,9 @@
 // symbolic link is written through, and a full disk is one line with the reason.
 #include "cli_helpers.h"
 
-#include <io/atomic_file.h>
-#include <io/image_file.h>
-#include <util/error.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

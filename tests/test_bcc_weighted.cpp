@@ -4,9 +4,9 @@
 // coset, into which it decouples.
 #include "test_helpers.h"
 
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
 
 #include <catch2/catch.hpp>
 

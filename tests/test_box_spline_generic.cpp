@@ -3,8 +3,8 @@
 // at random points and exactly on their knot planes.
 #include "test_helpers.h"
 
-#include <kernels/box_spline.h>
-#include <kernels/box_spline_generic.h>
+#include <bccvol/kernels/box_spline.h>
+#include <bccvol/kernels/box_spline_generic.h>
 
 #include <catch2/catch.hpp>
 

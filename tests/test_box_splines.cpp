@@ -5,11 +5,11 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <io/vdb_file.h>
-#include <kernels/box_spline_detail.h>
-#include <kernels/kernel.h>
-#include <prefilter/prefilter.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/kernels/box_spline_detail.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/prefilter/prefilter.h>
 
 #include <catch2/catch.hpp>
 

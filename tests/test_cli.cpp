@@ -3,11 +3,11 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <io/format.h>
-#include <io/vdb_file.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
 
 #include <catch2/catch.hpp>
 

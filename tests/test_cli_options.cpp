@@ -4,7 +4,7 @@
 #include "cli_helpers.h"
 #include "gl_helpers.h"
 
-#include <render/scene.h>
+#include <bccvol/render/scene.h>
 
 #include <catch2/catch.hpp>
 

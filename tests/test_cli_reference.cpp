@@ -3,8 +3,8 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <eval/reference_error.h>
-#include <io/volume_file.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/io/volume_file.h>
 
 #include <catch2/catch.hpp>
 

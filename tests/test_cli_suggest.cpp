@@ -3,7 +3,7 @@
 // large output says what it is writing.
 #include "cli_helpers.h"
 
-#include <util/suggest.h>
+#include <bccvol/util/suggest.h>
 
 #include <catch2/catch.hpp>
 

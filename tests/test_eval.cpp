@@ -1,5 +1,5 @@
-#include <eval/error_stats.h>
-#include <resample/resample.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/resample/resample.h>
 
 #include <catch2/catch.hpp>
 

@@ -1,8 +1,8 @@
 // eval --profile (error against distance from the box's faces) and eval --at (the
 // reconstruction at given points): the library functions and the CLI as a script uses them.
-#include <eval/error_stats.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
 
 #include <catch2/catch.hpp>
 

@@ -2,10 +2,10 @@
 // own grid points, checked on known cases and against the analytic error it stands in for.
 #include "test_helpers.h"
 
-#include <eval/reference_error.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

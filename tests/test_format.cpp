@@ -4,9 +4,9 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <io/format.h>
-#include <io/volume_file.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

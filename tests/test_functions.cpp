@@ -1,5 +1,5 @@
-#include <functions/function.h>
-#include <util/error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

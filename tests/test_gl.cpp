@@ -4,16 +4,16 @@
 // no context can be made, the case WARNs with the reason and checks nothing.
 #include "test_helpers.h"
 
-#include <eval/error_stats.h>
-#include <functions/function.h>
-#include <gl/context.h>
-#include <gl/context_platform.h>
-#include <gl/eval_gl.h>
-#include <gl/point_evaluator.h>
-#include <gl/shader_library.h>
-#include <kernels/reconstructor.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/gl/context.h>
+#include <bccvol/gl/context_platform.h>
+#include <bccvol/gl/eval_gl.h>
+#include <bccvol/gl/point_evaluator.h>
+#include <bccvol/gl/shader_library.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include "cli_helpers.h"
 #include "gl_helpers.h"

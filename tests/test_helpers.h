@@ -2,8 +2,8 @@
 // Shared test fixtures: small random volumes and the direct convolution sum
 // sum_k D_k K(p - k) over every lattice point near p — the definition every evaluator
 // (pp-form and B-form) must agree with.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cmath>
 #include <functional>

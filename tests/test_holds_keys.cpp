@@ -3,16 +3,16 @@
 // (issue 18's case), and the keys older files wrote read back.
 #include "cli_helpers.h"
 
-#include <functions/function.h>
-#include <io/format.h>
-#include <io/holds_keys.h>
-#include <io/nrrd.h>
-#include <io/vdb_file.h>
-#include <kernels/kernel.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -8,13 +8,13 @@
 #include "hostile_helpers.h"
 #include "fuzz/nifti_input.h"
 
-#include <io/input_file.h>
-#include <io/nifti.h>
-#include <io/nrrd.h>
-#include <io/raw.h>
-#include <io/volume_file.h>
-#include <render/transfer_function.h>
-#include <util/error.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/nifti.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/render/transfer_function.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 #include <zlib.h>

@@ -5,14 +5,14 @@
 #include "file_helpers.h"
 #include "hostile_helpers.h"
 
-#include <gl/shader_library.h>
-#include <io/input_file.h>
-#include <io/vdb_file.h>
-#include <lattice/lattice.h>
-#include <lattice/volume.h>
-#include <prefilter/real_grid.h>
-#include <util/echo.h>
-#include <util/error.h>
+#include <bccvol/gl/shader_library.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/lattice/lattice.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/prefilter/real_grid.h>
+#include <bccvol/util/echo.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 #include <nifti2_io.h>

@@ -1,5 +1,5 @@
-#include <io/image_file.h>
-#include <util/error.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

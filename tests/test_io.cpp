@@ -1,12 +1,12 @@
 // I/O: VDB, NRRD and raw volumes, atomic writes, input checks.
-#include <io/holds_keys.h>
-#include <io/atomic_file.h>
-#include <io/nrrd.h>
-#include <io/raw.h>
-#include <io/vdb_file.h>
-#include <io/volume_file.h>
-#include <lattice/volume.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/util/error.h>
 
 #include "file_helpers.h"
 

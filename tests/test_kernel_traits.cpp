@@ -3,12 +3,12 @@
 // its evaluators contradict. Nothing here names a kernel.
 #include "test_helpers.h"
 
-#include <eval/precision_loss.h>
-#include <kernels/kernel.h>
-#include <kernels/reconstructor.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/eval/precision_loss.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -3,9 +3,9 @@
 // of Algorithm 1, the quadrature reference) are in test_box_splines.cpp.
 #include "test_helpers.h"
 
-#include <kernels/kernel.h>
-#include <kernels/reconstructor.h>
-#include <util/error.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -1,5 +1,5 @@
-#include <lattice/volume.h>
-#include <util/error.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

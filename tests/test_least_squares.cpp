@@ -5,15 +5,15 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <eval/reference_error.h>
-#include <functions/function.h>
-#include <kernels/reconstructor.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <resample/least_squares.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/least_squares.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

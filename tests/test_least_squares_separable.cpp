@@ -2,13 +2,13 @@
 // it claims, measured with the kernel's own 3-D pp-form evaluator (Reconstructor) and never
 // with the 1-D matrices the solve builds: each basis function is the reconstruction of a unit
 // coefficient, clamp-to-edge included, at the scan's points. Every kernel with a 1-D profile.
-#include <kernels/kernel.h>
-#include <kernels/reconstructor.h>
-#include <prefilter/prefilter.h>
-#include <resample/least_squares_separable.h>
-#include <resample/resample_volume.h>
-#include <eval/reference_error.h>
-#include <util/error.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/least_squares_separable.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -1,7 +1,7 @@
 // The Nyquist zones of the CC and BCC lattices and the low-pass that keeps them
 // (lib/resample/nyquist_zone.h, lowpass.h; docs/DESIGN.md §9).
-#include <resample/lowpass.h>
-#include <resample/nyquist_zone.h>
+#include <bccvol/resample/lowpass.h>
+#include <bccvol/resample/nyquist_zone.h>
 
 #include <catch2/catch.hpp>
 

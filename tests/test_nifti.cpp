@@ -5,10 +5,10 @@
 #include "file_helpers.h"
 #include "cli_helpers.h"
 
-#include <io/format.h>
-#include <io/nifti.h>
-#include <io/volume_file.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/nifti.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 #include <nifti2_io.h>

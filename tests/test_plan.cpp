@@ -1,10 +1,10 @@
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <eval/plan.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/eval/plan.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -3,8 +3,8 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <eval/plan.h>
-#include <resample/resample.h>
+#include <bccvol/eval/plan.h>
+#include <bccvol/resample/resample.h>
 
 #include <catch2/catch.hpp>
 

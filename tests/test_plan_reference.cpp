@@ -3,13 +3,13 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <eval/plan.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <resample/nyquist_zone.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/eval/plan.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/nyquist_zone.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -3,17 +3,17 @@
 // coset-alternating example, mirror boundaries, and the CLI's refusals.
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <io/vdb_file.h>
-#include <kernels/reconstructor.h>
-#include <prefilter/bcc_dft.h>
-#include <prefilter/bcc_shear.h>
-#include <prefilter/kernel_spectrum.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/recursive_bspline.h>
-#include <resample/resample.h>
-#include <util/error.h>
-#include <util/progress.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/prefilter/bcc_dft.h>
+#include <bccvol/prefilter/bcc_shear.h>
+#include <bccvol/prefilter/kernel_spectrum.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/recursive_bspline.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/progress.h>
 
 #include "cli_helpers.h"
 

@@ -5,13 +5,13 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <kernels/kernel.h>
-#include <lattice/lattice.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/lattice.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -5,11 +5,11 @@
 // (The trait itself is checked against Table 4 in tests/test_kernel_traits.cpp.)
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <io/vdb_file.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include "cli_helpers.h"
 

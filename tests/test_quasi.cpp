@@ -6,14 +6,14 @@
 #include "cli_helpers.h"
 #include "test_helpers.h"
 
-#include <io/holds_keys.h>
-#include <functions/function.h>
-#include <io/vdb_file.h>
-#include <kernels/coefficients.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/kernels/coefficients.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -1,6 +1,6 @@
-#include <render/angle_stats.h>
-#include <render/camera.h>
-#include <util/error.h>
+#include <bccvol/render/angle_stats.h>
+#include <bccvol/render/camera.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

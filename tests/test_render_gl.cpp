@@ -5,15 +5,15 @@
 // and checks nothing.
 #include "test_helpers.h"
 
-#include <functions/function.h>
-#include <gl/context.h>
-#include <io/image_file.h>
-#include <prefilter/prefilter.h>
-#include <render/angle_error.h>
-#include <render/ray_caster_gl.h>
-#include <render/transfer_function.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/gl/context.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/render/angle_error.h>
+#include <bccvol/render/ray_caster_gl.h>
+#include <bccvol/render/transfer_function.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include "cli_helpers.h"
 #include "gl_helpers.h"

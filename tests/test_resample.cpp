@@ -1,7 +1,7 @@
-#include <functions/function.h>
-#include <kernels/reconstructor.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

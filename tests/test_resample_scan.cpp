@@ -3,12 +3,12 @@
 // and what the metadata says was done.
 #include "test_helpers.h"
 
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
-#include <resample/nyquist_zone.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/nyquist_zone.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 

@@ -2,11 +2,11 @@
 // pp-form evaluator at every target sample. Both must agree to 1e-6 of the value range on
 // random data, edges, padding and clamping included, and the dispatch must take the
 // separable path for every kernel that carries a tensor profile.
-#include <kernels/kernel.h>
-#include <kernels/tensor_bspline.h>
-#include <kernels/tensor_profile.h>
-#include <resample/resample.h>
-#include <resample/separable.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/kernels/tensor_bspline.h>
+#include <bccvol/kernels/tensor_profile.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/separable.h>
 
 #include <catch2/catch.hpp>
 

@@ -4,11 +4,11 @@
 // GL contexts are made inside the test cases; where none can be made a case WARNs why.
 #include "test_helpers.h"
 
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <render/brick_grid.h>
-#include <render/ray_caster_gl.h>
-#include <resample/resample.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/render/brick_grid.h>
+#include <bccvol/render/ray_caster_gl.h>
+#include <bccvol/resample/resample.h>
 
 #include "cli_helpers.h"
 #include "gl_helpers.h"

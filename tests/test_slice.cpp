@@ -2,9 +2,9 @@
 // asked for, and an error panel that is white exactly where the two agree.
 #include "cli_helpers.h"
 
-#include <eval/slice.h>
-#include <io/image_file.h>
-#include <render/slice_image.h>
+#include <bccvol/eval/slice.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/render/slice_image.h>
 
 #include <catch2/catch.hpp>
 

@@ -6,13 +6,13 @@
 #include "cli_helpers.h"
 #include "hostile_helpers.h"
 
-#include <io/vdb_file.h>
-#include <io/vdb_guard.h>
-#include <io/volume_file.h>
-#include <lattice/volume.h>
-#include <util/error.h>
-#include <util/json.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/vdb_guard.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/json.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <catch2/catch.hpp>
 #include <openvdb/openvdb.h>

@@ -4,15 +4,15 @@
 // transform shows as a wrong value at a sample, not as a tuned tolerance.
 #include "cli_helpers.h"
 
-#include <io/format.h>
-#include <io/nifti.h>
-#include <io/nrrd.h>
-#include <io/vdb_file.h>
-#include <io/volume_file.h>
-#include <kernels/kernel.h>
-#include <lattice/world_frame.h>
-#include <resample/resample.h>
-#include <util/error.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/nifti.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/world_frame.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 #include <openvdb/openvdb.h>

@@ -1,6 +1,6 @@
 // bccvol-vdb-reader: the child process in which bccvol's VDB reader lets OpenVDB parse an
 // untrusted file (docs/DESIGN.md §3). Not for users: bccvol starts it with a pipe on fd 3.
-#include <io/vdb_guard.h>
+#include <bccvol/io/vdb_guard.h>
 
 #include <cstdio>
 

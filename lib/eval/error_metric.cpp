@@ -1,6 +1,6 @@
-#include <eval/error_metric.h>
-#include <eval/reference_error.h>
-#include <util/error.h>
+#include <bccvol/eval/error_metric.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 

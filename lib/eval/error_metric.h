@@ -1,7 +1,7 @@
 #pragma once
 // The one number a search compares with its target: mu_1, mu_2 (the mean squared error),
 // RMSE, the largest error, or PSNR (higher is better; needs a peak, a reference's range).
-#include <eval/error_stats.h>
+#include <bccvol/eval/error_stats.h>
 
 #include <string>
 

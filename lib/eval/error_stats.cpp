@@ -1,8 +1,8 @@
-#include <eval/error_stats.h>
-#include <kernels/reconstructor.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/random.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/random.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -1,8 +1,8 @@
 #pragma once
 // Numerical error of a reconstruction against an analytic truth (docs/DESIGN.md §6; the
 // paper's Eqs. 20-23): e_i = |f - f_r|^i at points uniform in the function's box.
-#include <functions/function.h>
-#include <kernels/kernel.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <cstdint>
 #include <vector>

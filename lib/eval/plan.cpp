@@ -1,10 +1,10 @@
-#include <eval/plan.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi.h>
-#include <resample/resample.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/progress.h>
+#include <bccvol/eval/plan.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/progress.h>
 
 #include <algorithm>
 #include <cmath>

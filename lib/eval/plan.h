@@ -4,10 +4,10 @@
 // function or a scan (plan_source.h) — meets a target, then the candidate with the fewest
 // samples, the one that reconstructs fastest, and the BCC/CC sample ratio at the target
 // error. Everything is measured in-process: resample, prefilter, eval.
-#include <eval/error_metric.h>
-#include <eval/plan_source.h>
-#include <prefilter/quasi_filter.h>
-#include <util/progress.h>
+#include <bccvol/eval/error_metric.h>
+#include <bccvol/eval/plan_source.h>
+#include <bccvol/prefilter/quasi_filter.h>
+#include <bccvol/util/progress.h>
 
 #include <cstdint>
 #include <string>

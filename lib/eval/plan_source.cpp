@@ -1,8 +1,8 @@
-#include <eval/plan_source.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
-#include <util/progress.h>
+#include <bccvol/eval/plan_source.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/progress.h>
 
 #include <cmath>
 

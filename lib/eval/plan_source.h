@@ -2,10 +2,10 @@
 // What the planner's candidates are made from and measured against (docs/DESIGN.md §10):
 // an analytic function (sampled on each lattice, error at random points), or a scan
 // (reconstructed onto each lattice, error at the scan's own grid points).
-#include <eval/error_metric.h>
-#include <eval/reference_error.h>
-#include <functions/function.h>
-#include <resample/least_squares.h>
+#include <bccvol/eval/error_metric.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/resample/least_squares.h>
 
 #include <cstdint>
 #include <string>

@@ -1,8 +1,8 @@
-#include <eval/error_stats.h>
-#include <eval/precision_loss.h>
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <resample/resample.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/eval/precision_loss.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/resample.h>
 
 #include <algorithm>
 #include <cmath>

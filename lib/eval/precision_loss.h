@@ -4,7 +4,7 @@
 // its test (tests/test_kernel_traits.cpp) and the prefilter bench (bench/bench_prefilter.cpp).
 // Table 4's setting, as scripts/table4.sh runs it: ML sampled on CC 40^3 or BCC 31x31x62
 // over [-1,1]^3, pad 0 and 4, the kernel's default epsilon, eval's 100000 points, seed 1.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <cstdint>
 #include <vector>

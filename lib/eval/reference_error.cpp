@@ -1,7 +1,7 @@
-#include <eval/reference_error.h>
-#include <io/volume_file.h>
-#include <util/error.h>
-#include <util/random.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/random.h>
 
 #include <algorithm>
 #include <cmath>

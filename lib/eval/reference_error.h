@@ -3,7 +3,7 @@
 // function (docs/DESIGN.md §6): the truth is the reference's own samples, at its own grid
 // points inside the reconstructed volume's box less a margin. The statistics are
 // error_statistics' (the paper's Eqs. 20-23), plus RMSE and PSNR.
-#include <eval/error_stats.h>
+#include <bccvol/eval/error_stats.h>
 
 #include <cstdint>
 #include <optional>

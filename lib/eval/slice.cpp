@@ -1,7 +1,7 @@
 #include "slice.h"
 
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 // Reconstructor, so a BCC volume is seen through its kernel, never through one coset.
 // With a reference the grid is the reference's own points, so its panel holds its
 // samples untouched and the error is measured where the truth is.
-#include <eval/reference_error.h>
+#include <bccvol/eval/reference_error.h>
 
 #include <optional>
 #include <string>

@@ -1,7 +1,7 @@
 #pragma once
 // Analytic test functions with gradients, defined in world space. A registry like the
 // kernels', so resample, eval and render take --function NAME.
-#include <lattice/lattice.h>
+#include <bccvol/lattice/lattice.h>
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include <functions/function.h>
+#include <bccvol/functions/function.h>
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
-#include <functions/function.h>
-#include <util/error.h>
-#include <util/suggest.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/suggest.h>
 
 #include <cmath>
 

@@ -1,5 +1,5 @@
-#include <gl/context_platform.h>
-#include <util/error.h>
+#include <bccvol/gl/context_platform.h>
+#include <bccvol/util/error.h>
 
 #include <utility>
 

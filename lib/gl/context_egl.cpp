@@ -1,7 +1,7 @@
 // EGL contexts without a window: on a device (EGL_EXT_device_enumeration +
 // EGL_EXT_platform_device) or on Mesa's surfaceless platform.
-#include <gl/context_platform.h>
-#include <util/error.h>
+#include <bccvol/gl/context_platform.h>
+#include <bccvol/util/error.h>
 
 #define EGL_NO_X11  // no X11 types in eglplatform.h: nothing here talks to a display server
 #include <EGL/egl.h>

@@ -1,5 +1,5 @@
 // OSMesa: Mesa's off-screen context, the last resort when EGL gives none.
-#include <gl/context_platform.h>
+#include <bccvol/gl/context_platform.h>
 
 // glad's gl.h stands in for GL/gl.h, which osmesa.h expects to define these.
 #ifndef GLAPI

@@ -2,7 +2,7 @@
 // The ways of making a headless context, behind one interface so that create_context can
 // try them in order. Each opener appends one line per attempt to `log` ("path: ok" or
 // "path: why it failed") and returns null when none of its attempts worked.
-#include <gl/context.h>
+#include <bccvol/gl/context.h>
 
 #include <glad/gl.h>
 

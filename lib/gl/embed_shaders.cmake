@@ -14,7 +14,7 @@ foreach(name IN LISTS names)
 endforeach()
 list(LENGTH names count)
 file(WRITE "${OUT}" "// Generated from shaders/*.glsl by lib/gl/embed_shaders.cmake; do not edit.
-#include <gl/embedded_shaders.h>
+#include <bccvol/gl/embedded_shaders.h>
 
 namespace bcc {
 

@@ -1,5 +1,5 @@
-#include <gl/eval_gl.h>
-#include <gl/point_evaluator.h>
+#include <bccvol/gl/eval_gl.h>
+#include <bccvol/gl/point_evaluator.h>
 
 namespace bcc {
 

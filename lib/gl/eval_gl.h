@@ -3,9 +3,9 @@
 // eval_cpu, the reconstruction from the kernel's GLSL instead of the CPU evaluator. The
 // GLSL runs in float: points go up as float lattice coordinates, values come back as float,
 // and the statistics are computed on the CPU in double. Needs a current context.
-#include <eval/error_stats.h>
-#include <gl/kernel_variant.h>
-#include <gl/shader_library.h>
+#include <bccvol/eval/error_stats.h>
+#include <bccvol/gl/kernel_variant.h>
+#include <bccvol/gl/shader_library.h>
 
 namespace bcc {
 

@@ -1,5 +1,5 @@
-#include <gl/kernel_variant.h>
-#include <util/error.h>
+#include <bccvol/gl/kernel_variant.h>
+#include <bccvol/util/error.h>
 
 namespace bcc {
 

@@ -2,7 +2,7 @@
 // Which GLSL a kernel runs as: its function in shaders/<glsl>.glsl (the registry's `glsl`
 // field), in pp-form or B-form, with NN or LIN texture fetches (Table 1), chosen by
 // preamble #defines (FORM_B, FETCH_LIN) and named RECONSTRUCT for the program around it.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <string>
 

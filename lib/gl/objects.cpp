@@ -1,5 +1,5 @@
-#include <gl/objects.h>
-#include <util/error.h>
+#include <bccvol/gl/objects.h>
+#include <bccvol/util/error.h>
 
 #include <cstdio>
 #include <string>

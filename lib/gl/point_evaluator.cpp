@@ -1,6 +1,6 @@
-#include <gl/point_evaluator.h>
-#include <gl/program.h>
-#include <gl/render_target.h>
+#include <bccvol/gl/point_evaluator.h>
+#include <bccvol/gl/program.h>
+#include <bccvol/gl/render_target.h>
 
 #include <algorithm>
 #include <chrono>

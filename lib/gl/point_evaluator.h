@@ -2,10 +2,10 @@
 // A kernel variant's GLSL reconstruction of a volume at given lattice coordinates (CC
 // index space, BCC doubled grid), one fragment per point (shaders/eval_fragment.glsl) into
 // an R32F target read back as float. Needs a current context (create_context).
-#include <gl/kernel_variant.h>
-#include <gl/objects.h>
-#include <gl/shader_library.h>
-#include <gl/volume_textures.h>
+#include <bccvol/gl/kernel_variant.h>
+#include <bccvol/gl/objects.h>
+#include <bccvol/gl/shader_library.h>
+#include <bccvol/gl/volume_textures.h>
 
 #include <array>
 #include <vector>

@@ -1,5 +1,5 @@
 // Context creation tried first in a forked child (docs/DESIGN.md §7).
-#include <gl/context_platform.h>
+#include <bccvol/gl/context_platform.h>
 
 #include <fcntl.h>
 #include <signal.h>

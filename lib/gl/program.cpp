@@ -1,5 +1,5 @@
-#include <gl/program.h>
-#include <util/error.h>
+#include <bccvol/gl/program.h>
+#include <bccvol/util/error.h>
 
 #include <vector>
 

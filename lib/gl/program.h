@@ -3,8 +3,8 @@
 // includes) after the same preamble: the #version all shaders are written for, then
 // `defines`.
 // Compile and link errors throw bcc::Error with the messages mapped to FILE:LINE.
-#include <gl/objects.h>
-#include <gl/shader_library.h>
+#include <bccvol/gl/objects.h>
+#include <bccvol/gl/shader_library.h>
 
 #include <string>
 #include <vector>

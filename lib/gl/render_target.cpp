@@ -1,5 +1,5 @@
-#include <gl/render_target.h>
-#include <util/error.h>
+#include <bccvol/gl/render_target.h>
+#include <bccvol/util/error.h>
 
 #include <cstdio>
 #include <string>

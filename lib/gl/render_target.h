@@ -1,6 +1,6 @@
 #pragma once
 // An off-screen colour target: one texture attached to one framebuffer object.
-#include <gl/objects.h>
+#include <bccvol/gl/objects.h>
 
 namespace bcc {
 

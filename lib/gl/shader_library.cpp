@@ -1,7 +1,7 @@
-#include <gl/embedded_shaders.h>
-#include <gl/shader_library.h>
-#include <io/input_file.h>
-#include <util/error.h>
+#include <bccvol/gl/embedded_shaders.h>
+#include <bccvol/gl/shader_library.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/util/error.h>
 
 #include <fstream>
 #include <regex>

@@ -1,6 +1,6 @@
-#include <gl/program.h>
-#include <gl/volume_textures.h>
-#include <util/error.h>
+#include <bccvol/gl/program.h>
+#include <bccvol/gl/volume_textures.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <array>

@@ -5,9 +5,9 @@
 // built per coset (B-splines, cosine-weighted, DC) and for every LIN fetch, where a linear
 // fetch must blend samples of one coset only. NEAREST filtering for NN fetches, LINEAR for
 // LIN, CLAMP_TO_EDGE.
-#include <gl/kernel_variant.h>
-#include <gl/objects.h>
-#include <lattice/volume.h>
+#include <bccvol/gl/kernel_variant.h>
+#include <bccvol/gl/objects.h>
+#include <bccvol/lattice/volume.h>
 
 #include <array>
 #include <vector>

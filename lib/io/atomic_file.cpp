@@ -1,5 +1,5 @@
-#include <io/atomic_file.h>
-#include <util/error.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/util/error.h>
 
 #include <atomic>
 #include <cerrno>

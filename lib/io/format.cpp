@@ -1,10 +1,10 @@
-#include <io/format.h>
-#include <io/input_file.h>
-#include <io/nifti.h>
-#include <io/nrrd.h>
-#include <io/vdb_file.h>
-#include <util/error.h>
-#include <util/suggest.h>
+#include <bccvol/io/format.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/nifti.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/suggest.h>
 
 #include <algorithm>
 #include <cctype>

@@ -4,9 +4,9 @@
 // read_volume and write_volume dispatch through this table, and every help string and
 // error message that lists formats is generated from it, so adding a format is one row
 // here plus its reader/writer file (docs/DESIGN.md, "Adding a format").
-#include <io/raw.h>
-#include <io/write_options.h>
-#include <lattice/volume.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstdint>
 #include <string>

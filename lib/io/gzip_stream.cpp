@@ -1,5 +1,5 @@
-#include <io/gzip_stream.h>
-#include <util/error.h>
+#include <bccvol/io/gzip_stream.h>
+#include <bccvol/util/error.h>
 
 #include <zlib.h>
 

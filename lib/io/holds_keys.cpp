@@ -1,5 +1,5 @@
-#include <io/holds_keys.h>
-#include <util/error.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/util/error.h>
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,7 +1,7 @@
 #pragma once
 // Volume::holds as the `bccvol:*` keys of a file (docs/formats.md): the one place that
 // knows the keys' names and text, for every writer and reader that stores metadata.
-#include <lattice/holds.h>
+#include <bccvol/lattice/holds.h>
 
 #include <map>
 #include <string>

@@ -1,6 +1,6 @@
-#include <io/atomic_file.h>
-#include <io/image_file.h>
-#include <util/error.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/util/error.h>
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>

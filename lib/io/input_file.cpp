@@ -1,6 +1,6 @@
-#include <io/input_file.h>
-#include <io/gzip_stream.h>
-#include <util/error.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/gzip_stream.h>
+#include <bccvol/util/error.h>
 
 #include <fcntl.h>
 #include <sys/stat.h>

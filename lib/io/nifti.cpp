@@ -1,8 +1,8 @@
-#include <io/nifti.h>
-#include <io/input_file.h>
-#include <io/atomic_file.h>
-#include <io/raw.h>
-#include <util/error.h>
+#include <bccvol/io/nifti.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/util/error.h>
 
 #include <nifti2_io.h>
 #include <zlib.h>

@@ -3,8 +3,8 @@
 // (libnifti2): scalar 3-D data (or 4-D with one volume) of any real datatype, as a CC volume.
 // docs/DESIGN.md §3 says what is read, what is refused and why the samples do not go
 // through nifticlib's own data reader.
-#include <io/write_options.h>
-#include <lattice/volume.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstddef>
 #include <string>

@@ -1,12 +1,12 @@
-#include <io/nrrd.h>
-#include <io/holds_keys.h>
-#include <io/atomic_file.h>
-#include <io/gzip_stream.h>
-#include <io/input_file.h>
-#include <io/vdb_guard.h>
-#include <util/echo.h>
-#include <io/raw.h>
-#include <util/error.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/gzip_stream.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/vdb_guard.h>
+#include <bccvol/util/echo.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/util/error.h>
 
 #include <zlib.h>
 

@@ -1,8 +1,8 @@
 #pragma once
 // NRRD (teem's "nearly raw raster data") for CC scalar 3D volumes: attached .nrrd and
 // detached .nhdr headers, raw/gzip/ascii encodings, axis-aligned geometry only.
-#include <io/write_options.h>
-#include <lattice/volume.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstddef>
 #include <string>

@@ -1,8 +1,8 @@
-#include <io/raw.h>
+#include <bccvol/io/raw.h>
 #include <cstdio>
-#include <io/atomic_file.h>
-#include <io/input_file.h>
-#include <util/error.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/util/error.h>
 
 #include <cerrno>
 #include <cmath>

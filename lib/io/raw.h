@@ -1,7 +1,7 @@
 #pragma once
 // Headerless CC volumes (`--dims/--type/--spacing`), and the sample decoding that NRRD
 // shares: the one place that turns typed, byte-ordered samples into floats.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <array>
 #include <cstddef>

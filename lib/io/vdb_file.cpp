@@ -1,11 +1,11 @@
-#include <io/vdb_file.h>
-#include <io/holds_keys.h>
-#include <io/vdb_transform.h>
-#include <io/input_file.h>
-#include <io/atomic_file.h>
-#include <io/vdb_guard.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/vdb_transform.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/vdb_guard.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>

@@ -6,8 +6,8 @@
 // (h = spec.step(), the doubled-grid step). Indices span [-pad, dims-1+pad], all active.
 // File metadata: bccvol:lattice, bccvol:size, bccvol:box (strings), bccvol:pad (int32),
 // and every Volume::meta entry as a string.
-#include <io/write_options.h>
-#include <lattice/volume.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/lattice/volume.h>
 
 #include <map>
 #include <memory>

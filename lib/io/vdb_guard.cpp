@@ -8,13 +8,13 @@
 //   ok:    u32 lattice (0 cc, 1 bcc), i32 size[3], f64 box lo[3] hi[3], i32 pad,
 //          u32 metadata count, each as u32 length + key, u32 length + value,
 //          then each coset's stored samples (float, x fastest), then "BCCEND1\0".
-#include <io/holds_keys.h>
-#include <io/input_file.h>
-#include <io/atomic_file.h>
-#include <io/vdb_file.h>
-#include <io/vdb_guard.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/holds_keys.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/io/vdb_guard.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <tbb/global_control.h>
 

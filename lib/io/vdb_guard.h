@@ -6,7 +6,7 @@
 // a signal, the time limit or the memory limit in the child is one bcc::Error naming the
 // file: "FILE: damaged OpenVDB file (the reader died: SIGSEGV, ...)". Nothing the child
 // writes to stderr (OpenVDB's warnings) reaches ours.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstdint>
 #include <map>

@@ -2,7 +2,7 @@
 // The steps OpenVDB would refuse as a "nearly singular" transform (a box 1e-9 wide), as one
 // bcc::Error naming `path` and the steps. write_vdb checks them; callers that know the
 // output lattice check first, before the work (issue 17).
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <string>
 

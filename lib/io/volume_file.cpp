@@ -1,8 +1,8 @@
-#include <io/volume_file.h>
-#include <io/input_file.h>
-#include <io/atomic_file.h>
-#include <io/format.h>
-#include <util/error.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/format.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdio>

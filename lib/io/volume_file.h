@@ -1,9 +1,9 @@
 #pragma once
 // One entry point for reading and one for writing volumes, whatever the format (the table
 // in io/format.h), and the finiteness check every command applies to what it reads.
-#include <io/raw.h>
-#include <io/write_options.h>
-#include <lattice/volume.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
-#include <io/write_options.h>
-#include <util/error.h>
+#include <bccvol/io/write_options.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstring>

@@ -1,7 +1,7 @@
 #pragma once
 // BCC kernels built from CC pieces: nearest (Voronoi cell) and the Csébfalvi-Hadwiger
 // BCC B-splines (the same tensor B-spline on each coset, averaged).
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstddef>
 

@@ -1,5 +1,5 @@
-#include <kernels/bcc_cosine_weighted.h>
-#include <kernels/tensor_bspline.h>
+#include <bccvol/kernels/bcc_cosine_weighted.h>
+#include <bccvol/kernels/tensor_bspline.h>
 
 #include <array>
 #include <cmath>

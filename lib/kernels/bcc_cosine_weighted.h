@@ -8,7 +8,7 @@
 // (CWLB) interpolates as it is; tricubic (CWCB) through the prefilter, which decouples
 // into one CC cubic B-spline prefilter per coset, since psi vanishes at the other
 // coset's points.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 namespace bcc {
 double bcc_cwlb_pp(const CosetView* cs, const Vec3& p);

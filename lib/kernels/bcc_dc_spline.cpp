@@ -1,4 +1,4 @@
-#include <kernels/bcc_dc_spline.h>
+#include <bccvol/kernels/bcc_dc_spline.h>
 
 #include <cmath>
 

@@ -6,7 +6,7 @@
 // along the one axis whose parity differs). As a kernel: psi(d) = L(d) + (1/2) sum over
 // the six unit axis vectors e of L(d - e), L the trilinear hat of the doubled grid.
 // Interpolating, C0, 8 lattice points per evaluation.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 namespace bcc {
 double bcc_dc_pp(const CosetView* cs, const Vec3& p);

@@ -1,4 +1,4 @@
-#include <kernels/bcc_bsplines.h>
+#include <bccvol/kernels/bcc_bsplines.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include <kernels/bcc_bsplines.h>
-#include <kernels/tensor_bspline.h>
+#include <bccvol/kernels/bcc_bsplines.h>
+#include <bccvol/kernels/tensor_bspline.h>
 
 namespace bcc {
 double bcc_tricubic_pp(const CosetView* cs, const Vec3& p) { return bcc_tensor<Cubic1D, tensor_pp<Cubic1D>>(cs, p); }

@@ -1,5 +1,5 @@
-#include <kernels/bcc_bsplines.h>
-#include <kernels/tensor_bspline.h>
+#include <bccvol/kernels/bcc_bsplines.h>
+#include <bccvol/kernels/tensor_bspline.h>
 
 namespace bcc {
 double bcc_trilinear_pp(const CosetView* cs, const Vec3& p) { return bcc_tensor<Linear1D, tensor_pp<Linear1D>>(cs, p); }

@@ -10,8 +10,8 @@
 // p'_i in Z and p'_i - p'_j in Z, so both splines are one polynomial on each Kuhn
 // tetrahedron. One sort of the fractional parts of p' (the "focus") names that
 // tetrahedron and, for all neighbours at once, which piece of the kernel applies.
-#include <kernels/kernel.h>  // BlockFn, BCC_BLOCK_CLONES
-#include <lattice/volume.h>
+#include <bccvol/kernels/kernel.h>  // BlockFn, BCC_BLOCK_CLONES
+#include <bccvol/lattice/volume.h>
 
 #include <cstddef>
 

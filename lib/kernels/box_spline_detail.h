@@ -3,7 +3,7 @@
 // that names a point's tetrahedron, the support points in evaluation order, and the
 // gathers, scalar and block. A new box spline adds its stencil here and its support and
 // gathers in box_spline_support.cpp (docs/DESIGN.md §13).
-#include <kernels/box_spline.h>
+#include <bccvol/kernels/box_spline.h>
 
 #include <algorithm>
 #include <array>

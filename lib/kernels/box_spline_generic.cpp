@@ -1,5 +1,5 @@
 // The de Boor-Höllig recurrence for a box spline in 3-D (box_spline_generic.h).
-#include <kernels/box_spline_generic.h>
+#include <bccvol/kernels/box_spline_generic.h>
 
 #include <cmath>
 #include <limits>

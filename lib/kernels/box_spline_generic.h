@@ -13,7 +13,7 @@
 // (lexicographic perturbation). Which side each base case is on is decided exactly, on
 // the point rounded once to a 2^-60 fixed-point grid, so the whole recurrence sees one
 // consistent point; for a continuous spline that limit is its value.
-#include <lattice/lattice.h>
+#include <bccvol/lattice/lattice.h>
 
 #include <array>
 #include <vector>

@@ -1,5 +1,5 @@
 // Linear box spline (Finkbeiner et al. 2010, §3.2.1): B-form and pp-form.
-#include <kernels/box_spline_detail.h>
+#include <bccvol/kernels/box_spline_detail.h>
 
 #include <cmath>
 #include <utility>

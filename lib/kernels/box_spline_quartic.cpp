@@ -1,8 +1,8 @@
 // Quartic box spline (Kim 2013): the kernel in closed form and the B-form. The kernel is
 // the weight one lattice point gets in the per-coset formula of box_spline_quartic_tails.h,
 // read off the cube frame of the evaluation point; box_spline_generic.h is its reference.
-#include <kernels/box_spline_detail.h>
-#include <kernels/box_spline_quartic_tails.h>
+#include <bccvol/kernels/box_spline_detail.h>
+#include <bccvol/kernels/box_spline_quartic_tails.h>
 
 namespace bcc {
 

@@ -6,8 +6,8 @@
 // The tetrahedron's symmetry (x,y,z) -> (1-z,1-y,1-x) exchanges the cosets (kQuarticStencil:
 // slot 2k+1 is slot 2k's image), so both are one formula, in two lanes: the origin's coset
 // at (x,y,z) and the other at (1-z,1-y,1-x).
-#include <kernels/box_spline_detail.h>
-#include <kernels/box_spline_quartic_tails.h>
+#include <bccvol/kernels/box_spline_detail.h>
+#include <bccvol/kernels/box_spline_quartic_tails.h>
 
 namespace bcc {
 

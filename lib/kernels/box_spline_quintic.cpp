@@ -1,5 +1,5 @@
 // Quintic box spline: Algorithm 1 of Finkbeiner et al. 2010 and the B-form (Eq. 11).
-#include <kernels/box_spline_detail.h>
+#include <bccvol/kernels/box_spline_detail.h>
 
 #include <cmath>
 #include <utility>

@@ -11,7 +11,7 @@
 // over the whole segment, then add, per face crossing, the change of polynomial beyond
 // it: T_out - T_in = (distance past the face) * G, G the bilinear interpolant of the
 // second differences across the face at its corners. Each term is a closed form.
-#include <kernels/box_spline_detail.h>
+#include <bccvol/kernels/box_spline_detail.h>
 
 namespace bcc {
 

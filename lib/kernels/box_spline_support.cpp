@@ -1,5 +1,5 @@
 // Support points of the box splines for a focus, and the gathers of their samples.
-#include <kernels/box_spline_detail.h>
+#include <bccvol/kernels/box_spline_detail.h>
 
 #include <algorithm>
 #include <cstddef>

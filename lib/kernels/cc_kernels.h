@@ -1,6 +1,6 @@
 #pragma once
 // CC kernels: nearest, trilinear and tricubic (uniform cubic B-spline) on one grid.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstddef>
 

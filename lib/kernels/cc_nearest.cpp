@@ -1,4 +1,4 @@
-#include <kernels/cc_kernels.h>
+#include <bccvol/kernels/cc_kernels.h>
 
 #include <algorithm>
 #include <cmath>

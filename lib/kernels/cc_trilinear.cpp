@@ -1,5 +1,5 @@
-#include <kernels/cc_kernels.h>
-#include <kernels/tensor_bspline.h>
+#include <bccvol/kernels/cc_kernels.h>
+#include <bccvol/kernels/tensor_bspline.h>
 
 namespace bcc {
 double cc_trilinear_pp(const CosetView* cs, const Vec3& p) { return tensor_pp<Linear1D>(cs[0], p); }

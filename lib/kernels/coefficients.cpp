@@ -1,5 +1,5 @@
-#include <kernels/coefficients.h>
-#include <util/error.h>
+#include <bccvol/kernels/coefficients.h>
+#include <bccvol/util/error.h>
 
 namespace bcc {
 

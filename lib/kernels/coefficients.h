@@ -1,7 +1,7 @@
 #pragma once
 // Which coefficients a kernel may reconstruct from: the samples when it interpolates,
 // else the coefficients its own prefilter made. Eval and render both ask here.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 namespace bcc {
 

@@ -4,7 +4,7 @@
 // outside the registry decides by a kernel's name: what differs between kernels is a
 // field here. Evaluators take lattice coordinates (CC index space; BCC doubled-grid
 // units) and views of the cosets, and run in double precision.
-#include <lattice/volume.h>
+#include <bccvol/lattice/volume.h>
 
 #include <cstddef>
 #include <string>

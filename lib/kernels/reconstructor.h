@@ -3,7 +3,7 @@
 // views and the world→lattice map are built once, outside the hot loop. Callers with many
 // points use the block call (docs/DESIGN.md §4): one indirect call per kBlock points, the
 // kernel's block path behind it.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <algorithm>
 #include <cmath>

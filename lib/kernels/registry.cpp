@@ -1,12 +1,12 @@
-#include <kernels/bcc_bsplines.h>
-#include <kernels/bcc_cosine_weighted.h>
-#include <kernels/bcc_dc_spline.h>
-#include <kernels/box_spline.h>
-#include <kernels/cc_kernels.h>
-#include <kernels/kernel.h>
-#include <kernels/tensor_profile.h>
-#include <util/error.h>
-#include <util/suggest.h>
+#include <bccvol/kernels/bcc_bsplines.h>
+#include <bccvol/kernels/bcc_cosine_weighted.h>
+#include <bccvol/kernels/bcc_dc_spline.h>
+#include <bccvol/kernels/box_spline.h>
+#include <bccvol/kernels/cc_kernels.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/kernels/tensor_profile.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/suggest.h>
 
 #include <algorithm>
 #include <cmath>

@@ -3,8 +3,8 @@
 // Csébfalvi-Hadwiger BCC B-splines (the same tensor B-spline on each coset, averaged).
 // pp-form: per-axis weights once per evaluation. B-form: the 3D kernel evaluated afresh
 // at each neighbour, as a direct convolution sum would.
-#include <kernels/kernel.h>  // kTapBlock
-#include <lattice/volume.h>
+#include <bccvol/kernels/kernel.h>  // kTapBlock
+#include <bccvol/lattice/volume.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include <kernels/tensor_bspline.h>
-#include <kernels/tensor_profile.h>
+#include <bccvol/kernels/tensor_bspline.h>
+#include <bccvol/kernels/tensor_profile.h>
 
 namespace bcc {
 

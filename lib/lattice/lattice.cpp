@@ -1,7 +1,7 @@
-#include <lattice/lattice.h>
-#include <util/error.h>
-#include <util/suggest.h>
-#include <util/memory_budget.h>
+#include <bccvol/lattice/lattice.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/suggest.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <algorithm>
 #include <cmath>

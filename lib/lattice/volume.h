@@ -1,9 +1,9 @@
 #pragma once
 // Sampled data on a lattice: one dense float array per coset (x fastest), padding
 // included, what the values are (holds.h) and the provenance that travels with the file.
-#include <lattice/holds.h>
-#include <lattice/lattice.h>
-#include <lattice/world_frame.h>
+#include <bccvol/lattice/holds.h>
+#include <bccvol/lattice/lattice.h>
+#include <bccvol/lattice/world_frame.h>
 
 #include <algorithm>
 #include <map>

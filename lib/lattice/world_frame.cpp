@@ -1,5 +1,5 @@
-#include <lattice/world_frame.h>
-#include <util/error.h>
+#include <bccvol/lattice/world_frame.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdio>

@@ -3,7 +3,7 @@
 // computes in the axis-aligned box coordinates of LatticeSpec; the frame maps those to the
 // coordinates of the scan the data came from, so that writers put every sample where the
 // source had it, whatever the lattice and step. Identity by default (a function's volume).
-#include <lattice/lattice.h>
+#include <bccvol/lattice/lattice.h>
 
 #include <array>
 #include <map>

@@ -1,6 +1,6 @@
-#include <prefilter/bcc_dft.h>
-#include <util/error.h>
-#include <util/progress.h>
+#include <bccvol/prefilter/bcc_dft.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/progress.h>
 
 #include <cmath>
 #include <vector>

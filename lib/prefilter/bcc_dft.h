@@ -11,7 +11,7 @@
 // k and k + Mx e_x, k in [0,M), are all 2|M| distinct BCC frequencies: xi and xi' give the
 // same character on the lattice iff xi - xi' = (jx Mx, jy My, jz Mz) with jx+jy+jz even.
 // Only FFTW's half spectrum kx = 0..Mx/2 is kept; the rest follows by Hermitian symmetry.
-#include <prefilter/real_grid.h>
+#include <bccvol/prefilter/real_grid.h>
 
 #include <functional>
 

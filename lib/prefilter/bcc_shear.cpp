@@ -1,5 +1,5 @@
-#include <prefilter/bcc_shear.h>
-#include <util/progress.h>
+#include <bccvol/prefilter/bcc_shear.h>
+#include <bccvol/util/progress.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

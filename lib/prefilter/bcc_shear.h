@@ -17,7 +17,7 @@
 // Why: FFTW's real transforms halve the fastest axis, and the cosets' (203 in the
 // benchmark's BCC 203x203x406) is odd, which FFTW serves with its slow generic code; the
 // sheared k axis is always even. bccvol-bench-prefilter measures both (docs/results/2026-12-19-prefilter.md).
-#include <prefilter/real_grid.h>
+#include <bccvol/prefilter/real_grid.h>
 
 #include <array>
 #include <optional>

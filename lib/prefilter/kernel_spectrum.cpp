@@ -1,5 +1,5 @@
-#include <prefilter/kernel_spectrum.h>
-#include <util/error.h>
+#include <bccvol/prefilter/kernel_spectrum.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <cmath>

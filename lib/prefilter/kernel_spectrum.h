@@ -7,7 +7,7 @@
 // so G is real, even in each xi_a, and factors by axis into cosines: one (xi_y, xi_z) row
 // costs one pass over the support, then each xi_x a sum of r+1 terms. G is evaluated on
 // the fly and never stored.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <array>
 #include <vector>

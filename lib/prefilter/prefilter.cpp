@@ -1,12 +1,12 @@
-#include <prefilter/bcc_dft.h>
-#include <prefilter/bcc_shear.h>
-#include <prefilter/kernel_spectrum.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/quasi_filter.h>
-#include <prefilter/recursive_bspline.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/progress.h>
+#include <bccvol/prefilter/bcc_dft.h>
+#include <bccvol/prefilter/bcc_shear.h>
+#include <bccvol/prefilter/kernel_spectrum.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/quasi_filter.h>
+#include <bccvol/prefilter/recursive_bspline.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/progress.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>

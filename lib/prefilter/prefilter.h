@@ -8,10 +8,10 @@
 // is the paper's filter over the stored array as it is (with --pad the wrap-around error lands
 // in the pad); Boundary::Mirror, for the cubic B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
 // the kernel's default is its registry trait).
-#include <util/progress.h>
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
-#include <prefilter/real_grid.h>
+#include <bccvol/util/progress.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/prefilter/real_grid.h>
 
 #include <array>
 #include <string>

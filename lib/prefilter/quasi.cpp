@@ -1,6 +1,6 @@
-#include <prefilter/quasi.h>
-#include <util/error.h>
-#include <util/progress.h>
+#include <bccvol/prefilter/quasi.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/progress.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

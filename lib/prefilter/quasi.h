@@ -4,10 +4,10 @@
 // Local (each coefficient reads its nearest neighbours; past the stored edge they are
 // clamped per coset, the rule reconstruction uses, docs/DESIGN.md §2), no wrap-around, no
 // division, in place: the extra memory is a few slices.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
-#include <prefilter/quasi_filter.h>
-#include <util/progress.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/prefilter/quasi_filter.h>
+#include <bccvol/util/progress.h>
 
 #include <array>
 #include <string>

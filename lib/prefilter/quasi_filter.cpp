@@ -1,5 +1,5 @@
-#include <prefilter/quasi_filter.h>
-#include <util/error.h>
+#include <bccvol/prefilter/quasi_filter.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdlib>

@@ -5,7 +5,7 @@
 // kernel: one row of the table in quasi_filter.cpp. Which kernels a filter serves is the
 // kernel's registry field `quasi_filters` (kernel.h); tests/test_quasi.cpp proves order 4
 // for every pairing the registry states.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <array>
 #include <string>

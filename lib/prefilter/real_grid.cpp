@@ -1,12 +1,12 @@
-#include <prefilter/real_grid.h>
-#include <util/fftw_threads.h>
-#include <util/progress.h>
+#include <bccvol/prefilter/real_grid.h>
+#include <bccvol/util/fftw_threads.h>
+#include <bccvol/util/progress.h>
 
 #include <fftw3.h>
-#include <io/atomic_file.h>
-#include <io/input_file.h>
-#include <util/echo.h>
-#include <util/error.h>
+#include <bccvol/io/atomic_file.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/util/echo.h>
+#include <bccvol/util/error.h>
 #include <sys/mman.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -4,7 +4,7 @@
 // second copy is ever held (docs/DESIGN.md §5). One template over the real type: double
 // (fftw_*) and float (fftwf_*, half the memory and bandwidth) share every line but the
 // FFTW calls.
-#include <kernels/kernel.h>
+#include <bccvol/kernels/kernel.h>
 
 #include <array>
 #include <complex>

@@ -1,5 +1,5 @@
-#include <prefilter/recursive_bspline.h>
-#include <util/error.h>
+#include <bccvol/prefilter/recursive_bspline.h>
+#include <bccvol/util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -3,7 +3,7 @@
 // boundaries: per axis a causal and an anti-causal first-order recursion with the pole
 // z = sqrt(3) - 2 and the gain 6, so that sum_k c_k beta3(j - k) = f_j with c extended by
 // whole-sample symmetry (c_{-k} = c_k, c_{n-1+k} = c_{n-1-k}). No FFT, no periodic seam.
-#include <prefilter/real_grid.h>
+#include <bccvol/prefilter/real_grid.h>
 
 namespace bcc {
 

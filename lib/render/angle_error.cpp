@@ -1,4 +1,4 @@
-#include <render/angle_error.h>
+#include <bccvol/render/angle_error.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
 #pragma once
 // The paper's error images (Figures 7-8): the angle between the reconstructed surface
 // normal and the analytic one at every pixel where the ray hit the iso-surface.
-#include <functions/function.h>
-#include <io/image_file.h>
-#include <render/angle_stats.h>
-#include <render/camera.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/render/angle_stats.h>
+#include <bccvol/render/camera.h>
 
 namespace bcc {
 

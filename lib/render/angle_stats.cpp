@@ -1,4 +1,4 @@
-#include <render/angle_stats.h>
+#include <bccvol/render/angle_stats.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include <render/brick_grid.h>
-#include <util/error.h>
+#include <bccvol/render/brick_grid.h>
+#include <bccvol/util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

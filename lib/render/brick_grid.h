@@ -13,9 +13,9 @@
 // coefficients within support_radius + 1/2 of the brick (clamped per coset to the stored
 // range, as every fetch is), widened by a float margin. The extra half lattice unit covers
 // sample positions that float arithmetic puts just outside the brick a ray is in.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
-#include <render/transfer_function.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/render/transfer_function.h>
 
 #include <array>
 #include <cstddef>

@@ -1,5 +1,5 @@
-#include <render/camera.h>
-#include <util/error.h>
+#include <bccvol/render/camera.h>
+#include <bccvol/util/error.h>
 
 #include <cmath>
 #include <sstream>

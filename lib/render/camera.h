@@ -1,7 +1,7 @@
 #pragma once
 // The camera of a scene: orbit (azimuth, elevation, distance around a target) or look-at,
 // a vertical field of view, and the ray through a pixel. Pixel (0,0) is the top-left.
-#include <lattice/lattice.h>
+#include <bccvol/lattice/lattice.h>
 
 namespace bcc {
 

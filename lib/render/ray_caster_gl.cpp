@@ -1,6 +1,6 @@
-#include <gl/program.h>
-#include <render/ray_caster_gl.h>
-#include <util/error.h>
+#include <bccvol/gl/program.h>
+#include <bccvol/render/ray_caster_gl.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <chrono>

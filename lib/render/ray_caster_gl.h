@@ -3,14 +3,14 @@
 // variant's GLSL (shaders/raycast_fragment.glsl after the kernel's file) into an RGBA32F
 // target, read back top row first. Needs a current context (create_context). Compiled into
 // bccvol_gl, like every *_gl.cpp under lib/render/.
-#include <gl/kernel_variant.h>
-#include <gl/objects.h>
-#include <gl/render_target.h>
-#include <gl/shader_library.h>
-#include <gl/volume_textures.h>
-#include <io/image_file.h>
-#include <render/brick_grid.h>
-#include <render/scene.h>
+#include <bccvol/gl/kernel_variant.h>
+#include <bccvol/gl/objects.h>
+#include <bccvol/gl/render_target.h>
+#include <bccvol/gl/shader_library.h>
+#include <bccvol/gl/volume_textures.h>
+#include <bccvol/io/image_file.h>
+#include <bccvol/render/brick_grid.h>
+#include <bccvol/render/scene.h>
 
 #include <array>
 #include <cstddef>

@@ -1,5 +1,5 @@
-#include <render/scene.h>
-#include <util/error.h>
+#include <bccvol/render/scene.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <cmath>

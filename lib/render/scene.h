@@ -11,9 +11,9 @@
 // about 70% of its steps along the same ray: its coset spacing is (2/0.7)^(1/3) = 1.42
 // CC spacings. The gradient step is in lattice units, the coordinates the kernels take
 // (CC index; BCC doubled grid).
-#include <lattice/volume.h>
-#include <render/camera.h>
-#include <render/transfer_function.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/render/camera.h>
+#include <bccvol/render/transfer_function.h>
 
 #include <array>
 #include <optional>

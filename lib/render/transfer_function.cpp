@@ -1,6 +1,6 @@
-#include <render/transfer_function.h>
-#include <io/input_file.h>
-#include <util/error.h>
+#include <bccvol/render/transfer_function.h>
+#include <bccvol/io/input_file.h>
+#include <bccvol/util/error.h>
 
 #include <algorithm>
 #include <cmath>

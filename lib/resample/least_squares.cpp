@@ -1,15 +1,15 @@
-#include <eval/reference_error.h>
-#include <functions/function.h>
-#include <prefilter/prefilter.h>
-#include <prefilter/real_grid.h>
-#include <prefilter/bcc_dft.h>
-#include <util/progress.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <resample/least_squares.h>
-#include <resample/least_squares_separable.h>
-#include <resample/nyquist_zone.h>
-#include <util/error.h>
+#include <bccvol/eval/reference_error.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/prefilter/real_grid.h>
+#include <bccvol/prefilter/bcc_dft.h>
+#include <bccvol/util/progress.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/resample/least_squares.h>
+#include <bccvol/resample/least_squares_separable.h>
+#include <bccvol/resample/nyquist_zone.h>
+#include <bccvol/util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

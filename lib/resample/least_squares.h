@@ -10,8 +10,8 @@
 // gives them, to 1e-12); its adjoint splats each point's residual onto those taps with those
 // weights, slab by slab in two colours, so the sums are race-free and do not depend on the
 // threads.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
 
 #include <array>
 #include <cstdint>

@@ -1,6 +1,6 @@
-#include <kernels/tensor_profile.h>
-#include <resample/least_squares_separable.h>
-#include <util/error.h>
+#include <bccvol/kernels/tensor_profile.h>
+#include <bccvol/resample/least_squares_separable.h>
+#include <bccvol/util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -10,8 +10,8 @@
 // them). With lambda = 0 the solution is pinv(A_a) applied along each axis (minimum norm where a
 // coefficient is unconstrained); with lambda > 0 it is (A^T A + lambda I)^-1 (A^T b + lambda
 // prior), exact through each 1-D Gram's eigendecomposition. The library writes nothing.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
 
 #include <array>
 #include <vector>

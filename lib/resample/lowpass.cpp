@@ -1,9 +1,9 @@
-#include <prefilter/bcc_dft.h>
-#include <resample/lowpass.h>
-#include <util/fftw_threads.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/progress.h>
+#include <bccvol/prefilter/bcc_dft.h>
+#include <bccvol/resample/lowpass.h>
+#include <bccvol/util/fftw_threads.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/progress.h>
 
 #include <fftw3.h>
 #include <tbb/blocked_range.h>

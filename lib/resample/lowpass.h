@@ -13,9 +13,9 @@
 //     axis, which maps each coset onto itself), built explicitly: one period of it, 2M-1
 //     samples per coset and axis for M stored, through the exact two-coset DFT
 //     (prefilter/bcc_dft.h). Exact too, but the working copy is 8 times the CC one.
-#include <util/progress.h>
-#include <lattice/volume.h>
-#include <resample/nyquist_zone.h>
+#include <bccvol/util/progress.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/resample/nyquist_zone.h>
 
 #include <cstdint>
 

@@ -1,4 +1,4 @@
-#include <resample/nyquist_zone.h>
+#include <bccvol/resample/nyquist_zone.h>
 
 #include <cmath>
 

@@ -7,7 +7,7 @@
 //   CC:  the cube |xi_a| h_a <= pi.
 //   BCC: the first Brillouin zone of the reciprocal FCC lattice, the rhombic dodecahedron
 //        |xi_a| h_a + |xi_b| h_b <= pi for every pair of axes a != b.
-#include <lattice/lattice.h>
+#include <bccvol/lattice/lattice.h>
 
 namespace bcc {
 

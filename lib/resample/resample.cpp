@@ -1,10 +1,10 @@
-#include <kernels/reconstructor.h>
-#include <resample/resample.h>
-#include <resample/separable.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
-#include <util/progress.h>
-#include <util/random.h>
+#include <bccvol/kernels/reconstructor.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/separable.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/progress.h>
+#include <bccvol/util/random.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -1,10 +1,10 @@
 #pragma once
 // function → lattice and lattice → lattice. Samples are taken at the target's world
 // positions, padding included (docs/DESIGN.md §2: --pad samples the source outside the box).
-#include <functions/function.h>
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
-#include <util/progress.h>
+#include <bccvol/functions/function.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/util/progress.h>
 
 namespace bcc {
 

@@ -1,10 +1,10 @@
-#include <io/volume_file.h>
-#include <kernels/coefficients.h>
-#include <prefilter/prefilter.h>
-#include <resample/lowpass.h>
-#include <resample/resample.h>
-#include <resample/resample_volume.h>
-#include <util/error.h>
+#include <bccvol/io/volume_file.h>
+#include <bccvol/kernels/coefficients.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/lowpass.h>
+#include <bccvol/resample/resample.h>
+#include <bccvol/resample/resample_volume.h>
+#include <bccvol/util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

@@ -6,9 +6,9 @@
 //   - prefilters samples for a kernel that does not interpolate (the library prefilter
 //     with the kernel's default epsilon over the clamped extension, as `bccvol prefilter`
 //     does by default), so that resampling onto the source's own lattice returns the source.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
-#include <util/progress.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/util/progress.h>
 
 #include <string>
 

@@ -1,6 +1,6 @@
-#include <kernels/tensor_profile.h>
-#include <resample/separable.h>
-#include <util/error.h>
+#include <bccvol/kernels/tensor_profile.h>
+#include <bccvol/resample/separable.h>
+#include <bccvol/util/error.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>

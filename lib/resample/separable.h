@@ -4,9 +4,9 @@
 // coset of a BCC target (a coset is itself a CC grid, offset by one doubled-grid step).
 // Per axis the taps, weights and clamp-to-edge are the kernel's 3-D pp-form evaluator's,
 // and the sums run in the same order in double precision, so both paths agree to rounding.
-#include <kernels/kernel.h>
-#include <lattice/volume.h>
-#include <util/progress.h>
+#include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/volume.h>
+#include <bccvol/util/progress.h>
 
 #include <cstdint>
 

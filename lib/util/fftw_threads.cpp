@@ -1,4 +1,4 @@
-#include <util/fftw_threads.h>
+#include <bccvol/util/fftw_threads.h>
 
 #include <fftw3.h>
 

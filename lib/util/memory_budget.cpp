@@ -1,5 +1,5 @@
-#include <util/memory_budget.h>
-#include <util/error.h>
+#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/error.h>
 
 #include <sys/resource.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include <util/progress.h>
+#include <bccvol/util/progress.h>
 
 namespace bcc {
 

@@ -3,9 +3,9 @@
 // header (nifti_input.h says how the input selects which).
 #include "nifti_input.h"
 
-#include <io/nifti.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/nifti.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const bool once = (bcc::set_memory_budget(std::uint64_t(256) << 20), true);

@@ -1,9 +1,9 @@
 // libFuzzer target (make fuzz): the NRRD header parser and data reader over arbitrary bytes.
 // Any bcc::Error is a refusal, as it should be; a crash, a leak, a hang or an allocation
 // beyond -rss_limit_mb is a bug.
-#include <io/nrrd.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/nrrd.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <cstddef>
 #include <cstdint>

@@ -1,10 +1,10 @@
 // libFuzzer target (make fuzz): the option parsers that take structured text: lattice sizes
 // (--size for cc and bcc), world boxes (--box), cameras (--lookat), --max-memory. The first
 // byte picks the parser, the rest is the option's value.
-#include <lattice/lattice.h>
-#include <render/camera.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/lattice/lattice.h>
+#include <bccvol/render/camera.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <cstddef>
 #include <cstdint>

@@ -1,8 +1,8 @@
 // libFuzzer target (make fuzz): the raw layout parser (--dims/--type/--spacing/--endian) and
 // the sample decoder. Input: four option values, one a line, then the file's bytes.
-#include <io/raw.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/raw.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <cstddef>
 #include <cstdint>

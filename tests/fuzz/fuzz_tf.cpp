@@ -1,6 +1,6 @@
 // libFuzzer target (make fuzz): the transfer-function parser (render --tf).
-#include <render/transfer_function.h>
-#include <util/error.h>
+#include <bccvol/render/transfer_function.h>
+#include <bccvol/util/error.h>
 
 #include <cstddef>
 #include <cstdint>

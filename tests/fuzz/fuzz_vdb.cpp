@@ -3,9 +3,9 @@
 // tree, the grid checks and the dense copy). Crashes inside OpenVDB itself are what the
 // guarded reader contains (docs/DESIGN.md §3); a reproducer of one goes to
 // tests/fuzz/regressions/vdb/, where test_vdb_guard.cpp checks the guard turns it into one line.
-#include <io/vdb_file.h>
-#include <util/error.h>
-#include <util/memory_budget.h>
+#include <bccvol/io/vdb_file.h>
+#include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 
 #include <cstddef>
 #include <cstdint>

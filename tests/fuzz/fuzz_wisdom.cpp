@@ -2,8 +2,8 @@
 // read by read_small_file, handed to FFTW's own parser with fftw(f)_import_wisdom_from_string.
 // The first byte picks the precision. A parse that succeeds then plans a small transform, so
 // that accepted wisdom is also used.
-#include <prefilter/real_grid.h>
-#include <util/error.h>
+#include <bccvol/prefilter/real_grid.h>
+#include <bccvol/util/error.h>
 
 #include <fftw3.h>
 
