@@ -150,6 +150,26 @@ void gather(Offsets<N, K>& table, const CosetView* cs, const Point3& p0, int key
     }
 }
 
+// The base points b whose whole stencil lies inside both cosets (inside()): every b[i] in
+// [lo_b, hi_b[i]], one unsigned comparison an axis; a volume too small for any whole
+// stencil takes the clamped path everywhere. Found once a block by the gathers and taps.
+struct WholeStencils {
+    int lo_b;
+    unsigned span[3];
+    bool none = false;
+    WholeStencils(const CosetView* cs, int st_lo, int st_hi) : lo_b(std::max(cs[0].lo, cs[1].lo) - st_lo) {
+        for (int i = 0; i < 3; ++i) {
+            const int hi_b = std::min(cs[0].hi[i], cs[1].hi[i]) - st_hi;
+            none |= hi_b < lo_b;
+            span[i] = unsigned(hi_b - lo_b);
+        }
+    }
+    bool inside(const Point3& b) const {
+        return !none && unsigned(b[0] - lo_b) <= span[0] && unsigned(b[1] - lo_b) <= span[1] &&
+               unsigned(b[2] - lo_b) <= span[2];
+    }
+};
+
 // gather() for the points of a block, into v[s * kBoxBlock + j]: the stride check, the
 // thread-local table and the bounds are found once a block; near an edge, the clamped path
 // of the scalar gather.
@@ -157,24 +177,14 @@ template <std::size_t N, int K, const Stencil<N, K>& st>
 void gather_block(Offsets<N, K>& table, const CosetView* cs, const int (*p0)[kBoxBlock], const int* key,
                   std::size_t n, float* v) {
     table.refresh(st, cs);
-    // b is inside both cosets (inside()) iff every b[i] is in [lo_b, hi_b[i]]: one unsigned
-    // comparison an axis.
-    // A volume too small for any whole stencil takes the clamped path everywhere.
-    const int lo_b = std::max(cs[0].lo, cs[1].lo) - st.lo;
-    unsigned span[3];
-    bool none_inside = false;
-    for (int i = 0; i < 3; ++i) {
-        const int hi_b = std::min(cs[0].hi[i], cs[1].hi[i]) - st.hi;
-        none_inside |= hi_b < lo_b;
-        span[i] = unsigned(hi_b - lo_b);
-    }
+    const WholeStencils whole(cs, st.lo, st.hi);
     const std::ptrdiff_t (*off)[2][N] = table.off;
     for (std::size_t j = 0; j < n; ++j) {
         const int pi = p0[0][j] & 1;
         const Point3 b{(p0[0][j] - pi) >> 1, (p0[1][j] - pi) >> 1, (p0[2][j] - pi) >> 1};
         const CosetView& even = cs[pi];
         const CosetView& odd = cs[pi ^ 1];
-        if (none_inside || unsigned(b[0] - lo_b) > span[0] || unsigned(b[1] - lo_b) > span[1] || unsigned(b[2] - lo_b) > span[2]) {
+        if (!whole.inside(b)) {
             float w[N];
             gather_clamped<N, K, st>(even, odd, b, st.d[key[j]][pi], w);
             for (std::size_t s = 0; s < N; ++s) v[s * kBoxBlock + j] = w[s];
@@ -203,21 +213,14 @@ void taps_block(Offsets<N, K>& table, const CosetView* cs, const int (*p0)[kBoxB
                 std::ptrdiff_t* tap) {
     table.refresh(st, cs);
     const std::ptrdiff_t base[2] = {0, std::ptrdiff_t(cs[0].n[0]) * cs[0].n[1] * cs[0].n[2]};
-    const int lo_b = std::max(cs[0].lo, cs[1].lo) - st.lo;
-    unsigned span[3];
-    bool none_inside = false;
-    for (int i = 0; i < 3; ++i) {
-        const int hi_b = std::min(cs[0].hi[i], cs[1].hi[i]) - st.hi;
-        none_inside |= hi_b < lo_b;
-        span[i] = unsigned(hi_b - lo_b);
-    }
+    const WholeStencils whole(cs, st.lo, st.hi);
     const auto origin = [&](const CosetView& cv, const Point3& b) {
         return (std::ptrdiff_t(b[2] - cv.lo) * cv.n[1] + (b[1] - cv.lo)) * cv.n[0] + (b[0] - cv.lo);
     };
     for (std::size_t j = 0; j < n; ++j) {
         const int pi = p0[0][j] & 1;
         const Point3 b{(p0[0][j] - pi) >> 1, (p0[1][j] - pi) >> 1, (p0[2][j] - pi) >> 1};
-        if (none_inside || unsigned(b[0] - lo_b) > span[0] || unsigned(b[1] - lo_b) > span[1] || unsigned(b[2] - lo_b) > span[2]) {
+        if (!whole.inside(b)) {
             const Point3* d = st.d[key[j]][pi];
             for (std::size_t s = 0; s < N; ++s) {
                 const int c = pi ^ int(s & 1);
