@@ -22,7 +22,7 @@ METRICS = [("l1_mean", "mu_1"), ("l1_std", "sqrt(sigma_1)"), ("l2_mean", "mu_2")
 NEW, PAPER = "Not in the paper", "In the paper (same run)"
 LS = "least-squares"
 FLOOR = "mu_2 floor (LS)"
-CONVERGED = 1e-5  # normal residual / |A^T b|; the solver's default tolerance is 1e-6
+CONVERGED = 1e-5  # normal residual / |A^T b|; table4b.sh fits to 1e-6 (resample's default stop is 1e-4)
 
 
 def expected_rows(registry, paper_kernels):

@@ -91,11 +91,13 @@ for pad in 0 4; do
     done
   done <<< "$quasi_rows"
   [ "$least_squares" = 1 ] || continue
+  # A floor is a converged fit: the library's tolerance (1e-6), not resample's default stop
+  # (1e-4, good enough for a conversion, not for the kernel's floor).
   for k in $all; do
     ls="$vols/t4b-ml-$k-ls-dense$dense-pad$pad.vdb"
     step "least squares for $k from ML sampled $dense times finer, then eval (pad $pad)"
     "$bccvol" resample --function ml --lattice "$(by_lattice $k cc bcc)" --size "$(by_lattice $k "$cc" "$bcc")" \
-      --pad $pad --filter least-squares --for $k --dense "$dense" --max-iterations "$ls_iterations" -q -o "$ls"
+      --pad $pad --filter least-squares --for $k --dense "$dense" --max-iterations "$ls_iterations" --tolerance 1e-6 -q -o "$ls"
     # The fit sets its own pad (the taps its region reaches): the row is the pad asked for.
     asked_pad=$pad run $k "$ls" "$("$bccvol" info "$ls" --json)" least-squares
   done
