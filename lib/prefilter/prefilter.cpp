@@ -54,6 +54,21 @@ int coefficient_reach(const Kernel& k) {
 
 int prefilter_extension(const Kernel& k) { return coefficient_reach(k) + 8; }
 
+namespace {
+
+// Zeroed storage for s carrying everything else v has (what it holds, provenance, world frame,
+// stored type): the extended and cropped copies are the same volume with other padding.
+Volume same_state(const Volume& v, const LatticeSpec& s) {
+    Volume out(s);
+    out.holds = v.holds;
+    out.meta = v.meta;
+    out.frame = v.frame;
+    out.stored = v.stored;
+    return out;
+}
+
+}  // namespace
+
 Volume extended(const Volume& src, int extra, Boundary how) {
     // Mirrored (an even extension: values the data hold, never beyond their range), not
     // reflected through the edge (2 f(e) - f(e + t), which continues a linear trend): on the CT
@@ -62,11 +77,7 @@ Volume extended(const Volume& src, int extra, Boundary how) {
     if (!extends_samples(how)) throw Error(std::string("extended: expected reflect or clamp, given ") + to_string(how));
     LatticeSpec s = src.spec;
     s.pad += extra;
-    Volume out(s);
-    out.holds = src.holds;
-    out.meta = src.meta;
-    out.frame = src.frame;
-    out.stored = src.stored;
+    Volume out = same_state(src, s);
     const auto d = s.stored_dims();
     const int p = s.pad;
     const bool mirror = how == Boundary::Reflect;
@@ -103,11 +114,7 @@ namespace {
 Volume cropped(const Volume& w, int pad) {
     LatticeSpec s = w.spec;
     s.pad = pad;
-    Volume out(s);
-    out.holds = w.holds;
-    out.meta = w.meta;
-    out.frame = w.frame;
-    out.stored = w.stored;
+    Volume out = same_state(w, s);
     const auto d = s.stored_dims();
     for (int c = 0; c < s.coset_count(); ++c)
         tbb::parallel_for(tbb::blocked_range<int>(-pad, d[2] - pad), [&](const tbb::blocked_range<int>& r) {
