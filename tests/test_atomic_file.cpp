@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstring>
@@ -81,7 +82,12 @@ int kill_while_writing(const TempDir& t, int sig) {
     while (!seen && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
         int status = 0;
         if (::waitpid(pid, &status, WNOHANG) == pid) FAIL("bccvol finished before its temporary file was seen");
-        seen = !temporaries(t).empty();
+        // Seen once it carries bccvol's mark (set just after mkstemp; a file system without
+        // user xattrs has none to wait for): a kill inside that window leaves a temporary the
+        // cleanup rightly does not claim, since nothing says it is bccvol's.
+        const auto tmp = temporaries(t);
+        char mark[16];
+        seen = !tmp.empty() && (::getxattr((t / tmp[0]).c_str(), "user.bccvol", mark, sizeof mark) > 0 || errno == ENOTSUP);
         if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
     REQUIRE(seen);
