@@ -93,30 +93,30 @@ TEST_CASE("a kernel with LIN fetches is non-negative everywhere on its support",
     int checked = 0;
     for (const Kernel& k : kernels()) {
         if (k.fetch_lin == 0) continue;
-        INFO(k.name);
-        ++checked;
-        const double r = k.support_radius;
-        std::uniform_real_distribution<double> u(-r, r);
-        double lowest = 0, top = 0;
-        for (int i = 0; i < 200000; ++i) {
-            const double v = k.value({u(rng), u(rng), u(rng)});
-            lowest = std::min(lowest, v);
-            top = std::max(top, v);
+        ++checked;  // outside the sections, so that every run counts the whole registry
+        DYNAMIC_SECTION(k.name) {
+            const double r = k.support_radius;
+            std::uniform_real_distribution<double> u(-r, r);
+            double lowest = 0, top = 0;
+            for (int i = 0; i < 200000; ++i) {
+                const double v = k.value({u(rng), u(rng), u(rng)});
+                lowest = std::min(lowest, v);
+                top = std::max(top, v);
+            }
+            const int n = int(8 * r);  // steps of 1/8: every knot plane is on this grid
+            for (int x = -n; x <= n; ++x)
+                for (int y = -n; y <= n; ++y)
+                    for (int z = -n; z <= n; ++z) lowest = std::min(lowest, k.value({x / 8.0, y / 8.0, z / 8.0}));
+            CHECK(top > 0);
+            CHECK(lowest >= -1e-12 * top);
         }
-        const int n = int(8 * r);  // steps of 1/8: every knot plane is on this grid
-        for (int x = -n; x <= n; ++x)
-            for (int y = -n; y <= n; ++y)
-                for (int z = -n; z <= n; ++z) lowest = std::min(lowest, k.value({x / 8.0, y / 8.0, z / 8.0}));
-        CHECK(top > 0);
-        CHECK(lowest >= -1e-12 * top);
     }
     CHECK(checked >= 3);
 }
 
 TEST_CASE("the default epsilon is nonzero exactly where the spectrum has a zero", "[kernels][traits][prefilter]") {
-    for (const Kernel& k : kernels()) {
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         if (k.interpolating) continue;
-        INFO(k.name);
         const std::array<int, 3> dims = k.lattice == LatticeKind::CC ? std::array<int, 3>{8, 8, 8}
                                                                      : std::array<int, 3>{4, 4, 4};
         PrefilterOptions none;
@@ -134,9 +134,8 @@ TEST_CASE("the default epsilon is nonzero exactly where the spectrum has a zero"
 TEST_CASE("the alternating trait is what the kernel makes of the coset-alternating pattern", "[kernels][traits]") {
     const LatticeSpec spec = parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 0);
     const Volume alt = coset_alternating(spec);
-    for (const Kernel& k : kernels()) {
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         if (k.lattice != LatticeKind::BCC) continue;
-        INFO(k.name);
         const Reconstructor rec(alt, k, Form::PP);
         std::mt19937 rng(31);
         double lo = 1e300, hi = -1e300;
@@ -156,31 +155,31 @@ TEST_CASE("a mirror-boundary kernel samples to the cubic B-spline the recursive 
     const double b[3] = {1.0 / 6, 2.0 / 3, 1.0 / 6};  // beta3 at -1, 0, 1
     int mirror = 0;
     for (const Kernel& k : kernels()) {
-        INFO(k.name);
-        if (!k.mirror_boundary) {
-            CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}), UsageError);
-            continue;
+        mirror += k.mirror_boundary;  // outside the sections, so that every run counts the whole registry
+        DYNAMIC_SECTION(k.name) {
+            if (!k.mirror_boundary) {
+                CHECK_THROWS_AS(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}), UsageError);
+                continue;
+            }
+            CHECK(k.lattice == LatticeKind::CC);
+            CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}));
+            double worst = 0;
+            for (int z = -2; z <= 2; ++z)
+                for (int y = -2; y <= 2; ++y)
+                    for (int x = -2; x <= 2; ++x) {
+                        const bool in = std::abs(x) <= 1 && std::abs(y) <= 1 && std::abs(z) <= 1;
+                        const double expect = in ? b[x + 1] * b[y + 1] * b[z + 1] : 0.0;
+                        worst = std::max(worst, std::fabs(k.value({double(x), double(y), double(z)}) - expect));
+                    }
+            CHECK(worst < 1e-15);
         }
-        ++mirror;
-        CHECK(k.lattice == LatticeKind::CC);
-        CHECK_NOTHROW(validate(k, PrefilterOptions{0, 0, Boundary::Mirror, nullptr}));
-        double worst = 0;
-        for (int z = -2; z <= 2; ++z)
-            for (int y = -2; y <= 2; ++y)
-                for (int x = -2; x <= 2; ++x) {
-                    const bool in = std::abs(x) <= 1 && std::abs(y) <= 1 && std::abs(z) <= 1;
-                    const double expect = in ? b[x + 1] * b[y + 1] * b[z + 1] : 0.0;
-                    worst = std::max(worst, std::fabs(k.value({double(x), double(y), double(z)}) - expect));
-                }
-        CHECK(worst < 1e-15);
     }
     CHECK(mirror >= 1);
 }
 
 TEST_CASE("the prefilter precision is single exactly where every Table 4 entry stays within 1e-5 of double",
           "[kernels][traits][prefilter][precision]") {
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         if (k.interpolating) {
             CHECK(k.prefilter_precision == Precision::Double);  // no prefilter: the neutral value
             continue;

@@ -42,8 +42,7 @@ TEST_CASE("every kernel's weighted support has the registry's point count", "[ke
 }
 
 TEST_CASE("partition of unity to 1e-12 at 1e5 random points, both forms", "[kernels]") {
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         Volume ones = test_volume(k, 2);
         for (int c = 0; c < ones.spec.coset_count(); ++c) std::fill(ones.coset[c].begin(), ones.coset[c].end(), 1.0f);
         const CosetView cs[2] = {ones.view(0), ones.view(ones.spec.coset_count() - 1)};
@@ -67,8 +66,7 @@ TEST_CASE("partition of unity to 1e-12 at 1e5 random points, both forms", "[kern
 }
 
 TEST_CASE("pp-form == B-form == direct convolution sum to 1e-12 (random data, clamped edges)", "[kernels]") {
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         const Volume v = test_volume(k, 3);
         const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
         std::mt19937 rng(13);
@@ -93,7 +91,7 @@ TEST_CASE("every kernel's block path == its scalar path to 1e-12, both forms (ed
     // beyond the data and far outside (clamped), cut into blocks of every length from 0 to
     // past two internal blocks, so that block tails and block boundaries are exercised.
     const std::size_t lengths[] = {0, 1, 2, 3, 5, 7, 31, 63, 64, 65, 127, 128, 129, 200, 1000};
-    for (const Kernel& k : kernels())
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name)
         for (int pad : {0, 2}) {
             const Volume v = k.lattice == LatticeKind::CC ? random_volume(LatticeKind::CC, "14", pad, 31)
                                                           : random_volume(LatticeKind::BCC, "7x7x14", pad, 31);
@@ -114,7 +112,7 @@ TEST_CASE("every kernel's block path == its scalar path to 1e-12, both forms (ed
                 z.push_back(p[2]);
             }
             for (Form f : {Form::PP, Form::B}) {
-                INFO(k.name << " pad " << pad << " form " << to_string(f));
+                INFO("pad " << pad << " form " << to_string(f));
                 const BlockEvaluator block = block_evaluator(k, f);
                 const EvalFn scalar = evaluator(k, f);
                 std::vector<double> out(x.size() + 1);
@@ -142,7 +140,7 @@ TEST_CASE("every kernel's block path == its scalar path to 1e-12, both forms (ed
             rec(w.data(), w.size(), out.data());
             double worst = 0;
             for (std::size_t j = 0; j < w.size(); ++j) worst = std::max(worst, std::fabs(out[j] - rec(w[j])));
-            INFO(k.name << " pad " << pad << " Reconstructor");
+            INFO("pad " << pad << " Reconstructor");
             CHECK(worst < 1e-12);
         }
 }
@@ -152,9 +150,9 @@ TEST_CASE("every kernel's taps (its transposed form) weigh the block evaluator's
     // sum_t weight c[tap] against the block path, at points inside, on lattice planes, just
     // beyond the data and far outside (the taps clamp as the fetches do), every block length
     // up to kTapBlock; the taps stay inside the stored array.
-    for (const Kernel& k : kernels())
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name)
         for (int pad : {0, 2}) {
-            INFO(k.name << " pad " << pad);
+            INFO("pad " << pad);
             const Volume v = k.lattice == LatticeKind::CC ? random_volume(LatticeKind::CC, "14", pad, 31)
                                                           : random_volume(LatticeKind::BCC, "7x7x14", pad, 31);
             const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
@@ -198,8 +196,7 @@ TEST_CASE("every kernel's taps (its transposed form) weigh the block evaluator's
 }
 
 TEST_CASE("interpolating kernels return the samples at lattice points", "[kernels]") {
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         const Volume v = test_volume(k, 4);
         const CosetView cs[2] = {v.view(0), v.view(v.spec.coset_count() - 1)};
         const auto d = v.spec.coset_dims();
@@ -231,8 +228,7 @@ TEST_CASE("interpolating kernels return the samples at lattice points", "[kernel
 TEST_CASE("kernels are symmetric under the 48 signed axis permutations", "[kernels]") {
     const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
     std::mt19937 rng(17);
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
         double worst = 0;
         for (int t = 0; t < 2000; ++t) {
@@ -251,9 +247,8 @@ TEST_CASE("kernels are symmetric under the 48 signed axis permutations", "[kerne
 
 TEST_CASE("linear kernels reproduce a linear function exactly", "[kernels]") {
     const Vec3 g{0.37, -0.61, 0.23};
-    for (const Kernel& k : kernels()) {
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         if (k.degree < 1) continue;  // nearest neighbour reproduces constants only
-        INFO(k.name);
         // Data = g . (lattice position); pad so that clamping never touches the support.
         Volume v(parse_lattice_size(k.lattice, k.lattice == LatticeKind::CC ? "10" : "5x5x10", Box{}, 4));
         fill(v, [&](const Vec3& p) { return g[0] * p[0] + g[1] * p[1] + g[2] * p[2]; });
@@ -304,9 +299,8 @@ TEST_CASE("kernels are C^k across their knot planes, k the registry's continuity
     // and far under the 1e-3 jump asked of order k + 1. The test checks that bound on every
     // probe rather than trusting it: the fits of degree m and m + 1 must agree.
     std::mt19937 rng(29);
-    for (const Kernel& k : kernels()) {
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         if (k.continuity < 0) continue;
-        INFO(k.name);
         const std::vector<KnotPlane> planes = knot_planes(k.knots);
         const int d = k.degree;
         const bool polynomial = polynomial_pieces(k);
