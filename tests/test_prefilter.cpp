@@ -167,8 +167,9 @@ TEST_CASE("the sheared BCC grid: its CC DFT is the BCC DFT, and the Volume path 
         const char* paper_size;
         int axis;  // the shear axis bcc_shear must pick: z first, then y, then x
     } cases[] = {{"4x4x8", 2}, {"3x6x12", 2}, {"4x8x4", 1}, {"6x3x4", 0}};
-    for (const Case& c : cases) {
-        INFO("BCC " << c.paper_size);
+    // One section per lattice and, in it, per kernel: sections of the same name under one
+    // parent would be one section, run for the first lattice only.
+    for (const Case& c : cases) DYNAMIC_SECTION("BCC " << c.paper_size) {
         const LatticeSpec spec = parse_lattice_size(LatticeKind::BCC, c.paper_size, Box{}, 0);
         const auto d = spec.stored_dims();
         const std::optional<BccShear> sh = bcc_shear(d);
@@ -208,31 +209,31 @@ TEST_CASE("the sheared BCC grid: its CC DFT is the BCC DFT, and the Volume path 
         // against the two-coset grid path in double.
         for (const Kernel& k : kernels()) {
             if (k.interpolating || k.lattice != LatticeKind::BCC) continue;
-            INFO(k.name);
-            PrefilterOptions o;
-            o.boundary = Boundary::Periodic;
-            o.epsilon = default_epsilon(k);
-            std::vector<RealGrid> g = copy_of(f);
-            prefilter(k, g, o);
-            for (Precision p : {Precision::Double, Precision::Single}) {
-                INFO(to_string(p));
-                o.precision = p;
-                Volume x = v;
-                prefilter(x, k, o);
-                double worst = 0, max_c = 0;
-                for_each_sample(LatticeKind::BCC, d, [&](int s, int i, int j, int kk, const std::array<int, 3>&) {
-                    worst = std::max(worst, std::fabs(double(x.at(s, i, j, kk)) - g[s](i, j, kk)));
-                    max_c = std::max(max_c, std::fabs(g[s](i, j, kk)));
-                });
-                CHECK(worst <= (p == Precision::Double ? 1e-6 : 1e-5) * max_c);
+            DYNAMIC_SECTION(k.name) {
+                PrefilterOptions o;
+                o.boundary = Boundary::Periodic;
+                o.epsilon = default_epsilon(k);
+                std::vector<RealGrid> g = copy_of(f);
+                prefilter(k, g, o);
+                for (Precision p : {Precision::Double, Precision::Single}) {
+                    INFO(to_string(p));
+                    o.precision = p;
+                    Volume x = v;
+                    prefilter(x, k, o);
+                    double worst = 0, max_c = 0;
+                    for_each_sample(LatticeKind::BCC, d, [&](int s, int i, int j, int kk, const std::array<int, 3>&) {
+                        worst = std::max(worst, std::fabs(double(x.at(s, i, j, kk)) - g[s](i, j, kk)));
+                        max_c = std::max(max_c, std::fabs(g[s](i, j, kk)));
+                    });
+                    CHECK(worst <= (p == Precision::Double ? 1e-6 : 1e-5) * max_c);
+                }
             }
         }
     }
 }
 
 TEST_CASE("G equals the brute-force DFT of the periodically wrapped kernel samples", "[prefilter]") {
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         // Small periods on purpose: the support wraps around more than once.
         const std::array<int, 3> period = k.lattice == LatticeKind::BCC ? std::array<int, 3>{8, 6, 10}
                                                                        : std::array<int, 3>{5, 4, 6};

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 using namespace bcc;
 using namespace bcc::test;
@@ -71,30 +72,32 @@ const double kUlps = 8;
 
 TEST_CASE("single-precision prefilter == double within 8 u times the condition number, every kernel",
           "[prefilter][precision]") {
+    // Odd and even dims: FFTW's half spectrum and the BCC Nyquist rows both ways.
+    const std::array<int, 3> dims[] = {{12, 10, 9}, {7, 8, 6}};
     int checked = 0;
     for (const Kernel& k : kernels()) {
         if (k.interpolating) continue;
-        INFO(k.name);
-        // Odd and even dims: FFTW's half spectrum and the BCC Nyquist rows both ways.
-        for (const std::array<int, 3> d : {std::array<int, 3>{12, 10, 9}, std::array<int, 3>{7, 8, 6}}) {
-            PrefilterOptions o;
-            o.boundary = Boundary::Periodic;
-            o.epsilon = default_epsilon(k);
-            const Difference r = single_vs_double(k, d, o);
-            INFO("dims " << d[0] << "x" << d[1] << "x" << d[2] << ": max rel " << r.max_rel << " = "
-                         << r.max_rel / (kU * r.condition) << " u x condition " << r.condition);
-            CHECK(r.max_rel > 0);  // the float path really ran in float
-            CHECK(r.max_rel < kUlps * kU * r.condition);
-            ++checked;
-        }
-        if (k.mirror_boundary) {
-            PrefilterOptions o;
-            o.boundary = Boundary::Periodic;
-            o.boundary = Boundary::Mirror;
-            const Difference r = single_vs_double(k, {12, 10, 9}, o);
-            INFO("mirror: max rel " << r.max_rel << ", condition " << r.condition);
-            // The recursions compute in double and store float: one rounding per pass.
-            CHECK(r.max_rel < kUlps * kU * r.condition);
+        checked += int(std::size(dims));  // outside the sections, so that every run counts the whole registry
+        DYNAMIC_SECTION(k.name) {
+            for (const std::array<int, 3> d : dims) {
+                PrefilterOptions o;
+                o.boundary = Boundary::Periodic;
+                o.epsilon = default_epsilon(k);
+                const Difference r = single_vs_double(k, d, o);
+                INFO("dims " << d[0] << "x" << d[1] << "x" << d[2] << ": max rel " << r.max_rel << " = "
+                             << r.max_rel / (kU * r.condition) << " u x condition " << r.condition);
+                CHECK(r.max_rel > 0);  // the float path really ran in float
+                CHECK(r.max_rel < kUlps * kU * r.condition);
+            }
+            if (k.mirror_boundary) {
+                PrefilterOptions o;
+                o.boundary = Boundary::Periodic;
+                o.boundary = Boundary::Mirror;
+                const Difference r = single_vs_double(k, {12, 10, 9}, o);
+                INFO("mirror: max rel " << r.max_rel << ", condition " << r.condition);
+                // The recursions compute in double and store float: one rounding per pass.
+                CHECK(r.max_rel < kUlps * kU * r.condition);
+            }
         }
     }
     CHECK(checked >= 10);
@@ -103,39 +106,40 @@ TEST_CASE("single-precision prefilter == double within 8 u times the condition n
 TEST_CASE("the Volume path prefilters in the precision asked for and records it", "[prefilter][precision]") {
     for (const Kernel& k : kernels()) {
         if (k.interpolating) continue;
-        INFO(k.name);
-        const LatticeSpec spec = parse_lattice_size(k.lattice, k.lattice == LatticeKind::BCC ? "8x7x12" : "11", Box{}, 1);
-        const Volume f = resample_function(find_function("ml"), spec);
-        Volume vd = f, vs = f;
-        PrefilterOptions o;
-        o.boundary = Boundary::Periodic;
-        o.epsilon = default_epsilon(k);
-        const SpectrumStats sd = prefilter(vd, k, o);
-        o.precision = Precision::Single;
-        prefilter(vs, k, o);
-        CHECK(holds_keys(vd.holds).at("bccvol:prefilter_precision") == "double");
-        CHECK(holds_keys(vs.holds).at("bccvol:prefilter_precision") == "single");
-        // Everything else recorded is the same: the precision changes the arithmetic only.
-        std::map<std::string, std::string> rest = holds_keys(vs.holds);
-        rest["bccvol:prefilter_precision"] = "double";
-        CHECK(rest == holds_keys(vd.holds));
-        CHECK(vs.meta == vd.meta);
-        // The Volume path transforms the volume's own arrays (out of place); the core, padded
-        // copies (in place): FFTW may order the arithmetic differently, nothing more.
-        std::vector<RealGridF> g = load_cosets<float>(f);
-        prefilter(k, g, o);
-        Volume core = f;
-        store_cosets(g, core);
-        double diff = 0, core_diff = 0, peak = 0;
-        for (int c = 0; c < spec.coset_count(); ++c)
-            for (std::size_t i = 0; i < vs.coset[c].size(); ++i) {
-                diff = std::max(diff, double(std::fabs(vs.coset[c][i] - vd.coset[c][i])));
-                core_diff = std::max(core_diff, double(std::fabs(vs.coset[c][i] - core.coset[c][i])));
-                peak = std::max(peak, double(std::fabs(vd.coset[c][i])));
-            }
-        CHECK(diff > 0);
-        CHECK(diff < kUlps * kU * sd.condition * peak);
-        CHECK(core_diff < kUlps * kU * sd.condition * peak);
+        DYNAMIC_SECTION(k.name) {
+            const LatticeSpec spec = parse_lattice_size(k.lattice, k.lattice == LatticeKind::BCC ? "8x7x12" : "11", Box{}, 1);
+            const Volume f = resample_function(find_function("ml"), spec);
+            Volume vd = f, vs = f;
+            PrefilterOptions o;
+            o.boundary = Boundary::Periodic;
+            o.epsilon = default_epsilon(k);
+            const SpectrumStats sd = prefilter(vd, k, o);
+            o.precision = Precision::Single;
+            prefilter(vs, k, o);
+            CHECK(holds_keys(vd.holds).at("bccvol:prefilter_precision") == "double");
+            CHECK(holds_keys(vs.holds).at("bccvol:prefilter_precision") == "single");
+            // Everything else recorded is the same: the precision changes the arithmetic only.
+            std::map<std::string, std::string> rest = holds_keys(vs.holds);
+            rest["bccvol:prefilter_precision"] = "double";
+            CHECK(rest == holds_keys(vd.holds));
+            CHECK(vs.meta == vd.meta);
+            // The Volume path transforms the volume's own arrays (out of place); the core, padded
+            // copies (in place): FFTW may order the arithmetic differently, nothing more.
+            std::vector<RealGridF> g = load_cosets<float>(f);
+            prefilter(k, g, o);
+            Volume core = f;
+            store_cosets(g, core);
+            double diff = 0, core_diff = 0, peak = 0;
+            for (int c = 0; c < spec.coset_count(); ++c)
+                for (std::size_t i = 0; i < vs.coset[c].size(); ++i) {
+                    diff = std::max(diff, double(std::fabs(vs.coset[c][i] - vd.coset[c][i])));
+                    core_diff = std::max(core_diff, double(std::fabs(vs.coset[c][i] - core.coset[c][i])));
+                    peak = std::max(peak, double(std::fabs(vd.coset[c][i])));
+                }
+            CHECK(diff > 0);
+            CHECK(diff < kUlps * kU * sd.condition * peak);
+            CHECK(core_diff < kUlps * kU * sd.condition * peak);
+        }
     }
     CHECK(prefilter_bytes_per_sample(Precision::Single) < prefilter_bytes_per_sample(Precision::Double));
 }

@@ -215,8 +215,7 @@ TEST_CASE("quasi filters: taps as specified, sum 1, symmetric, second moment -(2
 }
 
 TEST_CASE("registry: the quasi filters a row names exist, on its lattice, and the quintic defaults to n8", "[quasi][traits]") {
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         const auto fs = quasi_filters_of(k);  // throws for a name the table lacks
         for (const QuasiFilter* f : fs) CHECK(f->lattice == k.lattice);
         if (!fs.empty()) CHECK(!k.interpolating);  // an interpolating kernel needs no prefilter at all
@@ -237,9 +236,9 @@ TEST_CASE("order 4: every kernel with a quasi filter reproduces all cubics after
     const LatticeSpec spec = parse_lattice_size(LatticeKind::BCC, "16x16x32", Box{}, 0);
     const double centre = 15.5, scale = 8.0;
     auto x_of = [&](const Vec3& p) { return Vec3{(p[0] - centre) / scale, (p[1] - centre) / scale, (p[2] - centre) / scale}; };
-    for (const Kernel* k : kernels_with_quasi()) {
+    for (const Kernel* k : kernels_with_quasi()) DYNAMIC_SECTION(k->name) {
         for (const QuasiFilter* f : quasi_filters_of(*k)) {
-            INFO(k->name << " with " << f->name);
+            INFO("with " << f->name);
             // Away from the edges: no clamped sample reaches a point through kernel and filter.
             const auto pts = interior_points(spec, k->support_radius + linf_reach(*f) + 1, 60, 5);
             double worst_cubic = 0, worst_quartic = 0, x4 = 0;
@@ -321,9 +320,9 @@ TEST_CASE("quasi filter at the edge: neighbours past it are clamped per coset", 
 
 TEST_CASE("quasi filter with --pad: the clamped edge stays in the pad", "[quasi]") {
     const Function& ml = find_function("ml");
-    for (const Kernel* k : kernels_with_quasi())
+    for (const Kernel* k : kernels_with_quasi()) DYNAMIC_SECTION(k->name)
         for (const QuasiFilter* f : quasi_filters_of(*k)) {
-            INFO(k->name << " with " << f->name);
+            INFO("with " << f->name);
             // A filtered coefficient reads `reach` coset indices around it, and reconstruction
             // inside the box reads coefficients up to support/2 + 1 indices outside it.
             const int reach = (linf_reach(*f) + 1) / 2, outside = int(k->support_radius) / 2 + 1;
@@ -391,8 +390,7 @@ TEST_CASE("quasi filter: white noise comes out amplified by sqrt(sum of squared 
 TEST_CASE("quasi refusals: kernels without a filter, filters a kernel lacks, FFT options", "[quasi]") {
     const std::string have = quasi_kernel_names();
     REQUIRE(!have.empty());
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         PrefilterOptions o;
         o.method = Method::Quasi;
         Volume v = random_volume(k.lattice, k.lattice == LatticeKind::BCC ? "4x4x8" : "4", 0, 1);
@@ -427,8 +425,7 @@ TEST_CASE("quasi refusals: kernels without a filter, filters a kernel lacks, FFT
 }
 
 TEST_CASE("quasi metadata: the kernel and the method, the FFT entries go, and eval's rule accepts them", "[quasi]") {
-    for (const Kernel* k : kernels_with_quasi()) {
-        INFO(k->name);
+    for (const Kernel* k : kernels_with_quasi()) DYNAMIC_SECTION(k->name) {
         Volume v = random_volume(LatticeKind::BCC, "6x6x12", 1, 2);
         v.meta["bccvol:source"] = "function:ml";
         PrefilterOptions fft;  // FFT first (a --force'd input holds its entries)
@@ -446,8 +443,10 @@ TEST_CASE("quasi metadata: the kernel and the method, the FFT entries go, and ev
         // The coefficient rule (eval, render): the kernel's own coefficients, whatever the method.
         CHECK_NOTHROW(check_coefficients(v, *k, "q.vdb", false));
         for (const Kernel& other : kernels())
-            if (&other != k && other.lattice == k->lattice)
+            if (&other != k && other.lattice == k->lattice) {
+                INFO("evaluated as " << other.name);
                 CHECK_THROWS_AS(check_coefficients(v, other, "q.vdb", false), Error);
+            }
         // And the file keeps it.
         TempDir t;
         write_vdb(v, t / "q.vdb");
