@@ -635,38 +635,40 @@ TEST_CASE("box splines: every knot family the registry names is one, and no othe
     int box_splines = 0;
     for (const Kernel& k : kernels()) {
         if (k.family != Family::BoxSpline) continue;
-        ++box_splines;
-        for (unsigned family : {unsigned(kAxisKnots), unsigned(kDiagonalKnots)}) {
-            INFO(k.name << ", " << knots_string(family) << " planes");
-            const std::vector<test::KnotPlane> planes = test::knot_planes(family);
-            const double h = 0.02;  // rounding in the 5th derivative stays far below 1e-4
-            std::mt19937 rng(79);
-            std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
-            double worst_low = 0, largest_jump = 0;
-            int probed = 0;
-            for (int t = 0; t < 20000 && probed < 400; ++t) {
-                const test::KnotPlane& kp = planes[t % planes.size()];
-                const Vec3 x0 = test::onto_nearest_plane(kp, {u(rng), u(rng), u(rng)});
-                // Clear of every other plane of both families, so each side is one piece.
-                const test::KnotPlane* own = nullptr;
-                for (const test::KnotPlane& a : all)
-                    if (a.normal == kp.normal) own = &a;
-                if (test::distance_to_other_planes(all, x0, *own) < (k.degree + 1.5) * h) continue;
-                const auto right = test::derivatives_along(k.value, x0, kp.normal, h, k.degree);
-                const auto left = test::derivatives_along(k.value, x0, kp.normal, -h, k.degree);
-                if (k.value(x0) == 0 && right[1] == 0 && left[1] == 0) continue;  // outside the support
-                ++probed;
-                for (int j = 0; j <= k.degree; ++j)
-                    (j <= k.continuity ? worst_low : largest_jump) =
-                        std::max(j <= k.continuity ? worst_low : largest_jump, std::fabs(right[j] - left[j]));
+        ++box_splines;  // outside the sections, so that every run counts the whole registry
+        DYNAMIC_SECTION(k.name) {
+            for (unsigned family : {unsigned(kAxisKnots), unsigned(kDiagonalKnots)}) {
+                INFO(knots_string(family) << " planes");
+                const std::vector<test::KnotPlane> planes = test::knot_planes(family);
+                const double h = 0.02;  // rounding in the 5th derivative stays far below 1e-4
+                std::mt19937 rng(79);
+                std::uniform_real_distribution<double> u(-k.support_radius, k.support_radius);
+                double worst_low = 0, largest_jump = 0;
+                int probed = 0;
+                for (int t = 0; t < 20000 && probed < 400; ++t) {
+                    const test::KnotPlane& kp = planes[t % planes.size()];
+                    const Vec3 x0 = test::onto_nearest_plane(kp, {u(rng), u(rng), u(rng)});
+                    // Clear of every other plane of both families, so each side is one piece.
+                    const test::KnotPlane* own = nullptr;
+                    for (const test::KnotPlane& a : all)
+                        if (a.normal == kp.normal) own = &a;
+                    if (test::distance_to_other_planes(all, x0, *own) < (k.degree + 1.5) * h) continue;
+                    const auto right = test::derivatives_along(k.value, x0, kp.normal, h, k.degree);
+                    const auto left = test::derivatives_along(k.value, x0, kp.normal, -h, k.degree);
+                    if (k.value(x0) == 0 && right[1] == 0 && left[1] == 0) continue;  // outside the support
+                    ++probed;
+                    for (int j = 0; j <= k.degree; ++j)
+                        (j <= k.continuity ? worst_low : largest_jump) =
+                            std::max(j <= k.continuity ? worst_low : largest_jump, std::fabs(right[j] - left[j]));
+                }
+                CAPTURE(largest_jump);
+                CHECK(probed >= 100);
+                CHECK(worst_low < 1e-6);
+                if (k.knots & family)
+                    CHECK(largest_jump > 1e-2);
+                else
+                    CHECK(largest_jump < 1e-4);
             }
-            CAPTURE(largest_jump);
-            CHECK(probed >= 100);
-            CHECK(worst_low < 1e-6);
-            if (k.knots & family)
-                CHECK(largest_jump > 1e-2);
-            else
-                CHECK(largest_jump < 1e-4);
         }
     }
     CHECK(box_splines >= 3);

@@ -185,8 +185,8 @@ TEST_CASE("least squares separable: an interpolating kernel onto the scan's own 
     int tried = 0;
     for (const Kernel* k : tensor_kernels()) {
         if (!k->interpolating) continue;
-        ++tried;
-        INFO(k->name);
+        ++tried;  // outside the sections, so that every run counts the whole registry
+        DYNAMIC_SECTION(k->name)
         for (int pad : {0, 2}) {
             const Volume scan = random_volume(cc({9, 8, 7}, pad, kBox), 3);
             LatticeSpec target = scan.spec;
@@ -289,8 +289,7 @@ TEST_CASE("least squares separable: applies to cc samples, a cc target and a ten
     const Volume scan = random_volume(cc({6, 6, 6}, 0), 1);
     const LatticeSpec target = cc({4, 4, 4}, 0);
     LatticeSpec bcc_target = parse_lattice_size(LatticeKind::BCC, "3x3x4", Box{}, 0);
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         const bool tensor = k.tensor != nullptr;
         CHECK(separable_least_squares_applies(scan, k, target, false) == tensor);
         CHECK_FALSE(separable_least_squares_applies(scan, k, target, true));

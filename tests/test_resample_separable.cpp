@@ -148,8 +148,7 @@ TEST_CASE("separable resampling: a realistic size, threaded over many slabs", "[
 TEST_CASE("separable resampling is chosen by the kernel's data, for CC sources only", "[resample][separable]") {
     const Volume cc = random_cc({6, 6, 6}, Box{}, 0, 9);
     Volume bcc(spec(LatticeKind::BCC, {5, 5, 10}, Box{}, 0));
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         // Exactly the CC tensor-product kernels carry a profile.
         const bool tensor = std::find_if(std::begin(tensor_kernels), std::end(tensor_kernels), [&](const char* n) {
                                 return std::string(n) == k.name;
@@ -178,8 +177,7 @@ TEST_CASE("a tensor profile's taps and weights are the kernel itself", "[resampl
     // has weight.
     std::mt19937 rng(10);
     std::uniform_real_distribution<double> u(-3.0, 3.0);
-    for (const char* name : tensor_kernels) {
-        INFO(name);
+    for (const char* name : tensor_kernels) DYNAMIC_SECTION(name) {
         const Kernel& k = find_kernel(name);
         REQUIRE(k.tensor != nullptr);
         const TensorProfile& p = *k.tensor;
