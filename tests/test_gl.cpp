@@ -163,8 +163,7 @@ TEST_CASE("gl: backend and fetch names, and variants that do not exist are usage
 
 TEST_CASE("gl: every kernel file is embedded and named as the registry says", "[gl]") {
     const std::vector<std::string> names = ShaderLibrary::embedded_names();
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         CHECK(std::count(names.begin(), names.end(), kernel_shader_file(k)) == 1);
         CHECK(ShaderLibrary().text(kernel_shader_file(k)).find("float " + std::string(k.glsl) + "(vec3 p)") !=
               std::string::npos);
@@ -186,9 +185,11 @@ TEST_CASE("gl: compiler messages are mapped to file and line in Mesa, NVIDIA and
 // At 1e4 random points, against the CPU at the same float coordinates (tolerance above).
 TEST_CASE("gl: GLSL equals the CPU double evaluator for every kernel and variant", "[gl]") {
     const ShaderLibrary lib;
-    for (GlBackend b : kBackends)
+    // One section per backend and, in it, per kernel (the kernels' sections under one
+    // parent for both backends would be one section, run on the first backend only).
+    for (GlBackend b : kBackends) DYNAMIC_SECTION("--gl " << to_string(b))
         with_context(b, [&](const GlInfo& info) {
-            for (const Kernel& k : kernels())
+            for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name)
                 for (int pad : {0, 2}) {
                     const Volume v = test_volume(k, pad, 11 + pad);
                     const auto pts = random_lattice_points(v.spec, 10000, 5 + pad);

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <random>
 
 using namespace bcc;
@@ -155,8 +156,7 @@ TEST_CASE("skip: every registry kernel is nonnegative, zero beyond its support r
     // So sum |weights| = sum weights = 1: a reconstruction is a convex combination of the
     // coefficients within the support radius, the bound build_brick_grid relies on.
     std::mt19937 rng(5);
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         const double r = k.support_radius;
         std::uniform_real_distribution<double> in(-r, r), unit(0, 1), beyond(0, 2);
         double most_negative = 0, largest_outside = 0, worst_abs_sum = 0;
@@ -189,8 +189,7 @@ TEST_CASE("skip: a brick's bounds hold every reconstruction inside it, spikes ju
     // brick next to a spike holds only zeros, so without the dilation by the support its
     // bound is [0, 0] while the reconstruction near its face is not 0.
     std::mt19937 rng(9);
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         Volume v = k.lattice == LatticeKind::CC ? Volume(parse_lattice_size(LatticeKind::CC, "19x17x15", Box{}, 1))
                                                 : Volume(parse_lattice_size(LatticeKind::BCC, "9x8x16", Box{}, 1));
         for (int c = 0; c < v.spec.coset_count(); ++c)
@@ -309,9 +308,12 @@ TEST_CASE("skip: the skip radius is the L-inf distance to the nearest brick of a
 }
 
 TEST_CASE("render gl: skipping changes no image, on ML, a CT-like volume and spikes, for every kernel", "[gl][render][skip]") {
+    // Each kernel is a section, so each run renders one kernel; the share of renders that
+    // skipped something is a property of the registry, so the counts outlive the runs.
+    static std::map<std::string, std::pair<int, int>> counts;  // kernel -> renders, skipped
     with_context(GlBackend::Auto, [&](const GlInfo&) {
-        int renders = 0, skipped = 0;
-        for (const Kernel& k : kernels()) {
+        for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
+            int renders = 0, skipped = 0;
             struct Case {
                 const char* name;
                 Volume v;
@@ -345,9 +347,14 @@ TEST_CASE("render gl: skipping changes no image, on ML, a CT-like volume and spi
                     CHECK(d.colour <= 1.0 / 255);
                 }
             }
+            counts[k.name] = {renders, skipped};
         }
-        // Not a vacuous comparison: most renders skipped something.
-        CHECK(skipped * 4 > renders * 3);
+        // Not a vacuous comparison: most renders skipped something (once every kernel ran).
+        if (counts.size() == kernels().size()) {
+            int renders = 0, skipped = 0;
+            for (const auto& [name, c] : counts) renders += c.first, skipped += c.second;
+            CHECK(skipped * 4 > renders * 3);
+        }
     });
 }
 
@@ -356,9 +363,11 @@ TEST_CASE("render gl: skipping changes no image with a transfer function, and it
     // Clear air and tissue, a soft shell at the bone's surface, opaque bone.
     std::ofstream(t / "bone.tf") << "-1000 0 0 0 0\n150 0 0 0 0\n300 1 0.9 0.8 0.05\n700 1 1 1 0.6\n";
     const TransferFunction tf = read_transfer_function(t / "bone.tf");
+    // As above: per kernel sections, and the registry-wide sums kept across the runs.
+    static std::map<std::string, std::pair<double, double>> counts;  // kernel -> skipped, plain reconstructions
     with_context(GlBackend::Auto, [&](const GlInfo&) {
-        double skipped = 0, plain = 0;
-        for (const Kernel& k : kernels()) {
+        for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
+            double skipped = 0, plain = 0;
             const Volume v = coefficients_for(ct_like_volume(k), k);
             Scene s;
             s.width = s.height = 40;
@@ -391,9 +400,14 @@ TEST_CASE("render gl: skipping changes no image with a transfer function, and it
                 // Per reconstruction the fetches are the kernel's own (Table 1), skipped or not.
                 CHECK(p.skip_count.max == p.plain_count.max);
             }
+            counts[k.name] = {skipped, plain};
         }
         // Most of the volume is air or tissue: over the registry, well under half of them.
-        CHECK(skipped < 0.5 * plain);
+        if (counts.size() == kernels().size()) {
+            double skipped = 0, plain = 0;
+            for (const auto& [name, c] : counts) skipped += c.first, plain += c.second;
+            CHECK(skipped < 0.5 * plain);
+        }
     });
 }
 
