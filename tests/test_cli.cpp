@@ -164,7 +164,9 @@ TEST_CASE("cli: plan names the cheapest candidates and says how it decided", "[c
     CHECK(lines(r.out) == bcc::test::plan_candidate_count(false));  // one JSON line per candidate
     CHECK_THAT(r.out, Catch::Contains("\"fewest_samples\": true") && Catch::Contains("\"ns_per_eval\""));
     // Each candidate says how its coefficients were made; a kernel with a quasi filter has a
-    // quasi-interpolated one, named by the method string its file would carry.
+    // quasi-interpolated one, named by the method string its file would carry. A loop, not
+    // a section per kernel: each CHECK names its kernel and goes on, and sections would run
+    // plan once per kernel.
     for (const Kernel& k : kernels())
         if (*k.quasi_filters)
             CHECK_THAT(r.out, Catch::Contains("{\"kernel\": \"" + std::string(k.name) + "\", \"prefiltered\": false, "

@@ -153,7 +153,7 @@ TEST_CASE("cli: eval --profile adds a table and a JSON list", "[eval]") {
 
 TEST_CASE("cli: eval --at prints the reconstruction at the given points", "[eval]") {
     Folder t;
-    // pad 1: bcc-linear reproduces the ramp exactly everywhere in the box (see test_eval.cpp).
+    // pad 1: bcc-linear reproduces the ramp exactly everywhere in the box (see test_error_stats.cpp).
     REQUIRE(sh("resample --function ramp --lattice bcc --size 8x8x16 --pad 1 -q -o " + t / "r.vdb").code == 0);
     std::ofstream(t / "p.txt") << "# x y z\n0 0 0\n\n 0.5 -0.25 0.125  # a comment\n-1 1 -1\n";
     Shell r = sh("eval " + t / "r.vdb --kernel bcc-linear --at " + t / "p.txt");

@@ -22,6 +22,7 @@ using namespace bcc;
 using namespace bcc::test;
 
 TEST_CASE("registry rows are complete and consistent", "[kernels][traits]") {
+    // Unique names are a property of the whole registry: one loop, not a section per row.
     std::set<std::string> names;
     for (const Kernel& k : kernels()) {
         REQUIRE(k.name != nullptr);

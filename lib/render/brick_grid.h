@@ -6,7 +6,7 @@
 //
 // The bound. A reconstruction is f(p) = sum_k c_k K(p - k) over the lattice points k with
 // |p - k|_inf < support_radius (the registry's field). Every kernel of the registry is
-// nonnegative and a partition of unity (tests/test_skip_gl.cpp checks both over the registry),
+// nonnegative and a partition of unity (tests/test_brick_grid.cpp checks both over the registry),
 // so f(p) is a convex combination of those c_k and lies in [min c_k, max c_k] over them,
 // whatever the coefficients are (prefiltered ones overshoot the data, and the bound still
 // holds: it is on the coefficients). A brick's bound is therefore the range of the stored

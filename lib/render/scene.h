@@ -55,7 +55,7 @@ double min_step_voxels(const LatticeSpec& spec);
 void check_step(const LatticeSpec& spec, double step);
 
 // Smallest and largest stored value (coefficients, padding included). Every kernel here has
-// non-negative weights that sum to one (tests/test_skip_gl.cpp checks it over the registry),
+// non-negative weights that sum to one (tests/test_brick_grid.cpp checks it over the registry),
 // so a reconstruction never leaves this range and an iso-value outside it has no surface.
 std::array<double, 2> value_range(const Volume& v);
 

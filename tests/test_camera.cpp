@@ -1,4 +1,3 @@
-#include <bccvol/render/angle_stats.h>
 #include <bccvol/render/camera.h>
 #include <bccvol/util/error.h>
 
@@ -34,16 +33,4 @@ TEST_CASE("camera options are validated", "[render]") {
     CHECK_THROWS_WITH(parse_lookat("0,0,0,0,0,0", 30), Catch::Contains("eye != target"));
     const Camera c = parse_lookat("3,0,0,0,0,0,0,1,0", 40);
     CHECK(camera_frame(c).up[1] == Approx(1));
-}
-
-TEST_CASE("angle statistics over hit pixels only", "[render]") {
-    std::vector<float> angle = {1, 2, 3, 4, 100, 50};
-    std::vector<float> hit = {1, 1, 1, 1, 0, 1};
-    const AngleStats s = angle_stats(angle, hit);
-    CHECK(s.hits == 5);
-    CHECK(s.mean == Approx(12.0));
-    CHECK(s.median == Approx(3.0));
-    CHECK(s.p95 == Approx(50.0));
-    CHECK(s.max == Approx(50.0));
-    CHECK(angle_stats({}, {}).hits == 0);
 }
