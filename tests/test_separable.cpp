@@ -54,11 +54,13 @@ double relative_difference(const Volume& separable, const Volume& general, const
     return diff / (double(*hi) - *lo);
 }
 
+// One section per kernel and call: a REQUIRE stops that kernel on that target only. The
+// section names the call, since same-named sections would run for the first call only.
 void require_same_as_general(const Volume& src, const LatticeSpec& target) {
-    for (const char* name : tensor_kernels) {
-        INFO("kernel " << name << ", source " << src.spec.size_string() << " pad " << src.spec.pad << ", target "
-                       << to_string(target.kind) << " " << target.size_string() << " pad " << target.pad << " box "
-                       << target.box.to_string());
+    for (const char* name : tensor_kernels)
+        DYNAMIC_SECTION("kernel " << name << ", source " << src.spec.size_string() << " pad " << src.spec.pad
+                                  << ", target " << to_string(target.kind) << " " << target.size_string() << " pad "
+                                  << target.pad << " box " << target.box.to_string()) {
         const Kernel& k = find_kernel(name);
         REQUIRE(separable_applies(src, k));
         const std::uint64_t before = separable_resample_count();
