@@ -54,11 +54,13 @@ double relative_difference(const Volume& separable, const Volume& general, const
     return diff / (double(*hi) - *lo);
 }
 
+// One section per kernel and call: a REQUIRE stops that kernel on that target only. The
+// section names the call, since same-named sections would run for the first call only.
 void require_same_as_general(const Volume& src, const LatticeSpec& target) {
-    for (const char* name : tensor_kernels) {
-        INFO("kernel " << name << ", source " << src.spec.size_string() << " pad " << src.spec.pad << ", target "
-                       << to_string(target.kind) << " " << target.size_string() << " pad " << target.pad << " box "
-                       << target.box.to_string());
+    for (const char* name : tensor_kernels)
+        DYNAMIC_SECTION("kernel " << name << ", source " << src.spec.size_string() << " pad " << src.spec.pad
+                                  << ", target " << to_string(target.kind) << " " << target.size_string() << " pad "
+                                  << target.pad << " box " << target.box.to_string()) {
         const Kernel& k = find_kernel(name);
         REQUIRE(separable_applies(src, k));
         const std::uint64_t before = separable_resample_count();
@@ -148,8 +150,7 @@ TEST_CASE("separable resampling: a realistic size, threaded over many slabs", "[
 TEST_CASE("separable resampling is chosen by the kernel's data, for CC sources only", "[resample][separable]") {
     const Volume cc = random_cc({6, 6, 6}, Box{}, 0, 9);
     Volume bcc(spec(LatticeKind::BCC, {5, 5, 10}, Box{}, 0));
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         // Exactly the CC tensor-product kernels carry a profile.
         const bool tensor = std::find_if(std::begin(tensor_kernels), std::end(tensor_kernels), [&](const char* n) {
                                 return std::string(n) == k.name;
@@ -178,8 +179,7 @@ TEST_CASE("a tensor profile's taps and weights are the kernel itself", "[resampl
     // has weight.
     std::mt19937 rng(10);
     std::uniform_real_distribution<double> u(-3.0, 3.0);
-    for (const char* name : tensor_kernels) {
-        INFO(name);
+    for (const char* name : tensor_kernels) DYNAMIC_SECTION(name) {
         const Kernel& k = find_kernel(name);
         REQUIRE(k.tensor != nullptr);
         const TensorProfile& p = *k.tensor;
