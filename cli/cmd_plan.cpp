@@ -9,10 +9,10 @@
 #include "report.h"
 
 #include <bccvol/eval/plan.h>
+#include <bccvol/eval/plan_frames.h>
+#include <bccvol/gl/frame_timer_gl.h>
 #include <bccvol/io/format.h>
 #include <bccvol/io/volume_file.h>
-#include <bccvol/render/camera.h>
-#include <bccvol/render/ray_caster_gl.h>
 #include <bccvol/util/error.h>
 #include <bccvol/util/memory_budget.h>
 #include <bccvol/util/progress.h>
@@ -21,6 +21,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace bcc::cli {
@@ -49,46 +51,6 @@ struct PlanArgs {
                       *mask_opt = nullptr, *points_opt = nullptr, *source_kernel_opt = nullptr, *dense_opt = nullptr;
 };
 
-// A rendered frame per candidate that reaches the target: the orbit view of bccvol
-// render's default, iso at the middle of the coefficients' range, median of 3 frames, the
-// faster of the kernel's NN and LIN variants. Only on the renderer at hand.
-struct Frame {
-    double ms = 0;
-    Fetch fetch = Fetch::NN;
-};
-
-std::vector<Frame> time_frames(const PlanSource& src, const PlanResult& p, const PlanOptions& o, const PlanArgs& a,
-                               std::string* renderer) {
-    std::vector<Frame> out(p.rows.size());
-    const GlContext context = open_gl(a.gl);
-    *renderer = context.info().renderer;
-    const auto [w, h] = parse_image_size(a.image, "--image", kMaxPlanImage);
-    const ShaderLibrary lib = shader_library(a.gl);
-    std::uint64_t total = 0, done = 0;
-    for (const PlanRow& r : p.rows) total += r.reached && !r.untouched;
-    ProgressLine line("plan: frames", "frames", a.quiet);
-    for (std::size_t i = 0; i < p.rows.size(); ++i) {
-        const PlanRow& r = p.rows[i];
-        if (!r.reached || r.untouched) continue;
-        line.update(done++, total, candidate_label(r));
-        const Volume v = candidate_volume(src, r, o);
-        Scene s;
-        s.width = w;
-        s.height = h;
-        s.camera = default_camera(v.spec.box);
-        const auto range = value_range(v);
-        s.iso = 0.5 * (range[0] + range[1]);
-        out[i].ms = 1e300;
-        for (Fetch fetch : {Fetch::NN, Fetch::LIN}) {
-            if (fetch == Fetch::LIN && r.kernel->fetch_lin == 0) continue;
-            GlRayCaster caster(v, {*r.kernel, Form::PP, fetch}, s, lib);
-            const double ms = 1e3 * caster.median_frame_seconds(3);
-            if (ms < out[i].ms) out[i] = {ms, fetch};
-        }
-    }
-    return out;
-}
-
 std::string label(const PlanRow& r) { return candidate_label(r); }
 std::string lattice_label(const PlanRow& r) { return std::string(to_string(r.spec.kind)) + " " + r.spec.size_string(); }
 
@@ -99,8 +61,7 @@ std::string at_target_text(const PlanRow& r) {
 }
 
 // One candidate: a JSON line of its own, a row of the text table.
-Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, const std::vector<Frame>* frames,
-                  bool fastest_frame, const std::string& renderer) {
+Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, const PlanFrames* frames) {
     const PlanRow& r = p.rows[i];
     Report j;
     j.add("kernel", r.kernel->name).add("prefiltered", r.prefiltered).add("method", method_string(r));
@@ -117,10 +78,10 @@ Report row_report(const PlanResult& p, const PlanOptions& o, std::size_t i, cons
     if (p.best.bcc == int(i) || p.best.cc == int(i))
         j.add(p.best.bcc == int(i) ? "best_bcc" : "best_cc", true).add("best_bcc_over_cc", p.best.ratio);
     std::string frame;
-    if (frames && r.reached && !r.untouched) {
-        const Frame& f = (*frames)[i];
+    if (frames && frames->rows[i].timed) {
+        const PlanFrame& f = frames->rows[i];
         j.add("ms_per_frame", f.ms).add("frame_fetch", to_string(f.fetch));
-        j.add("fastest_frame", fastest_frame).add("gl_renderer", renderer);
+        j.add("fastest_frame", frames->fastest == int(i)).add("gl_renderer", frames->renderer);
         frame = printf_string("%.1f (%s)", f.ms, to_string(f.fetch));
     }
     j.text("label", label(r)).text("lattice_size", lattice_label(r)).text("frame", frame);
@@ -253,8 +214,7 @@ std::string pick_reason(const PlanResult& p, const PlanOptions& o, const PlanRow
 
 // The text: the table, then the choices and how they were made.
 Report plan_report(const PlanArgs& a, const PlanSource& src, const PlanResult& p, const PlanOptions& o,
-                   std::vector<Report> rows, const std::vector<Frame>& frames, int fastest_frame,
-                   const std::string& renderer, double source_samples) {
+                   std::vector<Report> rows, const PlanFrames& frames, double source_samples) {
     Report t;
     const std::string per_eval = a.reference.empty()
                                      ? printf_string("%llu points per evaluation", (unsigned long long)o.eval_samples)
@@ -282,11 +242,12 @@ Report plan_report(const PlanArgs& a, const PlanSource& src, const PlanResult& p
     } else {
         t.literal("fastest reconstruction: none but the untouched scan meets the target");
     }
-    if (fastest_frame >= 0) {
-        const PlanRow& ff = p.rows[fastest_frame];
+    if (frames.fastest >= 0) {
+        const PlanRow& ff = p.rows[frames.fastest];
+        const PlanFrame& f = frames.rows[frames.fastest];
         t.literal(printf_string("fastest frame: %s on %s (%.1f ms per %s frame, %s fetches, on %s)", label(ff).c_str(),
-                                lattice_label(ff).c_str(), frames[fastest_frame].ms, a.image.c_str(),
-                                to_string(frames[fastest_frame].fetch), renderer.c_str()));
+                                lattice_label(ff).c_str(), f.ms, a.image.c_str(), to_string(f.fetch),
+                                frames.renderer.c_str()));
     }
     add_equal_error(t, p);
     t.literal(a.reference.empty() ? kHowFunction : kHowScan);
@@ -342,21 +303,20 @@ void run_plan(const PlanArgs& a, const PlanSource& src, PlanOptions o, double so
     const PlanResult p = plan(src, o);
     line.end();
     o.progress = nullptr;
-    std::vector<Frame> frames(p.rows.size());
-    std::string renderer;
-    int fastest_frame = -1;
+    PlanFrames frames;
+    frames.rows.resize(p.rows.size());
     if (a.frame) {
-        frames = time_frames(src, p, o, a, &renderer);
-        for (int i = 0; i < int(p.rows.size()); ++i)
-            if (p.rows[i].reached && !p.rows[i].untouched &&
-                (fastest_frame < 0 || frames[i].ms < frames[fastest_frame].ms))
-                fastest_frame = i;
+        GlContext context = open_gl(a.gl);
+        GlFrameTimer timer(std::move(context), shader_library(a.gl));
+        PlanFrameOptions fo;
+        std::tie(fo.width, fo.height) = parse_image_size(a.image, "--image", kMaxPlanImage);
+        ProgressLine frame_line("plan: frames", "frames", a.quiet);
+        fo.progress = &frame_line;
+        frames = time_plan_frames(src, p, o, timer, fo);
     }
     std::vector<Report> rows;
-    for (std::size_t i = 0; i < p.rows.size(); ++i)
-        rows.push_back(row_report(p, o, i, a.frame ? &frames : nullptr, int(i) == fastest_frame, renderer));
-    if (!a.json) return print(plan_report(a, src, p, o, std::move(rows), frames, fastest_frame, renderer, source_samples),
-                                    false);
+    for (std::size_t i = 0; i < p.rows.size(); ++i) rows.push_back(row_report(p, o, i, a.frame ? &frames : nullptr));
+    if (!a.json) return print(plan_report(a, src, p, o, std::move(rows), frames, source_samples), false);
     for (const Report& r : rows) print(r, true);
 }
 

@@ -2,13 +2,51 @@
 
 #include <bccvol/io/holds_keys.h>
 #include <bccvol/eval/plan.h>
+#include <bccvol/eval/plan_frames.h>
 #include <bccvol/prefilter/quasi.h>
 #include <bccvol/resample/resample.h>
 #include <bccvol/util/error.h>
 
 #include <catch2/catch.hpp>
 
+#include <map>
+#include <string>
+#include <vector>
+
 using namespace bcc;
+
+namespace {
+
+// A FrameTimer with known times: per kernel and fetch, from a table; every call recorded.
+struct FakeTimer final : FrameTimer {
+    struct Call {
+        const Kernel* kernel;
+        Fetch fetch;
+        Scene scene;
+        int frames;
+        std::array<double, 2> range;  // of the volume it was given
+    };
+    std::map<std::pair<const Kernel*, Fetch>, double> ms;
+    std::vector<Call> calls;
+    double frame_ms(const Volume& v, const Kernel& k, Fetch fetch, const Scene& scene, int frames) override {
+        calls.push_back({&k, fetch, scene, frames, value_range(v)});
+        return ms.at({&k, fetch});
+    }
+    std::string renderer() const override { return "fake renderer"; }
+};
+
+struct RecordingSink final : ProgressSink {
+    struct Update {
+        std::uint64_t done, total;
+        std::string what;
+    };
+    std::vector<Update> updates;
+    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
+        updates.push_back({done, total, what});
+    }
+};
+
+}  // namespace
 
 TEST_CASE("plan finds, per kernel, a lattice meeting the target and ranks them", "[eval][plan]") {
     PlanOptions o;
@@ -93,4 +131,114 @@ TEST_CASE("plan tries quasi-interpolation exactly for the kernels whose registry
         }
     }
     CHECK(quasi_rows > 0);  // else the check above is vacuous
+}
+
+TEST_CASE("plan's frames: the faster of the variants the registry row has, per reached candidate, in render's default "
+          "scene",
+          "[eval][plan]") {
+    const FunctionSource src(find_function("ml"), 2, 1);
+    const PlanOptions o;
+    PlanResult p;
+    FakeTimer timer;
+    const Kernel* fastest_kernel = nullptr;  // given a LIN frame faster than every other
+    for (std::size_t i = 0; i < kernels().size(); ++i) {
+        const Kernel& k = kernels()[i];
+        PlanRow r;
+        r.kernel = &k;
+        r.prefiltered = !k.interpolating;  // the frame is of the candidate's coefficients
+        r.reached = true;
+        r.spec = size_for_ratio(k.lattice, src.box(), 1000, o.pad);
+        p.rows.push_back(r);
+        timer.ms[{&k, Fetch::NN}] = 10.0 + double(i);
+        if (k.fetch_lin > 0) {
+            timer.ms[{&k, Fetch::LIN}] = i % 2 ? 40.0 + double(i) : 5.0 + double(i);
+            fastest_kernel = &k;
+        }
+    }
+    REQUIRE(fastest_kernel);
+    timer.ms[{fastest_kernel, Fetch::LIN}] = 1.0;
+    // Neither a candidate that misses the target nor the source's own grid has a frame.
+    PlanRow missed = p.rows[0], untouched = p.rows[1];
+    missed.reached = false;
+    untouched.untouched = true;
+    untouched.prefiltered = false;
+    p.rows.insert(p.rows.begin() + 1, missed);
+    p.rows.push_back(untouched);
+    RecordingSink sink;
+    PlanFrameOptions fo;
+    fo.width = 40;
+    fo.height = 30;
+    fo.progress = &sink;
+    const PlanFrames f = time_plan_frames(src, p, o, timer, fo);
+    REQUIRE(f.rows.size() == p.rows.size());
+    CHECK(f.renderer == "fake renderer");
+    std::size_t call = 0, timed = 0;
+    int lin_wins = 0, nn_wins = 0, nn_only = 0;
+    for (std::size_t i = 0; i < p.rows.size(); ++i) {
+        const PlanRow& r = p.rows[i];
+        INFO(candidate_label(r) << (r.reached ? "" : ", not reached") << (r.untouched ? ", untouched" : ""));
+        CHECK(f.rows[i].timed == (r.reached && !r.untouched));
+        if (!f.rows[i].timed) continue;
+        // Timed in the order of the rows, NN then LIN, LIN only where the registry has it.
+        std::vector<Fetch> asked;
+        for (; call < timer.calls.size() && timer.calls[call].kernel == r.kernel; ++call) {
+            const FakeTimer::Call& c = timer.calls[call];
+            asked.push_back(c.fetch);
+            CHECK(c.frames == 3);
+            CHECK(c.scene.width == 40);
+            CHECK(c.scene.height == 30);
+            // render's default camera and iso, for the candidate's own volume.
+            const Volume v = candidate_volume(src, r, o);
+            const Camera cam = default_camera(v.spec.box);
+            CHECK(c.scene.camera.eye == cam.eye);
+            CHECK(c.scene.camera.target == cam.target);
+            CHECK(c.scene.camera.up == cam.up);
+            CHECK(c.scene.camera.fov_deg == cam.fov_deg);
+            CHECK(c.range == value_range(v));
+            CHECK(c.scene.iso == 0.5 * (c.range[0] + c.range[1]));
+            CHECK(c.scene.skip);
+        }
+        const std::vector<Fetch> expect =
+            r.kernel->fetch_lin > 0 ? std::vector<Fetch>{Fetch::NN, Fetch::LIN} : std::vector<Fetch>{Fetch::NN};
+        CHECK(asked == expect);
+        const double nn = timer.ms.at({r.kernel, Fetch::NN});
+        const auto lin = timer.ms.find({r.kernel, Fetch::LIN});
+        if (lin == timer.ms.end()) {
+            ++nn_only;
+            CHECK(f.rows[i].fetch == Fetch::NN);
+            CHECK(f.rows[i].ms == nn);
+        } else if (lin->second < nn) {
+            ++lin_wins;
+            CHECK(f.rows[i].fetch == Fetch::LIN);
+            CHECK(f.rows[i].ms == lin->second);
+        } else {
+            ++nn_wins;
+            CHECK(f.rows[i].fetch == Fetch::NN);
+            CHECK(f.rows[i].ms == nn);
+        }
+        // The progress names the candidate under way, counted among the timed ones only.
+        if (timed < sink.updates.size()) {
+            CHECK(sink.updates[timed].done == timed);
+            CHECK(sink.updates[timed].what == candidate_label(r));
+        }
+        ++timed;
+    }
+    CHECK(call == timer.calls.size());  // nothing timed for the skipped rows
+    CHECK(sink.updates.size() == timed);
+    for (const RecordingSink::Update& u : sink.updates) CHECK(u.total == timed);
+    // Each branch above ran, else the property is vacuous for it.
+    CHECK(lin_wins > 0);
+    CHECK(nn_wins > 0);
+    CHECK(nn_only > 0);
+    REQUIRE(f.fastest >= 0);
+    CHECK(p.rows[f.fastest].kernel == fastest_kernel);
+    CHECK(f.rows[f.fastest].fetch == Fetch::LIN);
+    CHECK(f.rows[f.fastest].ms == 1.0);
+    // Nothing reached: nothing timed, no fastest frame.
+    for (PlanRow& r : p.rows) r.reached = false;
+    FakeTimer idle;
+    const PlanFrames none = time_plan_frames(src, p, o, idle);
+    CHECK(none.fastest == -1);
+    CHECK(idle.calls.empty());
+    CHECK(none.renderer == "fake renderer");
 }

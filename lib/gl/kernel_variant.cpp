@@ -3,14 +3,6 @@
 
 namespace bcc {
 
-const char* to_string(Fetch f) { return f == Fetch::LIN ? "lin" : "nn"; }
-
-Fetch parse_fetch(const std::string& s) {
-    if (s == "nn") return Fetch::NN;
-    if (s == "lin") return Fetch::LIN;
-    throw UsageError("unknown fetch '" + s + "' (expected nn or lin)");
-}
-
 void check_variant(const KernelVariant& v) {
     if (v.fetch != Fetch::LIN) return;
     if (v.kernel.fetch_lin == 0)

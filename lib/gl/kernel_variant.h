@@ -8,10 +8,7 @@
 
 namespace bcc {
 
-enum class Fetch { NN, LIN };
-const char* to_string(Fetch f);
-Fetch parse_fetch(const std::string& s);  // "nn" | "lin"; UsageError
-
+// Fetch (NN | LIN) is declared with Form in kernels/kernel.h.
 struct KernelVariant {
     const Kernel& kernel;
     Form form;

@@ -17,6 +17,12 @@ struct TensorProfile;  // kernels/tensor_profile.h
 enum class Form { PP, B };
 const char* to_string(Form f);
 Form parse_form(const std::string& s);  // "pp" | "b"
+// A GPU variant's texture fetches (Table 1: the registry's fetch_nn and fetch_lin): here
+// rather than in lib/gl, so that the library without GL (plan's frame choice,
+// lib/eval/plan_frames.h) can name the variant it asks for.
+enum class Fetch { NN, LIN };
+const char* to_string(Fetch f);
+Fetch parse_fetch(const std::string& s);  // "nn" | "lin"; UsageError
 
 // Reconstruction at continuous lattice coordinate p from the samples (coefficients) in cs.
 using EvalFn = double (*)(const CosetView* cs, const Vec3& p);

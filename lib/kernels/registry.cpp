@@ -24,6 +24,14 @@ Form parse_form(const std::string& s) {
     throw UsageError("unknown form '" + s + "'" + did_you_mean(s, {"pp", "b"}) + " (expected pp or b)");
 }
 
+const char* to_string(Fetch f) { return f == Fetch::LIN ? "lin" : "nn"; }
+
+Fetch parse_fetch(const std::string& s) {
+    if (s == "nn") return Fetch::NN;
+    if (s == "lin") return Fetch::LIN;
+    throw UsageError("unknown fetch '" + s + "' (expected nn or lin)");
+}
+
 const char* to_string(Family f) {
     switch (f) {
         case Family::Nearest: return "nearest";
