@@ -7,12 +7,12 @@
 #include <bccvol/io/format.h>
 #include <bccvol/io/holds_keys.h>
 #include <bccvol/io/volume_file.h>
+#include <bccvol/lattice/value_range.h>
 #include <bccvol/util/echo.h>
 #include <bccvol/util/error.h>
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -20,19 +20,6 @@
 namespace bcc::cli {
 
 namespace {
-
-struct Range {
-    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
-    unsigned long long nonfinite = 0;
-    void add(float v) {
-        if (!std::isfinite(v)) {
-            ++nonfinite;
-            return;
-        }
-        lo = std::min(lo, double(v));
-        hi = std::max(hi, double(v));
-    }
-};
 
 struct InfoArgs {
     std::string input;
@@ -58,22 +45,6 @@ Report gl_report(const InfoArgs& a) {
     return r;
 }
 
-// Every sample, and those inside the box (without the padding).
-std::pair<Range, Range> value_ranges(const Volume& v) {
-    const LatticeSpec& s = v.spec;
-    Range inside, all;
-    const auto d = s.coset_dims();
-    for (int c = 0; c < s.coset_count(); ++c)
-        for (int k = -s.pad; k < d[2] + s.pad; ++k)
-            for (int j = -s.pad; j < d[1] + s.pad; ++j)
-                for (int i = -s.pad; i < d[0] + s.pad; ++i) {
-                    const float x = v.at(c, i, j, k);
-                    all.add(x);
-                    if (i >= 0 && j >= 0 && k >= 0 && i < d[0] && j < d[1] && k < d[2]) inside.add(x);
-                }
-    return {inside, all};
-}
-
 // The world frame: box coordinates -> the source's scanner space, with its provenance.
 void frame_lines(Report& r, const WorldFrame& f) {
     r.add("frame", f.affine_string()).add("frame_identity", f.is_identity()).add("frame_oblique", f.oblique());
@@ -93,7 +64,7 @@ void frame_lines(Report& r, const WorldFrame& f) {
 
 Report volume_report(const std::string& file, const Volume& v) {
     const LatticeSpec& s = v.spec;
-    const auto [inside, all] = value_ranges(v);
+    const auto [inside, all] = value_range(v);
     const Vec3 h = s.step();
     const auto d = s.coset_dims(), sd = s.stored_dims();
     Report r;
@@ -102,7 +73,7 @@ Report volume_report(const std::string& file, const Volume& v) {
     r.add("pad", s.pad).add("box", s.box.to_string());
     r.add("step_x", h[0]).add("step_y", h[1]).add("step_z", h[2]);
     r.add("min", inside.lo).add("max", inside.hi).add("min_with_pad", all.lo).add("max_with_pad", all.hi);
-    r.add("nonfinite", all.nonfinite).add("coefficients", v.holds.name());
+    r.add("nonfinite", (unsigned long long)all.nonfinite).add("coefficients", v.holds.name());
     // The file's keys after bccvol's own fields, never over them (issue 17: a file's `lattice`
     // or `min` came after ours in the JSON, and a JSON reader took the file's).
     static const std::set<std::string> own{"file", "lattice", "size", "samples", "stored", "pad", "box", "step_x",

@@ -13,6 +13,7 @@
 #include <bccvol/io/atomic_file.h>
 #include <bccvol/io/format.h>
 #include <bccvol/io/image_file.h>
+#include <bccvol/lattice/value_range.h>
 #include <bccvol/render/angle_error.h>
 #include <bccvol/render/ray_caster_gl.h>
 #include <bccvol/util/error.h>
@@ -112,11 +113,14 @@ void check_options(const RenderArgs& a) {
 // function (read before the volume, so that a bad one fails first) needs nothing more.
 void set_surface(const RenderArgs& a, const Volume& v, Scene& s) {
     if (s.transfer) return;
-    const std::array<double, 2> range = value_range(v);
-    s.iso = a.iso_opt->count() ? a.iso : 0.5 * (range[0] + range[1]);
-    if (!(s.iso > range[0] && s.iso < range[1]))
+    // Every stored value, padding included: every kernel here has non-negative weights that sum
+    // to one (tests/test_skip_gl.cpp checks it over the registry), so a reconstruction never
+    // leaves this range and an iso-value outside it has no surface.
+    const ValueRange range = value_range(v).with_pad;
+    s.iso = a.iso_opt->count() ? a.iso : 0.5 * (range.lo + range.hi);
+    if (!(s.iso > range.lo && s.iso < range.hi))
         std::fprintf(stderr, "bccvol: warning: iso %g is outside the data range (%g, %g) of '%s': no surface, the image is background\n",
-                     s.iso, range[0], range[1], a.input.path.c_str());
+                     s.iso, range.lo, range.hi, a.input.path.c_str());
 }
 
 struct Rendered {

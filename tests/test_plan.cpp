@@ -3,6 +3,7 @@
 #include <bccvol/io/holds_keys.h>
 #include <bccvol/eval/plan.h>
 #include <bccvol/eval/plan_frames.h>
+#include <bccvol/lattice/value_range.h>
 #include <bccvol/prefilter/quasi.h>
 #include <bccvol/resample/resample.h>
 #include <bccvol/util/error.h>
@@ -24,12 +25,12 @@ struct FakeTimer final : FrameTimer {
         Fetch fetch;
         Scene scene;
         int frames;
-        std::array<double, 2> range;  // of the volume it was given
+        ValueRange range;  // of the volume it was given, with its padding
     };
     std::map<std::pair<const Kernel*, Fetch>, double> ms;
     std::vector<Call> calls;
     double frame_ms(const Volume& v, const Kernel& k, Fetch fetch, const Scene& scene, int frames) override {
-        calls.push_back({&k, fetch, scene, frames, value_range(v)});
+        calls.push_back({&k, fetch, scene, frames, value_range(v).with_pad});
         return ms.at({&k, fetch});
     }
     std::string renderer() const override { return "fake renderer"; }
@@ -194,8 +195,10 @@ TEST_CASE("plan's frames: the faster of the variants the registry row has, per r
             CHECK(c.scene.camera.target == cam.target);
             CHECK(c.scene.camera.up == cam.up);
             CHECK(c.scene.camera.fov_deg == cam.fov_deg);
-            CHECK(c.range == value_range(v));
-            CHECK(c.scene.iso == 0.5 * (c.range[0] + c.range[1]));
+            CHECK(c.range.lo == value_range(v).with_pad.lo);
+            CHECK(c.range.hi == value_range(v).with_pad.hi);
+            CHECK(c.range.lo < c.range.hi);
+            CHECK(c.scene.iso == 0.5 * (c.range.lo + c.range.hi));
             CHECK(c.scene.skip);
         }
         const std::vector<Fetch> expect =

@@ -8,6 +8,7 @@
 #include <bccvol/functions/function.h>
 #include <bccvol/gl/context.h>
 #include <bccvol/io/image_file.h>
+#include <bccvol/lattice/value_range.h>
 #include <bccvol/prefilter/prefilter.h>
 #include <bccvol/render/angle_error.h>
 #include <bccvol/render/ray_caster_gl.h>
@@ -134,7 +135,7 @@ TEST_CASE("render: step units and the iso range", "[render]") {
     CHECK(world_step(bcc, 1) == Approx(4.0 / 55));  // one coset spacing: 2 doubled-grid units
     Volume v = test::random_volume(LatticeKind::BCC, "4x4x8", 1, 3);
     v.coset[1][5] = 7;
-    CHECK(value_range(v)[1] == 7);
+    CHECK(value_range(v).with_pad.hi == 7);
     CHECK(framing_distance(Box{}, 60) == Approx(2 * std::sqrt(3.0)));
 }
 

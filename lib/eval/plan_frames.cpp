@@ -1,4 +1,5 @@
 #include <bccvol/eval/plan_frames.h>
+#include <bccvol/lattice/value_range.h>
 #include <bccvol/util/error.h>
 
 namespace bcc {
@@ -8,8 +9,8 @@ Scene plan_frame_scene(const Volume& v, int width, int height) {
     s.width = width;
     s.height = height;
     s.camera = default_camera(v.spec.box);
-    const auto range = value_range(v);
-    s.iso = 0.5 * (range[0] + range[1]);
+    const ValueRange range = value_range(v).with_pad;
+    s.iso = 0.5 * (range.lo + range.hi);
     return s;
 }
 

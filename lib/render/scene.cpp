@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 
 namespace bcc {
 
@@ -35,16 +34,6 @@ void check_step(const LatticeSpec& spec, double step) {
                   "the %d per ray the ray caster takes; expected --step >= %.3g",
                   box_diagonal_voxels(spec), steps, step, kMaxStepsPerRay, min_step_voxels(spec) * (1 + 1e-6));
     throw UsageError(b);
-}
-
-std::array<double, 2> value_range(const Volume& v) {
-    std::array<double, 2> r{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
-    for (int c = 0; c < v.spec.coset_count(); ++c)
-        for (float x : v.coset[c]) {
-            r[0] = std::min(r[0], double(x));
-            r[1] = std::max(r[1], double(x));
-        }
-    return r;
 }
 
 double framing_distance(const Box& box, double fov_deg) {

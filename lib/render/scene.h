@@ -15,7 +15,6 @@
 #include <bccvol/render/camera.h>
 #include <bccvol/render/transfer_function.h>
 
-#include <array>
 #include <optional>
 
 namespace bcc {
@@ -53,11 +52,6 @@ double min_step_voxels(const LatticeSpec& spec);
 // across the box: the ray caster would take a coarser step than asked, so a user asking
 // for it is told rather than given a different image.
 void check_step(const LatticeSpec& spec, double step);
-
-// Smallest and largest stored value (coefficients, padding included). Every kernel here has
-// non-negative weights that sum to one (tests/test_skip_gl.cpp checks it over the registry),
-// so a reconstruction never leaves this range and an iso-value outside it has no surface.
-std::array<double, 2> value_range(const Volume& v);
 
 // The orbit distance at which the sphere around the box fills the field of view.
 double framing_distance(const Box& box, double fov_deg);
