@@ -92,18 +92,19 @@ TEST_CASE("plan tries quasi-interpolation exactly for the kernels whose registry
     o.bisections = 1;
     o.least_squares = false;
     const Function& ml = find_function("ml");
-    const PlanResult p = plan(ml, o);
+    // One plan for every kernel's section: Catch reruns the case from its top for each.
+    static const PlanResult p = plan(ml, o);
     REQUIRE(int(p.rows.size()) == test::plan_candidate_count(false));
-    int quasi_rows = 0;
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    int quasi_kernels = 0;
+    for (const Kernel& k : kernels()) quasi_kernels += !quasi_filters_of(k).empty();
+    CHECK(quasi_kernels > 0);  // else the sections below are vacuous
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         const auto filters = quasi_filters_of(k);
         std::vector<const PlanRow*> q;
         for (const PlanRow& r : p.rows)
             if (r.kernel == &k && r.quasi) q.push_back(&r);
         REQUIRE(q.size() == (filters.empty() ? 0u : 1u));
         if (q.empty()) continue;
-        ++quasi_rows;
         const PlanRow& r = *q[0];
         CHECK(!r.prefiltered);
         CHECK(r.quasi == filters.front());  // the kernel's default filter
@@ -131,7 +132,6 @@ TEST_CASE("plan tries quasi-interpolation exactly for the kernels whose registry
             CHECK(pairs == 1);
         }
     }
-    CHECK(quasi_rows > 0);  // else the check above is vacuous
 }
 
 TEST_CASE("plan's frames: the faster of the variants the registry row has, per reached candidate, in render's default "

@@ -39,12 +39,24 @@ TEST_CASE("plan's least-squares rows: one per kernel, never worse than its other
     // Enough to beat every other variant here; the default row (the start) is beaten at any cap,
     // since conjugate gradients lower the objective from it at every step.
     o.least_squares_iterations = 40;
-    const PlanResult p = plan(src, o);
+    // One plan (several fits a kernel) for every kernel's section: Catch reruns the case from
+    // its top for each.
+    static const PlanResult p = plan(src, o);
     REQUIRE(int(p.rows.size()) == test::plan_candidate_count());
     REQUIRE(int(p.rows.size()) == plan_candidate_total());
+    // The fit does something: most other rows are beaten, on the same lattice, by more than
+    // rounding (a total over the kernels, so counted here rather than in their sections).
     int strictly_better = 0;
-    for (const Kernel& k : kernels()) {
-        INFO(k.name);
+    for (const PlanRow& l : p.rows)
+        if (l.least_squares)
+            for (const PlanRow& r : p.rows)
+                if (r.kernel == l.kernel && !r.least_squares)
+                    for (const PlanTrial& lt : l.trials)
+                        for (const PlanTrial& t : r.trials)
+                            strictly_better += t.samples == lt.samples && std::isfinite(t.error) &&
+                                               lt.error < t.error * (1 - 1e-3);
+    CHECK(strictly_better >= int(kernels().size()));
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
         std::vector<const PlanRow*> ls, other;
         for (const PlanRow& r : p.rows)
             if (r.kernel == &k) (r.least_squares ? ls : other).push_back(&r);
@@ -64,13 +76,10 @@ TEST_CASE("plan's least-squares rows: one per kernel, never worse than its other
                         REQUIRE(std::isfinite(lt.error));
                         // The minimum over all coefficient sets, up to the coefficients' float rounding.
                         CHECK(lt.error <= t.error * (1 + 1e-5));
-                        strictly_better += lt.error < t.error * (1 - 1e-3);
                         ++compared;
                     }
         CHECK(compared >= 1);
     }
-    // And the fit does something: most other rows are beaten by more than rounding.
-    CHECK(strictly_better >= int(kernels().size()));
 }
 
 TEST_CASE("cli: plan picks least squares, prints the resample --filter least-squares command, and it measures the "

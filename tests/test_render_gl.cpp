@@ -98,6 +98,48 @@ Scene sphere_scene(int size) {
     return s;
 }
 
+// A context for one test case's kernel sections. Catch reruns the case from its top for
+// each section, so with_context there would make a context per kernel; this one is made by
+// the first run and given back by the last kernel's section (a guard, so also when that
+// section fails), so that one context is alive at a time when the next case makes its own.
+class CaseContext {
+public:
+    // The context, or nullptr after WARNing why there is none (as with_context: ctest shows
+    // the case skipped).
+    const GlInfo* get() {
+        if (!tried_) {
+            tried_ = true;
+            try {
+                context_ = std::make_unique<GlContext>(create_context(GlBackend::Auto));
+            } catch (const Error& e) {
+                why_ = e.what();
+            }
+        }
+        if (!context_) {
+            WARN("skipped on --gl auto: " << why_);
+            tried_ = false;
+            return nullptr;
+        }
+        return &context_->info();
+    }
+    // Gives the context back when destroyed while `last` is true.
+    struct Release {
+        CaseContext& c;
+        bool last;
+        ~Release() {
+            if (last) {
+                c.context_.reset();
+                c.tried_ = false;
+            }
+        }
+    };
+
+private:
+    std::unique_ptr<GlContext> context_;
+    std::string why_;
+    bool tried_ = false;
+};
+
 }  // namespace
 
 TEST_CASE("render: transfer function files", "[render]") {
@@ -142,9 +184,17 @@ TEST_CASE("render: step units and the iso range", "[render]") {
 TEST_CASE("render gl: the sphere's depth and normals are the analytic ones, top rows up", "[gl][render]") {
     const Scene scene = sphere_scene(64);
     const int n = scene.width;
-    with_context(GlBackend::Auto, [&](const GlInfo&) {
-        for (const Kernel& k : kernels()) {
-            if (k.degree == 0) continue;  // nearest: no normals to speak of
+    static CaseContext gl;
+    const GlInfo* info = gl.get();
+    if (!info) return;
+    INFO("--gl auto: " << info->renderer << " via " << info->path);
+    const Kernel* last = nullptr;
+    for (const Kernel& k : kernels())
+        if (k.degree > 0) last = &k;  // nearest: no normals to speak of
+    for (const Kernel& k : kernels()) {
+        if (k.degree == 0) continue;
+        DYNAMIC_SECTION(k.name) {
+            const CaseContext::Release release{gl, &k == last};
             const Volume v = sphere_volume(k);
             const double half_step = 0.5 * world_step(v.spec, scene.step);
             // Smooth kernels (C2: tricubic, quintic) to 1 degree; the C0 ones have a gradient
@@ -204,7 +254,7 @@ TEST_CASE("render gl: the sphere's depth and normals are the analytic ones, top 
                 CHECK(row_nz[bottom] / row_hits[bottom] < -0.5);
             }
         }
-    });
+    }
 }
 
 TEST_CASE("render gl: fetches per reconstruction, counted in the shader, are Table 1's", "[gl][render]") {
@@ -213,21 +263,24 @@ TEST_CASE("render gl: fetches per reconstruction, counted in the shader, are Tab
     scene.width = scene.height = 12;
     scene.iso = 1e9;  // no hit: every ray runs through the whole box
     scene.skip = false;  // and samples it all (skipping would step over every brick)
-    with_context(GlBackend::Auto, [&](const GlInfo&) {
-        for (const Kernel& k : kernels()) {
-            const Volume v = k.lattice == LatticeKind::CC ? test::random_volume(LatticeKind::CC, "8", 1, 2)
-                                                          : test::random_volume(LatticeKind::BCC, "5x5x10", 1, 2);
-            for (const KernelVariant& kv : variants(k)) {
-                INFO(to_string(kv));
-                GlRayCaster rc(v, kv, scene, ShaderLibrary());
-                const FetchCount c = rc.count_fetches();
-                CHECK(c.pixels == 144u);
-                CHECK(c.reconstructions >= 144 * 3);
-                CHECK(c.min == c.max);
-                CHECK(c.min == (kv.fetch == Fetch::LIN ? k.fetch_lin : k.fetch_nn));
-            }
+    static CaseContext gl;
+    const GlInfo* info = gl.get();
+    if (!info) return;
+    INFO("--gl auto: " << info->renderer << " via " << info->path);
+    for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
+        const CaseContext::Release release{gl, &k == &kernels().back()};
+        const Volume v = k.lattice == LatticeKind::CC ? test::random_volume(LatticeKind::CC, "8", 1, 2)
+                                                      : test::random_volume(LatticeKind::BCC, "5x5x10", 1, 2);
+        for (const KernelVariant& kv : variants(k)) {
+            INFO(to_string(kv));
+            GlRayCaster rc(v, kv, scene, ShaderLibrary());
+            const FetchCount c = rc.count_fetches();
+            CHECK(c.pixels == 144u);
+            CHECK(c.reconstructions >= 144 * 3);
+            CHECK(c.min == c.max);
+            CHECK(c.min == (kv.fetch == Fetch::LIN ? k.fetch_lin : k.fetch_nn));
         }
-    });
+    }
 }
 
 TEST_CASE("render gl: an emission-absorption transfer function", "[gl][render]") {
