@@ -11,6 +11,7 @@
 #include <bccvol/util/echo.h>
 #include <bccvol/util/error.h>
 #include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 #include <bccvol/util/suggest.h>
 
 #include <CLI/Version.hpp>
@@ -202,20 +203,33 @@ int main(int argc, char** argv) {
     CLI::App app{"bccvol: volume data on the body-centered cubic lattice (resample, prefilter, render, eval)"};
     app.set_version_flag("--version", cli::version_string());
     app.require_subcommand(1);
-    // Global options, accepted before or after the subcommand (fallthrough), applied the
-    // moment they are parsed so that every later check sees them.
+    // Global options, accepted before or after the subcommand (fallthrough): the library's
+    // options (util/options.h), set the moment each is parsed so that every later check sees them.
     app.fallthrough();
+    LibraryOptions lib;
     app.add_option_function<std::string>(
-           "--max-memory", [](const std::string& s) { set_memory_budget(parse_memory_size(s)); },
+           "--max-memory",
+           [&lib](const std::string& s) {
+               lib.max_memory = parse_memory_size(s);
+               set_options(lib);
+           },
            "cap on what one run may allocate, e.g. 512M or 4G (binary units); default 80% of the smallest of "
            "physical memory, the cgroup limit and RLIMIT_AS, here " + format_bytes(double(default_memory_budget())))
         ->type_name("SIZE")
         ->trigger_on_parse();
-    app.add_flag_callback("--densify", [] { set_vdb_densify(true); },
+    app.add_flag_callback("--densify",
+                          [&lib] {
+                              lib.vdb_densify = true;
+                              set_options(lib);
+                          },
                           "read a sparse foreign VDB grid (active voxels under 1/16 of their bounding box) densely "
                           "over its whole box, 8 B a voxel of the box")
         ->trigger_on_parse();
-    app.add_flag_callback("--allow-external-data", [] { set_allow_external_data(true); },
+    app.add_flag_callback("--allow-external-data",
+                          [&lib] {
+                              lib.allow_external_data = true;
+                              set_options(lib);
+                          },
                           "let an NRRD header's 'data file' name a file outside the header's folder (an absolute "
                           "path, '..' or a link that leads out)")
         ->trigger_on_parse();

@@ -15,6 +15,7 @@
 #include <bccvol/io/volume_file.h>
 #include <bccvol/render/transfer_function.h>
 #include <bccvol/util/error.h>
+#include <bccvol/util/options.h>
 
 #include <catch2/catch.hpp>
 #include <zlib.h>
@@ -139,9 +140,12 @@ TEST_CASE("hostile nrrd: data files are regular files in the header's folder", "
         CHECK(r.code == 0);
         CHECK(r.err.empty());
     }
-    set_allow_external_data(true);
-    CHECK(read_nrrd(t / "sub/up.nhdr").coset[0][7] == 7.0f);
-    set_allow_external_data(false);
+    {
+        LibraryOptions o = options();
+        o.allow_external_data = true;
+        const ScopedOptions allow(o);
+        CHECK(read_nrrd(t / "sub/up.nhdr").coset[0][7] == 7.0f);
+    }
     CHECK_THAT(message_of([&] { read_nrrd(t / "sub/up.nhdr"); }), Catch::Contains("--allow-external-data"));
 
     // Devices, FIFOs and folders are refused without blocking, even where the path is allowed:

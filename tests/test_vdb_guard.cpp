@@ -13,6 +13,7 @@
 #include <bccvol/util/error.h>
 #include <bccvol/util/json.h>
 #include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 #include <catch2/catch.hpp>
 #include <openvdb/openvdb.h>
@@ -77,11 +78,18 @@ std::vector<std::string> fixtures() {
     return v;
 }
 
-// Sets the memory budget for one scope.
-struct Budget {
-    explicit Budget(std::uint64_t b) { set_memory_budget(b); }
-    ~Budget() { set_memory_budget(0); }
-};
+// The options as they are, with this memory budget or densify: for a ScopedOptions, which puts
+// back what was there, so that no test leaves its options to the next.
+LibraryOptions with_budget(std::uint64_t b) {
+    LibraryOptions o = options();
+    o.max_memory = b;
+    return o;
+}
+LibraryOptions with_densify() {
+    LibraryOptions o = options();
+    o.vdb_densify = true;
+    return o;
+}
 
 Volume small_volume(LatticeKind kind, const std::string& size, int pad = 0) {
     Volume v(parse_lattice_size(kind, size, Box{}, pad));
@@ -208,7 +216,7 @@ TEST_CASE("vdb guard: the parent trusts no size, length or byte count of the chi
     // Under a budget below what the file could need, a crash may be the memory limit: said.
     write_bytes(t / "big.bin", std::string(64 * 1024, 'x'));
     {
-        const Budget b(std::uint64_t(1) << 20);
+        const ScopedOptions b(with_budget(std::uint64_t(1) << 20));
         CHECK_THAT(message_of([&] { guarded(t / "big.bin", fake_reader(t, "oom", "kill -SEGV $$")); }),
                    Catch::Contains("big.bin: damaged OpenVDB file, or one that needs more memory than the reader may "
                                    "use (--max-memory is 1.0 MiB; the reader died: SIGSEGV)"));
@@ -334,10 +342,11 @@ TEST_CASE("vdb: a sparse foreign grid is refused with its fill fraction, or read
     // A small sparse grid: 2 of 64 voxels, refused, then read densely with the background.
     write_openvdb(t / "small.vdb", {grid_with("d", {openvdb::Coord(0), openvdb::Coord(3)}, 5.0f)});
     CHECK_THAT(message_of([&] { read_vdb(t / "small.vdb"); }), Catch::Contains("fill 0.031"));
-    set_vdb_densify(true);
     Volume v;
-    CHECK_NOTHROW(v = read_vdb(t / "small.vdb"));
-    set_vdb_densify(false);
+    {
+        const ScopedOptions densify(with_densify());
+        CHECK_NOTHROW(v = read_vdb(t / "small.vdb"));
+    }
     CHECK(v.spec.size == std::array<int, 3>{4, 4, 4});
     CHECK(v.at(0, 0, 0, 0) == 5.0f);
     CHECK(v.at(0, 3, 3, 3) == 5.0f);
@@ -398,10 +407,11 @@ TEST_CASE("vdb: coordinates at the ends of the 32-bit range give the right numbe
     CHECK_THAT(msg, Catch::Contains("[-2147483648,0,0]..[2147483647,1,1] (4294967296x2x2)"));
     CHECK(msg.find("-2x") == std::string::npos);
     check_refused(t, {"info", t / "ends.vdb"}, "4294967296x2x2");
-    set_vdb_densify(true);
-    CHECK_THAT(message_of([&] { read_vdb(t / "ends.vdb"); }),
-               Catch::Contains("expected at most 1000000 voxels per axis, found an active bounding box of 4294967296x2x2"));
-    set_vdb_densify(false);
+    {
+        const ScopedOptions densify(with_densify());
+        CHECK_THAT(message_of([&] { read_vdb(t / "ends.vdb"); }),
+                   Catch::Contains("expected at most 1000000 voxels per axis, found an active bounding box of 4294967296x2x2"));
+    }
     // OpenVDB's dense copy steps past INT_MAX (and never ends): a block that touches the
     // last root tile is refused, one just inside is read as the 3x2x2 volume it is.
     auto block_at = [](int x0) {
@@ -427,7 +437,7 @@ TEST_CASE("vdb: a valid file over the budget is refused before the dense read", 
     TempDir t;
     write_vdb(small_volume(LatticeKind::BCC, "64x64x128"), t / "big.vdb");  // 4 MiB as a volume
     {
-        const Budget b(std::uint64_t(2) << 20);
+        const ScopedOptions b(with_budget(std::uint64_t(2) << 20));
         CHECK_THAT(message_of([&] { read_vdb(t / "big.vdb"); }),
                    Catch::Contains("bcc size 64x64x128: needs 4.0 MiB") && Catch::Contains("--max-memory is 2.0 MiB"));
     }
@@ -543,7 +553,7 @@ TEST_CASE("memory budget: the default is 80% of the smallest limit, and --max-me
     const std::uint64_t phys = std::uint64_t(::sysconf(_SC_PHYS_PAGES)) * std::uint64_t(::sysconf(_SC_PAGESIZE));
     CHECK(d <= std::uint64_t(double(phys) * 0.8) + 1);
     {
-        const Budget b(std::uint64_t(3) << 30);
+        const ScopedOptions b(with_budget(std::uint64_t(3) << 30));
         CHECK(memory_budget() == std::uint64_t(3) << 30);
         CHECK(memory_budget_text() == "--max-memory is 3.0 GiB");
         CHECK_NOTHROW(require_memory(3.0 * (1 << 30), "x", "y"));

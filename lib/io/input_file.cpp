@@ -7,7 +7,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
@@ -17,8 +16,6 @@
 namespace bcc {
 
 namespace {
-
-std::atomic<bool> g_allow_external{false};
 
 [[noreturn]] void fail(const std::string& path, const std::string& why) {
     throw Error("cannot read '" + path + "': " + why);
@@ -127,8 +124,5 @@ std::string resolved_path(std::FILE* f, const std::string& path) {
     if (::realpath(path.c_str(), buf)) return buf;
     return "";
 }
-
-void set_allow_external_data(bool on) { g_allow_external = on; }
-bool allow_external_data() { return g_allow_external; }
 
 }  // namespace bcc

@@ -56,10 +56,9 @@ void check_input_file(const std::string& path);
 // "" when neither resolves.
 std::string resolved_path(std::FILE* f, const std::string& path);
 
-// `--allow-external-data` (a global option, like --max-memory): an NRRD header's `data file`
-// may then name a file outside the header's folder (an absolute path, `..`, or a symbolic link
-// that resolves outside). Off by default: a header names its own data, not /etc/passwd.
-void set_allow_external_data(bool on);
-bool allow_external_data();
+// LibraryOptions::allow_external_data (util/options.h, the CLI's global --allow-external-data):
+// an NRRD header's `data file` may then name a file outside the header's folder (an absolute
+// path, `..`, or a symbolic link that resolves outside). Off by default: a header names its
+// own data, not /etc/passwd.
 
 }  // namespace bcc

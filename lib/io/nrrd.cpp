@@ -7,6 +7,7 @@
 #include <bccvol/util/echo.h>
 #include <bccvol/io/raw.h>
 #include <bccvol/util/error.h>
+#include <bccvol/util/options.h>
 
 #include <zlib.h>
 
@@ -260,7 +261,7 @@ std::string parse_data_file(const Header& h, const std::string& value) {
     if (w.empty() || w[0] == "LIST" || (w.size() >= 3 && value.find('%') != std::string::npos))
         fail(h, "data file: expected one file name (multi-file data is not supported), given '" + value + "'");
     const bool absolute = value[0] == '/';
-    if ((absolute || has_dotdot(value)) && !allow_external_data())
+    if ((absolute || has_dotdot(value)) && !options().allow_external_data)
         fail(h, "data file: expected a file in the header's folder, given '" + value + "' (" +
                     (absolute ? "an absolute path" : "a path through '..'") +
                     "; use --allow-external-data to read it)");
@@ -269,7 +270,7 @@ std::string parse_data_file(const Header& h, const std::string& value) {
 }
 
 void check_inside(const Header& h, std::FILE* data, const std::string& data_path) {
-    if (allow_external_data()) return;
+    if (options().allow_external_data) return;
     const std::string folder = resolved_path(nullptr, folder_of(h.path));
     const std::string file = resolved_path(data, data_path);
     const std::string prefix = folder == "/" ? folder : folder + "/";

@@ -15,7 +15,7 @@ namespace bcc {
 // naming the file, what was expected and what was found.
 // Every length the header declares is checked against the bytes the file holds before anything
 // is allocated; inputs and data files are regular files only (io/input_file.h), and a data file
-// must lie in the header's folder unless set_allow_external_data (--allow-external-data).
+// must lie in the header's folder unless LibraryOptions::allow_external_data (--allow-external-data).
 Volume read_nrrd(const std::string& path);
 
 // The fuzzing entry point: the same reader over an attached header in memory (`name` in

@@ -26,10 +26,8 @@ std::uint64_t write_vdb(const Volume& v, const std::string& path, const WriteOpt
 Volume read_vdb(const std::string& path);
 
 // A foreign grid whose active voxels fill under 1/16 of their bounding box is not a lattice
-// volume and is refused, unless this is set (the CLI's --densify): then the box is read
-// densely, inactive voxels taking the tree's value. Process-wide, like the memory budget.
-void set_vdb_densify(bool on);
-bool vdb_densify();
+// volume and is refused, unless LibraryOptions::vdb_densify (util/options.h, the CLI's
+// --densify): then the box is read densely, inactive voxels taking the tree's value.
 
 // A VDB file parsed by OpenVDB *in this process* and validated before any dense array is
 // allocated: unique grid names, the grids' active voxels counted and bounded in 64 bits

@@ -15,6 +15,7 @@
 #include <bccvol/io/vdb_guard.h>
 #include <bccvol/util/error.h>
 #include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 #include <tbb/global_control.h>
 
@@ -29,7 +30,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <climits>
@@ -497,16 +497,9 @@ Volume read_vdb_guarded(const std::string& path, const VdbGuard& g) {
     }
 }
 
-namespace {
-std::atomic<bool> g_densify{false};
-}
-
-void set_vdb_densify(bool on) { g_densify = on; }
-bool vdb_densify() { return g_densify; }
-
 Volume read_vdb(const std::string& path) {
     VdbGuard g;
-    g.densify = vdb_densify();
+    g.densify = options().vdb_densify;
     return read_vdb_guarded(path, g);
 }
 
@@ -542,7 +535,11 @@ int vdb_reader_main(int argc, char** argv) {
     // gigabytes.
     struct stat st {};
     const std::uint64_t file_bytes = ::stat(path.c_str(), &st) == 0 ? std::uint64_t(st.st_size) : 0;
-    if (memory) set_memory_budget(memory);
+    if (memory) {
+        LibraryOptions o = options();
+        o.max_memory = memory;
+        set_options(o);
+    }
     const ReaderLimit lim = reader_limit(file_bytes);  // before RLIMIT_AS changes the default budget
     const bool by_file = lim.by_file;
     const std::uint64_t may = lim.bytes;

@@ -1,10 +1,10 @@
 #include <bccvol/util/memory_budget.h>
 #include <bccvol/util/error.h>
+#include <bccvol/util/options.h>
 
 #include <sys/resource.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -15,8 +15,6 @@
 namespace bcc {
 
 namespace {
-
-std::atomic<std::uint64_t> g_budget{0};  // 0: the default
 
 struct SystemLimit {
     std::uint64_t bytes = 0;  // 0: none found
@@ -90,13 +88,11 @@ std::uint64_t default_memory_budget() {
 }
 
 std::uint64_t memory_budget() {
-    const std::uint64_t b = g_budget.load(std::memory_order_relaxed);
+    const std::uint64_t b = options().max_memory;
     return b ? b : default_memory_budget();
 }
 
-void set_memory_budget(std::uint64_t bytes) { g_budget.store(bytes, std::memory_order_relaxed); }
-
-bool memory_budget_is_default() { return g_budget.load(std::memory_order_relaxed) == 0; }
+bool memory_budget_is_default() { return options().max_memory == 0; }
 
 std::string format_bytes(double b) {
     const char* unit[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};

@@ -9,10 +9,9 @@
 
 namespace bcc {
 
-// The cap in bytes.
+// The cap in bytes: LibraryOptions::max_memory (util/options.h, the CLI's --max-memory), or
+// the default when that is 0.
 std::uint64_t memory_budget();
-// --max-memory; 0 restores the default.
-void set_memory_budget(std::uint64_t bytes);
 bool memory_budget_is_default();
 // 80% of the smallest limit the system reports (8 GiB when it reports none).
 std::uint64_t default_memory_budget();

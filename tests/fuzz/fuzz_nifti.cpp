@@ -5,10 +5,10 @@
 
 #include <bccvol/io/nifti.h>
 #include <bccvol/util/error.h>
-#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const bool once = (bcc::set_memory_budget(std::uint64_t(256) << 20), true);
+    static const bool once = (bcc::set_options(bcc::LibraryOptions{std::uint64_t(256) << 20}), true);
     (void)once;
     const bcc::fuzz::NiftiInput in = bcc::fuzz::nifti_input(data, size);
     try {

@@ -3,7 +3,7 @@
 // beyond -rss_limit_mb is a bug.
 #include <bccvol/io/nrrd.h>
 #include <bccvol/util/error.h>
-#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -11,7 +11,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     // The budget the CLI would have under a 512 MiB limit: sizes the bytes can back but no
     // fuzzing machine should allocate are refused by the budget, not by the OOM killer.
-    static const bool once = (bcc::set_memory_budget(std::uint64_t(256) << 20), true);
+    static const bool once = (bcc::set_options(bcc::LibraryOptions{std::uint64_t(256) << 20}), true);
     (void)once;
     try {
         bcc::read_nrrd_bytes(data, size);

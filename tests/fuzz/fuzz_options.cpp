@@ -4,14 +4,14 @@
 #include <bccvol/lattice/lattice.h>
 #include <bccvol/render/camera.h>
 #include <bccvol/util/error.h>
-#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const bool once = (bcc::set_memory_budget(std::uint64_t(256) << 20), true);
+    static const bool once = (bcc::set_options(bcc::LibraryOptions{std::uint64_t(256) << 20}), true);
     (void)once;
     if (size == 0) return 0;
     const std::string s(reinterpret_cast<const char*>(data) + 1, size - 1);

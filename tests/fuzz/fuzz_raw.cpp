@@ -2,14 +2,14 @@
 // the sample decoder. Input: four option values, one a line, then the file's bytes.
 #include <bccvol/io/raw.h>
 #include <bccvol/util/error.h>
-#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const bool once = (bcc::set_memory_budget(std::uint64_t(256) << 20), true);
+    static const bool once = (bcc::set_options(bcc::LibraryOptions{std::uint64_t(256) << 20}), true);
     (void)once;
     const std::string in(reinterpret_cast<const char*>(data), size);
     std::string field[4];

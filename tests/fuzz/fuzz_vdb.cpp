@@ -5,7 +5,7 @@
 // tests/fuzz/regressions/vdb/, where test_vdb_guard.cpp checks the guard turns it into one line.
 #include <bccvol/io/vdb_file.h>
 #include <bccvol/util/error.h>
-#include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -37,7 +37,7 @@ const char* scratch() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     // 64 MiB, not the others' 256: --densify (odd-sized inputs) fills whole boxes up to it.
-    static const bool once = (bcc::set_memory_budget(std::uint64_t(64) << 20), true);
+    static const bool once = (bcc::set_options(bcc::LibraryOptions{std::uint64_t(64) << 20}), true);
     (void)once;
     std::FILE* f = std::fopen(scratch(), "wb");
     if (!f) std::abort();
