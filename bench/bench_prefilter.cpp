@@ -93,7 +93,7 @@ Result bench(const LatticeSpec& spec, const Kernel& k, const PrefilterOptions& o
     r.peak_bytes = status_bytes("VmHWM") - rss0;
     // One CC grid of the same sample count (BCC: the paper-notation size as CC dims).
     const std::array<int, 3> rt = spec.kind == LatticeKind::CC ? spec.stored_dims() : spec.size;
-    if (g_measure) measure_fft<double>(rt, nullptr);
+    if (g_measure) measure_fft<double>(rt, nullptr, nullptr);
     RealGrid g(rt);
     g.forward();  // plans
     g.inverse();

@@ -1,5 +1,6 @@
 // bccvol: thin over libbccvol — parse, call the library, report.
 #include "commands.h"
+#include "progress_line.h"
 
 #include <bccvol_version.h>
 #include <bccvol/io/atomic_file.h>
@@ -7,7 +8,6 @@
 #include <bccvol/io/input_file.h>
 #include <bccvol/io/vdb_file.h>
 #include <bccvol/io/volume_file.h>
-#include <bccvol/prefilter/real_grid.h>
 #include <bccvol/util/echo.h>
 #include <bccvol/util/error.h>
 #include <bccvol/util/memory_budget.h>
@@ -138,14 +138,8 @@ namespace {
 
 // The one error line: whatever a message quotes is escaped and cut once more here (a reader
 // that forgot echo() must still not reach the terminal raw or print a second line).
-// The library's warnings about what it went on without (FFTW wisdom), as the CLI's lines:
-// the library does not print (docs/DESIGN.md §11).
-void print_library_warnings() {
-    for (const std::string& w : bcc::take_fft_wisdom_warnings()) std::fprintf(stderr, "bccvol: warning: %s\n", w.c_str());
-}
-
 int fail_line(const char* kind, const std::string& msg, const char* tail, int code) {
-    print_library_warnings();
+    bcc::cli::clear_progress_line();
     std::fprintf(stderr, "bccvol: %s%s%s\n", kind, bcc::echo(msg, 2000).c_str(), tail);
     return code;
 }
@@ -286,6 +280,5 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         return fail_line("error: ", e.what(), "", 1);
     }
-    print_library_warnings();
     return check_stdout(0);
 }

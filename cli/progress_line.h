@@ -1,10 +1,13 @@
 #pragma once
-// The terminal side of ProgressSink (docs/DESIGN.md §11), shown only when stderr is a
-// terminal and not --quiet. PercentLine: the library's steps, "label:  42%" rewritten in
-// place, then "label: done". ProgressLine: plan's one line with done/total, the item under
-// way and the time left (the mean time of a finished unit so far times the units left).
+// The terminal side of ProgressSink (docs/DESIGN.md §11). Progress is shown only when stderr
+// is a terminal and not --quiet; warnings always, as `bccvol: warning: ...` lines (they are
+// not progress: -q keeps them).
+// PercentLine: the library's steps, "label:  42%" rewritten in place, then "label: done".
+// ProgressLine: plan's one line with done/total, the item under way and the time left (the
+// mean time of a finished unit so far times the units left).
 #include <bccvol/util/progress.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -14,23 +17,52 @@ namespace bcc::cli {
 
 inline bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 
-class PercentLine final : public ProgressSink {
+// Whether a progress line is on the terminal without its newline: a warning or the error
+// line clears it first, so that neither lands after "label:  42%".
+inline std::atomic<bool> g_line_open{false};
+
+inline void clear_progress_line() {
+    if (!g_line_open) return;
+    std::fputs("\r\033[K", stderr);
+    g_line_open = false;
+}
+
+class TerminalSink : public ProgressSink {
 public:
+    void warning(const std::string& line) override {
+        clear_progress_line();
+        std::fprintf(stderr, "bccvol: warning: %s\n", line.c_str());
+    }
+};
+
+class PercentLine final : public TerminalSink {
+public:
+    explicit PercentLine(bool shown) : shown_(shown) {}
     void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
+        if (!shown_) return;
         const int pct = int(100.0 * double(done) / double(total ? total : 1));
         std::fprintf(stderr, "\r%s: %3d%%", what.c_str(), pct > 100 ? 100 : pct);
         std::fflush(stderr);
+        g_line_open = true;
     }
-    void finish(const std::string& what) override { std::fprintf(stderr, "\r%s: done\033[K\n", what.c_str()); }
+    void finish(const std::string& what) override {
+        if (!shown_) return;
+        std::fprintf(stderr, "\r%s: done\033[K\n", what.c_str());
+        g_line_open = false;
+    }
+
+private:
+    bool shown_;
 };
 
-// What the CLI passes the library for its steps' progress: the terminal, or nothing.
+// What the CLI passes the library for its steps: never null, since warnings reach it under
+// --quiet too; progress only on a terminal and not --quiet.
 inline ProgressSink* step_progress(bool quiet) {
-    static PercentLine line;
-    return quiet || !stderr_is_terminal() ? nullptr : &line;
+    static PercentLine shown(true), hidden(false);
+    return quiet || !stderr_is_terminal() ? &hidden : &shown;
 }
 
-class ProgressLine final : public ProgressSink {
+class ProgressLine final : public TerminalSink {
 public:
     ProgressLine(std::string label, std::string unit, bool quiet)
         : label_(std::move(label)), unit_(std::move(unit)), shown_(!quiet && stderr_is_terminal()),
@@ -46,6 +78,7 @@ public:
                      (unsigned long long)total, unit_.c_str(), left.c_str(), what.empty() ? "" : " - ", what.c_str());
         std::fflush(stderr);
         used_ = true;
+        g_line_open = true;
     }
     // Ends the line with the time taken; nothing when nothing was shown.
     void end() {
@@ -53,6 +86,7 @@ public:
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         std::fprintf(stderr, "\r%s: done in %s\033[K\n", label_.c_str(), duration(secs).c_str());
         used_ = false;
+        g_line_open = false;
     }
 
     static std::string duration(double s) {

@@ -17,12 +17,15 @@
 #include <bccvol/resample/resample.h>
 #include <bccvol/resample/resample_volume.h>
 #include <bccvol/util/error.h>
+#include <bccvol/util/progress.h>
 
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <mutex>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 namespace bcc::py {
 
@@ -152,6 +155,27 @@ VolumePtr resample(const pyb::object& source, const std::string& lattice, const 
     return out;
 }
 
+// The library's warnings (FFTW wisdom it went on without, docs/DESIGN.md §11), kept while
+// the GIL is released and then given to Python's warnings module as RuntimeWarnings (an
+// error where the caller's filter makes warnings errors).
+class Warnings final : public ProgressSink {
+public:
+    void update(std::uint64_t, std::uint64_t, const std::string&) override {}
+    void warning(const std::string& line) override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        lines_.push_back(line);
+    }
+    void to_python() {
+        for (const std::string& line : lines_)
+            if (PyErr_WarnEx(PyExc_RuntimeWarning, line.c_str(), 1) < 0) throw pyb::error_already_set();
+        lines_.clear();
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::string> lines_;
+};
+
 // cmd_prefilter.cpp's options(), less what concerns the output file.
 PrefilterOptions prefilter_options(const Kernel& k, const std::string& method, const std::optional<double>& epsilon,
                                    const std::optional<double>& lambda, const std::optional<std::string>& boundary,
@@ -200,6 +224,7 @@ VolumePtr prefilter(const PyVolume& p, const std::string& kernel, const std::str
     check_prefilter_input(p, k, force);
     auto out = std::make_shared<PyVolume>(p);
     out->name = "the prefiltered volume";
+    Warnings warnings;
     {
         pyb::gil_scoped_release nogil;
         if (o.method == Method::Quasi) {
@@ -207,9 +232,12 @@ VolumePtr prefilter(const PyVolume& p, const std::string& kernel, const std::str
         } else if (k.interpolating) {  // as the CLI: the samples are the coefficients already
             out->v.holds = Holds::samples();
         } else {
-            bcc::prefilter(out->v, k, o);
+            PrefilterOptions with_sink = o;
+            with_sink.progress = &warnings;
+            bcc::prefilter(out->v, k, with_sink);
         }
     }
+    warnings.to_python();
     stamp_provenance(out->v);
     return out;
 }

@@ -424,3 +424,24 @@ def test_readme_example_runs_as_written(tmp_path):
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "slice.png").stat().st_size > 1000
     assert re.search(r"RMSE [0-9.e+-]+, PSNR [0-9.]+ dB", r.stdout), r.stdout
+
+
+def test_a_damaged_fftw_wisdom_is_a_runtime_warning(tmp_path):
+    # The wisdom is read once a process, at its first plan: a process of its own.
+    (tmp_path / "bccvol").mkdir()
+    (tmp_path / "bccvol" / "fftw-wisdom-double").write_text("(not wisdom\n")
+    code = ("import json, warnings, bccvol\n"
+            "v = bccvol.resample('ml', lattice='cc', size=(8, 8, 8))\n"
+            "with warnings.catch_warnings(record=True) as w:\n"
+            "    warnings.simplefilter('always')\n"
+            "    bccvol.prefilter(v, 'cc-tricubic', boundary='periodic', precision='double')\n"
+            "print(json.dumps([[x.category.__name__, str(x.message)] for x in w]))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env={**os.environ, "XDG_CACHE_HOME": str(tmp_path),
+                            "PYTHONPATH": os.path.dirname(os.path.abspath(bccvol.__file__))})
+    assert r.returncode == 0, r.stderr
+    got = json.loads(r.stdout)
+    assert len(got) == 1 and got[0][0] == "RuntimeWarning", got
+    assert "fftw-wisdom-double': expected FFTW double-precision wisdom" in got[0][1]
+    # The library printed nothing itself.
+    assert r.stderr == ""

@@ -91,6 +91,7 @@ template <class T>
 void bcc_filter(RealGridT<T>& c0, RealGridT<T>& c1, const typename NonDeduced<BccRowFilterT<T>>::type& fn,
                 Progress& progress) {
     check_pair(c0, c1);
+    load_fft_wisdom<T>(progress.sink());
     c0.forward();
     progress.add(1);
     c1.forward();

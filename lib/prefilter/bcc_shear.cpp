@@ -65,6 +65,7 @@ void bcc_shear_filter(const BccShear& sh, float* coset0, float* coset1,
     RealGridT<T> g(sh.grid(), typename RealGridT<T>::Uninitialized{});
     for_each_pair(sh, g, cosets, [](T& grid, float& sample) { grid = T(sample); });
     progress.add(1);
+    load_fft_wisdom<T>(progress.sink());
     g.forward();
     progress.add(1);
     const int ns = sh.cosets[sh.axis], period = 2 * ns;

@@ -274,7 +274,7 @@ void prefilter_volume(Volume& v, const Kernel& k, const SpectrumStats& st, const
         require_memory(held + double(measure_fft_bytes<T>(dims, external)), "--fft-plan measure " + v.spec.size_string(),
                        "the float volume and scratch arrays of the transform's size");
         for (int c = 0; c < (external ? v.spec.coset_count() : 1); ++c)
-            measure_fft<T>(dims, external ? reinterpret_cast<const T*>(v.coset[c].data()) : nullptr);
+            measure_fft<T>(dims, external ? reinterpret_cast<const T*>(v.coset[c].data()) : nullptr, o.progress);
     }
     if (sh) {
         apply_sheared<T>(k, st, o, *sh, v);

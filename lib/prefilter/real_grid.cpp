@@ -20,7 +20,6 @@
 #include <cstring>
 #include <map>
 #include <mutex>
-#include <utility>
 #include <new>
 #include <thread>
 #include <sys/stat.h>
@@ -90,38 +89,31 @@ struct Fftw<float> {
 // Also reads the wisdom (docs/DESIGN.md §5) before the first plan: the system's
 // (/etc/fftw/wisdom, /etc/fftw/wisdomf: Debian's fftw-wisdom tool writes them), then the
 // user's file that measure_fft() adds to. ESTIMATE planning takes a measured plan from
-// wisdom where one matches, at no planning cost.
-std::mutex g_wisdom_warnings_mutex;
-std::vector<std::string> g_wisdom_warnings;
-
-void wisdom_warning(const std::string& line) {
-    std::lock_guard<std::mutex> lock(g_wisdom_warnings_mutex);
-    g_wisdom_warnings.push_back(line);
-}
-
+// wisdom where one matches, at no planning cost. What it went on without is a warning to the
+// sink of the step that made the first plan: once a process, as the reading is.
 template <class T>
 struct PlanCache {
     using F = Fftw<T>;
     std::map<std::tuple<int, int, int, bool, bool, int>, typename F::Plan> plans;
     int threads = F::init_threads();
     std::mutex mutex;  // FFTW's planner and the map
-    PlanCache() {
-        import_wisdom_file(F::system_wisdom);
-        import_wisdom_file(fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double));
+    explicit PlanCache(ProgressSink* sink) {
+        import_wisdom_file(F::system_wisdom, sink);
+        import_wisdom_file(fft_wisdom_path(std::is_same_v<T, float> ? Precision::Single : Precision::Double), sink);
     }
     // Read by bccvol, not by FFTW's fopen (issue 17): a FIFO or a link to /dev/zero in the
     // cache is one warning at once, and the rest of the run goes on without that wisdom.
-    static void import_wisdom_file(const std::string& path) {
+    static void import_wisdom_file(const std::string& path, ProgressSink* sink) {
         if (path.empty() || access(path.c_str(), F_OK) != 0) return;
         std::string text;
         try {
             text = read_small_file(path, kMaxWisdomBytes, "FFTW wisdom");
         } catch (const Error& e) {
-            wisdom_warning("ignored FFTW wisdom: " + echo(e.what(), 400));
+            if (sink) sink->warning("ignored FFTW wisdom: " + echo(e.what(), 400));
             return;
         }
-        if (!import_fft_wisdom_text(std::is_same_v<T, float> ? Precision::Single : Precision::Double, text))
-            wisdom_warning("ignored '" + echo(path, 400) + "': expected FFTW " + F::name +
+        if (!import_fft_wisdom_text(std::is_same_v<T, float> ? Precision::Single : Precision::Double, text) && sink)
+            sink->warning("ignored '" + echo(path, 400) + "': expected FFTW " + F::name +
                            "-precision wisdom (delete it, or remake it with prefilter --fft-plan measure)");
     }
     ~PlanCache() {
@@ -129,9 +121,10 @@ struct PlanCache {
     }
 };
 
+// The first call's sink gets the wisdom warnings (the later calls' sinks are not used).
 template <class T>
-PlanCache<T>& plan_cache() {
-    static PlanCache<T> cache;
+PlanCache<T>& plan_cache(ProgressSink* sink = nullptr) {
+    static PlanCache<T> cache(sink);
     return cache;
 }
 
@@ -302,9 +295,9 @@ std::size_t measure_fft_bytes(const std::array<int, 3>& dims, bool external) {
 }
 
 template <class T>
-std::string measure_fft(const std::array<int, 3>& d, const T* samples) {
+std::string measure_fft(const std::array<int, 3>& d, const T* samples, ProgressSink* sink) {
     using F = Fftw<T>;
-    PlanCache<T>& cache = plan_cache<T>();
+    PlanCache<T>& cache = plan_cache<T>(sink);
     {
         std::lock_guard<std::mutex> lock(cache.mutex);
         // Scratch arrays of the grid's layout, the external samples at their own alignment
@@ -341,7 +334,7 @@ std::string measure_fft(const std::array<int, 3>& d, const T* samples) {
         if (!F::export_wisdom(out.path().c_str())) throw Error("cannot write '" + out.path() + "'");
         out.commit();
     } catch (const Error& e) {
-        wisdom_warning(std::string("FFTW wisdom not saved: ") + e.what());
+        if (sink) sink->warning(std::string("FFTW wisdom not saved: ") + e.what());
         return "";
     }
     return path;
@@ -349,8 +342,15 @@ std::string measure_fft(const std::array<int, 3>& d, const T* samples) {
 
 template std::size_t measure_fft_bytes<double>(const std::array<int, 3>&, bool);
 template std::size_t measure_fft_bytes<float>(const std::array<int, 3>&, bool);
-template std::string measure_fft<double>(const std::array<int, 3>&, const double*);
-template std::string measure_fft<float>(const std::array<int, 3>&, const float*);
+template std::string measure_fft<double>(const std::array<int, 3>&, const double*, ProgressSink*);
+template std::string measure_fft<float>(const std::array<int, 3>&, const float*, ProgressSink*);
+
+template <class T>
+void load_fft_wisdom(ProgressSink* sink) {
+    plan_cache<T>(sink);
+}
+template void load_fft_wisdom<double>(ProgressSink*);
+template void load_fft_wisdom<float>(ProgressSink*);
 
 void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<void(int, int)>& fn) {
     const int ny = dims[1];
@@ -361,6 +361,7 @@ void for_each_spectrum_row(const std::array<int, 3>& dims, const std::function<v
 
 template <class T>
 void cc_filter(RealGridT<T>& g, const typename NonDeduced<CcRowFilterT<T>>::type& fn, Progress& progress) {
+    load_fft_wisdom<T>(progress.sink());
     g.forward();
     progress.add(1);
     const T scale = T(1.0 / double(g.size()));
@@ -379,10 +380,5 @@ template class RealGridT<double>;
 template class RealGridT<float>;
 template void cc_filter<double>(RealGrid&, const CcRowFilterT<double>&, Progress&);
 template void cc_filter<float>(RealGridF&, const CcRowFilterT<float>&, Progress&);
-
-std::vector<std::string> take_fft_wisdom_warnings() {
-    std::lock_guard<std::mutex> lock(g_wisdom_warnings_mutex);
-    return std::exchange(g_wisdom_warnings, {});
-}
 
 }  // namespace bcc

@@ -76,6 +76,7 @@ struct NonDeduced {
 };
 
 class Progress;
+class ProgressSink;
 
 // FFTW wisdom (docs/DESIGN.md §5). Plans are made with FFTW_ESTIMATE, which uses wisdom where
 // it has some for the size: the system's and the user's file below, read before the first
@@ -83,7 +84,7 @@ class Progress;
 // samples a grid will be given, whose alignment the plan is keyed by, or nullptr for in
 // place) with FFTW_MEASURE on scratch arrays, which takes seconds to minutes once per size
 // on a machine, and writes all wisdom of that precision to the user's file (atomically).
-// Returns that file, or "" when it could not be saved (a warning, below).
+// Returns that file, or "" when it could not be saved (a warning to `sink`).
 // The user's file: $XDG_CACHE_HOME/bccvol/fftw-wisdom-double|single ($HOME/.cache without
 // XDG_CACHE_HOME); "" when neither is an absolute path.
 std::string fft_wisdom_path(Precision p);
@@ -91,12 +92,14 @@ std::string fft_wisdom_path(Precision p);
 // text: whether FFTW took `text` as wisdom of precision p. Also the wisdom fuzzer's entry.
 constexpr std::uint64_t kMaxWisdomBytes = 4 << 20;
 bool import_fft_wisdom_text(Precision p, const std::string& text);
-// What the wisdom handling could not do and went on without (a damaged or unreadable wisdom
-// file ignored, wisdom not saved), one line each, oldest first; taking them empties the list.
-// The library does not print: the CLI writes them as `bccvol: warning:` lines.
-std::vector<std::string> take_fft_wisdom_warnings();
+// Reads precision T's wisdom files, once a process, before its first plan; a file it ignores
+// (damaged, unreadable, not a regular file) is one warning to `sink` (null: none), and the
+// run goes on without it. cc_filter, bcc_filter and measure_fft call it with their sink, so
+// it matters only to a caller that transforms a grid itself and has a sink to tell.
 template <class T>
-std::string measure_fft(const std::array<int, 3>& dims, const T* samples);
+void load_fft_wisdom(ProgressSink* sink);
+template <class T>
+std::string measure_fft(const std::array<int, 3>& dims, const T* samples, ProgressSink* sink);
 // The scratch bytes measure_fft holds while it plans.
 template <class T>
 std::size_t measure_fft_bytes(const std::array<int, 3>& dims, bool external);

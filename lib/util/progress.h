@@ -1,8 +1,9 @@
 #pragma once
-// Progress of long work, reported to the caller, who owns the terminal (docs/DESIGN.md §11):
-// the library never prints. ProgressSink is what a caller implements (the CLI's terminal
-// lines, cli/progress_line.h); a null sink is silence. Progress is the library's side of a
-// step: thread-safe (workers call add() from TBB tasks), it reports each whole percent once.
+// The caller's side of long work (docs/DESIGN.md §11): the library never prints, it reports
+// to the ProgressSink its caller passes (the CLI's terminal, cli/progress_line.h): progress
+// and warnings (what it went on without). A null sink is silence. Progress is the library's
+// side of a step: thread-safe (workers call add() from TBB tasks), it reports each whole
+// percent once.
 #include <atomic>
 #include <cstdint>
 #include <mutex>
@@ -18,6 +19,10 @@ public:
     virtual void update(std::uint64_t done, std::uint64_t total, const std::string& what) = 0;
     // The step `what` is complete.
     virtual void finish(const std::string& what) { (void)what; }
+    // One line the library went on without doing what it meant to (an ignored FFTW wisdom
+    // file), without a "warning:" prefix; the caller shows it or not. May come from any
+    // thread, and between update() calls.
+    virtual void warning(const std::string& line) { (void)line; }
 };
 
 class Progress {
@@ -26,6 +31,7 @@ public:
     ~Progress();
     void add(std::uint64_t n);
     void finish();
+    ProgressSink* sink() const { return sink_; }
 
 private:
     ProgressSink* sink_;
