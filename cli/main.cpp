@@ -66,6 +66,7 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
 }
 
 std::uint64_t write_output(Volume& v, const std::string& path, const WriteOptions& o, bool quiet) {
+    if (g_interrupted) throw Cancelled();  // the work was stopped: write nothing of it
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
     const double bytes = double(v.spec.stored_count()) * sizeof(float);
@@ -155,6 +156,54 @@ int check_stdout(int code) {
     return code ? code : 1;
 }
 
+// SIGINT and SIGTERM (docs/commands.md, exit codes): the first, while the library computes,
+// sets the flag that the CLI's sink reports as cancelled(), so the step throws
+// bcc::Cancelled at its next progress report and main exits 128+signal with one line, no
+// output and no temporary. During a write (a temporary file exists), after kGraceSeconds
+// in a step that reports nothing, or at a second signal, the signal does what it did before
+// this handler: the temporaries being written unlinked (io/atomic_file.h), then death by it.
+// Only over the default action, as atomic_file's own handler: a signal the shell ignores
+// (nohup) stays ignored.
+constexpr unsigned kGraceSeconds = 2;
+volatile std::sig_atomic_t g_signal = 0;
+
+// The default action back, and the signal again: delivered at once from the alarm's
+// handler, and when it returns from the signal's own (which blocks it meanwhile).
+extern "C" void die_of_signal(int) {
+    const int sig = g_signal ? int(g_signal) : SIGINT;
+    (void)bcc::unlink_temporaries_in_signal_handler();
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    ::sigaction(sig, &dfl, nullptr);
+    ::raise(sig);
+}
+
+extern "C" void on_interrupt(int sig) {
+    g_signal = sig;
+    if (bcc::cli::g_interrupted || bcc::unlink_temporaries_in_signal_handler() > 0) {
+        die_of_signal(sig);
+        return;
+    }
+    bcc::cli::g_interrupted = true;
+    ::alarm(kGraceSeconds);
+}
+
+void install_interrupt_handlers() {
+    struct sigaction sa {};
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGALRM}) sigaddset(&sa.sa_mask, sig);
+    for (int sig : {SIGINT, SIGTERM}) {
+        struct sigaction old {};
+        if (::sigaction(sig, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
+        sa.sa_handler = on_interrupt;
+        ::sigaction(sig, &sa, nullptr);
+    }
+    sa.sa_handler = die_of_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGALRM, &sa, nullptr);
+}
+
 }  // namespace
 
 // Failures no catch in main can see: log4cplus (loaded with OpenVDB) starts a thread in its
@@ -192,6 +241,7 @@ int main(int argc, char** argv) {
     // A file-size limit (RLIMIT_FSIZE) then fails the write with EFBIG, one line naming it,
     // instead of killing the process with SIGXFSZ.
     std::signal(SIGXFSZ, SIG_IGN);
+    install_interrupt_handlers();
     for (int i = 0; i < argc; ++i) cli::g_command_line += (i ? " " : "") + std::string(argv[i]);
 
     CLI::App app{"bccvol: volume data on the body-centered cubic lattice (resample, prefilter, render, eval)"};
@@ -271,6 +321,9 @@ int main(int argc, char** argv) {
         return fail_line("usage error: ", unknown.empty() ? e.what() : unknown.c_str(), " (see --help)", 2);
     } catch (const CLI::ParseError& e) {
         return fail_line("usage error: ", e.what(), " (see --help)", 2);
+    } catch (const Cancelled&) {
+        ::alarm(0);  // stopped in time: no forced death now
+        return fail_line("", "interrupted", "", 128 + (g_signal ? int(g_signal) : SIGINT));
     } catch (const UsageError& e) {
         return fail_line("usage error: ", e.what(), "", 2);
     } catch (const Error& e) {

@@ -1,7 +1,7 @@
 #pragma once
 // The terminal side of ProgressSink (docs/DESIGN.md §11). Progress is shown only when stderr
 // is a terminal and not --quiet; warnings always, as `bccvol: warning: ...` lines (they are
-// not progress: -q keeps them).
+// not progress: -q keeps them); cancelled() is the SIGINT/SIGTERM flag (cli/main.cpp).
 // PercentLine: the library's steps, "label:  42%" rewritten in place, then "label: done".
 // ProgressLine: plan's one line with done/total, the item under way and the time left (the
 // mean time of a finished unit so far times the units left).
@@ -16,6 +16,10 @@
 namespace bcc::cli {
 
 inline bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+
+// Set by the first SIGINT or SIGTERM (cli/main.cpp's handler): the library's steps stop.
+inline std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
 
 // Whether a progress line is on the terminal without its newline: a warning or the error
 // line clears it first, so that neither lands after "label:  42%".
@@ -33,6 +37,7 @@ public:
         clear_progress_line();
         std::fprintf(stderr, "bccvol: warning: %s\n", line.c_str());
     }
+    bool cancelled() const override { return g_interrupted.load(std::memory_order_relaxed); }
 };
 
 class PercentLine final : public TerminalSink {
@@ -55,8 +60,8 @@ private:
     bool shown_;
 };
 
-// What the CLI passes the library for its steps: never null, since warnings reach it under
-// --quiet too; progress only on a terminal and not --quiet.
+// What the CLI passes the library for its steps: never null, since warnings and
+// cancellation reach it under --quiet too; progress only on a terminal and not --quiet.
 inline ProgressSink* step_progress(bool quiet) {
     static PercentLine shown(true), hidden(false);
     return quiet || !stderr_is_terminal() ? &hidden : &shown;
@@ -83,6 +88,11 @@ public:
     // Ends the line with the time taken; nothing when nothing was shown.
     void end() {
         if (!shown_ || !used_) return;
+        if (g_interrupted) {  // not done: the error line follows
+            clear_progress_line();
+            used_ = false;
+            return;
+        }
         const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         std::fprintf(stderr, "\r%s: done in %s\033[K\n", label_.c_str(), duration(secs).c_str());
         used_ = false;

@@ -59,9 +59,11 @@ struct Variant {
     bool samples() const { return !prefiltered && !quasi && !least_squares; }
 };
 
-void coefficients_for(Volume& v, const Kernel& k, const Variant& how) {
+// diagnostics: the caller's warnings and cancellation (DiagnosticsOf its sink), not its
+// progress line, which counts candidates.
+void coefficients_for(Volume& v, const Kernel& k, const Variant& how, ProgressSink* diagnostics) {
     if (how.quasi) {
-        quasi_prefilter(v, k, how.quasi->name);
+        quasi_prefilter(v, k, how.quasi->name, diagnostics);
         return;
     }
     // As `bccvol prefilter --kernel K` makes them by default (epsilon and precision from the
@@ -69,6 +71,7 @@ void coefficients_for(Volume& v, const Kernel& k, const Variant& how) {
     PrefilterOptions po;
     po.epsilon = default_epsilon(k);
     po.precision = default_precision(k);
+    po.progress = diagnostics;
     prefilter(v, k, po);
 }
 
@@ -93,6 +96,7 @@ struct Tally {
     const PlanOptions& opt;
     std::uint64_t done = 0, total = 0;
     void tell(const std::string& what) const {
+        check_cancelled(opt.progress);  // between candidates: plan's steps report no Progress
         if (opt.progress) opt.progress->update(done, total, what);
     }
 };
@@ -121,7 +125,8 @@ Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, const 
     t.volume = cache.get(t.spec);
     if (!how.samples()) {
         auto v = std::make_shared<Volume>(*t.volume);
-        coefficients_for(*v, k, how);
+        DiagnosticsOf diagnostics(opt.progress);
+        coefficients_for(*v, k, how, &diagnostics);
         t.volume = std::move(v);
     }
     t.error = src.error(*t.volume, k, opt.metric);
@@ -290,7 +295,8 @@ Volume candidate_volume(const PlanSource& src, const PlanRow& row, const PlanOpt
         return src.least_squares(row.spec, *row.kernel, plan_least_squares_options(opt), opt.least_squares_dense);
     Volume v = src.samples(row.spec);
     const Variant how{row.prefiltered, row.quasi};
-    if (!how.samples()) coefficients_for(v, *row.kernel, how);
+    DiagnosticsOf diagnostics(opt.progress);
+    if (!how.samples()) coefficients_for(v, *row.kernel, how, &diagnostics);
     return v;
 }
 

@@ -84,8 +84,7 @@ std::mutex g_slots_mutex;  // between writers; the handler takes no lock
 constexpr int kSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
 
 extern "C" void unlink_temporaries_and_die(int sig) {
-    for (Slot& s : g_slots)
-        if (s.used.load(std::memory_order_acquire)) ::unlink(s.path);
+    unlink_temporaries_in_signal_handler();
     // SA_RESETHAND restored the default action; the signal is blocked until we return,
     // and then kills the process as it would have without us.
     ::raise(sig);
@@ -151,6 +150,16 @@ void unregister_temporary(int slot) {
 }
 
 }  // namespace
+
+int unlink_temporaries_in_signal_handler() {
+    int n = 0;
+    for (Slot& s : g_slots)
+        if (s.used.load(std::memory_order_acquire)) {
+            ::unlink(s.path);
+            ++n;
+        }
+    return n;
+}
 
 std::string output_target(const std::string& path) {
     std::string p = path;

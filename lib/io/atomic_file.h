@@ -39,6 +39,12 @@ private:
     bool committed_ = false;
 };
 
+// Unlinks every temporary file being written now and returns how many; async-signal-safe
+// (no lock, no allocation). For a program that handles SIGINT or SIGTERM itself (the CLI's
+// cancellation, cli/main.cpp) and so keeps this file's handler off them: a signal during a
+// write still ends the run at once, through this and death by the signal.
+int unlink_temporaries_in_signal_handler();
+
 // The file a write to `path` replaces: `path`, or where the chain of symbolic links that
 // `path` is ends (a dangling link: the file it names). bcc::Error for a loop of links.
 std::string output_target(const std::string& path);
