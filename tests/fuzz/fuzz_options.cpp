@@ -4,6 +4,7 @@
 #include <bccvol/lattice/lattice.h>
 #include <bccvol/render/camera.h>
 #include <bccvol/util/error.h>
+#include <bccvol/util/memory_budget.h>
 #include <bccvol/util/options.h>
 
 #include <cstddef>
