@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <string>
@@ -124,8 +125,12 @@ TEST_CASE("progress: a sink that cancels stops a prefilter with Cancelled after 
 }
 
 // The wisdom is read once a process, before its first plan: these run in a process of their
-// own (started by the test below, with XDG_CACHE_HOME on a damaged wisdom file).
+// own, started by the test below with XDG_CACHE_HOME on a damaged wisdom file; run by name
+// in another process they have nothing to check.
+static bool wisdom_child() { return std::getenv("BCCVOL_TEST_WISDOM_CHILD") != nullptr; }
+
 TEST_CASE("progress: child: the damaged wisdom is one warning to the first prefilter's sink", "[.wisdom-child]") {
+    if (!wisdom_child()) return;
     Volume v = resample_function(find_function("ml"), parse_lattice_size(LatticeKind::CC, "8", Box{}, 0));
     Recorder r;
     PrefilterOptions o;
@@ -143,6 +148,7 @@ TEST_CASE("progress: child: the damaged wisdom is one warning to the first prefi
 }
 
 TEST_CASE("progress: child: with a null sink the damaged wisdom is dropped, and nothing is printed", "[.wisdom-child-null]") {
+    if (!wisdom_child()) return;
     Volume v = resample_function(find_function("ml"), parse_lattice_size(LatticeKind::CC, "8", Box{}, 0));
     PrefilterOptions o;
     o.boundary = Boundary::Periodic;
@@ -157,7 +163,7 @@ TEST_CASE("progress: FFTW wisdom warnings go to the caller's sink, a null sink d
     for (const char* tag : {"[.wisdom-child]", "[.wisdom-child-null]"}) {
         INFO(tag);
         const std::string err = t / "child.err";
-        const std::string cmd = "XDG_CACHE_HOME='" + (t / "cache") + "' /proc/" + std::to_string(::getpid()) +
+        const std::string cmd = "BCCVOL_TEST_WISDOM_CHILD=1 XDG_CACHE_HOME='" + (t / "cache") + "' /proc/" + std::to_string(::getpid()) +
                                 "/exe '" + tag + "' >'" + (t / "child.out") + "' 2>'" + err + "'";
         const int st = std::system(cmd.c_str());
         INFO(bcc::test::slurp(t / "child.out"));
