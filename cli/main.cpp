@@ -1,5 +1,6 @@
 // bccvol: thin over libbccvol — parse, call the library, report.
 #include "commands.h"
+#include "progress_line.h"
 
 #include <bccvol_version.h>
 #include <bccvol/io/atomic_file.h>
@@ -7,10 +8,10 @@
 #include <bccvol/io/input_file.h>
 #include <bccvol/io/vdb_file.h>
 #include <bccvol/io/volume_file.h>
-#include <bccvol/prefilter/real_grid.h>
 #include <bccvol/util/echo.h>
 #include <bccvol/util/error.h>
 #include <bccvol/util/memory_budget.h>
+#include <bccvol/util/options.h>
 #include <bccvol/util/suggest.h>
 
 #include <CLI/Version.hpp>
@@ -65,6 +66,7 @@ void check_distinct_outputs(const std::vector<std::pair<std::string, std::string
 }
 
 std::uint64_t write_output(Volume& v, const std::string& path, const WriteOptions& o, bool quiet) {
+    if (g_interrupted) throw Cancelled();  // the work was stopped: write nothing of it
     v.meta["bccvol:command"] = g_command_line;
     v.meta["bccvol:version"] = BCCVOL_VERSION;
     const double bytes = double(v.spec.stored_count()) * sizeof(float);
@@ -137,14 +139,8 @@ namespace {
 
 // The one error line: whatever a message quotes is escaped and cut once more here (a reader
 // that forgot echo() must still not reach the terminal raw or print a second line).
-// The library's warnings about what it went on without (FFTW wisdom), as the CLI's lines:
-// the library does not print (docs/DESIGN.md §11).
-void print_library_warnings() {
-    for (const std::string& w : bcc::take_fft_wisdom_warnings()) std::fprintf(stderr, "bccvol: warning: %s\n", w.c_str());
-}
-
 int fail_line(const char* kind, const std::string& msg, const char* tail, int code) {
-    print_library_warnings();
+    bcc::cli::clear_progress_line();
     std::fprintf(stderr, "bccvol: %s%s%s\n", kind, bcc::echo(msg, 2000).c_str(), tail);
     return code;
 }
@@ -158,6 +154,54 @@ int check_stdout(int code) {
     std::fprintf(stderr, "bccvol: error: cannot write to standard output: %s\n",
                  err && std::ferror(stdout) ? std::strerror(err) : "the write failed");
     return code ? code : 1;
+}
+
+// SIGINT and SIGTERM (docs/commands.md, exit codes): the first, while the library computes,
+// sets the flag that the CLI's sink reports as cancelled(), so the step throws
+// bcc::Cancelled at its next progress report and main exits 128+signal with one line, no
+// output and no temporary. During a write (a temporary file exists), after kGraceSeconds
+// in a step that reports nothing, or at a second signal, the signal does what it did before
+// this handler: the temporaries being written unlinked (io/atomic_file.h), then death by it.
+// Only over the default action, as atomic_file's own handler: a signal the shell ignores
+// (nohup) stays ignored.
+constexpr unsigned kGraceSeconds = 2;
+volatile std::sig_atomic_t g_signal = 0;
+
+// The default action back, and the signal again: delivered at once from the alarm's
+// handler, and when it returns from the signal's own (which blocks it meanwhile).
+extern "C" void die_of_signal(int) {
+    const int sig = g_signal ? int(g_signal) : SIGINT;
+    (void)bcc::unlink_temporaries_in_signal_handler();
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    ::sigaction(sig, &dfl, nullptr);
+    ::raise(sig);
+}
+
+extern "C" void on_interrupt(int sig) {
+    g_signal = sig;
+    if (bcc::cli::g_interrupted || bcc::unlink_temporaries_in_signal_handler() > 0) {
+        die_of_signal(sig);
+        return;
+    }
+    bcc::cli::g_interrupted = true;
+    ::alarm(kGraceSeconds);
+}
+
+void install_interrupt_handlers() {
+    struct sigaction sa {};
+    sigemptyset(&sa.sa_mask);
+    for (int sig : {SIGINT, SIGTERM, SIGALRM}) sigaddset(&sa.sa_mask, sig);
+    for (int sig : {SIGINT, SIGTERM}) {
+        struct sigaction old {};
+        if (::sigaction(sig, nullptr, &old) != 0 || (old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
+        sa.sa_handler = on_interrupt;
+        ::sigaction(sig, &sa, nullptr);
+    }
+    sa.sa_handler = die_of_signal;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(SIGALRM, &sa, nullptr);
 }
 
 }  // namespace
@@ -197,25 +241,39 @@ int main(int argc, char** argv) {
     // A file-size limit (RLIMIT_FSIZE) then fails the write with EFBIG, one line naming it,
     // instead of killing the process with SIGXFSZ.
     std::signal(SIGXFSZ, SIG_IGN);
+    install_interrupt_handlers();
     for (int i = 0; i < argc; ++i) cli::g_command_line += (i ? " " : "") + std::string(argv[i]);
 
     CLI::App app{"bccvol: volume data on the body-centered cubic lattice (resample, prefilter, render, eval)"};
     app.set_version_flag("--version", cli::version_string());
     app.require_subcommand(1);
-    // Global options, accepted before or after the subcommand (fallthrough), applied the
-    // moment they are parsed so that every later check sees them.
+    // Global options, accepted before or after the subcommand (fallthrough): the library's
+    // options (util/options.h), set the moment each is parsed so that every later check sees them.
     app.fallthrough();
+    LibraryOptions lib;
     app.add_option_function<std::string>(
-           "--max-memory", [](const std::string& s) { set_memory_budget(parse_memory_size(s)); },
+           "--max-memory",
+           [&lib](const std::string& s) {
+               lib.max_memory = parse_memory_size(s);
+               set_options(lib);
+           },
            "cap on what one run may allocate, e.g. 512M or 4G (binary units); default 80% of the smallest of "
            "physical memory, the cgroup limit and RLIMIT_AS, here " + format_bytes(double(default_memory_budget())))
         ->type_name("SIZE")
         ->trigger_on_parse();
-    app.add_flag_callback("--densify", [] { set_vdb_densify(true); },
+    app.add_flag_callback("--densify",
+                          [&lib] {
+                              lib.vdb_densify = true;
+                              set_options(lib);
+                          },
                           "read a sparse foreign VDB grid (active voxels under 1/16 of their bounding box) densely "
                           "over its whole box, 8 B a voxel of the box")
         ->trigger_on_parse();
-    app.add_flag_callback("--allow-external-data", [] { set_allow_external_data(true); },
+    app.add_flag_callback("--allow-external-data",
+                          [&lib] {
+                              lib.allow_external_data = true;
+                              set_options(lib);
+                          },
                           "let an NRRD header's 'data file' name a file outside the header's folder (an absolute "
                           "path, '..' or a link that leads out)")
         ->trigger_on_parse();
@@ -263,6 +321,9 @@ int main(int argc, char** argv) {
         return fail_line("usage error: ", unknown.empty() ? e.what() : unknown.c_str(), " (see --help)", 2);
     } catch (const CLI::ParseError& e) {
         return fail_line("usage error: ", e.what(), " (see --help)", 2);
+    } catch (const Cancelled&) {
+        ::alarm(0);  // stopped in time: no forced death now
+        return fail_line("", "interrupted", "", 128 + (g_signal ? int(g_signal) : SIGINT));
     } catch (const UsageError& e) {
         return fail_line("usage error: ", e.what(), "", 2);
     } catch (const Error& e) {
@@ -272,6 +333,5 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         return fail_line("error: ", e.what(), "", 1);
     }
-    print_library_warnings();
     return check_stdout(0);
 }
