@@ -292,7 +292,7 @@ TEST_CASE("hostile environment: MESA_EXTENSION_OVERRIDE that crashes Mesa is one
     }
     REQUIRE(bccvol(t, "resample --function ml --lattice cc --size 8 -q -o " + t / "v.vdb").code == 0);
     for (const char* ext : {"-GL_ARB_texture_rg", "-GL_ARB_texture_float"}) {
-        for (const std::string args : {std::string("info --gl"), "eval " + t / "v.vdb" + " --kernel cc-trilinear --function ml -n 64 --backend gl",
+        for (const std::string& args : {std::string("info --gl"), "eval " + t / "v.vdb" + " --kernel cc-trilinear --function ml -n 64 --backend gl",
                                        "render " + t / "v.vdb" + " --kernel cc-trilinear --size 16 -q -o " + t / "r.png"}) {
             INFO(ext << ": " << args);
             const auto start = std::chrono::steady_clock::now();
