@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-# `make sanitize` (docs/DESIGN.md §8): the test suite under AddressSanitizer (leak detection
+# `make sanitize` (docs/DESIGN.md §tests-and-setup): the test suite under AddressSanitizer (leak detection
 # included) and UndefinedBehaviorSanitizer, in its own build folder; any report stops the test.
 option(BCCVOL_SANITIZE "build with -fsanitize=address,undefined (make sanitize)" OFF)
 if(BCCVOL_SANITIZE)
@@ -80,7 +80,7 @@ target_link_libraries(bccvol_lib PRIVATE bccvol_nifti)  # only lib/io/nifti.cpp 
 # Position-independent: the Python module (python/) links the same library into a shared object.
 set_target_properties(bccvol_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The guarded VDB reader's child (docs/DESIGN.md §3): OpenVDB parses untrusted files in this
+# The guarded VDB reader's child (docs/DESIGN.md §files): OpenVDB parses untrusted files in this
 # process, never in bccvol's. The library looks for it next to the running program, then here.
 add_executable(bccvol-vdb-reader cli/vdb_reader/main.cpp)
 target_link_libraries(bccvol-vdb-reader PRIVATE bccvol_lib)
@@ -136,7 +136,7 @@ add_dependencies(bccvol-tests bccvol bccvol-bench bccvol-float32-loss bccvol-ben
 # ctest then reports it skipped, never passed.
 catch_discover_tests(bccvol-tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   PROPERTIES SKIP_REGULAR_EXPRESSION "skipped on --gl"
-  # No user wisdom (docs/DESIGN.md §5): every run plans as on a fresh machine.
+  # No user wisdom (docs/DESIGN.md §prefilter): every run plans as on a fresh machine.
   ENVIRONMENT "XDG_CACHE_HOME=${CMAKE_BINARY_DIR}/test-cache")
 add_test(NAME scripts.table4 COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.table4b COMMAND ${CMAKE_SOURCE_DIR}/tests/test_table4b.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
@@ -145,7 +145,7 @@ add_test(NAME build.configure_clean COMMAND ${CMAKE_SOURCE_DIR}/tests/test_confi
 add_test(NAME scripts.stability COMMAND ${CMAKE_SOURCE_DIR}/tests/test_stability.sh $<TARGET_FILE_DIR:bccvol> ${CMAKE_SOURCE_DIR})
 add_test(NAME scripts.equal_error COMMAND ${CMAKE_SOURCE_DIR}/tests/test_equal_error.py)
 add_test(NAME docs.design_refs COMMAND ${CMAKE_SOURCE_DIR}/tests/test_design_refs.sh ${CMAKE_SOURCE_DIR})
-# The kernel table in docs/DESIGN.md §4 against the registry (bccvol kernels --json).
+# The kernel table in docs/DESIGN.md §kernels against the registry (bccvol kernels --json).
 add_test(NAME docs.kernel_table COMMAND ${CMAKE_SOURCE_DIR}/tests/test_kernel_table.py $<TARGET_FILE:bccvol> ${CMAKE_SOURCE_DIR})
 # Interop (issue 10): files bccvol writes, read by vdb_print, teem-unu and exrheader; Teem's
 # NRRDs read by bccvol. Skipped (77) only when the tool is missing (make deps installs it) or,
@@ -155,7 +155,7 @@ foreach(check vdb_print unu unu_bcc exrheader teem_nrrd)
   set_tests_properties(interop.${check} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
-# ---- Python: the module `bccvol` (python/, docs/DESIGN.md §15) and its pytest suite --------
+# ---- Python: the module `bccvol` (python/, docs/DESIGN.md §python) and its pytest suite --------
 # Debian's interpreter (its numpy, pytest, nibabel), not one earlier on PATH (pyenv).
 if(EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python the module is built for and tested with")
@@ -175,7 +175,7 @@ foreach(check nifti_sform nifti_qform nrrd_ras nrrd_lps)
   set_tests_properties(world_frame.${check} PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
-# ---- GL: lib/gl, shaders/ (docs/DESIGN.md §7) --------------------------------------------
+# ---- GL: lib/gl, shaders/ (docs/DESIGN.md §render) --------------------------------------------
 # Every GL call goes through a glad loader generated at build time by Debian's python3-glad
 # (--reproducible: from the Khronos XML it ships, no network); libEGL and libOSMesa are
 # dlopen'ed, so no GL library is linked. shaders/*.glsl are embedded as string literals.

@@ -42,7 +42,7 @@ build: deps $(BUILD)/CMakeCache.txt
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# The test suite under ASan+UBSan, leak detection on (docs/DESIGN.md §8): gcc, build-asan/,
+# The test suite under ASan+UBSan, leak detection on (docs/DESIGN.md §tests-and-setup): gcc, build-asan/,
 # a failed test run once more (LeakSanitizer's exit-time tracer itself crashes now and then),
 # only what the tests run. Any report fails the test that caused it.
 SANITIZE_BUILD ?= build-asan
@@ -50,7 +50,7 @@ SANITIZE_BUILD ?= build-asan
 # tools, the Python module, a configure, the one test that needs operator new to throw (ASan's never does)
 # and the one that starts bccvol under a 100 MB address-space limit (ASan's shadow memory needs terabytes).
 SANITIZE_EXCLUDE ?= ^(scripts\.|interop\.|python\.|build\.configure_clean|vdb: a damaged length field|hostile environment: an address-space limit)
-# Run with ASan and UBSan but without leak detection (docs/DESIGN.md §8): Mesa made to fail
+# Run with ASan and UBSan but without leak detection (docs/DESIGN.md §tests-and-setup): Mesa made to fail
 # leaks in a driver it has already dlclose()d by exit, so no suppression can name it.
 SANITIZE_NO_LEAKS ?= ^(cli options: a Mesa that crashes|plan times a rendered frame)
 sanitize: deps

@@ -104,7 +104,7 @@ Report volume_report(const std::string& file, const Volume& v) {
     frame_lines(r, v.frame);
     r.line("  value range   [{min:%.9g}, {max:%.9g}] inside, [{min_with_pad:%.9g}, {max_with_pad:%.9g}] with pad");
     if (all.nonfinite) r.line("  non-finite    {nonfinite} samples");
-    // fft | quasi:<filter>, and the FFT's precision: "(fft, single precision)" (docs/DESIGN.md §3)
+    // fft | quasi:<filter>, and the FFT's precision: "(fft, single precision)" (docs/DESIGN.md §files)
     const auto method = keys.find("bccvol:prefilter_method");
     const auto precision = keys.find("bccvol:prefilter_precision");
     if (method == keys.end()) r.line("  coefficients  {coefficients}");

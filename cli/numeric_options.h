@@ -4,7 +4,7 @@
 // integer must fit in 64 bits (an unsigned one is never negative: "-1" would wrap), and the
 // value must lie in the option's range. The refusal is one line naming the range and the
 // text given: "--step: expected a finite number > 0 and <= 100 (voxels), given 'nan'"
-// (docs/DESIGN.md §11). Ranges that depend on the data (render's steps per ray) are
+// (docs/DESIGN.md §errors-and-outputs). Ranges that depend on the data (render's steps per ray) are
 // checked where the data are known, still before the work.
 #include <CLI/CLI.hpp>
 

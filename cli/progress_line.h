@@ -1,5 +1,5 @@
 #pragma once
-// The terminal side of ProgressSink (docs/DESIGN.md §11). Progress is shown only when stderr
+// The terminal side of ProgressSink (docs/DESIGN.md §errors-and-outputs). Progress is shown only when stderr
 // is a terminal and not --quiet; warnings always, as `bccvol: warning: ...` lines (they are
 // not progress: -q keeps them); cancelled() is the SIGINT/SIGTERM flag (cli/main.cpp).
 // PercentLine: the library's steps, "label:  42%" rewritten in place, then "label: done".

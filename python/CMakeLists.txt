@@ -1,4 +1,4 @@
-# The Python module `bccvol` (docs/DESIGN.md §15) for the interpreter the top level found
+# The Python module `bccvol` (docs/DESIGN.md §python) for the interpreter the top level found
 # (Debian's /usr/bin/python3, with python3-numpy and pybind11-dev), into build/python:
 # PYTHONPATH=build/python imports it.
 pybind11_add_module(bccvol_python module.cpp py_volume.cpp py_operations.cpp)

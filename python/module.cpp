@@ -1,4 +1,4 @@
-// The Python module `bccvol` (docs/DESIGN.md §15): the library's volumes, kernels and
+// The Python module `bccvol` (docs/DESIGN.md §python): the library's volumes, kernels and
 // operations for numpy, nothing reimplemented. Errors cross as Python exceptions with the
 // CLI's one-line messages: bcc::UsageError as ValueError, bcc::Error as bccvol.Error.
 #include "py_volume.h"

@@ -1,4 +1,4 @@
-// The module's operations, each a thin call into the library (docs/DESIGN.md §15): the
+// The module's operations, each a thin call into the library (docs/DESIGN.md §python): the
 // kernel and function registries, reconstruct (the block path, threaded, the GIL released),
 // resample, prefilter and eval. Checks run in the CLI's order with the CLI's messages.
 #include "py_volume.h"
@@ -155,7 +155,7 @@ VolumePtr resample(const pyb::object& source, const std::string& lattice, const 
     return out;
 }
 
-// The library's warnings (FFTW wisdom it went on without, docs/DESIGN.md §11), kept while
+// The library's warnings (FFTW wisdom it went on without, docs/DESIGN.md §errors-and-outputs), kept while
 // the GIL is released and then given to Python's warnings module as RuntimeWarnings (an
 // error where the caller's filter makes warnings errors).
 class Warnings final : public ProgressSink {

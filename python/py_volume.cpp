@@ -1,6 +1,6 @@
-// bccvol.Volume, read, write, from_numpy and the format table (docs/DESIGN.md §15).
+// bccvol.Volume, read, write, from_numpy and the format table (docs/DESIGN.md §python).
 // Cosets are numpy views of the Volume's own storage, indexed [i, j, k] (x first, as
-// nibabel and the coset index space of docs/DESIGN.md §2): Fortran order over memory whose
+// nibabel and the coset index space of docs/DESIGN.md §lattices): Fortran order over memory whose
 // x runs fastest, so no copy is made either way.
 #include "py_volume.h"
 
@@ -182,7 +182,7 @@ pyb::list formats() {
 
 void add_volume(pyb::module_& m) {
     pyb::class_<PyVolume, VolumePtr>(m, "Volume", R"doc(
-A CC or BCC volume: the library's bcc::Volume (docs/DESIGN.md §2).
+A CC or BCC volume: the library's bcc::Volume (docs/DESIGN.md §lattices).
 
 Its lattice is `kind` ('cc' or 'bcc'), `size` (CC samples per axis; BCC the paper's
 nx, ny, nz), `box` (world lo, hi), `steps` (world distance between neighbouring lattice
@@ -214,7 +214,7 @@ samples are: 'samples', or the kernel whose coefficients they are.
             d["sform_code"] = f.sform_code;
             d["qform_code"] = f.qform_code;
             return d;
-        }, "the world frame (DESIGN §2): 'affine', 4 rows mapping box coordinates (x, y, z, 1) to the "
+        }, "the world frame (DESIGN §lattices): 'affine', 4 rows mapping box coordinates (x, y, z, 1) to the "
            "scanner space the source came from, the NRRD 'space' it is in ('' for none) and the NIfTI "
            "sform/qform codes; the identity for a volume with none (functions, from_numpy)")
         .def_property_readonly("pad", [](const PyVolume& p) { return p.v.spec.pad; }, "samples of padding on every side of each coset")

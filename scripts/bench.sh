@@ -40,7 +40,7 @@ trap 'rm -rf "$tmp"' EXIT
   echo
   "$build/bccvol-bench-prefilter"
   echo
-  # The CLI reads VDB files in a child (docs/DESIGN.md §3): count bccvol plus its reader.
+  # The CLI reads VDB files in a child (docs/DESIGN.md §files): count bccvol plus its reader.
   echo "prefilter peak memory through the CLI, BCC 203x203x406 (VDB in and out):"
   "$bccvol" resample --function ml --lattice bcc --size 203x203x406 -o "$tmp/bcc203.vdb" -q
   input=$(( $("$bccvol" info "$tmp/bcc203.vdb" --json | python3 "$here/json_get.py" stored) * 4 ))

@@ -5,7 +5,7 @@ peak RSS is the kernel's: the largest of the command and its descendants (getrus
 children), never their sum. With --tree first, the command and every descendant are also
 polled (every 2 ms) for their own VmHWM, and the sum of those peaks is printed too: the
 memory to count when a command runs part of its work in a child process (bccvol reads VDB
-files in one, docs/DESIGN.md §3). Polling can miss growth in a process's last 2 ms, so the
+files in one, docs/DESIGN.md §files). Polling can miss growth in a process's last 2 ms, so the
 sum is at least the kernel's figure (it is raised to it) and close to the true total. That
 sum is an upper bound on what the tree holds at one time (a child that exits before its
 parent grows never holds its peak beside the parent's); the largest sum of the processes'

@@ -80,7 +80,7 @@ def table4_causes(res):
             for r in csv.DictReader(f):
                 if r["prefiltered"] == "no" and r["metric"] == "mu_1" and r["ours"] and r["rel_diff"]:
                     worst = max(worst, abs(float(r["rel_diff"])))
-        s.append("Unprefiltered rows: our lattices span the box end to end (DESIGN.md section 2); sampled over "
+        s.append("Unprefiltered rows: our lattices span the box end to end (DESIGN.md §lattices); sampled over "
                  "[-0.925,0.925]^3 instead (spacing x 0.925), every unprefiltered mu_1 is within %.1f%% of the "
                  "paper (table4-box0.925), so the paper's lattices were about 7.5%% finer than ours. Errors of "
                  "order p scale as h^p, which is why the gap grows from nearest (order 1) to prefiltered cubic "

@@ -39,7 +39,7 @@ float piece_r3a(float x, float y, float z) {
     return cube(x + y - 4.0) * (-x * x + 8.0 * x + 3.0 * x * y - y * y + 5.0 * z * z - 16.0 - 12.0 * y);
 }
 
-// Algorithm 1, quintic, with R2 = B + T2 + T3 (docs/DESIGN.md §4: the printed R2 lacks T2).
+// Algorithm 1, quintic, with R2 = B + T2 + T3 (docs/DESIGN.md §kernels: the printed R2 lacks T2).
 float bsp_quintic(vec3 p) {
     vec3 s = box_fold(p);
     float x = s.x, y = s.y, z = s.z;

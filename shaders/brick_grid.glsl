@@ -1,4 +1,4 @@
-// Empty-space skipping (docs/DESIGN.md §7; the classes come from lib/render/brick_grid.cpp).
+// Empty-space skipping (docs/DESIGN.md §render; the classes come from lib/render/brick_grid.cpp).
 // The box is cut into cubic bricks of u_brick lattice units, and u_brick_class holds, per
 // brick, what a ray may know there without sampling: nothing (BRICK_MARCH), or that every
 // reconstruction in it is below the iso-value / transparent (BRICK_BELOW) or at or above

@@ -1,4 +1,4 @@
-// bccvol render (docs/DESIGN.md §7; lib/render/ray_caster_gl.cpp drives it): one ray per pixel,
+// bccvol render (docs/DESIGN.md §render; lib/render/ray_caster_gl.cpp drives it): one ray per pixel,
 // clipped to the volume's world box and sampled every u_step (world units) from where it
 // enters. RECONSTRUCT (a preamble #define naming the kernel's function, whose file comes
 // before this one) takes lattice coordinates; world to lattice is a scale and an offset per

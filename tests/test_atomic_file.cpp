@@ -1,4 +1,4 @@
-// Atomic outputs (lib/io/atomic_file.h, docs/DESIGN.md §3, §11): a run killed by a signal
+// Atomic outputs (lib/io/atomic_file.h, docs/DESIGN.md §files and §errors-and-outputs): a run killed by a signal
 // leaves no temporary file, one killed beyond catching leaves one that the next write to
 // the folder removes (unless a writer still holds it), an existing file keeps its mode, a
 // symbolic link is written through, and a full disk is one line with the reason.

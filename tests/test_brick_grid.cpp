@@ -1,4 +1,4 @@
-// Empty-space skipping (lib/render/brick_grid, shaders/brick_grid.glsl; docs/DESIGN.md §7):
+// Empty-space skipping (lib/render/brick_grid, shaders/brick_grid.glsl; docs/DESIGN.md §render):
 // the bound it rests on for every registry kernel, the bricks' bounds against the CPU
 // evaluators, the classes, and on GL that skipping changes no image while it does skip.
 // GL contexts are made inside the test cases; where none can be made a case WARNs why.

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# The repository carries its own design: every "DESIGN.md §N" (or "DESIGN.md section N")
-# citation in the tree must name a section that docs/DESIGN.md has, every docs/NAME.md (or
-# docs/results/NAME.md) a file names must exist, and no file may point outside the
-# repository (the design and the paper used to live in a shared folder next to it): no path
+# The repository carries its own design: every design citation in the tree, "DESIGN.md §name"
+# or a bare "§name" (name: the anchor of one of docs/DESIGN.md's "## Title" headings, as GitHub
+# makes it: lower case, punctuation dropped, spaces as hyphens), must name a heading the design
+# has, and none may cite a section by number ("DESIGN.md §5": sections move); every
+# docs/NAME.md (or docs/results/NAME.md) a file names must exist, and no file may point outside
+# the repository (the design and the paper used to live in a shared folder next to it): no path
 # into a shared folder or another checkout, and no Markdown link in a document that leads
 # out of the tree, to an absolute path, or to a file that is not there. Looks at the files git knows (tracked, and untracked but not ignored), or,
 # without git, at every file outside the build and output folders.
@@ -29,28 +31,33 @@ search() {
   files | grep -zvxF "$self" | xargs -0 -r grep -IsnoE "$1" || true
 }
 
-# Section numbers the design has: its "## N. Title" headings.
-sections=$(grep -E '^## [0-9]+\. ' "$design" | sed -E 's/^## ([0-9]+)\..*/\1/' | sort -un)
-[ -n "$sections" ] || { echo "test_design_refs: $design has no '## N. Title' headings" >&2; exit 1; }
+# Section names the design has: its "## Title" headings' anchors.
+sections=$(grep -E '^## ' "$design" | sed -E 's/^## +//' | tr 'A-Z' 'a-z' | sed -E 's/[^a-z0-9 -]//g; s/ /-/g' | sort -u)
+[ -n "$sections" ] || { echo "test_design_refs: $design has no '## Title' headings" >&2; exit 1; }
 
 fail=0
 cited=0
-# Citations: "DESIGN.md §4", "DESIGN.md §§2-3", "DESIGN.md §2 and §3", "DESIGN.md, §5",
-# "DESIGN.md section 2"; every number in one must be a section. The paper's sections
-# ("paper §2", "Finkbeiner et al. 2010, §3.2") are not citations of the design.
+# By name: "§prefilter", "DESIGN.md §files and §lattices". A § before a letter is always the
+# design's (the paper's sections are numbers: "paper §3.2").
 while IFS= read -r hit; do
   file=${hit%%:*}
   rest=${hit#*:}
   line=${rest%%:*}
-  cite=${rest#*:}
-  for n in $(grep -oE '[0-9]+' <<<"$cite"); do
-    cited=$((cited + 1))
-    if ! grep -qx "$n" <<<"$sections"; then
-      echo "$file:$line: '$cite' names section $n, which $design lacks (it has $(echo $sections))" >&2
-      fail=1
-    fi
-  done
-done < <(search 'DESIGN\.md,? *((§ *)+[0-9]+(( *[-–,] *| +and +)(§ *)*[0-9]+)*|section +[0-9]+)')
+  name=${rest#*:}
+  name=${name#§}
+  [ "$name" = name ] && continue  # the placeholder the documents explain the form with
+  cited=$((cited + 1))
+  if ! grep -qx -- "$name" <<<"$sections"; then
+    echo "$file:$line: '§$name' names no section of $design (it has: $(echo $sections))" >&2
+    fail=1
+  fi
+done < <(search '§[a-z][a-z0-9-]*[a-z0-9]')
+
+# By number: "DESIGN.md §4", "DESIGN §§2-3", "DESIGN.md, §5", "DESIGN.md section 2".
+while IFS= read -r hit; do
+  echo "$hit   <- cites the design by number; expected its section's name, one of: $(echo $sections)" >&2
+  fail=1
+done < <(search 'DESIGN(\.md)?`?,? *((§ *)+[0-9]|section +[0-9])')
 
 # Paths out of the repository.
 while IFS= read -r hit; do
@@ -99,7 +106,7 @@ while IFS= read -r hit; do
 done < <(files | grep -zE '^(README\.md|docs/.*\.md)$' | xargs -0 -r grep -IsnoE '\]\([^) ]+\)' || true)
 
 if [ "$cited" = 0 ]; then
-  echo "test_design_refs: found no DESIGN.md citation at all; expected the code's '§N' comments" >&2
+  echo "test_design_refs: found no DESIGN.md citation at all; expected the code's '§name' comments" >&2
   exit 1
 fi
 [ "$fail" = 0 ] || exit 1

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The kernel table of docs/DESIGN.md §4 is the registry's, not a copy that drifts: one row
+"""The kernel table of docs/DESIGN.md §kernels is the registry's, not a copy that drifts: one row
 per `bccvol kernels --json` line, in registry order, and every cell equal to what the
 registry says (issue 18 found 8 of 12 rows and 4 of 6 family spellings). The table is the
 one whose header row starts `| name | family |`; a second such table would be ambiguous and

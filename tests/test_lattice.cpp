@@ -5,7 +5,7 @@
 
 using namespace bcc;
 
-TEST_CASE("BCC 31x31x62 over [-1,1]^3 follows DESIGN.md section 2", "[lattice]") {
+TEST_CASE("BCC 31x31x62 over [-1,1]^3 follows DESIGN.md §lattices", "[lattice]") {
     const LatticeSpec s = parse_lattice_size(LatticeKind::BCC, "31x31x62", Box{}, 0);
     const Vec3 h = s.step();
     CHECK(h[0] == Approx(2.0 / 61).epsilon(1e-15));

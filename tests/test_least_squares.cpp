@@ -1,4 +1,4 @@
-// Least-squares conversion (lib/resample/least_squares.h, docs/DESIGN.md §9): no other
+// Least-squares conversion (lib/resample/least_squares.h, docs/DESIGN.md §resample): no other
 // conversion reaches a smaller error in the region eval --reference measures; the residual
 // is orthogonal to the kernel's space there; exact data is recovered; an interpolating
 // kernel on the scan's own grid returns the samples; the CLI's refusal and coefficient rule.
@@ -117,7 +117,7 @@ TEST_CASE("least squares: the residual is orthogonal to every basis function of 
             const LeastSquaresResult r = solve_least_squares(P, init, o);
             REQUIRE(r.residual <= o.tolerance);
             // The basis functions of the region: those it sees at least weak_below as well as the
-            // best seen one (the others are pulled toward the start, DESIGN §9).
+            // best seen one (the others are pulled toward the start, DESIGN §resample).
             const std::vector<double> diag = P.gram_diagonal();
             const double dmax = *std::max_element(diag.begin(), diag.end());
             // Independently of the solver's products: the points the eval way, the residual by

@@ -1,5 +1,5 @@
 // The Nyquist zones of the CC and BCC lattices and the low-pass that keeps them
-// (lib/resample/nyquist_zone.h, lowpass.h; docs/DESIGN.md §9).
+// (lib/resample/nyquist_zone.h, lowpass.h; docs/DESIGN.md §resample).
 #include <bccvol/resample/lowpass.h>
 #include <bccvol/resample/nyquist_zone.h>
 

@@ -1,4 +1,4 @@
-// The library's one options struct (lib/util/options.h, docs/DESIGN.md §11): what the
+// The library's one options struct (lib/util/options.h, docs/DESIGN.md §errors-and-outputs): what the
 // readers see is what was set, and ScopedOptions puts back what was there, so that no test
 // leaves its options to the next.
 #include <bccvol/util/memory_budget.h>

@@ -1,4 +1,4 @@
-// Prefilter (docs/DESIGN.md §5): the two-coset BCC DFT against a brute-force DFT, exact
+// Prefilter (docs/DESIGN.md §prefilter): the two-coset BCC DFT against a brute-force DFT, exact
 // interpolation in double precision, what the stabilizers cost, the paper's
 // coset-alternating example, mirror boundaries, and the CLI's refusals.
 #include "test_helpers.h"

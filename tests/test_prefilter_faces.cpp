@@ -1,4 +1,4 @@
-// The prefilter's default boundary (lib/prefilter/prefilter.h, docs/DESIGN.md §5): the samples
+// The prefilter's default boundary (lib/prefilter/prefilter.h, docs/DESIGN.md §prefilter): the samples
 // extended past each face by their mirror image before the FFT, so that a scan whose faces
 // differ (every MRI: a bias field, a neck cut at the bottom) comes back where it was at its
 // faces too, not with the top wrapped into the bottom.

@@ -1,4 +1,4 @@
-// The single-precision FFT prefilter (docs/DESIGN.md §5): it solves the same problem as the
+// The single-precision FFT prefilter (docs/DESIGN.md §prefilter): it solves the same problem as the
 // double one to within float rounding amplified by the condition number, on both lattices
 // and the mirror boundary; the Volume path records its precision; the CLI's --precision
 // chooses it, defaults to the registry's trait and refuses anything else in one line.

@@ -1,4 +1,4 @@
-// The caller's sink (lib/util/progress.h, docs/DESIGN.md §11): a step reports each percent
+// The caller's sink (lib/util/progress.h, docs/DESIGN.md §errors-and-outputs): a step reports each percent
 // once and "done" only when it is done; the FFTW wisdom warnings reach the sink of the step
 // that read the wisdom; a sink that says cancelled() stops a resample and a prefilter with
 // bcc::Cancelled at the next report, long before the work's end.

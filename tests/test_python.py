@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Python module `bccvol` (python/, docs/DESIGN.md §15) against the CLI it wraps.
+"""The Python module `bccvol` (python/, docs/DESIGN.md §python) against the CLI it wraps.
 
 Run by ctest as python.module (PYTHONPATH=build/python, BCCVOL_BINARY=build/bccvol):
 numpy round trips through every writable format, reconstruct against `bccvol eval --at`

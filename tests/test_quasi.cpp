@@ -1,4 +1,4 @@
-// Quasi-interpolation (docs/DESIGN.md §5): the filters' taps and moments, approximation
+// Quasi-interpolation (docs/DESIGN.md §prefilter): the filters' taps and moments, approximation
 // order 4 for every kernel whose registry row names a filter (cubics reproduced, quartics
 // not), the clamped edge and the pad that contains it, the white-noise gain, the refusals and
 // the metadata. Kernels are taken from the registry, so a new row with a quasi filter is
@@ -80,7 +80,7 @@ struct DoubleCosets {
         double* const p[2] = {c[0].data(), c[1].data()};
         quasi_filter(f, LatticeKind::BCC, n, p);
     }
-    // Clamped per coset (docs/DESIGN.md §2), lattice coordinates.
+    // Clamped per coset (docs/DESIGN.md §lattices), lattice coordinates.
     double at(int u, int v, int w) const {
         const int cs = u & 1;
         const int idx[3] = {((u - cs) >> 1) + spec.pad, ((v - cs) >> 1) + spec.pad, ((w - cs) >> 1) + spec.pad};

@@ -1,4 +1,4 @@
-// Resampling a volume source (lib/resample/resample_volume.h, docs/DESIGN.md §9): the
+// Resampling a volume source (lib/resample/resample_volume.h, docs/DESIGN.md §resample): the
 // coefficient rule, the prefilter that keeps an identity resample exact, the filter choice
 // and what the metadata says was done.
 #include "test_helpers.h"

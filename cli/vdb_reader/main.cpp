@@ -1,5 +1,5 @@
 // bccvol-vdb-reader: the child process in which bccvol's VDB reader lets OpenVDB parse an
-// untrusted file (docs/DESIGN.md §3). Not for users: bccvol starts it with a pipe on fd 3.
+// untrusted file (docs/DESIGN.md §files). Not for users: bccvol starts it with a pipe on fd 3.
 #include <bccvol/io/vdb_guard.h>
 
 #include <cstdio>

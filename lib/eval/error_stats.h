@@ -1,5 +1,5 @@
 #pragma once
-// Numerical error of a reconstruction against an analytic truth (docs/DESIGN.md §6; the
+// Numerical error of a reconstruction against an analytic truth (docs/DESIGN.md §eval; the
 // paper's Eqs. 20-23): e_i = |f - f_r|^i at points uniform in the function's box.
 #include <bccvol/functions/function.h>
 #include <bccvol/kernels/kernel.h>

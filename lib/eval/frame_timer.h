@@ -1,5 +1,5 @@
 #pragma once
-// A rendered frame's time, for plan (docs/DESIGN.md §10). Declared in bccvol_lib, which has
+// A rendered frame's time, for plan (docs/DESIGN.md §plan). Declared in bccvol_lib, which has
 // no GL, and implemented where the GL is (GlFrameTimer, lib/gl/frame_timer_gl.h, in
 // bccvol_gl): what plan times and which variant wins (lib/eval/plan_frames.h) is library
 // work, and a test drives it with a timer of its own and no context.

@@ -23,7 +23,7 @@ struct PlanOptions {
     int pad = kDefaultPad;
     double max_samples = 16.8e6;  // the largest lattice tried (about 256^3)
     int bisections = 4;           // between the last miss and the first hit
-    // Least-squares candidates (issue 19, DESIGN §9): every kernel's coefficients fitted by
+    // Least-squares candidates (issue 19, DESIGN §resample): every kernel's coefficients fitted by
     // least squares, searched after the other candidates and only up to the fewest samples
     // any other candidate of the same lattice needs (beyond it, a least-squares row can be
     // neither its lattice's best nor the pick), each fit capped at this many iterations

@@ -1,5 +1,5 @@
 #pragma once
-// plan's rendered frame per candidate (docs/DESIGN.md §10): for every candidate that reaches
+// plan's rendered frame per candidate (docs/DESIGN.md §plan): for every candidate that reaches
 // the target and is not the source's own grid (PlanRow::untouched), bccvol render's default
 // view of its volume (plan_frame_scene), timed by a FrameTimer the caller passes in (GL:
 // lib/gl/frame_timer_gl.h) with each fetch variant the kernel's registry row has, the faster

@@ -1,5 +1,5 @@
 #pragma once
-// What the planner's candidates are made from and measured against (docs/DESIGN.md §10):
+// What the planner's candidates are made from and measured against (docs/DESIGN.md §plan):
 // an analytic function (sampled on each lattice, error at random points), or a scan
 // (reconstructed onto each lattice, error at the scan's own grid points).
 #include <bccvol/eval/error_metric.h>
@@ -25,7 +25,7 @@ public:
     virtual void check_metric(ErrorMetric m) const = 0;
     // Whether spec is the source's own grid: its samples there are the source untouched.
     virtual bool is_source_grid(const LatticeSpec&) const { return false; }
-    // K's least-squares coefficients on spec (issue 19, DESIGN §9), as `bccvol resample
+    // K's least-squares coefficients on spec (issue 19, DESIGN §resample), as `bccvol resample
     // ... --filter least-squares --for K` makes them with o's iteration cap and tolerance
     // (and, for a function, --dense `dense`); the region is the one error() measures.
     virtual Volume least_squares(const LatticeSpec& spec, const Kernel& k, const LeastSquaresOptions& o,

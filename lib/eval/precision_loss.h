@@ -1,6 +1,6 @@
 #pragma once
 // What the single-precision FFT prefilter changes in the paper's Table 4, per kernel: the
-// measure behind the registry's prefilter_precision trait (docs/DESIGN.md §5), shared by
+// measure behind the registry's prefilter_precision trait (docs/DESIGN.md §prefilter), shared by
 // its test (tests/test_kernel_traits.cpp) and the prefilter bench (bench/bench_prefilter.cpp).
 // Table 4's setting, as scripts/table4.sh runs it: ML sampled on CC 40^3 or BCC 31x31x62
 // over [-1,1]^3, pad 0 and 4, the kernel's default epsilon, eval's 100000 points, seed 1.

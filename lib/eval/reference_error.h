@@ -1,6 +1,6 @@
 #pragma once
 // Error of a reconstruction against a reference volume — a scan — instead of an analytic
-// function (docs/DESIGN.md §6): the truth is the reference's own samples, at its own grid
+// function (docs/DESIGN.md §eval): the truth is the reference's own samples, at its own grid
 // points inside the reconstructed volume's box less a margin. The statistics are
 // error_statistics' (the paper's Eqs. 20-23), plus RMSE and PSNR.
 #include <bccvol/eval/error_stats.h>

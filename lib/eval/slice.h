@@ -1,5 +1,5 @@
 #pragma once
-// Orthogonal slices of a reconstruction (docs/DESIGN.md §6): the plane a = position of
+// Orthogonal slices of a reconstruction (docs/DESIGN.md §eval): the plane a = position of
 // the world, sampled on a grid of the other two axes and evaluated through the
 // Reconstructor, so a BCC volume is seen through its kernel, never through one coset.
 // With a reference the grid is the reference's own points, so its panel holds its

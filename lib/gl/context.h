@@ -1,5 +1,5 @@
 #pragma once
-// Headless OpenGL (docs/DESIGN.md §7): the EGL device platform, then EGL surfaceless, then
+// Headless OpenGL (docs/DESIGN.md §render): the EGL device platform, then EGL surfaceless, then
 // OSMesa. libEGL and libOSMesa are dlopen'ed, never linked, and every GL call goes
 // through glad loaded with the context's own GetProcAddress: libOSMesa exports every gl*
 // symbol, so a linked one would silently take calls meant for another driver.

@@ -192,7 +192,7 @@ std::unique_ptr<GlContext::Platform> open_display(EGLDisplay dpy, const std::str
     return p;
 }
 
-// Every display is probed (DESIGN §7): swrast_dri segfaults inside eglCreateContext under
+// Every display is probed (DESIGN §render): swrast_dri segfaults inside eglCreateContext under
 // MESA_EXTENSION_OVERRIDE=-GL_ARB_texture_rg (issue 17), as OSMesa does under a bad driver.
 // The child's display and context die with it; the parent's display is still uninitialized.
 std::unique_ptr<GlContext::Platform> attempt(EGLDisplay dpy, const std::string& path, std::vector<std::string>& log) {

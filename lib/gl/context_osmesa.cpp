@@ -62,7 +62,7 @@ OSMesaContext create(const OSMesa& o) {
     return nullptr;
 }
 
-// Once per process (docs/DESIGN.md §7): "" if a child made a context or failed cleanly.
+// Once per process (docs/DESIGN.md §render): "" if a child made a context or failed cleanly.
 const std::string& probe_once(const OSMesa& o) {
     static const std::string why =
         probe_in_child([&o] { return create(o) != nullptr; }, "OSMesaCreateContextAttribs", kProbeSeconds).why;

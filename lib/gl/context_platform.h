@@ -25,7 +25,7 @@ std::unique_ptr<GlContext::Platform> open_egl_device(int device, std::vector<std
 std::unique_ptr<GlContext::Platform> open_egl_surfaceless(std::vector<std::string>& log);
 std::unique_ptr<GlContext::Platform> open_osmesa(std::vector<std::string>& log);
 
-// The context versions asked for, best first (docs/DESIGN.md §7: 4.5 core, 3.3 at least).
+// The context versions asked for, best first (docs/DESIGN.md §render: 4.5 core, 3.3 at least).
 struct GlVersion {
     int major, minor;
 };

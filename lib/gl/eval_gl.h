@@ -1,5 +1,5 @@
 #pragma once
-// bccvol eval --backend gl (docs/DESIGN.md §6): the same points, truth and statistics as
+// bccvol eval --backend gl (docs/DESIGN.md §eval): the same points, truth and statistics as
 // eval_cpu, the reconstruction from the kernel's GLSL instead of the CPU evaluator. The
 // GLSL runs in float: points go up as float lattice coordinates, values come back as float,
 // and the statistics are computed on the CPU in double. Needs a current context.

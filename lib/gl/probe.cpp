@@ -1,4 +1,4 @@
-// Context creation tried first in a forked child (docs/DESIGN.md §7).
+// Context creation tried first in a forked child (docs/DESIGN.md §render).
 #include <bccvol/gl/context_platform.h>
 
 #include <fcntl.h>

@@ -11,7 +11,7 @@
 
 namespace bcc {
 
-// GLSL 3.30 core: what a GL 3.3 core context (the minimum, docs/DESIGN.md §7) compiles.
+// GLSL 3.30 core: what a GL 3.3 core context (the minimum, docs/DESIGN.md §render) compiles.
 inline constexpr const char* kGlslVersion = "#version 330 core\n";
 
 using ShaderFiles = std::vector<std::string>;

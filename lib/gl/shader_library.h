@@ -1,5 +1,5 @@
 #pragma once
-// The GLSL files of shaders/, embedded in the binary at build time (docs/DESIGN.md §7); a
+// The GLSL files of shaders/, embedded in the binary at build time (docs/DESIGN.md §render); a
 // directory (--shader-dir) replaces them, so shaders can be edited without a rebuild.
 #include <string>
 #include <vector>

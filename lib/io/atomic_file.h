@@ -1,5 +1,5 @@
 #pragma once
-// File-system helpers for outputs and inputs (docs/DESIGN.md §3, §11): every output goes to
+// File-system helpers for outputs and inputs (docs/DESIGN.md §files and §errors-and-outputs): every output goes to
 // a temporary name in the target's own folder and is renamed into place, so a crash or an
 // error never leaves a half-written file under the real name; and both ends are checked
 // up front, so a bad path fails before minutes of computation rather than after.

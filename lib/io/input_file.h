@@ -1,5 +1,5 @@
 #pragma once
-// How every reader opens its input (docs/DESIGN.md §3, "Hostile inputs"): regular files only,
+// How every reader opens its input (docs/DESIGN.md §files, "Hostile inputs"): regular files only,
 // decided without blocking, so a FIFO, a device such as /dev/zero or a folder is one error line
 // at once instead of a hang or an endless read; and the file's size, which bounds every length
 // a header may claim before anything is allocated for it.

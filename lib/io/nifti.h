@@ -1,7 +1,7 @@
 #pragma once
 // NIfTI-1 and NIfTI-2 single-file volumes (.nii, .nii.gz), read through Debian's nifticlib
 // (libnifti2): scalar 3-D data (or 4-D with one volume) of any real datatype, as a CC volume.
-// docs/DESIGN.md §3 says what is read, what is refused and why the samples do not go
+// docs/DESIGN.md §files says what is read, what is refused and why the samples do not go
 // through nifticlib's own data reader.
 #include <bccvol/io/write_options.h>
 #include <bccvol/lattice/volume.h>
@@ -15,7 +15,7 @@ namespace bcc {
 // flipped as the NRRD reader does it. Samples become float32 after scl_slope/scl_inter.
 // meta: bccvol:source "nifti:PATH", bccvol:nifti_qform / bccvol:nifti_sform when the file has
 // them. An oblique (not diagonal) qform or sform is carried in Volume::frame (docs/DESIGN.md
-// §2), so nothing is printed; `warn` is no longer read. Throws bcc::Error "PATH: ..." (expected vs given) for everything
+// §lattices), so nothing is printed; `warn` is no longer read. Throws bcc::Error "PATH: ..." (expected vs given) for everything
 // else, before allocating anything the file's size cannot back.
 Volume read_nifti(const std::string& path, bool warn = true);
 

@@ -677,7 +677,7 @@ Volume read_nrrd_from(std::FILE* hf, std::uint64_t hsize, const std::string& pat
         v.coset[0] = std::move(samples);
     }
     flip_axes(v, flip);
-    // A volume's own lattice, size, pad and box are never metadata (docs/DESIGN.md §3): keys
+    // A volume's own lattice, size, pad and box are never metadata (docs/DESIGN.md §files): keys
     // claiming them are the file's forgery and dropped (issue 17), and a BCC file's were read.
     for (const auto& [key, value] : keys)
         if (key != "bccvol:lattice" && key != "bccvol:size" && key != "bccvol:pad" && key != "bccvol:box")

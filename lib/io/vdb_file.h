@@ -1,5 +1,5 @@
 #pragma once
-// Volumes as OpenVDB files (docs/DESIGN.md §3). OpenVDB's headers stay inside vdb_file.cpp.
+// Volumes as OpenVDB files (docs/DESIGN.md §files). OpenVDB's headers stay inside vdb_file.cpp.
 //
 // CC: one FloatGrid "cc", voxel (i,j,k) at box.lo + (i,j,k) h. BCC: FloatGrids "primary"
 // and "secondary", voxel (i,j,k) at box.lo + 2 (i,j,k) h, the secondary shifted by h

@@ -1,4 +1,4 @@
-// The guarded VDB reader (docs/DESIGN.md §3). The child is a fresh program, not a fork of
+// The guarded VDB reader (docs/DESIGN.md §files). The child is a fresh program, not a fork of
 // this one: a fork of a process with TBB workers keeps one thread and whatever locks the
 // others held, and its address space (so RLIMIT_AS) would start at this process's size.
 //
@@ -504,7 +504,7 @@ Volume read_vdb(const std::string& path) {
 }
 
 std::string vdb_reader_usage() {
-    return std::string("bccvol-vdb-reader: the child of bccvol's VDB reader (docs/DESIGN.md §3), not for use by "
+    return std::string("bccvol-vdb-reader: the child of bccvol's VDB reader (docs/DESIGN.md §files), not for use by "
                        "hand; expected --protocol ") + kProtocol +
            " [--max-memory B] [--cpu-seconds S] [--densify] FILE and a pipe on fd 3";
 }

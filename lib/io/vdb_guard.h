@@ -1,5 +1,5 @@
 #pragma once
-// The guarded VDB reader (docs/DESIGN.md §3): OpenVDB parses an untrusted file in a child
+// The guarded VDB reader (docs/DESIGN.md §files): OpenVDB parses an untrusted file in a child
 // process, `bccvol-vdb-reader`, which validates it (VdbFile) and streams the lattice, the
 // metadata and the samples down a pipe; this process checks every size the child sends
 // against the memory budget before allocating, and reads exactly that many bytes. A crash,

@@ -1,6 +1,6 @@
 #pragma once
 // The linear and quintic box splines on the BCC lattice (Finkbeiner et al. 2010, §3.2;
-// docs/DESIGN.md §4) and the 7-direction quartic (Kim 2013), in doubled-grid units
+// docs/DESIGN.md §kernels) and the 7-direction quartic (Kim 2013), in doubled-grid units
 // (primary spacing 2). What the registry and the evaluators' callers need; the stencil
 // internals (the focus sort, support points, gathers) are box_spline_detail.h, which only
 // the box splines' own .cpp files and their tests include.

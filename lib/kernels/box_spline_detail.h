@@ -2,7 +2,7 @@
 // The box splines' stencil internals (box_spline.h is their public face): the focus sort
 // that names a point's tetrahedron, the support points in evaluation order, and the
 // gathers, scalar and block. A new box spline adds its stencil here and its support and
-// gathers in box_spline_support.cpp (docs/DESIGN.md §13).
+// gathers in box_spline_support.cpp (docs/DESIGN.md §adding-a-kernel).
 #include <bccvol/kernels/box_spline.h>
 
 #include <algorithm>

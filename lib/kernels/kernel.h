@@ -1,5 +1,5 @@
 #pragma once
-// A kernel is data (docs/DESIGN.md §4): one descriptor per kernel, read by the CLI, eval,
+// A kernel is data (docs/DESIGN.md §kernels): one descriptor per kernel, read by the CLI, eval,
 // render, prefilter, the tests and (through `bccvol kernels --json`) the scripts. Nothing
 // outside the registry decides by a kernel's name: what differs between kernels is a
 // field here. Evaluators take lattice coordinates (CC index space; BCC doubled-grid
@@ -82,7 +82,7 @@ std::string knots_string(unsigned knots);  // "axis", "diagonal", "axis+diagonal
 enum class Alternating { NotApplicable, Oscillates, Constant };
 const char* to_string(Alternating a);  // "n/a" | "oscillates" | "constant"
 
-// The real type the FFT prefilter computes in (docs/DESIGN.md §5).
+// The real type the FFT prefilter computes in (docs/DESIGN.md §prefilter).
 enum class Precision { Double, Single };
 const char* to_string(Precision p);             // "double" | "single"
 Precision parse_precision(const std::string& s);  // else UsageError

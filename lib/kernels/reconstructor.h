@@ -1,7 +1,7 @@
 #pragma once
 // A volume and a kernel form bound together, evaluated at world positions. The coset
 // views and the world→lattice map are built once, outside the hot loop. Callers with many
-// points use the block call (docs/DESIGN.md §4): one indirect call per kBlock points, the
+// points use the block call (docs/DESIGN.md §kernels): one indirect call per kBlock points, the
 // kernel's block path behind it.
 #include <bccvol/kernels/kernel.h>
 

@@ -68,7 +68,7 @@ const char* to_string(Alternating a) {
     return "?";
 }
 
-// The one table (docs/DESIGN.md §4). The fields are named (kernel.h says what each
+// The one table (docs/DESIGN.md §kernels). The fields are named (kernel.h says what each
 // means); tests/test_kernels.cpp checks every row against properties it cannot tune.
 // Designated initialisers: standard C++20, accepted by GCC and Clang in C++17 mode.
 const std::vector<Kernel>& kernels() {

@@ -1,5 +1,5 @@
 #pragma once
-// What a volume's values are (docs/DESIGN.md §3, §4): samples, or the coefficients one
+// What a volume's values are (docs/DESIGN.md §files and §kernels): samples, or the coefficients one
 // kernel reconstructs, together with how they were made. One value, replaced whole by every
 // step that changes it, so no parameter of an earlier method survives a later one (issue
 // 18: a linear copy of quintic coefficients kept the quintic's epsilon and condition).
@@ -14,7 +14,7 @@ namespace bcc {
 // A number an older file may not have recorded; a name not recorded is "".
 using Recorded = std::optional<double>;
 
-// Generalized interpolation by FFT (prefilter --method fft, docs/DESIGN.md §5). Precision
+// Generalized interpolation by FFT (prefilter --method fft, docs/DESIGN.md §prefilter). Precision
 // and boundary are the option spellings (`double`, `clamp`, ...): the enums are the
 // prefilter's, which this layer does not see.
 struct FftPrefilter {

@@ -15,7 +15,7 @@ namespace bcc {
 
 namespace {
 // A volume's samples (4 B) and, while it is read or written, the file's copy of them: the
-// VDB tree on either side of the reader's pipe, or the tree the writer builds (§11).
+// VDB tree on either side of the reader's pipe, or the tree the writer builds (docs/DESIGN.md §errors-and-outputs).
 constexpr unsigned kBytesPerSample = 8;
 }  // namespace
 
@@ -131,7 +131,7 @@ void validate_shape(const LatticeSpec& s) {
 
 void validate_spec(const LatticeSpec& s) {
     validate_shape(s);
-    // Overflow-safe size check before anything is allocated (docs/DESIGN.md §11).
+    // Overflow-safe size check before anything is allocated (docs/DESIGN.md §errors-and-outputs).
     long double n = s.coset_count();
     for (int d : s.stored_dims()) n *= (long double)d;
     char how[96];

@@ -1,5 +1,5 @@
 #pragma once
-// CC and BCC lattice geometry (docs/DESIGN.md §2): the one convention everything shares.
+// CC and BCC lattice geometry (docs/DESIGN.md §lattices): the one convention everything shares.
 //
 // CC of n per axis over [a,b]: x_i = a + i (b-a)/(n-1).
 // BCC in paper notation nx×ny×nz: a doubled integer grid u = 0..2nx-1, v = 0..2ny-1,
@@ -29,7 +29,7 @@ struct Box {
 
 // The padding resample and plan give a lattice when the user names none, so that what plan
 // measures is what resample makes. 0: the prefilter's default clamp boundary keeps the faces
-// exact without it (docs/DESIGN.md §5), and padding costs samples a user did not ask for.
+// exact without it (docs/DESIGN.md §prefilter), and padding costs samples a user did not ask for.
 constexpr int kDefaultPad = 0;
 
 struct LatticeSpec {

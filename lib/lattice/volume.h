@@ -13,7 +13,7 @@
 namespace bcc {
 
 // Read-only view of one coset with clamp-to-edge addressing in the coset's own index
-// range [-pad, dims-1+pad] (docs/DESIGN.md §2). Cheap to copy; used in every evaluator.
+// range [-pad, dims-1+pad] (docs/DESIGN.md §lattices). Cheap to copy; used in every evaluator.
 struct CosetView {
     const float* data = nullptr;
     int lo = 0;                    // -pad
@@ -39,7 +39,7 @@ struct Volume {
     std::vector<float> coset[2];
     WorldFrame frame;      // box coordinates -> the source's scanner space (identity: none)
     StoredSamples stored;
-    // Samples or whose coefficients, made how: what the coefficient rule checks (§4). A step
+    // Samples or whose coefficients, made how: what the coefficient rule checks (DESIGN.md §kernels). A step
     // that changes it assigns a whole new value.
     Holds holds;
     // Provenance, recorded and never decided on: bccvol:source, bccvol:filter,

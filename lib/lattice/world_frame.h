@@ -1,5 +1,5 @@
 #pragma once
-// Where a volume lies in the scanner's space (docs/DESIGN.md §2, "World frame"). Everything
+// Where a volume lies in the scanner's space (docs/DESIGN.md §lattices, "World frame"). Everything
 // computes in the axis-aligned box coordinates of LatticeSpec; the frame maps those to the
 // coordinates of the scan the data came from, so that writers put every sample where the
 // source had it, whatever the lattice and step. Identity by default (a function's volume).

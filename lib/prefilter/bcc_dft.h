@@ -1,5 +1,5 @@
 #pragma once
-// The exact DFT of a periodic BCC lattice from two coset FFTs (Alim & Möller; docs/DESIGN.md §5),
+// The exact DFT of a periodic BCC lattice from two coset FFTs (Alim & Möller; docs/DESIGN.md §prefilter),
 // at the cost of a CC FFT of the same number of samples and with no zero-embedding.
 //
 // Coset c holds the doubled-grid points p = 2n + c(1,1,1), n in [0,M) (M = coset dims), so

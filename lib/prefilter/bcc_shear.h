@@ -1,5 +1,5 @@
 #pragma once
-// A periodic BCC lattice as one CC grid, sheared (docs/DESIGN.md §5), so that a BCC filter
+// A periodic BCC lattice as one CC grid, sheared (docs/DESIGN.md §prefilter), so that a BCC filter
 // costs one real FFT of an even-length axis instead of two coset FFTs with an odd one.
 //
 // Pick an axis s and call the other two a1 < a2. With coset dims M and M_a1, M_a2 dividing

@@ -1,5 +1,5 @@
 #pragma once
-// G, the DFT of a kernel sampled on a periodic lattice (docs/DESIGN.md §5):
+// G, the DFT of a kernel sampled on a periodic lattice (docs/DESIGN.md §prefilter):
 //   G(xi) = sum over lattice points q of K(q) exp(-2 pi i sum_a xi_a q_a / N_a),
 // which is the DFT of the periodically wrapped samples, since the exponential has period N.
 // Kernels are compact, so the sum runs over the support only. Every registry kernel is

@@ -317,7 +317,7 @@ static std::string mirror_kernels() {
 void validate(const Kernel& k, const PrefilterOptions& o) {
     if (o.method == Method::Quasi) {
         quasi_filter_for(k, o.filter);  // throws for a kernel without it
-        // The quasi filter clamps past the edge by its nature (§5): the default boundary only.
+        // The quasi filter clamps past the edge by its nature (DESIGN.md §prefilter): the default boundary only.
         if (o.epsilon != 0 || o.lambda != 0 || o.boundary != PrefilterOptions{}.boundary)
             throw UsageError("--method quasi is a fixed local filter; --epsilon, --lambda and --boundary go with "
                              "--method fft");
@@ -430,7 +430,7 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
     const SpectrumStats st = spectrum_stats(k, v.spec.stored_dims(), o);
     require_admissible(k, st, o);
     // The peak is the float volume (held) and its working copy: refuse before allocating
-    // it rather than die half-way (§11).
+    // it rather than die half-way (DESIGN.md §errors-and-outputs).
     const bool single = o.precision == Precision::Single;
     const double per_sample = prefilter_bytes_per_sample(o.precision);
     require_memory(per_sample * double(v.spec.stored_count()), "prefilter " + v.spec.size_string(),

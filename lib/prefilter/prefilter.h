@@ -1,5 +1,5 @@
 #pragma once
-// Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; docs/DESIGN.md §5): the
+// Generalized interpolation (Blu et al.; Finkbeiner et al. 2010 §4.2; docs/DESIGN.md §prefilter): the
 // coefficients c with sum_k c_k K(x_j - k) = f_j at every stored sample, padding included,
 // so that reconstructing c with K interpolates f. By default (Boundary::Reflect) the samples
 // are first extended past every face by their mirror image, so that the periodic FFT's seam
@@ -27,7 +27,7 @@ Boundary parse_boundary(const std::string& s);
 bool extends_samples(Boundary b);
 
 // Reflect and Clamp: samples of the working copy beyond the stored ones on every side
-// (docs/DESIGN.md §2): the kernel's support in coset samples, so that reconstructing at a
+// (docs/DESIGN.md §lattices): the kernel's support in coset samples, so that reconstructing at a
 // stored sample never reaches the extension's end, plus 8 for the seam, whose effect on the
 // coefficients decays geometrically (for the cubic B-spline by 0.268 a sample, 2.6e-5 after
 // 8). resample's in-run prefilter extends by the same.

@@ -1,8 +1,8 @@
 #pragma once
-// Quasi-interpolation (docs/DESIGN.md §5): instead of solving for interpolating coefficients
+// Quasi-interpolation (docs/DESIGN.md §prefilter): instead of solving for interpolating coefficients
 // (the FFT prefilter), one pass of a short discrete filter (quasi_filter.h) over the samples.
 // Local (each coefficient reads its nearest neighbours; past the stored edge they are
-// clamped per coset, the rule reconstruction uses, docs/DESIGN.md §2), no wrap-around, no
+// clamped per coset, the rule reconstruction uses, docs/DESIGN.md §lattices), no wrap-around, no
 // division, in place: the extra memory is a few slices.
 #include <bccvol/kernels/kernel.h>
 #include <bccvol/lattice/volume.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Quasi-interpolation filters (docs/DESIGN.md §5): short discrete filters q = sum_t w_t c(p + o_t)
+// Quasi-interpolation filters (docs/DESIGN.md §prefilter): short discrete filters q = sum_t w_t c(p + o_t)
 // that, applied to the samples, make a kernel's reconstruction reproduce every polynomial of
 // degree <= 3 (approximation order 4) instead of interpolating. A filter is data, like a
 // kernel: one row of the table in quasi_filter.cpp. Which kernels a filter serves is the

@@ -86,7 +86,7 @@ struct Fftw<float> {
 // Owns one precision's cached plans: destroyed at exit, before FFTW's threads are cleaned up
 // (its constructor calls fftw_threads() or fftwf_threads(), so it is the younger static and
 // goes first).
-// Also reads the wisdom (docs/DESIGN.md §5) before the first plan: the system's
+// Also reads the wisdom (docs/DESIGN.md §prefilter) before the first plan: the system's
 // (/etc/fftw/wisdom, /etc/fftw/wisdomf: Debian's fftw-wisdom tool writes them), then the
 // user's file that measure_fft() adds to. ESTIMATE planning takes a measured plan from
 // wisdom where one matches, at no planning cost. What it went on without is a warning to the

@@ -1,7 +1,7 @@
 #pragma once
 // A real 3D array in FFTW's in-place r2c layout, with its forward and inverse transforms:
 // the one buffer the prefilter works in, so the spectrum overwrites the samples and no
-// second copy is ever held (docs/DESIGN.md §5). One template over the real type: double
+// second copy is ever held (docs/DESIGN.md §prefilter). One template over the real type: double
 // (fftw_*) and float (fftwf_*, half the memory and bandwidth) share every line but the
 // FFTW calls.
 #include <bccvol/kernels/kernel.h>
@@ -78,7 +78,7 @@ struct NonDeduced {
 class Progress;
 class ProgressSink;
 
-// FFTW wisdom (docs/DESIGN.md §5). Plans are made with FFTW_ESTIMATE, which uses wisdom where
+// FFTW wisdom (docs/DESIGN.md §prefilter). Plans are made with FFTW_ESTIMATE, which uses wisdom where
 // it has some for the size: the system's and the user's file below, read before the first
 // plan of each precision. measure_fft() plans a grid's transforms (dims; samples: the external
 // samples a grid will be given, whose alignment the plan is keyed by, or nullptr for in

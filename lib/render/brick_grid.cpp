@@ -57,7 +57,7 @@ BrickGrid build_brick_grid(const Volume& v, const Kernel& k, int brick_voxels) {
     const int pad = v.spec.pad;
     BrickGrid g;
     g.brick = double(brick_voxels) * m;
-    // The box spans lattice coordinates [0, m cd - 1] per axis (docs/DESIGN.md §2).
+    // The box spans lattice coordinates [0, m cd - 1] per axis (docs/DESIGN.md §lattices).
     for (int a = 0; a < 3; ++a) g.dims[a] = int(std::floor((m * cd[a] - 1) / g.brick)) + 1;
     const double reach = k.support_radius + 0.5;
     const std::size_t bricks = std::size_t(g.dims[0]) * g.dims[1] * g.dims[2];

@@ -1,5 +1,5 @@
 #pragma once
-// Empty-space skipping (docs/DESIGN.md §7): a coarse grid of bricks over the volume's box,
+// Empty-space skipping (docs/DESIGN.md §render): a coarse grid of bricks over the volume's box,
 // each with bounds on every value the kernel can reconstruct inside it, and the class of
 // each brick for one scene: whether a ray must sample it or may step over it knowing the
 // answer. No GL here; lib/render/ray_caster_gl.cpp uploads the classes as a 3-D texture.
@@ -24,7 +24,7 @@
 namespace bcc {
 
 // Brick side in voxels (CC spacing, BCC coset spacing: 4 voxels = 8 doubled-grid units).
-// Measured on llvmpipe (docs/DESIGN.md §7): 4 was as fast as 3 and 6 and faster than 2 and 8.
+// Measured on llvmpipe (docs/DESIGN.md §render): 4 was as fast as 3 and 6 and faster than 2 and 8.
 constexpr int kBrickVoxels = 4;
 
 struct BrickGrid {

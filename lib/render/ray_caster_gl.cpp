@@ -54,7 +54,7 @@ GlTexture transfer_texture(const Scene& s) {
     return t;
 }
 
-// The scene's brick classes as a texture (docs/DESIGN.md §7), built on the CPU once per caster.
+// The scene's brick classes as a texture (docs/DESIGN.md §render), built on the CPU once per caster.
 GlTexture brick_class_texture(const Volume& v, const Kernel& k, const Scene& s, SkipStats& stats) {
     stats.on = s.skip;
     if (!s.skip) return GlTexture();

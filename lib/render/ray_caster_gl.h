@@ -1,5 +1,5 @@
 #pragma once
-// bccvol render's GL half (docs/DESIGN.md §7): a scene ray cast through a volume by a kernel
+// bccvol render's GL half (docs/DESIGN.md §render): a scene ray cast through a volume by a kernel
 // variant's GLSL (shaders/raycast_fragment.glsl after the kernel's file) into an RGBA32F
 // target, read back top row first. Needs a current context (create_context). Compiled into
 // bccvol_gl, like every *_gl.cpp under lib/render/.

@@ -1,5 +1,5 @@
 #pragma once
-// A scene (docs/DESIGN.md §7), and nothing else: camera, image size, one headlight, an
+// A scene (docs/DESIGN.md §render), and nothing else: camera, image size, one headlight, an
 // iso-value or a transfer function, the ray step and the gradient step, and whether rays
 // skip empty space (which changes the time a frame takes, never the image).
 //
@@ -41,7 +41,7 @@ double world_step(const LatticeSpec& spec, double step);
 // more is sampled with the step that spreads this many over it, so no count overflows.
 // Mesa's llvmpipe ends every loop of a shader once 65535 iterations have run in all of them
 // together, which silently cut longer rays short; this leaves room for the skipped runs
-// and the bisection (docs/DESIGN.md §7).
+// and the bisection (docs/DESIGN.md §render).
 inline constexpr int kMaxStepsPerRay = 32768;
 
 // The longest ray through the volume's box (its diagonal) in voxels, and the smallest

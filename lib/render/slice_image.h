@@ -1,5 +1,5 @@
 #pragma once
-// The pictures of a slice (docs/DESIGN.md §6): a grey image through a window, or three
+// The pictures of a slice (docs/DESIGN.md §eval): a grey image through a window, or three
 // panels side by side (reference, reconstruction, error on a diverging scale with its
 // colour bar) and a caption drawn in a built-in 5x7 font, so the picture carries its own
 // numbers. Small slices are enlarged by a whole factor (nearest pixel) to at least

@@ -1,5 +1,5 @@
 #pragma once
-// A 1D transfer function for emission-absorption rendering (docs/DESIGN.md §7): control points
+// A 1D transfer function for emission-absorption rendering (docs/DESIGN.md §render): control points
 // "value r g b a", piecewise linear between them and clamped beyond the first and last.
 // r, g, b is the emitted colour (linear, 0..1); a is the opacity of one voxel of depth
 // (the ray caster corrects it for its step).

@@ -619,7 +619,7 @@ void default_coefficients(Volume& v, const Kernel& k) {
     const LatticeSpec spec = v.spec;
     prefilter(v, k, po);
     // The clamp boundary keeps the coefficients beyond the faces as padding (docs/DESIGN.md
-    // §5); the solve's unknowns are the target's own stored coefficients, so the start and
+    // §prefilter); the solve's unknowns are the target's own stored coefficients, so the start and
     // the prior are cut back to the target's pad.
     if (v.spec.pad == spec.pad) return;
     Volume c(spec);

@@ -1,5 +1,5 @@
 #pragma once
-// Least-squares conversion (issue 19; docs/DESIGN.md §9): the coefficients of kernel K on a
+// Least-squares conversion (issue 19; docs/DESIGN.md §resample): the coefficients of kernel K on a
 // target lattice that minimise the squared error of K's reconstruction at a scan's own grid
 // points inside the region `eval --reference` measures (reference_error.h: the target's box
 // less the margin, masked), so that eval with the same options reports the least error any

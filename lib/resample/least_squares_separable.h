@@ -1,6 +1,6 @@
 #pragma once
 // The exact least-squares fit of a tensor-product kernel's coefficients on a CC target to the
-// samples of a CC scan over a box of its grid points (issue 19; docs/DESIGN.md §9). The
+// samples of a CC scan over a box of its grid points (issue 19; docs/DESIGN.md §resample). The
 // reconstruction at scan point p is sum c_ijk phi(x_p - i) phi(y_p - j) phi(z_p - k), so the
 // system matrix is A_z (x) A_y (x) A_x, with banded 1-D A_a (the box's points along axis a by the
 // target's stored coefficients along a) holding the taps and weights the separable resampler
@@ -36,7 +36,7 @@ struct SeparableLeastSquaresReport {
 // each 1-D Gram G_a gains weak x its largest diagonal entry on the coefficients whose diagonal
 // is below weak_below of it, and the solve is (x)G'_a (c - prior) = A^T (b - A prior) (plus
 // lambda), so a coefficient seen only by kernel tails along some axis no longer takes whatever
-// helps the fit (the CG path's pull, DESIGN §9, in a form the Kronecker structure keeps).
+// helps the fit (the CG path's pull, DESIGN §resample, in a form the Kronecker structure keeps).
 Volume least_squares_separable(const Volume& scan, const Kernel& k, const LatticeSpec& target,
                                const std::array<int, 3>& lo, const std::array<int, 3>& hi, const Volume* prior,
                                double lambda, SeparableLeastSquaresReport* report, double weak = 0,

@@ -1,5 +1,5 @@
 #pragma once
-// The ideal low-pass behind `resample --filter lowpass` (docs/DESIGN.md §9): every
+// The ideal low-pass behind `resample --filter lowpass` (docs/DESIGN.md §resample): every
 // frequency of a volume's samples outside a Nyquist zone is removed, in place, so that
 // sampling the result on the zone's lattice does not alias. Double precision with FFTW.
 //   CC volumes: per axis a DCT over the stored samples, padding included, i.e. the DFT

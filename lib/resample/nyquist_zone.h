@@ -1,5 +1,5 @@
 #pragma once
-// The Nyquist region of a sampling lattice (docs/DESIGN.md §9): the frequencies, centred
+// The Nyquist region of a sampling lattice (docs/DESIGN.md §resample): the frequencies, centred
 // on zero, that the lattice represents without aliasing; what `resample --filter lowpass`
 // keeps of a source before sampling it on that lattice. Frequencies xi are angular, in
 // radians per world unit; h is the world step per lattice unit (CC spacing, BCC

@@ -21,7 +21,7 @@ namespace {
 
 // Fills every stored sample of `out` (all cosets, padding included) with the values that
 // values(world, n, v) gives along each row of samples, slices in parallel: a row at a time so
-// that a reconstruction takes the block path (docs/DESIGN.md §4).
+// that a reconstruction takes the block path (docs/DESIGN.md §kernels).
 template <class F>
 void fill_rows(Volume& out, const char* label, ProgressSink* sink, const F& values) {
     const auto d = out.spec.stored_dims();

@@ -1,6 +1,6 @@
 #pragma once
 // function → lattice and lattice → lattice. Samples are taken at the target's world
-// positions, padding included (docs/DESIGN.md §2: --pad samples the source outside the box).
+// positions, padding included (docs/DESIGN.md §lattices: --pad samples the source outside the box).
 #include <bccvol/functions/function.h>
 #include <bccvol/kernels/kernel.h>
 #include <bccvol/lattice/volume.h>

@@ -1,5 +1,5 @@
 #pragma once
-// Resampling a volume source (docs/DESIGN.md §9): the one entry point the CLI and the
+// Resampling a volume source (docs/DESIGN.md §resample): the one entry point the CLI and the
 // planner call. It follows the coefficient rule (kernels/coefficients.h) and, before the
 // kernel's reconstruction is sampled at the target's positions:
 //   - low-passes the source to the target's Nyquist zone (Filter::Lowpass; lowpass.h),
@@ -34,7 +34,7 @@ struct ResampleOptions {
 // Samples of src's reconstruction with k at every stored sample of `target`. Throws
 // bcc::Error when src holds another kernel's coefficients (unless force), or non-finite
 // samples that the low-pass or the prefilter would spread. Records bccvol:source (the
-// chain of what was done), bccvol:filter and bccvol:reconstruction (docs/DESIGN.md §3).
+// chain of what was done), bccvol:filter and bccvol:reconstruction (docs/DESIGN.md §files).
 // src is taken by value: the steps work in it, so a caller that moves it in saves a copy.
 Volume resample_volume(Volume src, const Kernel& k, const LatticeSpec& target, const ResampleOptions& o);
 

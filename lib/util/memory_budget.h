@@ -1,5 +1,5 @@
 #pragma once
-// The one memory budget of a run (docs/DESIGN.md §11): what one bccvol run may allocate,
+// The one memory budget of a run (docs/DESIGN.md §errors-and-outputs): what one bccvol run may allocate,
 // `--max-memory` or, by default, 80% of the smallest of physical memory, the cgroup limit
 // (v2 memory.max, v1 memory.limit_in_bytes) and RLIMIT_AS. Every step that allocates in
 // proportion to its input checks its planned peak here first, so the refusal comes before

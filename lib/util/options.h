@@ -1,5 +1,5 @@
 #pragma once
-// The library's process-wide configuration in one place (docs/DESIGN.md §11), as pbrt-v4's
+// The library's process-wide configuration in one place (docs/DESIGN.md §errors-and-outputs), as pbrt-v4's
 // one options struct: the program fills it once, from its global options, before the work
 // (the CLI as it parses --max-memory, --densify, --allow-external-data), and the library
 // only reads it. Not for changing while library calls run on other threads.

@@ -1,5 +1,5 @@
 #pragma once
-// The caller's side of long work (docs/DESIGN.md §11), after OpenVDB's interrupter: the
+// The caller's side of long work (docs/DESIGN.md §errors-and-outputs), after OpenVDB's interrupter: the
 // library never prints, it reports to the ProgressSink its caller passes (the CLI's terminal,
 // cli/progress_line.h): progress, warnings (what it went on without) and whether to stop.
 // A null sink is silence and never stops. Progress is the library's side of a step:

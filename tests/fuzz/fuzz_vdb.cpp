@@ -1,7 +1,7 @@
 // libFuzzer target (make fuzz): bccvol's VDB reading and validation run in-process
 // (read_vdb_unguarded: the header checks, OpenVDB's stream parse, then VdbFile's walk of the
 // tree, the grid checks and the dense copy). Crashes inside OpenVDB itself are what the
-// guarded reader contains (docs/DESIGN.md §3); a reproducer of one goes to
+// guarded reader contains (docs/DESIGN.md §files); a reproducer of one goes to
 // tests/fuzz/regressions/vdb/, where test_vdb_guard.cpp checks the guard turns it into one line.
 #include <bccvol/io/vdb_file.h>
 #include <bccvol/util/error.h>

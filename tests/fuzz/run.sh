@@ -6,7 +6,7 @@
 #
 # The vdb target runs OpenVDB in-process, and Debian's OpenVDB 10.0.1 itself crashes or asks
 # for absurd allocations on damaged files (what the guarded reader's child contains, docs/
-# DESIGN.md §3). So vdb runs in libFuzzer's fork mode, going on past crashes, and each
+# DESIGN.md §files). So vdb runs in libFuzzer's fork mode, going on past crashes, and each
 # crash is then classified: its first frame outside the sanitizer runtime and the C++ library
 # inside OpenVDB (or blosc/zlib under it), and `bccvol info` on it one line with exit 1 within
 # 10 s (the guard contains it): contained, reported, not a failure; anything else (a crash in
