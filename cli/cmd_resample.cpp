@@ -176,6 +176,7 @@ Volume resample(const ResampleArgs& a, LatticeKind kind) {
     if (a.mask_opt->count()) lo.mask_above = a.mask_above;
     lo.max_iterations = a.max_iterations;
     lo.tolerance = a.tolerance;
+    lo.progress = step_progress(a.quiet);
     if (!a.function.empty()) {
         const Function& f = find_function(a.function);
         if (a.least_squares())

@@ -7,6 +7,7 @@
 
 #include <bccvol/functions/function.h>
 #include <bccvol/prefilter/prefilter.h>
+#include <bccvol/resample/least_squares.h>
 #include <bccvol/resample/resample.h>
 #include <bccvol/util/error.h>
 #include <bccvol/util/progress.h>
@@ -122,6 +123,29 @@ TEST_CASE("progress: a sink that cancels stops a prefilter with Cancelled after 
         CHECK(all.updates == (k.lattice == LatticeKind::BCC ? 5 : 3));
         CHECK(all.finishes == 1);
     }
+}
+
+TEST_CASE("progress: least squares reports its iterations, and a sink that cancels stops it between two", "[progress][least_squares]") {
+    // Conjugate gradients (a BCC kernel): one report an iteration, of the iteration cap.
+    const Kernel& k = find_kernel("bcc-quintic");
+    const LatticeSpec target = parse_lattice_size(LatticeKind::BCC, "8x8x16", Box{}, 0);
+    LeastSquaresOptions o;
+    o.max_iterations = 8;
+    o.tolerance = 0;  // every iteration runs
+    const Volume silent = least_squares_function(find_function("ml"), k, target, 2, o, nullptr);
+    Recorder all;
+    o.progress = &all;
+    const Volume shown = least_squares_function(find_function("ml"), k, target, 2, o, nullptr);
+    CHECK(all.updates == 9);  // 0 of 8, then each iteration's eighth
+    CHECK(all.finishes == 1);
+    // Reporting changes nothing of the result.
+    for (int c = 0; c < 2; ++c) CHECK(shown.coset[c] == silent.coset[c]);
+    Recorder r;
+    r.cancel_after = 3;
+    o.progress = &r;
+    CHECK_THROWS_AS(least_squares_function(find_function("ml"), k, target, 2, o, nullptr), Cancelled);
+    CHECK(r.updates == 3);
+    CHECK(r.finishes == 0);
 }
 
 // The wisdom is read once a process, before its first plan: these run in a process of their

@@ -106,10 +106,13 @@ Trial measure(const PlanSource& src, SampleCache& cache, const Kernel& k, const 
     Trial t;
     t.spec = size_for_ratio(k.lattice, src.box(), samples, opt.pad);
     if (how.least_squares) {
+        DiagnosticsOf diagnostics(opt.progress);
         try {
             t.volume = std::make_shared<const Volume>(
-                src.least_squares(t.spec, k, plan_least_squares_options(opt), opt.least_squares_dense));
+                src.least_squares(t.spec, k, plan_least_squares_options(opt, &diagnostics), opt.least_squares_dense));
         } catch (const UsageError&) {
+            throw;
+        } catch (const Cancelled&) {
             throw;
         } catch (const Error&) {
             // More unknowns than the region's points (a lattice near a scan's own size):
@@ -284,18 +287,20 @@ double samples_at_error(double n0, double e0, double n1, double e1, double targe
     return std::exp(std::log(n0) + t * (std::log(n1) - std::log(n0)));
 }
 
-LeastSquaresOptions plan_least_squares_options(const PlanOptions& opt) {
+LeastSquaresOptions plan_least_squares_options(const PlanOptions& opt, ProgressSink* diagnostics) {
     LeastSquaresOptions lo;
     lo.max_iterations = opt.least_squares_iterations;
+    lo.progress = diagnostics;
     return lo;
 }
 
 Volume candidate_volume(const PlanSource& src, const PlanRow& row, const PlanOptions& opt) {
+    DiagnosticsOf diagnostics(opt.progress);
     if (row.least_squares)
-        return src.least_squares(row.spec, *row.kernel, plan_least_squares_options(opt), opt.least_squares_dense);
+        return src.least_squares(row.spec, *row.kernel, plan_least_squares_options(opt, &diagnostics),
+                                 opt.least_squares_dense);
     Volume v = src.samples(row.spec);
     const Variant how{row.prefiltered, row.quasi};
-    DiagnosticsOf diagnostics(opt.progress);
     if (!how.samples()) coefficients_for(v, *row.kernel, how, &diagnostics);
     return v;
 }

@@ -107,7 +107,7 @@ PlanResult plan(const Function& f, const PlanOptions& opt);
 Volume candidate_volume(const PlanSource& src, const PlanRow& row, const PlanOptions& opt = PlanOptions{});
 Volume candidate_volume(const Function& f, const PlanRow& row, const PlanOptions& opt = PlanOptions{});
 // The least-squares options plan fits with: opt's iteration cap, the default tolerance.
-LeastSquaresOptions plan_least_squares_options(const PlanOptions& opt);
+LeastSquaresOptions plan_least_squares_options(const PlanOptions& opt, ProgressSink* diagnostics);
 
 // The sample count where the error crosses `target`, interpolated between a miss
 // (n0, e0) and a hit (n1, e1) as PlanRow::samples_at_target says.

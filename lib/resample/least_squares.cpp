@@ -352,10 +352,12 @@ std::size_t half_index(const std::array<int, 3>& dims, int ky, int kz, int kx) {
 
 // g <- C^-1 g, C the circulant of symbol s (periodic over the grid), in single precision:
 // a preconditioner needs no more, and the FFT is most of an iteration's cost.
-void divide_by_symbol(LatticeKind kind, std::vector<RealGridF>& g, const GramSymbol& s) {
+void divide_by_symbol(LatticeKind kind, std::vector<RealGridF>& g, const GramSymbol& s, ProgressSink* sink) {
     using C = std::complex<float>;
     const auto dims = g[0].dims();
-    Progress progress(nullptr, "least squares", 5);
+    // The caller's warnings and cancellation; its progress counts iterations, not transforms.
+    DiagnosticsOf diagnostics(sink);
+    Progress progress(&diagnostics, "least squares", 5);
     if (kind == LatticeKind::CC) {
         cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
             for (int kx = 0; kx < n; ++kx) a[kx] /= float(s.sym[0][half_index(dims, ky, kz, kx)]);
@@ -389,11 +391,12 @@ std::array<int, 3> fft_dims(const std::array<int, 3>& d) {
 }
 
 // s <- the DFT of g, which holds a symmetric stencil (so the spectrum is real).
-void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s) {
+void record_symbol(LatticeKind kind, std::vector<RealGrid>& g, GramSymbol& s, ProgressSink* sink) {
     using C = std::complex<double>;
     const auto dims = g[0].dims();
     const std::size_t half = std::size_t(dims[0] / 2 + 1) * dims[1] * dims[2];
-    Progress progress(nullptr, "least squares", 5);
+    DiagnosticsOf diagnostics(sink);
+    Progress progress(&diagnostics, "least squares", 5);
     for (int c = 0; c < int(g.size()); ++c) s.sym[c].assign(half, 0.0);
     if (kind == LatticeKind::CC) {
         cc_filter(g[0], [&](int ky, int kz, C* a, int n) {
@@ -430,7 +433,7 @@ void floor_symbol(GramSymbol& s) {
 // normal matrix's interior for points of uniform density, up to that density, which the
 // diagonal correction's d_ref cancels), by a midpoint sum on a grid m to the lattice unit:
 // the kernel sampled once, each q a shift of that array. Its DFT is the symbol.
-GramSymbol continuous_gram(const LeastSquaresProblem& P, const std::array<int, 3>& dims) {
+GramSymbol continuous_gram(const LeastSquaresProblem& P, const std::array<int, 3>& dims, ProgressSink* sink) {
     const LatticeSpec& t = P.target();
     const bool bcc = t.kind == LatticeKind::BCC;
     const Kernel& k = P.kernel();
@@ -486,7 +489,7 @@ GramSymbol continuous_gram(const LeastSquaresProblem& P, const std::array<int, 3
                             grids[c](wrap(ix, 0), wrap(iy, 1), wrap(iz, 2)) += v;
                         }
             }
-    record_symbol(t.kind, grids, s);
+    record_symbol(t.kind, grids, s, sink);
     floor_symbol(s);
     return s;
 }
@@ -509,7 +512,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
     std::vector<unsigned char> weak(n);
     std::vector<float> scale_s(n);
     const GramSymbol gram =
-        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P, fft_dims(t.stored_dims()));
+        o.preconditioner == LeastSquaresOptions::Preconditioner::Jacobi ? GramSymbol{} : continuous_gram(P, fft_dims(t.stored_dims()), o.progress);
     const bool spectral = !gram.sym[0].empty();
     {
         std::vector<double> diag, atb;
@@ -554,7 +557,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
                         std::fill(g + dims[0], g + fdims[0], 0.0f);
                     }
             });
-        divide_by_symbol(t.kind, grid, gram);
+        divide_by_symbol(t.kind, grid, gram, o.progress);
         for (int c = 0; c < t.coset_count(); ++c)
             tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& rr) {
                 for (int kk = rr.begin(); kk != rr.end(); ++kk)
@@ -575,6 +578,8 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
     p = z;
     double rz = dot(r, z);
     int it = 0;
+    Progress iterations(o.progress, "least squares", std::uint64_t(std::max(o.max_iterations, 1)));
+    iterations.add(0);  // each add throws Cancelled when the caller asks
     while (rnorm > o.tolerance * scale && it < o.max_iterations) {
         P.normal(p, q, false);
         parallel_each(n, [&](std::size_t i) { q[i] += lam(i) * p[i]; });
@@ -592,6 +597,7 @@ LeastSquaresResult solve_least_squares(const LeastSquaresProblem& P, const Volum
         const double beta = rz_new / rz;
         rz = rz_new;
         parallel_each(n, [&](std::size_t i) { p[i] = z[i] + beta * p[i]; });
+        iterations.add(1);
     }
     // The recurrence drifts from the true residual by rounding: report the true one,
     // A^T (b - A (c0 + d)) - lambda d, at c = c0 + d (in p, free now).

@@ -21,6 +21,8 @@
 
 namespace bcc {
 
+class ProgressSink;
+
 struct LeastSquaresOptions {
     std::optional<double> margin;      // world units off every face of the target's box; unset: default_margin
     std::optional<double> mask_above;  // only points whose value is >= this
@@ -39,6 +41,9 @@ struct LeastSquaresOptions {
     // least_squares_volume: the exact separable solve (least_squares_separable.h) where it
     // applies (a tensor kernel, CC scan and target, no mask); false: conjugate gradients always.
     bool separable = true;
+    // The caller's sink: the iterations as progress (of max_iterations: the tolerance may stop
+    // sooner), FFTW's wisdom warnings, and cancellation between iterations. nullptr: silent.
+    ProgressSink* progress = nullptr;
 };
 
 // One axis-aligned grid of data points (a CC scan, one coset of a BCC scan, a dense
