@@ -87,15 +87,6 @@ Volume spikes_volume(const Kernel& k) {
     return v;
 }
 
-Volume coefficients_for(Volume v, const Kernel& k) {
-    if (!k.interpolating) {
-        PrefilterOptions o;
-        o.boundary = Boundary::Periodic;
-        o.epsilon = default_epsilon(k);
-        prefilter(v, k, o);
-    }
-    return v;
-}
 
 // The variants whose fetches differ: NN in pp-form and, where Table 1 has it, LIN.
 std::vector<KernelVariant> fetch_variants(const Kernel& k) {
@@ -319,8 +310,8 @@ TEST_CASE("render gl: skipping changes no image, on ML, a CT-like volume and spi
                 Volume v;
                 double iso, distance, azimuth, elevation;
                 std::size_t min_hits;
-            } cases[] = {{"ML", coefficients_for(ml_volume(k), k), 0.5, framing_distance(Box{}, 30), 30, 25, 48 * 48 / 8},
-                         {"CT-like", coefficients_for(ct_like_volume(k), k), kBoneIso, kBoneView, 30, 25, 48 * 48 / 8},
+            } cases[] = {{"ML", bcc::test::periodic_coefficients(ml_volume(k), k), 0.5, framing_distance(Box{}, 30), 30, 25, 48 * 48 / 8},
+                         {"CT-like", bcc::test::periodic_coefficients(ct_like_volume(k), k), kBoneIso, kBoneView, 30, 25, 48 * 48 / 8},
                          // From two opposite sides: rays in every octant leave bricks on either face.
                          {"spikes", spikes_volume(k), 1e-3, framing_distance(Box{}, 30), 30, 25, 40},
                          {"spikes", spikes_volume(k), 1e-3, framing_distance(Box{}, 30), 210, -25, 40}};
@@ -368,7 +359,7 @@ TEST_CASE("render gl: skipping changes no image with a transfer function, and it
     with_context(GlBackend::Auto, [&](const GlInfo&) {
         for (const Kernel& k : kernels()) DYNAMIC_SECTION(k.name) {
             double skipped = 0, plain = 0;
-            const Volume v = coefficients_for(ct_like_volume(k), k);
+            const Volume v = bcc::test::periodic_coefficients(ct_like_volume(k), k);
             Scene s;
             s.width = s.height = 40;
             s.camera = orbit_camera(30, 25, kBoneView, 30, box_center(v.spec.box));

@@ -4,10 +4,13 @@
 // (pp-form and B-form) must agree with.
 #include <bccvol/kernels/kernel.h>
 #include <bccvol/lattice/volume.h>
+#include <bccvol/prefilter/prefilter.h>
+#include <bccvol/util/progress.h>
 
 #include <cmath>
 #include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace bcc::test {
@@ -33,6 +36,30 @@ inline void fill(Volume& v, const std::function<double(const Vec3&)>& f) {
                                          : Vec3{double(2 * i + c), double(2 * j + c), double(2 * k + c)};
                     v.at(c, i, j, k) = float(f(lat));
                 }
+}
+
+// Every update a step sends, as the CLI's progress line would get it.
+struct UpdateRecorder final : ProgressSink {
+    struct Update {
+        std::uint64_t done, total;
+        std::string what;
+    };
+    std::vector<Update> updates;
+    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
+        updates.push_back({done, total, what});
+    }
+};
+
+// The coefficients a kernel reconstructs the samples v with: v itself for an interpolating
+// kernel, else v prefiltered (periodic, the kernel's default epsilon, as the paper's tables).
+inline Volume periodic_coefficients(Volume v, const Kernel& k) {
+    if (!k.interpolating) {
+        PrefilterOptions o;
+        o.boundary = Boundary::Periodic;
+        o.epsilon = default_epsilon(k);
+        prefilter(v, k, o);
+    }
+    return v;
 }
 
 // The candidates bccvol plan tries (lib/eval/plan.cpp): every kernel on the samples, each

@@ -36,17 +36,6 @@ struct FakeTimer final : FrameTimer {
     std::string renderer() const override { return "fake renderer"; }
 };
 
-struct RecordingSink final : ProgressSink {
-    struct Update {
-        std::uint64_t done, total;
-        std::string what;
-    };
-    std::vector<Update> updates;
-    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
-        updates.push_back({done, total, what});
-    }
-};
-
 }  // namespace
 
 TEST_CASE("plan finds, per kernel, a lattice meeting the target and ranks them", "[eval][plan]") {
@@ -165,7 +154,7 @@ TEST_CASE("plan's frames: the faster of the variants the registry row has, per r
     untouched.prefiltered = false;
     p.rows.insert(p.rows.begin() + 1, missed);
     p.rows.push_back(untouched);
-    RecordingSink sink;
+    bcc::test::UpdateRecorder sink;
     PlanFrameOptions fo;
     fo.width = 40;
     fo.height = 30;
@@ -228,7 +217,7 @@ TEST_CASE("plan's frames: the faster of the variants the registry row has, per r
     }
     CHECK(call == timer.calls.size());  // nothing timed for the skipped rows
     CHECK(sink.updates.size() == timed);
-    for (const RecordingSink::Update& u : sink.updates) CHECK(u.total == timed);
+    for (const bcc::test::UpdateRecorder::Update& u : sink.updates) CHECK(u.total == timed);
     // Each branch above ran, else the property is vacuous for it.
     CHECK(lin_wins > 0);
     CHECK(nn_wins > 0);

@@ -152,18 +152,6 @@ TEST_CASE("samples_at_error interpolates log-log between a miss and a hit (PSNR 
 
 namespace {
 
-// Every update the planner sends, as the CLI's progress line would get it.
-struct Recorder final : ProgressSink {
-    struct Update {
-        std::uint64_t done, total;
-        std::string what;
-    };
-    std::vector<Update> updates;
-    void update(std::uint64_t done, std::uint64_t total, const std::string& what) override {
-        updates.push_back({done, total, what});
-    }
-};
-
 // A scan of 16^3 samples over ml's box: the doubling starts at 4096 samples, so every CC
 // kernel's first lattice is the scan's own grid.
 Volume cube_scan() {
@@ -179,7 +167,7 @@ TEST_CASE("plan reports progress to the caller's sink and never chooses the unto
     ReferenceOptions ro;
     ro.points = 1000;
     const ScanSource src(scan, "scan", find_kernel("cc-tricubic"), ro);
-    Recorder rec;
+    bcc::test::UpdateRecorder rec;
     PlanOptions o;
     o.metric = ErrorMetric::RMSE;
     o.target = 10;  // every candidate meets it on its first lattice

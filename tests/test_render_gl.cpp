@@ -78,14 +78,7 @@ std::vector<KernelVariant> variants(const Kernel& k) {
 Volume sphere_volume(const Kernel& k) {
     const LatticeSpec spec = k.lattice == LatticeKind::CC ? parse_lattice_size(LatticeKind::CC, "32", Box{}, 2)
                                                           : parse_lattice_size(LatticeKind::BCC, "24x24x48", Box{}, 2);
-    Volume v = resample_function(find_function("sphere"), spec);
-    if (!k.interpolating) {
-        PrefilterOptions o;
-        o.boundary = Boundary::Periodic;
-        o.epsilon = default_epsilon(k);
-        prefilter(v, k, o);
-    }
-    return v;
+    return bcc::test::periodic_coefficients(resample_function(find_function("sphere"), spec), k);
 }
 
 // Camera above the sphere, looking down at a point above its centre: the sphere sits in the
