@@ -41,7 +41,7 @@ std::string nrrd_with(const std::string& keys) {
 }  // namespace
 
 TEST_CASE("every method's state comes back from its keys as it was", "[holds]") {
-    FftPrefilter f{"single", "clamp", 0.01, 0.0, 0.2, 1.0, 5.0, 2.98};
+    FftPrefilter f{Precision::Single, Boundary::Clamp, 0.01, 0.0, 0.2, 1.0, 5.0, 2.98};
     const std::vector<Holds> cases{Holds::samples(), Holds::coefficients("bcc-quintic", f),
                                    Holds::coefficients("bcc-quartic", QuasiPrefilter{"n8", 1.7}),
                                    Holds::coefficients("cc-tricubic", LeastSquaresFit{3.5e-7, 12.0}),
@@ -62,6 +62,8 @@ TEST_CASE("every method's state comes back from its keys as it was", "[holds]") 
     CHECK(fft.at("bccvol:epsilon") == "0.01");  // %.17g of what was given, as before the type
     CHECK(fft.at("bccvol:condition") == "5");
     CHECK(fft.at("bccvol:prefilter_method") == "fft");
+    CHECK(fft.at("bccvol:prefilter_precision") == "single");  // the option's spelling, as before the type
+    CHECK(fft.at("bccvol:boundary") == "clamp");
 }
 
 TEST_CASE("a step that changes what a volume holds leaves nothing of the step before", "[holds]") {
@@ -70,7 +72,7 @@ TEST_CASE("a step that changes what a volume holds leaves nothing of the step be
     const Kernel& quintic = find_kernel("bcc-quintic");
     prefilter(v, quintic, PrefilterOptions{});
     REQUIRE(std::holds_alternative<FftPrefilter>(v.holds.method));
-    CHECK(std::get<FftPrefilter>(v.holds.method).boundary == "reflect");
+    CHECK(std::get<FftPrefilter>(v.holds.method).boundary == Boundary::Reflect);
     write_vdb(v, t / "q.vdb");
     Volume q = read_vdb(t / "q.vdb");
     REQUIRE(q.holds.coefficients_for("bcc-quintic"));
@@ -119,6 +121,8 @@ TEST_CASE("the keys older files wrote read back", "[holds][io]") {
         REQUIRE(std::holds_alternative<FftPrefilter>(v.holds.method));
         CHECK(*std::get<FftPrefilter>(v.holds.method).min_g == 0.5);
         CHECK(!std::get<FftPrefilter>(v.holds.method).condition);  // not recorded, not invented
+        CHECK(!std::get<FftPrefilter>(v.holds.method).boundary);
+        CHECK(holds_keys(v.holds).count("bccvol:boundary") == 0);
         CHECK(v.meta.count("bccvol:epsilon") == 0);
     }
     SECTION("a file stale as issue 18's: samples beside FFT keys read as samples, the keys dropped") {
@@ -140,5 +144,21 @@ TEST_CASE("the keys older files wrote read back", "[holds][io]") {
     SECTION("a number that is not one: one line naming the key") {
         write_text(t / "e.nrrd", nrrd_with("bccvol_coefficients:=cc-tricubic\nbccvol_epsilon:=lots\n"));
         CHECK_THROWS_WITH(read_nrrd(t / "e.nrrd"), Catch::Contains("bccvol:epsilon: expected a number, found 'lots'"));
+    }
+    SECTION("a boundary or precision that is none of the prefilter's: one line naming the key and the choices") {
+        write_text(t / "f.nrrd", nrrd_with("bccvol_coefficients:=bcc-quintic\nbccvol_boundary:=sideways\n"));
+        bool usage = false;  // a damaged file, not a bad flag: bccvol exits 1, not 2
+        try {
+            read_nrrd(t / "f.nrrd");
+        } catch (const UsageError&) {
+            usage = true;
+        } catch (const Error&) {
+        }
+        CHECK_FALSE(usage);
+        CHECK_THROWS_WITH(read_nrrd(t / "f.nrrd"),
+                          Catch::Contains("bccvol:boundary: unknown boundary 'sideways' (expected reflect, clamp, periodic or mirror)"));
+        write_text(t / "g.nrrd", nrrd_with("bccvol_coefficients:=bcc-quintic\nbccvol_prefilter_precision:=quad\n"));
+        CHECK_THROWS_WITH(read_nrrd(t / "g.nrrd"),
+                          Catch::Contains("bccvol:prefilter_precision: unknown precision 'quad' (expected double or single)"));
     }
 }

@@ -39,15 +39,20 @@ void put_text(std::map<std::string, std::string>& m, const char* key, const std:
     if (!s.empty()) m[key] = s;
 }
 
+template <class E>
+void put_name(std::map<std::string, std::string>& m, const char* key, const std::optional<E>& e) {
+    if (e) m[key] = to_string(*e);
+}
+
 struct KeyWriter {
     std::map<std::string, std::string>& m;
     void operator()(const UnknownMethod& u) const { put_text(m, kMethod, u.name); }
     void operator()(const FftPrefilter& f) const {
         m[kMethod] = kFft;
-        put_text(m, kPrecision, f.precision);
+        put_name(m, kPrecision, f.precision);
         put_number(m, kEpsilon, f.epsilon, "%.17g");
         put_number(m, kLambda, f.lambda, "%.17g");
-        put_text(m, kBoundary, f.boundary);
+        put_name(m, kBoundary, f.boundary);
         put_number(m, kMinG, f.min_g, "%.6g");
         put_number(m, kMaxG, f.max_g, "%.6g");
         put_number(m, kCondition, f.condition, "%.6g");
@@ -83,12 +88,25 @@ Recorded take_number(std::map<std::string, std::string>& m, const char* key) {
     return x;
 }
 
+// A name the option parser knows ("single", "reflect"); another is a damaged file, not a
+// user's typo: an Error naming the key.
+template <class E>
+std::optional<E> take_name(std::map<std::string, std::string>& m, const char* key, E (*parse)(const std::string&)) {
+    const std::string s = take(m, key);
+    if (s.empty()) return std::nullopt;
+    try {
+        return parse(s);
+    } catch (const UsageError& e) {
+        throw Error(std::string(key) + ": " + e.what());
+    }
+}
+
 FftPrefilter take_fft(std::map<std::string, std::string>& m) {
     FftPrefilter f;
-    f.precision = take(m, kPrecision);
+    f.precision = take_name(m, kPrecision, parse_precision);
     f.epsilon = take_number(m, kEpsilon);
     f.lambda = take_number(m, kLambda);
-    f.boundary = take(m, kBoundary);
+    f.boundary = take_name(m, kBoundary, parse_boundary);
     f.min_g = take_number(m, kMinG);
     f.max_g = take_number(m, kMaxG);
     f.condition = take_number(m, kCondition);

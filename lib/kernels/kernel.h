@@ -5,6 +5,7 @@
 // field here. Evaluators take lattice coordinates (CC index space; BCC doubled-grid
 // units) and views of the cosets, and run in double precision.
 #include <bccvol/lattice/volume.h>
+#include <bccvol/util/precision.h>
 
 #include <cstddef>
 #include <string>
@@ -81,11 +82,6 @@ std::string knots_string(unsigned knots);  // "axis", "diagonal", "axis+diagonal
 // reconstructs the samples as they are: the paper's §2 example. Not applicable on CC.
 enum class Alternating { NotApplicable, Oscillates, Constant };
 const char* to_string(Alternating a);  // "n/a" | "oscillates" | "constant"
-
-// The real type the FFT prefilter computes in (docs/DESIGN.md §prefilter).
-enum class Precision { Double, Single };
-const char* to_string(Precision p);             // "double" | "single"
-Precision parse_precision(const std::string& s);  // else UsageError
 
 struct Kernel {
     const char* name = nullptr;

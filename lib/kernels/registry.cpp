@@ -51,14 +51,6 @@ std::string knots_string(unsigned knots) {
     return s.empty() ? "none" : s;
 }
 
-const char* to_string(Precision p) { return p == Precision::Single ? "single" : "double"; }
-
-Precision parse_precision(const std::string& s) {
-    if (s == "double") return Precision::Double;
-    if (s == "single") return Precision::Single;
-    throw UsageError("unknown precision '" + s + "' (expected double or single)");
-}
-
 const char* to_string(Alternating a) {
     switch (a) {
         case Alternating::NotApplicable: return "n/a";

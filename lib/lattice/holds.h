@@ -4,6 +4,9 @@
 // step that changes it, so no parameter of an earlier method survives a later one (issue
 // 18: a linear copy of quintic coefficients kept the quintic's epsilon and condition).
 // The `bccvol:*` keys it is stored as are lib/io's business (io/holds_keys.h).
+#include <bccvol/lattice/boundary.h>
+#include <bccvol/util/precision.h>
+
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,11 +17,10 @@ namespace bcc {
 // A number an older file may not have recorded; a name not recorded is "".
 using Recorded = std::optional<double>;
 
-// Generalized interpolation by FFT (prefilter --method fft, docs/DESIGN.md §prefilter). Precision
-// and boundary are the option spellings (`double`, `clamp`, ...): the enums are the
-// prefilter's, which this layer does not see.
+// Generalized interpolation by FFT (prefilter --method fft, docs/DESIGN.md §prefilter).
 struct FftPrefilter {
-    std::string precision, boundary;
+    std::optional<Precision> precision;  // unset: an older file did not record it
+    std::optional<Boundary> boundary;
     Recorded epsilon, lambda;
     Recorded min_g, max_g, condition, noise_gain;  // the spectrum's statistics
 };

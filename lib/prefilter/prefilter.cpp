@@ -20,29 +20,12 @@
 
 namespace bcc {
 
-const char* to_string(Boundary b) {
-    switch (b) {
-        case Boundary::Mirror: return "mirror";
-        case Boundary::Periodic: return "periodic";
-        case Boundary::Reflect: return "reflect";
-        default: return "clamp";
-    }
-}
-
 const char* to_string(Method m) { return m == Method::Quasi ? "quasi" : "fft"; }
 
 Method parse_method(const std::string& s) {
     if (s == "fft") return Method::Fft;
     if (s == "quasi") return Method::Quasi;
     throw UsageError("unknown method '" + s + "' (expected fft or quasi)");
-}
-
-Boundary parse_boundary(const std::string& s) {
-    if (s == "reflect") return Boundary::Reflect;
-    if (s == "clamp") return Boundary::Clamp;
-    if (s == "periodic") return Boundary::Periodic;
-    if (s == "mirror") return Boundary::Mirror;
-    throw UsageError("unknown boundary '" + s + "' (expected reflect, clamp, periodic or mirror)");
 }
 
 bool extends_samples(Boundary b) { return b == Boundary::Reflect || b == Boundary::Clamp; }
@@ -423,7 +406,7 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
         periodic.boundary = Boundary::Periodic;
         const SpectrumStats st = prefilter(w, k, periodic);
         v = cropped(w, keep);
-        std::get<FftPrefilter>(v.holds.method).boundary = to_string(o.boundary);
+        std::get<FftPrefilter>(v.holds.method).boundary = o.boundary;
         return st;
     }
     // Fail on the options and the spectrum before the working copy is allocated.
@@ -440,7 +423,7 @@ SpectrumStats prefilter(Volume& v, const Kernel& k, const PrefilterOptions& o) {
         prefilter_volume<float>(v, k, st, o);
     else
         prefilter_volume<double>(v, k, st, o);
-    v.holds = Holds::coefficients(k.name, FftPrefilter{to_string(o.precision), to_string(o.boundary), o.epsilon, o.lambda,
+    v.holds = Holds::coefficients(k.name, FftPrefilter{o.precision, o.boundary, o.epsilon, o.lambda,
                                                        st.min_g, st.max_g, st.condition, st.noise_gain});
     return st;
 }

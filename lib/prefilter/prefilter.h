@@ -8,10 +8,11 @@
 // is the paper's filter over the stored array as it is (with --pad the wrap-around error lands
 // in the pad); Boundary::Mirror, for the cubic B-spline, the recursive filter. In double or single precision (PrefilterOptions::precision;
 // the kernel's default is its registry trait).
-#include <bccvol/util/progress.h>
 #include <bccvol/kernels/kernel.h>
+#include <bccvol/lattice/boundary.h>
 #include <bccvol/lattice/volume.h>
 #include <bccvol/prefilter/real_grid.h>
+#include <bccvol/util/progress.h>
 
 #include <array>
 #include <string>
@@ -19,10 +20,6 @@
 
 namespace bcc {
 
-enum class Boundary { Clamp, Periodic, Mirror, Reflect };
-const char* to_string(Boundary b);
-// "reflect" | "clamp" | "periodic" | "mirror", else UsageError
-Boundary parse_boundary(const std::string& s);
 // Reflect and Clamp: the Volume overload extends the samples past the faces before the FFT.
 bool extends_samples(Boundary b);
 
