@@ -226,6 +226,16 @@ TEST_CASE("plan's frames: the faster of the variants the registry row has, per r
     CHECK(p.rows[f.fastest].kernel == fastest_kernel);
     CHECK(f.rows[f.fastest].fetch == Fetch::LIN);
     CHECK(f.rows[f.fastest].ms == 1.0);
+    // A caller that cancels: no frame is timed after it said so.
+    struct Cancelling final : ProgressSink {
+        void update(std::uint64_t, std::uint64_t, const std::string&) override {}
+        bool cancelled() const override { return true; }
+    } cancel;
+    FakeTimer stopped = timer;
+    stopped.calls.clear();
+    fo.progress = &cancel;
+    CHECK_THROWS_AS(time_plan_frames(src, p, o, stopped, fo), Cancelled);
+    CHECK(stopped.calls.empty());
     // Nothing reached: nothing timed, no fastest frame.
     for (PlanRow& r : p.rows) r.reached = false;
     FakeTimer idle;

@@ -1,6 +1,7 @@
 #include <bccvol/eval/plan_frames.h>
 #include <bccvol/lattice/value_range.h>
 #include <bccvol/util/error.h>
+#include <bccvol/util/progress.h>
 
 namespace bcc {
 
@@ -25,6 +26,7 @@ PlanFrames time_plan_frames(const PlanSource& src, const PlanResult& p, const Pl
     for (std::size_t i = 0; i < p.rows.size(); ++i) {
         const PlanRow& r = p.rows[i];
         if (!r.reached || r.untouched) continue;
+        check_cancelled(fo.progress);  // between frames: a frame reports no progress of its own
         if (fo.progress) fo.progress->update(done++, total, candidate_label(r));
         const Volume v = candidate_volume(src, r, opt);
         const Scene s = plan_frame_scene(v, fo.width, fo.height);
